@@ -1,0 +1,1 @@
+# Google Benchmark programs (run by hand or by `scripts/bench.sh`, never as timed unit tests).

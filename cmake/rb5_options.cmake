@@ -1,0 +1,25 @@
+# Warning and sanitizer flags shared by every rb5 target (link rb5::options).
+add_library(rb5_options INTERFACE)
+add_library(rb5::options ALIAS rb5_options)
+target_compile_options(rb5_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual
+  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+if(RB5_WERROR)
+  target_compile_options(rb5_options INTERFACE -Werror)
+endif()
+if(RB5_SANITIZE)
+  target_compile_options(rb5_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                               -fno-sanitize-recover=undefined)
+  target_link_options(rb5_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# rb5_add_test(NAME name LABEL label SOURCES a.cpp ... LIBS lib ...)
+# One GoogleTest executable whose tests are registered with CTest under the given label.
+function(rb5_add_test)
+  cmake_parse_arguments(T "" "NAME;LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock rb5::options)
+  target_compile_definitions(${T_NAME} PRIVATE RB5_SHARED_DATA_DIR="${RB5_SHARED_DATA_DIR}"
+                                               RB5_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${T_NAME} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Every test on a fresh Debian 12 machine: set up, build, and run
+#  1. the firmware core cross-compiled for the Teensy 4.0 (Cortex-M7), with its size,
+#  2. the libFuzzer targets for a fixed budget each (RB5_FUZZ_SECONDS, default 30),
+#  3. all GoogleTest suites under AddressSanitizer + UndefinedBehaviorSanitizer,
+#  4. all GoogleTest suites in the Release build (the closing line is ctest's summary).
+# Set RB5_QUICK=1 to run only step 4.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc 2>/dev/null || echo 2)
+scripts/setup.sh
+
+if [ "${RB5_QUICK:-0}" != "1" ]; then
+  echo "== firmware: Cortex-M7 cross build"
+  scripts/build-firmware.sh
+
+  echo "== fuzz: libFuzzer targets (clang)"
+  CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB5_FUZZ=ON \
+    -DRB5_BUILD_TESTS=OFF -DRB5_BUILD_BENCH=OFF -DRB5_BUILD_FIRMWARE=OFF >/dev/null
+  cmake --build build-fuzz -j"$jobs" --target rb5_fuzz_all
+  seconds=${RB5_FUZZ_SECONDS:-30}
+  for f in build-fuzz/fuzz/fuzz_*; do
+    [ -x "$f" ] || continue
+    name=$(basename "$f")
+    corpus="build-fuzz/corpus/$name"
+    mkdir -p "$corpus"
+    seeds="fuzz/seeds/${name#fuzz_}"
+    [ -d "$seeds" ] || seeds=""
+    echo "-- $name for ${seconds}s"
+    "$f" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
+      "$corpus" $seeds 2>"build-fuzz/$name.log" || { tail -50 "build-fuzz/$name.log"; exit 1; }
+    grep -E "stat::number_of_executed_units|Done" "build-fuzz/$name.log" | tail -2
+  done
+
+  echo "== tests under AddressSanitizer + UBSan"
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DRB5_SANITIZE=ON -DRB5_BUILD_BENCH=OFF \
+    -DRB5_BUILD_FIRMWARE=OFF >/dev/null
+  cmake --build build-asan -j"$jobs"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 300
+fi
+
+echo "== tests (Release)"
+scripts/build.sh
+ctest --test-dir build --output-on-failure -j"$jobs" --timeout 300

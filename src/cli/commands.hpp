@@ -1,0 +1,13 @@
+// The `rb5` program's subcommands. Each area registers its own in its own file.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace rb5::cli {
+
+void add_demo_command(CLI::App& app);     // demo_command.cpp: the exploration core on a frame
+void add_explore_command(CLI::App& app);  // explore_command.cpp: simulated exploration
+void add_drive_command(CLI::App& app);    // drive_command.cpp: motor-controller bring-up
+void add_radio_command(CLI::App& app);    // radio_command.cpp: LoRa tools
+
+}  // namespace rb5::cli

@@ -1,0 +1,73 @@
+// Perception's output for one frame (paper Algorithm 1, Line 3): the local free space Q^V_t as
+// obstacles O_1..O_n with their vertices, the field-of-view vertices V_t, and the free-space
+// profile over bearing. Everything is on the ground plane in base_link at the frame's time.
+// Buffers are reused from frame to frame (no allocation in steady state).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "common/geometry.hpp"
+
+namespace rb5 {
+
+/// A ground-projected obstacle point.
+struct ScanPoint {
+  Vec2 point_base;      ///< on the ground plane in base_link [m]
+  double bearing_rad;   ///< atan2(y, x) seen from the camera's ground position [rad]
+  double range_m;       ///< horizontal distance from the camera's ground position [m]
+};
+
+/// One obstacle O_i: consecutive (in bearing) points closer than epsilon to each other.
+struct Obstacle {
+  std::size_t first_index = 0;  ///< into Scan::points, the smallest bearing (rightmost extreme)
+  std::size_t last_index = 0;   ///< into Scan::points, the largest bearing (leftmost extreme), inclusive
+  Vec2 right_vertex_base;       ///< angular extreme with the smallest bearing
+  Vec2 left_vertex_base;        ///< angular extreme with the largest bearing
+  Vec2 nearest_vertex_base;     ///< point nearest the camera
+  double nearest_range_m = 0.0;
+};
+
+/// Where the floor should be seen and is not (a drop, stairs down, a hole): reported as an
+/// obstacle the robot must not drive into.
+struct NegativeObstacle {
+  double bearing_min_rad = 0.0;
+  double bearing_max_rad = 0.0;
+  double range_m = 0.0;  ///< horizontal distance at which the floor stops being seen
+};
+
+/// Free range over bearing, seen from `origin_base` (the camera's ground position): for bin k,
+/// bearing = bearing_min_rad + (k + 0.5) * bearing_step_rad, and range_m[k] is the distance to
+/// the nearest obstacle point in that bin, or the range limit when nothing was seen. A bin with
+/// no valid depth at all has observed[k] == false (blind: not known free).
+struct FreeSpaceProfile {
+  Vec2 origin_base = Vec2::Zero();
+  double bearing_min_rad = 0.0;
+  double bearing_step_rad = 0.0;
+  std::vector<double> range_m;
+  std::vector<bool> observed;
+  std::size_t size() const { return range_m.size(); }
+  double bearing_of(std::size_t k) const {
+    return bearing_min_rad + (static_cast<double>(k) + 0.5) * bearing_step_rad;
+  }
+};
+
+struct Scan {
+  std::vector<ScanPoint> points;       ///< obstacle points in the height band, ordered by bearing
+  std::vector<Obstacle> obstacles;     ///< O_1..O_n, ordered by bearing (right to left)
+  std::vector<NegativeObstacle> negative_obstacles;
+  /// V_t: the limits of the field of view on the ground plane: the camera's ground position,
+  /// the right edge at the range limit, the left edge at the range limit.
+  Vec2 fov_origin_base = Vec2::Zero();
+  Vec2 fov_right_base = Vec2::Zero();
+  Vec2 fov_left_base = Vec2::Zero();
+  double range_limit_m = 0.0;
+  FreeSpaceProfile free_space;
+  /// Nearest obstacle point inside the robot's swept corridor straight ahead [m, from the robot
+  /// front]; +inf when none.
+  double nearest_ahead_m = 0.0;
+  std::size_t input_points = 0;  ///< pixels or cloud points read
+  std::size_t valid_points = 0;  ///< finite, non-zero, within range
+};
+
+}  // namespace rb5

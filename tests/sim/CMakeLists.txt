@@ -1,0 +1,1 @@
+# Tests labelled 'sim'.
