@@ -1,1 +1,3 @@
-# Google Benchmark programs (run by hand or by `scripts/bench.sh`, never as timed unit tests).
+# Google Benchmark programs (run by hand or by scripts/bench.sh, never as timed unit tests).
+add_subdirectory(core)
+add_subdirectory(sim)

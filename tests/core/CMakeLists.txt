@@ -1,1 +1,3 @@
-# Tests labelled 'core'.
+# Tests labelled 'core': the exploration core's stages.
+add_subdirectory(perception)
+add_subdirectory(planning)

@@ -1,0 +1,1 @@
+# Exploration-core benchmark (perception, planning step, references).

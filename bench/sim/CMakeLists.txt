@@ -1,0 +1,1 @@
+# Simulator benchmark (camera frames per second).

@@ -1,0 +1,1 @@
+# Perception and sensor-data loader tests (label core).

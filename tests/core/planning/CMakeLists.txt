@@ -1,0 +1,1 @@
+# Path function, planning, control and explorer tests (label core).
