@@ -11,3 +11,6 @@ function(rb5_add_fuzzer)
   target_link_libraries(${F_NAME} PRIVATE ${F_LIBS} rb5::options)
   add_dependencies(rb5_fuzz_all ${F_NAME})
 endfunction()
+
+add_subdirectory(drive)
+add_subdirectory(radio)

@@ -1,0 +1,1 @@
+# Motor-controller link fuzz targets.

@@ -1,0 +1,1 @@
+# LoRa link fuzz targets.
