@@ -33,7 +33,7 @@ if [ "${RB5_QUICK:-0}" != "1" ]; then
   done
 
   echo "== tests under AddressSanitizer + UBSan"
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DRB5_SANITIZE=ON -DRB5_BUILD_BENCH=OFF \
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB5_SANITIZE=ON -DRB5_BUILD_BENCH=OFF \
     -DRB5_BUILD_FIRMWARE=OFF >/dev/null
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
