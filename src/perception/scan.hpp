@@ -16,6 +16,9 @@ struct ScanPoint {
   Vec2 point_base;      ///< on the ground plane in base_link [m]
   double bearing_rad;   ///< atan2(y, x) seen from the camera's ground position [rad]
   double range_m;       ///< horizontal distance from the camera's ground position [m]
+  /// True when this is the edge of a negative obstacle (the floor stops being seen there), not a
+  /// return in the height band: a planner treats both the same.
+  bool from_negative_obstacle = false;
 };
 
 /// One obstacle O_i: consecutive (in bearing) points closer than epsilon to each other.
