@@ -1,0 +1,91 @@
+// The explored region P of Algorithm 1 (Line 10) as a 2D grid in the map frame: each cell is
+// unknown, seen free, or seen occupied (an obstacle point fell in it). Frontiers are free cells
+// next to unknown ones; with a boundary V, only cells inside V count.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "common/geometry.hpp"
+#include "perception/scan.hpp"
+
+namespace rb5 {
+
+enum class CellState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
+
+struct GridIndex {
+  int ix = 0;
+  int iy = 0;
+  bool operator==(const GridIndex&) const = default;
+};
+
+class ExploredGrid {
+ public:
+  ExploredGrid() = default;
+  /// A square grid of `size_m` with `cell_m` cells whose centre is `centre_map`.
+  ExploredGrid(const Vec2& centre_map, double size_m, double cell_m);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double cell_m() const { return cell_m_; }
+  Vec2 origin_map() const { return origin_map_; }  ///< corner of cell (0, 0)
+  bool empty() const { return width_ == 0; }
+
+  std::optional<GridIndex> index_of(const Vec2& p_map) const;
+  Vec2 centre_of(const GridIndex& index) const;
+  CellState at(const GridIndex& index) const { return cells_[flat(index)]; }
+  CellState at(const Vec2& p_map) const;
+  bool inside_bounds(const GridIndex& index) const;
+
+  /// Line 10, P <- P u Psi(Q^V_t): marks the seen free space of `scan` (the field-of-view wedge
+  /// clipped by the free-space profile, observed bins only) free and its obstacle points
+  /// occupied. `pose_map` is base_link in map at the scan's time. Returns the newly seen area
+  /// [m^2]. An occupied cell stays occupied.
+  double mark_scan(const Scan& scan, const Pose2& pose_map);
+
+  /// Restricts frontiers and coverage to the polygon V (map frame); empty = no boundary.
+  void set_boundary(const std::vector<Vec2>& polygon_map);
+  const std::vector<Vec2>& boundary() const { return boundary_; }
+  bool inside_boundary(const GridIndex& index) const;
+
+  std::size_t free_cells() const { return free_cells_; }
+  /// Free area seen [m^2].
+  double explored_area_m2() const;
+  /// With a boundary: seen free cells inside V / cells inside V that are not occupied. NaN without.
+  double boundary_coverage() const;
+
+  /// Cells touched so far span [min, max] (inclusive); empty grid -> min > max.
+  GridIndex touched_min() const { return touched_min_; }
+  GridIndex touched_max() const { return touched_max_; }
+
+  /// A free cell with an unknown 4-neighbour (inside the boundary when there is one).
+  bool is_frontier(const GridIndex& index) const;
+
+ private:
+  std::size_t flat(const GridIndex& i) const {
+    return static_cast<std::size_t>(i.iy) * static_cast<std::size_t>(width_) +
+           static_cast<std::size_t>(i.ix);
+  }
+  void touch(const GridIndex& i);
+  double set_free(const GridIndex& i);
+
+  int width_ = 0;
+  int height_ = 0;
+  double cell_m_ = 0.1;
+  Vec2 origin_map_ = Vec2::Zero();
+  std::vector<CellState> cells_;
+  std::vector<std::uint8_t> in_boundary_;  ///< per cell, 1 inside V (empty without boundary)
+  std::vector<Vec2> boundary_;
+  std::size_t boundary_cells_ = 0;
+  std::size_t free_cells_ = 0;
+  std::size_t free_in_boundary_ = 0;
+  std::size_t occupied_in_boundary_ = 0;
+  GridIndex touched_min_{1, 1};
+  GridIndex touched_max_{0, 0};
+};
+
+/// True when `p` is inside the polygon (even-odd rule).
+bool point_in_polygon(const std::vector<Vec2>& polygon, const Vec2& p);
+
+}  // namespace rb5

@@ -1,0 +1,151 @@
+// The explorer: paper Algorithm 1 as one object, plus what a real robot needs beyond the paper.
+//
+// Two calls drive it:
+//  - `update()` once per planning step (1-10 Hz, often irregular): a camera frame (depth image or
+//    point cloud, run through the owned Perception) or an already computed Scan, the robot's map
+//    pose at the frame's time and the time. It marks the seen free space in the explored region P
+//    (Line 10), plans (Lines 5-8: candidates, Eq. 10 cost), pushes <phi_t, t> on the coverage
+//    stack (Line 9), and runs the termination test (Line 2).
+//  - `control()` once per control tick (e.g. 20 Hz): the latest map pose and time -> a wheel
+//    command tracking the latest phi with the guiding vector field of Eq. 4 (Line 14), so the robot
+//    keeps moving between sparse planning steps. Every tick checks the footprint, predicted under
+//    the command, against the last scan's obstacle points kept in the map frame (and the occupied
+//    cells of P nearby): it never drives into an obstacle it has seen.
+//
+// States (ExplorerState):
+//  - Exploring: tracking the phi of the local planner.
+//  - Recovering: no feasible candidate: turn in place to look around, then back off, then head for
+//    the nearest remembered frontier.
+//  - Travelling: the local view is exhausted (no new area for a while, e.g. at a dead end or a
+//    loop already closed): following a grid path to the nearest reachable remembered frontier.
+//  - Stuck: recovery failed (or the camera is blind): the robot stands still and asks for help
+//    (Line 6; the radio/base station reads `state()` and `stuck_reason()`).
+//  - Manual: a person drives (after `take_manual()`); control() returns zero, update() still marks
+//    what the camera sees. `hand_back()` resumes exploring from the new pose.
+//  - Done: the bounded space Q (polygon V) is covered, or, without V, no reachable frontier is
+//    left (Line 2).
+//
+// SLAM loop closures: a pose change between consecutive calls larger than the robot can drive
+// (ExplorerConfig::pose_jump_*) — or `notify_pose_jump()` — re-anchors the kept obstacle points,
+// stops, and re-plans at the next update instead of tracking a phi anchored to the stale pose.
+// A blind frame (too few observed bins) is never free space: the robot stops and waits.
+//
+// Units SI, angles in radians, poses are base_link in map (REP-105). Not thread-safe: call
+// update() and control() from one thread (or guard them). Errors (non-finite pose or time, time
+// going backwards, bad configuration) throw std::invalid_argument with a message naming the
+// quantity.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/robot_config.hpp"
+#include "common/wheel_command.hpp"
+#include "explorer/explored_grid.hpp"
+#include "explorer/explorer_config.hpp"
+#include "path/path_function.hpp"
+#include "perception/scan.hpp"
+#include "perception/sensor_frame.hpp"
+#include "planning/plan_result.hpp"
+
+namespace rb5 {
+
+struct Config;
+class Perception;
+class CandidatePlanner;
+class PathController;
+
+enum class ExplorerState { kExploring, kRecovering, kTravelling, kStuck, kManual, kDone };
+const char* to_string(ExplorerState state);
+
+enum class StuckReason { kNone, kNoFeasiblePath, kBlind, kNoReachableFrontier };
+const char* to_string(StuckReason reason);
+
+/// One entry of the coverage stack <phi, t> (paper Definition 2).
+struct CoverageEntry {
+  double time_s = 0.0;
+  PathFunction phi;  ///< map frame
+  Pose2 pose_map;    ///< where the robot was when phi was chosen
+};
+
+/// What one planning step produced.
+struct ExplorerOutput {
+  ExplorerState state = ExplorerState::kExploring;
+  StuckReason stuck_reason = StuckReason::kNone;
+  bool new_phi = false;         ///< a phi was chosen at this step (pushed on the coverage stack)
+  bool blind = false;           ///< this frame had too little valid depth to plan on
+  PathFunction phi;             ///< the phi control() tracks now (map frame)
+  double direction_sign = 1.0;  ///< s of Eq. 4 for phi
+  double k_e = 0.1;             ///< k_e of Eq. 4 for phi
+  double new_area_m2 = 0.0;     ///< free area first seen in this frame
+  double explored_area_m2 = 0.0;
+  double coverage = 0.0;           ///< of the boundary V when given, NaN otherwise
+  std::size_t frontier_cells = 0;  ///< reachable frontier cells remembered (last search)
+  Vec2 target_map = Vec2::Zero();  ///< Travelling: the frontier headed for
+};
+
+/// What one control tick produced (besides the command).
+struct ControlOutput {
+  WheelCommand command;
+  double obstacle_ahead_m = 0.0;  ///< free distance ahead of the front (last scan + P) [m]
+  bool safety_stop = false;       ///< the safety check cut the tracking command
+  bool pose_jump = false;         ///< a SLAM jump was detected at this tick
+};
+
+class Explorer {
+ public:
+  /// Throws std::invalid_argument naming the bad field when `config` is invalid.
+  explicit Explorer(const Config& config);
+  ~Explorer();
+  Explorer(const Explorer&) = delete;
+  Explorer& operator=(const Explorer&) = delete;
+
+  /// One planning step from a depth image / point cloud (through the owned Perception) or from a
+  /// Scan already in base_link at `pose_map`. `time_s` must not decrease.
+  const ExplorerOutput& update(const DepthImageView& depth, const Pose2& pose_map, double time_s);
+  const ExplorerOutput& update(const PointCloudView& cloud, const Pose2& pose_map, double time_s);
+  const ExplorerOutput& update(const Scan& scan_base, const Pose2& pose_map, double time_s);
+
+  /// One control tick: the wheel command for now.
+  WheelCommand control(const Pose2& pose_map, double time_s);
+  const ControlOutput& last_control() const { return control_output_; }
+
+  /// A person takes over (state Manual) / hands control back (state Exploring, re-plans at the
+  /// next update; the stuck state and recovery are reset).
+  void take_manual();
+  void hand_back();
+  /// Tell the explorer that SLAM corrected the pose (loop closure), if the pose source says so.
+  void notify_pose_jump();
+
+  /// Replaces the boundary V of the bounded space Q (map frame polygon; empty = none).
+  void set_boundary(const std::vector<Vec2>& polygon_map);
+
+  ExplorerState state() const { return output_.state; }
+  StuckReason stuck_reason() const { return output_.stuck_reason; }
+  const ExplorerOutput& output() const { return output_; }
+  const std::vector<CoverageEntry>& coverage_stack() const { return coverage_stack_; }
+  const ExploredGrid& explored() const { return grid_; }
+  /// The last frame's scan (base_link at last_scan_pose()) and plan, for visualisation.
+  const Scan& last_scan() const { return last_scan_; }
+  const Pose2& last_scan_pose() const { return last_scan_pose_; }
+  const PlanResult& last_plan() const;
+  /// The grid path being followed while Travelling (map frame).
+  const std::vector<Vec2>& travel_path() const { return travel_path_; }
+  std::size_t planning_steps() const { return planning_steps_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  ExplorerOutput output_;
+  ControlOutput control_output_;
+  std::vector<CoverageEntry> coverage_stack_;
+  ExploredGrid grid_;
+  Scan last_scan_;
+  Pose2 last_scan_pose_;
+  std::vector<Vec2> travel_path_;
+  std::size_t planning_steps_ = 0;
+};
+
+}  // namespace rb5

@@ -1,0 +1,45 @@
+// Parameters of the explorer (paper Algorithm 1 as an object) beyond planning and control.
+#pragma once
+
+#include <vector>
+
+#include "common/geometry.hpp"
+
+namespace rb5 {
+
+struct ExplorerConfig {
+  /// The explored region P: a 2D grid in the map frame [m per cell, m per side, centred on the
+  /// first pose unless a boundary is given, then on its bounding box].
+  double grid_cell_m = 0.1;
+  double grid_size_m = 200.0;
+  /// The bounded space Q as a polygon V in the map frame (paper Problem 1), counter-clockwise or
+  /// clockwise; empty = unbounded (exploration ends when no reachable frontier is left).
+  std::vector<Vec2> boundary_map;
+  /// With a boundary: done when this fraction of its known-reachable area is explored [-].
+  double done_coverage_fraction = 0.98;
+  /// A frame is blind when fewer than this fraction of the profile's bins are observed; it never
+  /// counts as free. After `blind_frames_to_stuck` blind frames in a row the robot asks for help.
+  double min_observed_fraction = 0.2;
+  int blind_frames_to_stuck = 10;
+  /// Recovery before asking for help: turn in place up to `recovery_turn_rad` looking for a way,
+  /// then back off `recovery_backoff_m`, then head for the nearest remembered frontier.
+  double recovery_turn_rate_radps = 0.5;
+  double recovery_turn_rad = 6.2832;
+  double recovery_backoff_m = 0.4;
+  double recovery_backoff_speed_mps = 0.15;
+  /// Local view exhausted: less than `exhausted_min_gain_m2` of new area seen over the last
+  /// `exhausted_window_s` -> head for the nearest remembered frontier.
+  double exhausted_window_s = 6.0;
+  double exhausted_min_gain_m2 = 0.5;
+  /// Frontier clusters smaller than this are ignored (speckle at wall feet) [cells].
+  int frontier_min_cells = 5;
+  /// Travel to a remembered frontier: waypoint reached within this [m]; give up after [s].
+  double travel_waypoint_tolerance_m = 0.4;
+  double travel_timeout_s = 120.0;
+  /// A pose change between consecutive calls beyond what the robot can drive plus these is a SLAM
+  /// jump (loop closure): re-anchor and re-plan [m, rad].
+  double pose_jump_m = 0.3;
+  double pose_jump_rad = 0.3;
+};
+
+}  // namespace rb5

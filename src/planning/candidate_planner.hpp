@@ -1,0 +1,47 @@
+// Candidate path functions and the cost of Eq. 10 (paper Algorithm 1, Lines 5-8).
+//
+// From one Scan (base_link at the frame's time) and the robot's map pose: cubic candidates (Eq. 9)
+// from the robot to end points on the edge of the local free space Q^V_t (the far edge of the
+// view in `candidate_count` evenly spread bearings, and the middle of every gap between
+// consecutive obstacles); feasible = the curve swept by half width + safety margin stays in the
+// free space (inside the observed field of view, clear of every obstacle point); Eq. 10 = the
+// middle candidate of the largest contiguous feasible run in bearing order. Allocation-free after
+// the first call with a given scan size.
+#pragma once
+
+#include "common/robot_config.hpp"
+#include "perception/scan.hpp"
+#include "planning/plan_result.hpp"
+#include "planning/planning_config.hpp"
+
+namespace rb5 {
+
+/// Checks a planning configuration; throws std::invalid_argument naming the bad field.
+void validate(const PlanningConfig& config);
+
+class CandidatePlanner {
+ public:
+  /// Throws std::invalid_argument on a bad configuration.
+  CandidatePlanner(const RobotConfig& robot, const PlanningConfig& config);
+
+  /// One planning step. `scan` is in base_link at `pose_map` (the robot's map pose at the frame's
+  /// time); throws std::invalid_argument on a non-finite pose. The result stays valid until the
+  /// next call.
+  const PlanResult& update(const Scan& scan, const Pose2& pose_map);
+
+  const PlanResult& result() const { return result_; }
+  const PlanningConfig& config() const { return config_; }
+  /// Half width + safety margin: the clearance a feasible curve keeps from obstacle points [m].
+  double clearance_m() const { return clearance_m_; }
+
+ private:
+  void add_candidate(const Scan& scan, const Pose2& pose_map, const Vec2& end_base, bool from_gap);
+  Infeasibility check(const Scan& scan, const CubicPath& local_path) const;
+
+  RobotConfig robot_;
+  PlanningConfig config_;
+  double clearance_m_ = 0.0;
+  PlanResult result_;
+};
+
+}  // namespace rb5
