@@ -1,0 +1,120 @@
+#include "radio/key_file.hpp"
+
+#include <fcntl.h>
+#include <openssl/rand.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+namespace rb5::radio {
+namespace {
+
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+std::string mode_text(mode_t mode) {
+  char buffer[8];
+  std::snprintf(buffer, sizeof buffer, "%04o", static_cast<unsigned>(mode & 07777));
+  return buffer;
+}
+
+}  // namespace
+
+Key128 parse_key_text(const std::string& text) {
+  std::string digits;
+  bool in_comment = false;
+  for (char c : text) {
+    if (c == '\n') in_comment = false;
+    if (in_comment) continue;
+    if (c == '#') {
+      in_comment = true;
+    } else if (hex_value(c) >= 0) {
+      digits.push_back(c);
+    } else if (c != ' ' && c != '\t' && c != '\r' && c != '\n') {
+      throw KeyFileError(std::string("key text holds a character that is not a hex digit: '") + c +
+                         "'");
+    }
+  }
+  if (digits.size() != 32)
+    throw KeyFileError("key text holds " + std::to_string(digits.size()) +
+                       " hex digits; an AES-128 key needs exactly 32");
+  Key128 key{};
+  for (std::size_t i = 0; i < key.size(); ++i)
+    key[i] =
+        static_cast<std::uint8_t>(hex_value(digits[2 * i]) * 16 + hex_value(digits[2 * i + 1]));
+  return key;
+}
+
+std::string key_to_hex(const Key128& key) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string out;
+  for (std::uint8_t b : key) {
+    out.push_back(kDigits[b >> 4]);
+    out.push_back(kDigits[b & 0xF]);
+  }
+  return out;
+}
+
+Key128 load_key_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw KeyFileError("cannot open key file " + path + ": " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw KeyFileError("cannot stat key file " + path + ": " + std::strerror(err));
+  }
+  if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
+    ::close(fd);
+    throw KeyFileError("refusing key file " + path + ": mode " + mode_text(st.st_mode) +
+                       " lets group or others access it; run: chmod 600 " + path);
+  }
+  std::string text;
+  char buffer[512];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw KeyFileError("cannot read key file " + path + ": " + std::strerror(err));
+    }
+    if (n == 0) break;
+    text.append(buffer, static_cast<std::size_t>(n));
+    if (text.size() > 4096) {
+      ::close(fd);
+      throw KeyFileError("key file " + path + " is larger than 4 KiB; is it the right file?");
+    }
+  }
+  ::close(fd);
+  try {
+    return parse_key_text(text);
+  } catch (const KeyFileError& e) {
+    throw KeyFileError("key file " + path + ": " + e.what());
+  }
+}
+
+Key128 generate_key_file(const std::string& path) {
+  Key128 key{};
+  if (RAND_bytes(key.data(), static_cast<int>(key.size())) != 1)
+    throw KeyFileError("OpenSSL RAND_bytes failed: no key generated");
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0)
+    throw KeyFileError("cannot create key file " + path + ": " + std::strerror(errno) +
+                       (errno == EEXIST ? " (refusing to overwrite an existing key)" : ""));
+  const std::string text = "# rb5 radio link key (AES-128), keep secret\n" + key_to_hex(key) + "\n";
+  const ssize_t n = ::write(fd, text.data(), text.size());
+  const bool ok = n == static_cast<ssize_t>(text.size()) && ::fsync(fd) == 0;
+  ::close(fd);
+  if (!ok) throw KeyFileError("cannot write key file " + path);
+  return key;
+}
+
+}  // namespace rb5::radio

@@ -1,0 +1,378 @@
+#include "radio/messages.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace rb5::radio {
+namespace {
+
+constexpr double kPositionStepM = 0.02;
+constexpr double kYawStepRad = 1e-4;
+constexpr double kCoverageStepPercent = 0.5;
+constexpr double kBatteryStepV = 0.2;
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+std::int16_t quantize16(double value, double step) {
+  const double q = std::round(value / step);
+  return static_cast<std::int16_t>(std::clamp(q, -32768.0, 32767.0));
+}
+std::uint8_t quantize_u8(double value, double step) {
+  return static_cast<std::uint8_t>(std::clamp(std::round(value / step), 0.0, 255.0));
+}
+std::uint8_t to_i8_bits(int value) {
+  return static_cast<std::uint8_t>(static_cast<std::int8_t>(std::clamp(value, -128, 127)));
+}
+int from_i8_bits(std::uint8_t bits) {
+  return static_cast<std::int8_t>(bits);
+}
+
+void put16(std::vector<std::uint8_t>& out, std::int16_t value) {
+  const auto u = static_cast<std::uint16_t>(value);
+  out.push_back(static_cast<std::uint8_t>(u & 0xFF));
+  out.push_back(static_cast<std::uint8_t>(u >> 8));
+}
+std::int16_t get16(std::span<const std::uint8_t> in, std::size_t at) {
+  return static_cast<std::int16_t>(static_cast<std::uint16_t>(in[at] | (in[at + 1] << 8)));
+}
+
+bool position_fits(double x_m, double y_m) {
+  const double limit = 32767 * kPositionStepM;
+  return std::isfinite(x_m) && std::isfinite(y_m) && std::abs(x_m) <= limit &&
+         std::abs(y_m) <= limit;
+}
+
+std::string number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.2f", v);
+  return buffer;
+}
+
+}  // namespace
+
+MessageType message_type(const Message& message) {
+  return std::visit(Overloaded{
+                        [](const DriveCommand&) { return MessageType::drive; },
+                        [](const ModeCommand&) { return MessageType::mode; },
+                        [](const PositionCommand&) { return MessageType::position; },
+                        [](const HandBack&) { return MessageType::hand_back; },
+                        [](const EstopRelease&) { return MessageType::estop_release; },
+                        [](const Ack&) { return MessageType::ack; },
+                        [](const Telemetry&) { return MessageType::telemetry; },
+                        [](const HelpRequest&) { return MessageType::help_request; },
+                    },
+                    message);
+}
+
+std::optional<Direction> message_direction(MessageType type) {
+  switch (type) {
+    case MessageType::drive:
+    case MessageType::mode:
+    case MessageType::position:
+    case MessageType::hand_back:
+    case MessageType::estop_release:
+      return Direction::uplink;
+    case MessageType::telemetry:
+    case MessageType::help_request:
+      return Direction::downlink;
+    case MessageType::ack:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+bool needs_ack(MessageType type) {
+  return type != MessageType::drive && type != MessageType::telemetry && type != MessageType::ack;
+}
+
+std::optional<std::size_t> payload_size(std::uint8_t type_value) {
+  switch (static_cast<MessageType>(type_value)) {
+    case MessageType::drive:
+      return 2;
+    case MessageType::mode:
+      return 1;
+    case MessageType::position:
+      return 4;
+    case MessageType::hand_back:
+      return 0;
+    case MessageType::estop_release:
+      return 0;
+    case MessageType::ack:
+      return 3;
+    case MessageType::telemetry:
+      return 13;
+    case MessageType::help_request:
+      return 5;
+  }
+  return std::nullopt;
+}
+
+const char* to_string(MessageType type) {
+  switch (type) {
+    case MessageType::drive:
+      return "drive";
+    case MessageType::mode:
+      return "mode";
+    case MessageType::position:
+      return "position";
+    case MessageType::hand_back:
+      return "hand_back";
+    case MessageType::estop_release:
+      return "estop_release";
+    case MessageType::ack:
+      return "ack";
+    case MessageType::telemetry:
+      return "telemetry";
+    case MessageType::help_request:
+      return "help_request";
+  }
+  return "unknown";
+}
+
+const char* to_string(TeleopMode mode) {
+  switch (mode) {
+    case TeleopMode::autonomous:
+      return "autonomous";
+    case TeleopMode::manual:
+      return "manual";
+    case TeleopMode::hold:
+      return "hold";
+    case TeleopMode::emergency_stop:
+      return "emergency_stop";
+  }
+  return "unknown";
+}
+
+const char* to_string(RobotActivity activity) {
+  switch (activity) {
+    case RobotActivity::idle:
+      return "idle";
+    case RobotActivity::exploring:
+      return "exploring";
+    case RobotActivity::recovering:
+      return "recovering";
+    case RobotActivity::stuck:
+      return "stuck";
+    case RobotActivity::teleoperated:
+      return "teleoperated";
+    case RobotActivity::going_to_position:
+      return "going_to_position";
+    case RobotActivity::finished:
+      return "finished";
+  }
+  return "unknown";
+}
+
+const char* to_string(AckStatus status) {
+  switch (status) {
+    case AckStatus::accepted:
+      return "accepted";
+    case AckStatus::refused_estop_latched:
+      return "refused_estop_latched";
+    case AckStatus::refused_invalid:
+      return "refused_invalid";
+  }
+  return "unknown";
+}
+
+const char* to_string(HelpReason reason) {
+  switch (reason) {
+    case HelpReason::stuck:
+      return "stuck";
+    case HelpReason::recovery_failed:
+      return "recovery_failed";
+    case HelpReason::low_battery:
+      return "low_battery";
+    case HelpReason::fault:
+      return "fault";
+  }
+  return "unknown";
+}
+
+std::string describe(const Message& message) {
+  return std::visit(
+      Overloaded{
+          [](const DriveCommand& m) {
+            return "drive turn=" + std::to_string(m.turn) + " forward=" + std::to_string(m.forward);
+          },
+          [](const ModeCommand& m) { return std::string("mode ") + to_string(m.mode); },
+          [](const PositionCommand& m) {
+            return "position x_m=" + number(m.x_m) + " y_m=" + number(m.y_m);
+          },
+          [](const HandBack&) { return std::string("hand_back"); },
+          [](const EstopRelease&) { return std::string("estop_release"); },
+          [](const Ack& m) {
+            return "ack counter_low=" + std::to_string(m.acked_counter_low) +
+                   " status=" + to_string(m.status);
+          },
+          [](const Telemetry& m) {
+            return "telemetry x_m=" + number(m.x_m) + " y_m=" + number(m.y_m) +
+                   " yaw_rad=" + number(m.yaw_rad) + " mode=" + to_string(m.mode) +
+                   " activity=" + to_string(m.activity) +
+                   " estop_latched=" + (m.estop_latched ? "1" : "0") +
+                   " coverage_percent=" + number(m.coverage_percent) +
+                   " battery_percent=" + std::to_string(m.battery_percent) +
+                   " battery_v=" + number(m.battery_v) +
+                   " uplink_rssi_dbm=" + std::to_string(m.uplink_rssi_dbm) +
+                   " uplink_snr_db=" + std::to_string(m.uplink_snr_db) +
+                   " uplink_lost=" + std::to_string(m.uplink_lost);
+          },
+          [](const HelpRequest& m) {
+            return std::string("help_request reason=") + to_string(m.reason) +
+                   " x_m=" + number(m.x_m) + " y_m=" + number(m.y_m);
+          },
+      },
+      message);
+}
+
+std::string validate_message(const Message& message) {
+  return std::visit(
+      Overloaded{
+          [](const DriveCommand& m) -> std::string {
+            if (m.turn < -100 || m.turn > 100)
+              return "turn " + std::to_string(m.turn) + " is outside -100..100";
+            if (m.forward < -100 || m.forward > 100)
+              return "forward " + std::to_string(m.forward) + " is outside -100..100";
+            return {};
+          },
+          [](const ModeCommand& m) -> std::string {
+            return static_cast<unsigned>(m.mode) <= 3 ? "" : "unknown mode value";
+          },
+          [](const PositionCommand& m) -> std::string {
+            return position_fits(m.x_m, m.y_m) ? "" : "position is not finite or beyond +-655 m";
+          },
+          [](const HandBack&) -> std::string { return {}; },
+          [](const EstopRelease&) -> std::string { return {}; },
+          [](const Ack& m) -> std::string {
+            return static_cast<unsigned>(m.status) <= 2 ? "" : "unknown ack status";
+          },
+          [](const Telemetry& m) -> std::string {
+            if (!position_fits(m.x_m, m.y_m)) return "pose is not finite or beyond +-655 m";
+            if (!std::isfinite(m.yaw_rad) || std::abs(m.yaw_rad) > 3.2768)
+              return "yaw is not finite or beyond +-pi";
+            if (!(m.coverage_percent >= 0.0 && m.coverage_percent <= 100.0))
+              return "coverage is outside 0..100 %";
+            if (m.battery_percent < 0 || m.battery_percent > 100)
+              return "battery percent is outside 0..100";
+            if (!(m.battery_v >= 0.0 && m.battery_v <= 51.0))
+              return "battery voltage outside 0..51 V";
+            return {};
+          },
+          [](const HelpRequest& m) -> std::string {
+            return position_fits(m.x_m, m.y_m) ? "" : "position is not finite or beyond +-655 m";
+          },
+      },
+      message);
+}
+
+std::vector<std::uint8_t> encode_payload(const Message& message) {
+  std::vector<std::uint8_t> out;
+  std::visit(Overloaded{
+                 [&](const DriveCommand& m) {
+                   out.push_back(to_i8_bits(std::clamp(m.turn, -100, 100)));
+                   out.push_back(to_i8_bits(std::clamp(m.forward, -100, 100)));
+                 },
+                 [&](const ModeCommand& m) { out.push_back(static_cast<std::uint8_t>(m.mode)); },
+                 [&](const PositionCommand& m) {
+                   put16(out, quantize16(m.x_m, kPositionStepM));
+                   put16(out, quantize16(m.y_m, kPositionStepM));
+                 },
+                 [&](const HandBack&) {},
+                 [&](const EstopRelease&) {},
+                 [&](const Ack& m) {
+                   out.push_back(static_cast<std::uint8_t>(m.acked_counter_low & 0xFF));
+                   out.push_back(static_cast<std::uint8_t>(m.acked_counter_low >> 8));
+                   out.push_back(static_cast<std::uint8_t>(m.status));
+                 },
+                 [&](const Telemetry& m) {
+                   put16(out, quantize16(m.x_m, kPositionStepM));
+                   put16(out, quantize16(m.y_m, kPositionStepM));
+                   put16(out, quantize16(m.yaw_rad, kYawStepRad));
+                   // mode (2 bits) | activity (3 bits) << 2 | e-stop latched << 5
+                   out.push_back(
+                       static_cast<std::uint8_t>((static_cast<unsigned>(m.mode) & 3u) |
+                                                 ((static_cast<unsigned>(m.activity) & 7u) << 2) |
+                                                 (m.estop_latched ? 0x20u : 0u)));
+                   out.push_back(quantize_u8(m.coverage_percent, kCoverageStepPercent));
+                   out.push_back(static_cast<std::uint8_t>(std::clamp(m.battery_percent, 0, 100)));
+                   out.push_back(quantize_u8(m.battery_v, kBatteryStepV));
+                   out.push_back(to_i8_bits(m.uplink_rssi_dbm));
+                   out.push_back(to_i8_bits(m.uplink_snr_db));
+                   out.push_back(static_cast<std::uint8_t>(std::clamp(m.uplink_lost, 0, 255)));
+                 },
+                 [&](const HelpRequest& m) {
+                   out.push_back(static_cast<std::uint8_t>(m.reason));
+                   put16(out, quantize16(m.x_m, kPositionStepM));
+                   put16(out, quantize16(m.y_m, kPositionStepM));
+                 },
+             },
+             message);
+  return out;
+}
+
+PayloadResult decode_payload(MessageType type, std::span<const std::uint8_t> p) {
+  const auto expected = payload_size(static_cast<std::uint8_t>(type));
+  if (!expected) return {std::nullopt, "unknown message type"};
+  if (p.size() != *expected)
+    return {std::nullopt, std::string(to_string(type)) + " payload is " + std::to_string(p.size()) +
+                              " bytes, expected " + std::to_string(*expected)};
+  auto fail = [&](const std::string& what) {
+    return PayloadResult{std::nullopt, std::string(to_string(type)) + ": " + what};
+  };
+  switch (type) {
+    case MessageType::drive: {
+      const DriveCommand m{from_i8_bits(p[0]), from_i8_bits(p[1])};
+      if (auto e = validate_message(m); !e.empty()) return fail(e);
+      return {m, {}};
+    }
+    case MessageType::mode:
+      if (p[0] > 3) return fail("mode value " + std::to_string(p[0]) + " is not 0..3");
+      return {ModeCommand{static_cast<TeleopMode>(p[0])}, {}};
+    case MessageType::position:
+      return {PositionCommand{get16(p, 0) * kPositionStepM, get16(p, 2) * kPositionStepM}, {}};
+    case MessageType::hand_back:
+      return {HandBack{}, {}};
+    case MessageType::estop_release:
+      return {EstopRelease{}, {}};
+    case MessageType::ack:
+      if (p[2] > 2) return fail("ack status " + std::to_string(p[2]) + " is not 0..2");
+      return {Ack{static_cast<std::uint16_t>(p[0] | (p[1] << 8)), static_cast<AckStatus>(p[2])},
+              {}};
+    case MessageType::telemetry: {
+      Telemetry m;
+      m.x_m = get16(p, 0) * kPositionStepM;
+      m.y_m = get16(p, 2) * kPositionStepM;
+      m.yaw_rad = get16(p, 4) * kYawStepRad;
+      if (p[6] & 0xC0) return fail("state byte has reserved bits set");
+      const unsigned activity = (p[6] >> 2) & 7u;
+      if (activity > 6) return fail("activity value " + std::to_string(activity) + " is not 0..6");
+      m.mode = static_cast<TeleopMode>(p[6] & 3u);
+      m.activity = static_cast<RobotActivity>(activity);
+      m.estop_latched = (p[6] & 0x20) != 0;
+      if (p[7] > 200)
+        return fail("coverage byte " + std::to_string(p[7]) + " is above 200 (100 %)");
+      m.coverage_percent = p[7] * kCoverageStepPercent;
+      if (p[8] > 100) return fail("battery percent " + std::to_string(p[8]) + " is above 100");
+      m.battery_percent = p[8];
+      m.battery_v = p[9] * kBatteryStepV;
+      m.uplink_rssi_dbm = from_i8_bits(p[10]);
+      m.uplink_snr_db = from_i8_bits(p[11]);
+      m.uplink_lost = p[12];
+      return {m, {}};
+    }
+    case MessageType::help_request:
+      if (p[0] > 3) return fail("help reason " + std::to_string(p[0]) + " is not 0..3");
+      return {HelpRequest{static_cast<HelpReason>(p[0]), get16(p, 1) * kPositionStepM,
+                          get16(p, 3) * kPositionStepM},
+              {}};
+  }
+  return {std::nullopt, "unknown message type"};
+}
+
+}  // namespace rb5::radio

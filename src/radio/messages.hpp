@@ -1,0 +1,127 @@
+// The link's messages as plain data, and their compact payload encoding (docs/radio-protocol.md).
+// Uplink = base station -> robot, downlink = robot -> base station.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace rb5::radio {
+
+enum class Direction : std::uint8_t { uplink = 0, downlink = 1 };
+
+enum class MessageType : std::uint8_t {
+  drive = 1,          ///< uplink, not acknowledged (superseded by the next one)
+  mode = 2,           ///< uplink, acknowledged
+  position = 3,       ///< uplink, acknowledged
+  hand_back = 4,      ///< uplink, acknowledged
+  estop_release = 5,  ///< uplink, acknowledged
+  ack = 6,            ///< both directions
+  telemetry = 16,     ///< downlink, not acknowledged (periodic)
+  help_request = 17,  ///< downlink, acknowledged by the base station
+};
+
+enum class TeleopMode : std::uint8_t { autonomous = 0, manual = 1, hold = 2, emergency_stop = 3 };
+
+/// What the explorer is doing (the telemetry's "state").
+enum class RobotActivity : std::uint8_t {
+  idle = 0,
+  exploring = 1,
+  recovering = 2,
+  stuck = 3,  ///< no feasible path, recovery failed: waiting for a person
+  teleoperated = 4,
+  going_to_position = 5,
+  finished = 6,
+};
+
+enum class HelpReason : std::uint8_t { stuck = 0, recovery_failed = 1, low_battery = 2, fault = 3 };
+
+enum class AckStatus : std::uint8_t {
+  accepted = 0,
+  refused_estop_latched = 1,  ///< a mode change other than e-stop while the e-stop latches
+  refused_invalid = 2,        ///< e.g. a position outside the map
+};
+
+/// Joystick as in the authors' code: each component -100..100. turn > 0 = right, forward > 0 =
+/// ahead (see teleop_state_machine.hpp for the mapping to m/s and rad/s).
+struct DriveCommand {
+  int turn = 0;
+  int forward = 0;
+  bool operator==(const DriveCommand&) const = default;
+};
+struct ModeCommand {
+  TeleopMode mode = TeleopMode::hold;
+  bool operator==(const ModeCommand&) const = default;
+};
+/// Go to (x, y) in the map frame; 2 cm resolution, +-655 m.
+struct PositionCommand {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  bool operator==(const PositionCommand&) const = default;
+};
+struct HandBack {
+  bool operator==(const HandBack&) const = default;
+};
+struct EstopRelease {
+  bool operator==(const EstopRelease&) const = default;
+};
+struct Ack {
+  std::uint16_t acked_counter_low = 0;  ///< low 16 bits of the acknowledged frame's counter
+  AckStatus status = AckStatus::accepted;
+  bool operator==(const Ack&) const = default;
+};
+struct Telemetry {
+  double x_m = 0.0;  ///< pose in map, 2 cm resolution
+  double y_m = 0.0;
+  double yaw_rad = 0.0;  ///< 1e-4 rad resolution
+  TeleopMode mode = TeleopMode::autonomous;
+  RobotActivity activity = RobotActivity::idle;
+  bool estop_latched = false;
+  double coverage_percent = 0.0;  ///< 0.5 % resolution
+  int battery_percent = 0;        ///< 0..100
+  double battery_v = 0.0;         ///< 0.2 V resolution, 0..51 V
+  int uplink_rssi_dbm = 0;        ///< last authentic uplink frame, -128..127
+  int uplink_snr_db = 0;          ///< -128..127
+  int uplink_lost = 0;            ///< uplink frames missed by counter gaps (saturates at 255)
+  bool operator==(const Telemetry&) const = default;
+};
+struct HelpRequest {
+  HelpReason reason = HelpReason::stuck;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  bool operator==(const HelpRequest&) const = default;
+};
+
+using Message = std::variant<DriveCommand, ModeCommand, PositionCommand, HandBack, EstopRelease,
+                             Ack, Telemetry, HelpRequest>;
+
+MessageType message_type(const Message& message);
+/// Which way a message type travels: uplink, downlink, or nullopt for both (acks).
+std::optional<Direction> message_direction(MessageType type);
+/// Whether the receiver acknowledges this type.
+bool needs_ack(MessageType type);
+/// Payload bytes of a type; nullopt for an unknown type value.
+std::optional<std::size_t> payload_size(std::uint8_t type_value);
+const char* to_string(MessageType type);
+const char* to_string(TeleopMode mode);
+const char* to_string(RobotActivity activity);
+const char* to_string(AckStatus status);
+const char* to_string(HelpReason reason);
+std::string describe(const Message& message);  ///< one line for logs and `rb5 radio decode`
+
+/// Empty when the message's fields fit the encoding, else what does not ("turn 120 is outside
+/// -100..100").
+std::string validate_message(const Message& message);
+/// Payload bytes (validate first: out-of-range values are clamped).
+std::vector<std::uint8_t> encode_payload(const Message& message);
+/// Decodes and range-checks a payload of a known type; error names the field.
+struct PayloadResult {
+  std::optional<Message> message;
+  std::string error;
+};
+PayloadResult decode_payload(MessageType type, std::span<const std::uint8_t> payload);
+
+}  // namespace rb5::radio
