@@ -13,9 +13,9 @@ namespace rb5 {
 
 /// A ground-projected obstacle point.
 struct ScanPoint {
-  Vec2 point_base;      ///< on the ground plane in base_link [m]
-  double bearing_rad;   ///< atan2(y, x) seen from the camera's ground position [rad]
-  double range_m;       ///< horizontal distance from the camera's ground position [m]
+  Vec2 point_base;     ///< on the ground plane in base_link [m]
+  double bearing_rad;  ///< atan2(y, x) seen from the camera's ground position [rad]
+  double range_m;      ///< horizontal distance from the camera's ground position [m]
   /// True when this is the edge of a negative obstacle (the floor stops being seen there), not a
   /// return in the height band: a planner treats both the same.
   bool from_negative_obstacle = false;
@@ -24,10 +24,11 @@ struct ScanPoint {
 /// One obstacle O_i: consecutive (in bearing) points closer than epsilon to each other.
 struct Obstacle {
   std::size_t first_index = 0;  ///< into Scan::points, the smallest bearing (rightmost extreme)
-  std::size_t last_index = 0;   ///< into Scan::points, the largest bearing (leftmost extreme), inclusive
-  Vec2 right_vertex_base;       ///< angular extreme with the smallest bearing
-  Vec2 left_vertex_base;        ///< angular extreme with the largest bearing
-  Vec2 nearest_vertex_base;     ///< point nearest the camera
+  std::size_t last_index =
+      0;                   ///< into Scan::points, the largest bearing (leftmost extreme), inclusive
+  Vec2 right_vertex_base;  ///< angular extreme with the smallest bearing
+  Vec2 left_vertex_base;   ///< angular extreme with the largest bearing
+  Vec2 nearest_vertex_base;  ///< point nearest the camera
   double nearest_range_m = 0.0;
 };
 
@@ -56,8 +57,8 @@ struct FreeSpaceProfile {
 };
 
 struct Scan {
-  std::vector<ScanPoint> points;       ///< obstacle points in the height band, ordered by bearing
-  std::vector<Obstacle> obstacles;     ///< O_1..O_n, ordered by bearing (right to left)
+  std::vector<ScanPoint> points;    ///< obstacle points in the height band, ordered by bearing
+  std::vector<Obstacle> obstacles;  ///< O_1..O_n, ordered by bearing (right to left)
   std::vector<NegativeObstacle> negative_obstacles;
   /// V_t: the limits of the field of view on the ground plane: the camera's ground position,
   /// the right edge at the range limit, the left edge at the range limit.
