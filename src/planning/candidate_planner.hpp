@@ -9,6 +9,8 @@
 // the first call with a given scan size.
 #pragma once
 
+#include <vector>
+
 #include "common/robot_config.hpp"
 #include "perception/scan.hpp"
 #include "planning/plan_result.hpp"
@@ -42,6 +44,7 @@ class CandidatePlanner {
   PlanningConfig config_;
   double clearance_m_ = 0.0;
   PlanResult result_;
+  std::vector<int> unobserved_prefix_;  ///< unobserved bins in [0, k), per profile bin
 };
 
 }  // namespace rb5
