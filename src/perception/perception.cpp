@@ -140,17 +140,18 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
 }
 
 void Perception::check_intrinsics(const CameraIntrinsics& in, const char* what) const {
-  const std::string w(what);
+  // Strings are built only on failure: this runs every frame and must not allocate.
   if (in.width_px <= 0 || in.height_px <= 0 || in.width_px > 16384 || in.height_px > 16384) {
-    fail(w + " size " + std::to_string(in.width_px) + " x " + std::to_string(in.height_px) +
-         " px is not in [1, 16384]");
+    fail(std::string(what) + " size " + std::to_string(in.width_px) + " x " +
+         std::to_string(in.height_px) + " px is not in [1, 16384]");
   }
   const double values[] = {in.fx_px, in.fy_px, in.cx_px, in.cy_px};
   const char* names[] = {".fx_px", ".fy_px", ".cx_px", ".cy_px"};
   for (int i = 0; i < 4; ++i) {
-    if (!std::isfinite(values[i])) fail(w + names[i] + " is not finite");
+    if (!std::isfinite(values[i])) fail(std::string(what) + names[i] + " is not finite");
   }
-  if (!(in.fx_px > 0.0) || !(in.fy_px > 0.0)) fail(w + " focal lengths must be > 0");
+  if (!(in.fx_px > 0.0) || !(in.fy_px > 0.0))
+    fail(std::string(what) + " focal lengths must be > 0");
 }
 
 std::size_t Perception::bin_of_relative_bearing(double bearing_rel_rad) const {

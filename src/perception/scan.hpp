@@ -24,11 +24,11 @@ struct ScanPoint {
 /// One obstacle O_i: consecutive (in bearing) points closer than epsilon to each other.
 struct Obstacle {
   std::size_t first_index = 0;  ///< into Scan::points, the smallest bearing (rightmost extreme)
-  std::size_t last_index =
-      0;                   ///< into Scan::points, the largest bearing (leftmost extreme), inclusive
-  Vec2 right_vertex_base;  ///< angular extreme with the smallest bearing
-  Vec2 left_vertex_base;   ///< angular extreme with the largest bearing
-  Vec2 nearest_vertex_base;  ///< point nearest the camera
+  /// Into Scan::points, the largest bearing (leftmost extreme), inclusive.
+  std::size_t last_index = 0;
+  Vec2 right_vertex_base = Vec2::Zero();    ///< angular extreme with the smallest bearing
+  Vec2 left_vertex_base = Vec2::Zero();     ///< angular extreme with the largest bearing
+  Vec2 nearest_vertex_base = Vec2::Zero();  ///< point nearest the camera
   double nearest_range_m = 0.0;
 };
 
@@ -57,7 +57,9 @@ struct FreeSpaceProfile {
 };
 
 struct Scan {
-  std::vector<ScanPoint> points;    ///< obstacle points in the height band, ordered by bearing
+  /// Obstacle points ordered by bearing (right to left): per bearing bin of the free-space
+  /// profile, the nearest return in the height band or the nearer negative-obstacle edge.
+  std::vector<ScanPoint> points;
   std::vector<Obstacle> obstacles;  ///< O_1..O_n, ordered by bearing (right to left)
   std::vector<NegativeObstacle> negative_obstacles;
   /// V_t: the limits of the field of view on the ground plane: the camera's ground position,
