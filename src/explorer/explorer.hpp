@@ -136,6 +136,15 @@ class Explorer {
   std::size_t planning_steps() const { return planning_steps_; }
 
  private:
+  struct FrontierSearch {
+    bool found = false;          ///< a reachable frontier: target_map and travel_path_ are set
+    bool real_frontier = false;  ///< any frontier the robot's body fits at (reachable or not)
+    Vec2 target_map = Vec2::Zero();
+    std::size_t reachable_frontier_cells = 0;
+  };
+  void start_travel(const Pose2& pose_map, double time_s, bool after_recovery);
+  FrontierSearch find_frontier(const Pose2& pose_map);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   ExplorerOutput output_;

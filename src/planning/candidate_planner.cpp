@@ -62,6 +62,8 @@ void validate(const PlanningConfig& c) {
   require(in(c.sample_step_m, 0.005, 1.0), "sample_step_m", c.sample_step_m,
           "must be in [0.005, 1]");
   require(in(c.near_field_m, 0.0, 10.0), "near_field_m", c.near_field_m, "must be in [0, 10]");
+  require(in(c.full_view_check_m, c.near_field_m + 1e-3, 100.0), "full_view_check_m",
+          c.full_view_check_m, "must be in (near_field_m, 100]");
   require(in(c.max_curvature_per_m, 1e-3, 100.0), "max_curvature_per_m", c.max_curvature_per_m,
           "must be in (0, 100]");
   require(in(c.straight_tolerance_m, 0.0, 1.0), "straight_tolerance_m", c.straight_tolerance_m,
@@ -99,11 +101,15 @@ Infeasibility CandidatePlanner::check(const Scan& scan, const CubicPath& k) cons
     if (r <= config_.near_field_m) continue;
     const double bearing = std::atan2(rel.y(), rel.x());
     const double to_edge = std::min(bearing - fov_min, fov_max - bearing);
+    const double disk_m =
+        clearance_m_ *
+        std::clamp((r - config_.near_field_m) / (config_.full_view_check_m - config_.near_field_m),
+                   0.0, 1.0);
     if (to_edge < 0.0) return Infeasibility::kOutsideView;
-    if (to_edge < 0.5 * std::numbers::pi && r * std::sin(to_edge) < clearance_m_) {
+    if (to_edge < 0.5 * std::numbers::pi && r * std::sin(to_edge) < disk_m) {
       return Infeasibility::kOutsideView;
     }
-    const double half_span = std::asin(std::min(1.0, clearance_m_ / r));
+    const double half_span = std::asin(std::min(1.0, disk_m / r));
     const int lo = std::clamp(
         static_cast<int>(std::floor((bearing - half_span - fov_min) / profile.bearing_step_rad)), 0,
         bins);
@@ -120,11 +126,12 @@ Infeasibility CandidatePlanner::check(const Scan& scan, const CubicPath& k) cons
 }
 
 void CandidatePlanner::add_candidate(const Scan& scan, const Pose2& pose_map, const Vec2& end_base,
-                                     bool from_gap) {
+                                     bool from_gap, bool reaches_frontier) {
   Candidate c;
   c.end_base = end_base;
   c.bearing_rad = std::atan2(end_base.y(), end_base.x());
   c.from_gap = from_gap;
+  c.reaches_frontier = reaches_frontier;
   if ((end_base - scan.free_space.origin_base).norm() < config_.min_end_range_m) {
     c.infeasible = Infeasibility::kTooShort;
   } else if (end_base.x() < 0.05) {
@@ -156,6 +163,7 @@ const PlanResult& CandidatePlanner::update(const Scan& scan, const Pose2& pose_m
   out.candidates.clear();
   out.stuck = true;
   out.straight = false;
+  out.fallback = false;
   out.chosen_index = out.run_begin = out.run_end = 0;
   out.max_curvature_per_m = 0.0;
   if (profile.size() == 0 || !(profile.bearing_step_rad > 0.0)) return out;  // blind: no view
@@ -177,11 +185,13 @@ const PlanResult& CandidatePlanner::update(const Scan& scan, const Pose2& pose_m
     const std::size_t bin = std::min(
         profile.size() - 1,
         static_cast<std::size_t>((bearing - profile.bearing_min_rad) / profile.bearing_step_rad));
-    const double free_m = std::min(profile.range_m[bin], range_cap + clearance_m_);
+    // Nothing seen within the range in this direction: the end is on the far edge (a frontier).
+    const bool open = profile.range_m[bin] >= range_cap - 1e-6;
+    const double free_m = std::min(profile.range_m[bin], range_cap);
     const double end_range = std::max(0.0, free_m - clearance_m_);
     add_candidate(scan, pose_map,
                   profile.origin_base + end_range * Vec2(std::cos(bearing), std::sin(bearing)),
-                  false);
+                  false, open);
   }
   // The middle of every gap between consecutive obstacles wide enough for the robot.
   if (config_.gap_candidates) {
@@ -191,22 +201,29 @@ const PlanResult& CandidatePlanner::update(const Scan& scan, const Pose2& pose_m
       if ((b - a).norm() <= 2.0 * clearance_m_) continue;
       const Vec2 mid = 0.5 * (a + b);
       if ((mid - profile.origin_base).norm() > range_cap) continue;
-      add_candidate(scan, pose_map, mid, true);
+      add_candidate(scan, pose_map, mid, true, true);
     }
   }
   std::sort(out.candidates.begin(), out.candidates.end(),
             [](const Candidate& l, const Candidate& r) { return l.bearing_rad < r.bearing_rad; });
 
-  // Eq. 10: the largest contiguous feasible run in bearing order (ties: nearer straight ahead).
+  // Eq. 10: the largest contiguous run of eligible candidates in bearing order (ties: nearer
+  // straight ahead). Eligible = feasible and reaching a frontier; when none is, feasible.
+  bool any_frontier = false;
+  for (const Candidate& c : out.candidates) any_frontier |= c.feasible() && c.reaches_frontier;
+  out.fallback = !any_frontier;
+  const auto eligible = [&](const Candidate& c) {
+    return c.feasible() && (c.reaches_frontier || out.fallback);
+  };
   std::size_t best_begin = 0, best_len = 0;
   double best_abs_bearing = 1e9;
   for (std::size_t i = 0; i < out.candidates.size();) {
-    if (!out.candidates[i].feasible()) {
+    if (!eligible(out.candidates[i])) {
       ++i;
       continue;
     }
     std::size_t j = i;
-    while (j < out.candidates.size() && out.candidates[j].feasible()) ++j;
+    while (j < out.candidates.size() && eligible(out.candidates[j])) ++j;
     const std::size_t len = j - i;
     const double mid_abs = std::abs(out.candidates[i + (len - 1) / 2].bearing_rad);
     if (len > best_len || (len == best_len && mid_abs < best_abs_bearing)) {

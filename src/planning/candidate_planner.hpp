@@ -6,7 +6,9 @@
 // consecutive obstacles); feasible = the curve swept by half width + safety margin stays in the
 // free space (inside the observed field of view, clear of every obstacle point); Eq. 10 = the
 // middle candidate of the largest contiguous feasible run in bearing order. Allocation-free after
-// the first call with a given scan size.
+// the first call with a given scan size. A candidate that ends short of an obstacle (not on a
+// frontier) only counts when no feasible candidate reaches a frontier, so that the robot heads
+// through gaps and along open directions rather than up to the nearest obstacle.
 #pragma once
 
 #include <vector>
@@ -37,7 +39,8 @@ class CandidatePlanner {
   double clearance_m() const { return clearance_m_; }
 
  private:
-  void add_candidate(const Scan& scan, const Pose2& pose_map, const Vec2& end_base, bool from_gap);
+  void add_candidate(const Scan& scan, const Pose2& pose_map, const Vec2& end_base, bool from_gap,
+                     bool reaches_frontier);
   Infeasibility check(const Scan& scan, const CubicPath& local_path) const;
 
   RobotConfig robot_;

@@ -27,6 +27,10 @@ struct Candidate {
   double bearing_rad = 0.0;      ///< atan2 of end_base, seen from the robot centre [rad]
   CubicPath path;                ///< Eq. 9 cubic, anchored at the robot's map pose
   bool from_gap = false;         ///< ends in the middle of a gap between two obstacles
+  /// Ends on a frontier of the local free space: the far edge of the view (nothing seen in its
+  /// direction within the range) or a gap between obstacles. Candidates that end short of an
+  /// obstacle are only used when no feasible candidate reaches a frontier.
+  bool reaches_frontier = false;
   Infeasibility infeasible = Infeasibility::kNone;
   bool feasible() const { return infeasible == Infeasibility::kNone; }
 };
@@ -35,8 +39,11 @@ struct PlanResult {
   std::vector<Candidate> candidates;  ///< ordered by bearing, right (negative) to left
   bool stuck = true;                  ///< no feasible candidate (Algorithm 1, Line 6)
   bool straight = false;              ///< the chosen phi is the line along the heading
-  std::size_t chosen_index = 0;       ///< into candidates (valid unless stuck)
-  std::size_t run_begin = 0;          ///< the largest contiguous feasible run [begin, end)
+  bool fallback = false;  ///< no feasible candidate reaches a frontier: chosen among short ones
+  std::size_t chosen_index = 0;  ///< into candidates (valid unless stuck)
+  /// The largest contiguous run [begin, end) of feasible frontier-reaching candidates (or, with
+  /// `fallback`, of feasible ones).
+  std::size_t run_begin = 0;
   std::size_t run_end = 0;
   PathFunction phi;                  ///< the chosen phi_t in the map frame (valid unless stuck)
   double max_curvature_per_m = 0.0;  ///< of the chosen phi over its defined span [1/m]

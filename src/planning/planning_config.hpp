@@ -28,6 +28,10 @@ struct PlanningConfig {
   /// the default mount): curve points closer than this need only clear the obstacle points, not be
   /// inside the observed field of view [m].
   double near_field_m = 0.9;
+  /// Beyond near_field_m, the part of the swept disk that must lie inside the observed field of
+  /// view grows linearly from the centre line alone to the whole disk at this range [m]: the
+  /// ground beside the robot, just outside the current wedge, was in view a moment ago.
+  double full_view_check_m = 2.0;
   /// Candidates whose curvature exceeds this anywhere are infeasible (tracking limit) [1/m].
   double max_curvature_per_m = 1.5;
   /// |y_end| under this makes the chosen candidate the straight line along the heading [m].

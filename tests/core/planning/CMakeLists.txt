@@ -1,4 +1,4 @@
 # Path function, planning, control and explorer tests (label core).
 rb5_add_test(NAME test_core_planning LABEL core
-  SOURCES path_function_test.cpp guiding_vector_field_test.cpp
-  LIBS rb5::path rb5::control)
+  SOURCES path_function_test.cpp guiding_vector_field_test.cpp candidate_planner_test.cpp
+  LIBS rb5::path rb5::control rb5::planning)

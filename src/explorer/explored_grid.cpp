@@ -1,0 +1,171 @@
+// The explored region P (Algorithm 1 Line 10) as a map-frame grid.
+#include "explorer/explored_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace rb5 {
+
+bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
+  bool inside = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
+ExploredGrid::ExploredGrid(const Vec2& centre_map, double size_m, double cell_m) {
+  if (!(cell_m > 0.0) || !(size_m >= cell_m) || !centre_map.allFinite() || !std::isfinite(size_m)) {
+    throw std::invalid_argument("ExploredGrid: cell and size must be finite, 0 < cell <= size");
+  }
+  cell_m_ = cell_m;
+  width_ = height_ = static_cast<int>(std::ceil(size_m / cell_m));
+  origin_map_ = centre_map - Vec2::Constant(0.5 * width_ * cell_m);
+  cells_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_),
+                CellState::kUnknown);
+}
+
+std::optional<GridIndex> ExploredGrid::index_of(const Vec2& p_map) const {
+  if (empty() || !p_map.allFinite()) return std::nullopt;
+  const Vec2 q = (p_map - origin_map_) / cell_m_;
+  if (q.x() < 0.0 || q.y() < 0.0 || q.x() >= width_ || q.y() >= height_) return std::nullopt;
+  return GridIndex{static_cast<int>(q.x()), static_cast<int>(q.y())};
+}
+
+Vec2 ExploredGrid::centre_of(const GridIndex& i) const {
+  return origin_map_ + cell_m_ * Vec2(i.ix + 0.5, i.iy + 0.5);
+}
+
+CellState ExploredGrid::at(const Vec2& p_map) const {
+  const auto i = index_of(p_map);
+  return i ? at(*i) : CellState::kUnknown;
+}
+
+bool ExploredGrid::inside_bounds(const GridIndex& i) const {
+  return i.ix >= 0 && i.iy >= 0 && i.ix < width_ && i.iy < height_;
+}
+
+bool ExploredGrid::inside_boundary(const GridIndex& i) const {
+  return in_boundary_.empty() || in_boundary_[flat(i)] != 0;
+}
+
+void ExploredGrid::touch(const GridIndex& i) {
+  if (touched_min_.ix > touched_max_.ix) {
+    touched_min_ = touched_max_ = i;
+    return;
+  }
+  touched_min_ = {std::min(touched_min_.ix, i.ix), std::min(touched_min_.iy, i.iy)};
+  touched_max_ = {std::max(touched_max_.ix, i.ix), std::max(touched_max_.iy, i.iy)};
+}
+
+double ExploredGrid::set_free(const GridIndex& i) {
+  CellState& c = cells_[flat(i)];
+  if (c != CellState::kUnknown) return 0.0;
+  c = CellState::kFree;
+  ++free_cells_;
+  if (!in_boundary_.empty() && in_boundary_[flat(i)]) ++free_in_boundary_;
+  touch(i);
+  return cell_m_ * cell_m_;
+}
+
+double ExploredGrid::mark_scan(const Scan& scan, const Pose2& pose_map) {
+  if (empty()) throw std::logic_error("ExploredGrid::mark_scan on an empty grid");
+  const FreeSpaceProfile& profile = scan.free_space;
+  if (profile.size() == 0) return 0.0;
+  const double limit = scan.range_limit_m > 0.0
+                           ? scan.range_limit_m
+                           : *std::max_element(profile.range_m.begin(), profile.range_m.end());
+  const Vec2 origin_map = pose_map.to_parent(profile.origin_base);
+  // Rays no farther apart than half a cell at the range limit; a group of bins takes its
+  // nearest range, so free space is never over-claimed.
+  const std::size_t stride = std::max<std::size_t>(
+      1,
+      static_cast<std::size_t>(0.5 * cell_m_ / std::max(1e-9, profile.bearing_step_rad * limit)));
+  const double step = 0.5 * cell_m_;
+  double gained = 0.0;
+  for (std::size_t k0 = 0; k0 < profile.size(); k0 += stride) {
+    const std::size_t k1 = std::min(profile.size(), k0 + stride);
+    double range = limit;
+    bool observed = true;
+    for (std::size_t k = k0; k < k1; ++k) {
+      range = std::min(range, profile.range_m[k]);
+      observed = observed && profile.observed[k];
+    }
+    if (!observed || !std::isfinite(range)) continue;  // blind bins are never free
+    const double bearing =
+        profile.bearing_min_rad + 0.5 * static_cast<double>(k0 + k1) * profile.bearing_step_rad;
+    const Vec2 dir(std::cos(pose_map.yaw_rad + bearing), std::sin(pose_map.yaw_rad + bearing));
+    // Free up to half a cell short of the obstacle (its own cell is marked occupied below).
+    for (double t = 0.0; t <= range - step; t += step) {
+      if (const auto i = index_of(origin_map + t * dir)) gained += set_free(*i);
+    }
+  }
+  for (const ScanPoint& p : scan.points) {
+    if (const auto i = index_of(pose_map.to_parent(p.point_base))) {
+      CellState& c = cells_[flat(*i)];
+      if (c == CellState::kOccupied) continue;
+      if (c == CellState::kFree) {
+        --free_cells_;
+        if (!in_boundary_.empty() && in_boundary_[flat(*i)]) --free_in_boundary_;
+      }
+      c = CellState::kOccupied;
+      if (!in_boundary_.empty() && in_boundary_[flat(*i)]) ++occupied_in_boundary_;
+      touch(*i);
+    }
+  }
+  return gained;
+}
+
+void ExploredGrid::set_boundary(const std::vector<Vec2>& polygon_map) {
+  boundary_ = polygon_map;
+  in_boundary_.clear();
+  boundary_cells_ = free_in_boundary_ = occupied_in_boundary_ = 0;
+  if (polygon_map.empty() || empty()) return;
+  if (polygon_map.size() < 3) {
+    throw std::invalid_argument("explorer boundary: a polygon needs at least 3 vertices");
+  }
+  for (const Vec2& v : polygon_map) {
+    if (!v.allFinite()) throw std::invalid_argument("explorer boundary: non-finite vertex");
+  }
+  in_boundary_.assign(cells_.size(), 0);
+  for (int iy = 0; iy < height_; ++iy) {
+    for (int ix = 0; ix < width_; ++ix) {
+      const GridIndex i{ix, iy};
+      if (!point_in_polygon(polygon_map, centre_of(i))) continue;
+      in_boundary_[flat(i)] = 1;
+      ++boundary_cells_;
+      if (cells_[flat(i)] == CellState::kFree) ++free_in_boundary_;
+      if (cells_[flat(i)] == CellState::kOccupied) ++occupied_in_boundary_;
+    }
+  }
+}
+
+double ExploredGrid::explored_area_m2() const {
+  return static_cast<double>(free_cells_) * cell_m_ * cell_m_;
+}
+
+double ExploredGrid::boundary_coverage() const {
+  if (boundary_.empty() || boundary_cells_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  const std::size_t free_able = boundary_cells_ - std::min(boundary_cells_, occupied_in_boundary_);
+  return free_able == 0 ? 1.0
+                        : static_cast<double>(free_in_boundary_) / static_cast<double>(free_able);
+}
+
+bool ExploredGrid::is_frontier(const GridIndex& i) const {
+  if (!inside_bounds(i) || at(i) != CellState::kFree || !inside_boundary(i)) return false;
+  constexpr int kDx[4] = {1, -1, 0, 0}, kDy[4] = {0, 0, 1, -1};
+  for (int n = 0; n < 4; ++n) {
+    const GridIndex j{i.ix + kDx[n], i.iy + kDy[n]};
+    if (inside_bounds(j) && at(j) == CellState::kUnknown && inside_boundary(j)) return true;
+  }
+  return false;
+}
+
+}  // namespace rb5

@@ -1,0 +1,690 @@
+// The explorer: paper Algorithm 1 as an object (see explorer.hpp for the behaviour).
+#include "explorer/explorer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "config/config.hpp"
+#include "control/path_controller.hpp"
+#include "path/path_factory.hpp"
+#include "perception/perception.hpp"
+#include "planning/candidate_planner.hpp"
+
+namespace rb5 {
+
+const char* to_string(ExplorerState s) {
+  switch (s) {
+    case ExplorerState::kExploring:
+      return "exploring";
+    case ExplorerState::kRecovering:
+      return "recovering";
+    case ExplorerState::kTravelling:
+      return "travelling";
+    case ExplorerState::kStuck:
+      return "stuck";
+    case ExplorerState::kManual:
+      return "manual";
+    case ExplorerState::kDone:
+      return "done";
+  }
+  return "?";
+}
+
+const char* to_string(StuckReason r) {
+  switch (r) {
+    case StuckReason::kNone:
+      return "none";
+    case StuckReason::kNoFeasiblePath:
+      return "no feasible path";
+    case StuckReason::kBlind:
+      return "camera blind";
+    case StuckReason::kNoReachableFrontier:
+      return "no reachable frontier";
+  }
+  return "?";
+}
+
+namespace {
+
+void require_finite(const Pose2& pose, double time_s, const char* where) {
+  if (!pose.is_finite()) {
+    throw std::invalid_argument(std::string(where) + ": pose_map is not finite (x " +
+                                std::to_string(pose.x_m) + ", y " + std::to_string(pose.y_m) +
+                                ", yaw " + std::to_string(pose.yaw_rad) + ")");
+  }
+  if (!std::isfinite(time_s)) {
+    throw std::invalid_argument(std::string(where) + ": time_s is not finite");
+  }
+}
+
+PathFunction transformed(const PathFunction& phi, const Pose2& t) {
+  struct V {
+    const Pose2& t;
+    PathFunction operator()(LinePath l) const {
+      l.point_map = t.to_parent(l.point_map);
+      l.heading_rad = wrap_angle(l.heading_rad + t.yaw_rad);
+      return l;
+    }
+    PathFunction operator()(CirclePath c) const {
+      c.centre_map = t.to_parent(c.centre_map);
+      return c;
+    }
+    PathFunction operator()(CubicPath k) const {
+      k.origin_map = t.compose(k.origin_map);
+      return k;
+    }
+  };
+  return std::visit(V{t}, phi);
+}
+
+// Distance from a point (base_link) to the footprint rectangle (0 inside).
+double footprint_distance(const Vec2& q, double half_length, double half_width) {
+  const double dx = std::max(std::abs(q.x()) - half_length, 0.0);
+  const double dy = std::max(std::abs(q.y()) - half_width, 0.0);
+  return std::hypot(dx, dy);
+}
+
+}  // namespace
+
+struct Explorer::Impl {
+  enum class RecoveryPhase { kTurn, kBackoff, kFinished };
+
+  Config config;
+  std::unique_ptr<Perception> perception;
+  CandidatePlanner planner;
+  PathController controller;
+  double clearance_m;  // half width + planning margin
+
+  // Obstacles of the last scan in the map frame, and nearby map obstacles (reused buffers).
+  std::vector<Vec2> obstacles_map;
+  std::vector<Vec2> nearby_map;
+
+  // Time and pose bookkeeping.
+  bool have_pose = false;
+  Pose2 last_pose;
+  double last_time_s = 0.0;
+  bool have_update = false;
+  double last_update_s = 0.0;
+  bool have_control = false;
+  double last_control_s = 0.0;
+  bool hold = true;  // stand still until the next planning step (start, jump, hand back, blind)
+
+  // Recovery.
+  RecoveryPhase phase = RecoveryPhase::kTurn;
+  double turned_rad = 0.0;
+  double turn_sign = 1.0;
+  Vec2 backoff_start = Vec2::Zero();
+
+  // Exploration progress: (time, new area) over the exhaustion window.
+  std::deque<std::pair<double, double>> gains;
+  double exploring_since_s = 0.0;
+  int blind_frames = 0;
+
+  // Travelling.
+  std::size_t waypoint = 0;
+  double travel_since_s = 0.0;
+  double safety_stopped_since_s = -1.0;
+  std::vector<Vec2> blacklist;
+
+  // Frontier search buffers (bounding box of the touched cells).
+  std::vector<float> clearance;
+  std::vector<int> parent;
+  std::vector<int> queue;
+
+  explicit Impl(const Config& c)
+      : config(c),
+        perception(std::make_unique<Perception>(c.perception, c.camera, c.robot)),
+        planner(c.robot, c.planning),
+        controller(c.robot, c.control),
+        clearance_m(c.robot.half_width_m() + c.planning.safety_margin_m) {
+    obstacles_map.reserve(4096);
+    nearby_map.reserve(4096);
+  }
+};
+
+Explorer::Explorer(const Config& config) {
+  validate(config);
+  impl_ = std::make_unique<Impl>(config);
+  coverage_stack_.reserve(4096);
+  if (!config.explorer.boundary_map.empty()) set_boundary(config.explorer.boundary_map);
+}
+
+Explorer::~Explorer() = default;
+
+const PlanResult& Explorer::last_plan() const {
+  return impl_->planner.result();
+}
+
+void Explorer::set_boundary(const std::vector<Vec2>& polygon_map) {
+  const ExplorerConfig& e = impl_->config.explorer;
+  if (polygon_map.empty()) {
+    grid_.set_boundary({});
+    return;
+  }
+  if (grid_.empty()) {
+    // Centre the grid on the boundary's bounding box, large enough to hold it.
+    Vec2 lo = polygon_map.front(), hi = polygon_map.front();
+    for (const Vec2& v : polygon_map) {
+      if (!v.allFinite()) throw std::invalid_argument("explorer boundary: non-finite vertex");
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    const double size = std::max(e.grid_size_m, (hi - lo).maxCoeff() + 10.0);
+    grid_ = ExploredGrid(0.5 * (lo + hi), size, e.grid_cell_m);
+  }
+  grid_.set_boundary(polygon_map);
+}
+
+const ExplorerOutput& Explorer::update(const DepthImageView& depth, const Pose2& pose_map,
+                                       double time_s) {
+  require_finite(pose_map, time_s, "Explorer::update");
+  return update(impl_->perception->update(depth), pose_map, time_s);
+}
+
+const ExplorerOutput& Explorer::update(const PointCloudView& cloud, const Pose2& pose_map,
+                                       double time_s) {
+  require_finite(pose_map, time_s, "Explorer::update");
+  return update(impl_->perception->update(cloud), pose_map, time_s);
+}
+
+void Explorer::take_manual() {
+  output_.state = ExplorerState::kManual;
+  output_.stuck_reason = StuckReason::kNone;
+}
+
+void Explorer::hand_back() {
+  output_.state = ExplorerState::kExploring;
+  output_.stuck_reason = StuckReason::kNone;
+  impl_->hold = true;
+  impl_->gains.clear();
+  impl_->blind_frames = 0;
+  impl_->exploring_since_s = impl_->last_time_s;
+  travel_path_.clear();
+}
+
+void Explorer::notify_pose_jump() {
+  impl_->hold = true;
+}
+
+namespace {
+
+// A jump between two consecutive poses larger than the robot can drive in dt.
+bool is_jump(const Pose2& a, const Pose2& b, double dt_s, const RobotConfig& robot,
+             const ExplorerConfig& e) {
+  const double dt = std::abs(dt_s);
+  return (b.position() - a.position()).norm() > robot.max_speed_mps * dt + e.pose_jump_m ||
+         std::abs(wrap_angle(b.yaw_rad - a.yaw_rad)) >
+             robot.max_turn_rate_radps * dt + e.pose_jump_rad;
+}
+
+}  // namespace
+
+// Re-anchors everything kept in the map frame by the correction a SLAM jump applied.
+static void reanchor(const Pose2& correction, std::vector<Vec2>& points, std::vector<Vec2>& path) {
+  for (Vec2& p : points) p = correction.to_parent(p);
+  for (Vec2& p : path) p = correction.to_parent(p);
+}
+
+const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, double time_s) {
+  Impl& m = *impl_;
+  require_finite(pose_map, time_s, "Explorer::update");
+  if (m.have_update && time_s < m.last_update_s) {
+    throw std::invalid_argument("Explorer::update: time_s " + std::to_string(time_s) +
+                                " is before the previous planning step's " +
+                                std::to_string(m.last_update_s));
+  }
+  if (scan.free_space.observed.size() != scan.free_space.size()) {
+    throw std::invalid_argument("Explorer::update: scan.free_space.observed has " +
+                                std::to_string(scan.free_space.observed.size()) +
+                                " bins, range_m has " + std::to_string(scan.free_space.size()));
+  }
+  const ExplorerConfig& e = m.config.explorer;
+  if (m.have_pose && is_jump(m.last_pose, pose_map, time_s - m.last_time_s, m.config.robot, e)) {
+    // Loop closure: the kept obstacles follow the correction, the phi anchored to the stale pose
+    // is dropped (this step plans afresh).
+    reanchor(pose_map.compose(m.last_pose.inverse()), m.obstacles_map, travel_path_);
+  }
+  if (grid_.empty()) grid_ = ExploredGrid(pose_map.position(), e.grid_size_m, e.grid_cell_m);
+  if (!m.have_update) m.exploring_since_s = time_s;
+  m.have_update = true;
+  m.last_update_s = time_s;
+  m.have_pose = true;
+  m.last_pose = pose_map;
+  m.last_time_s = std::max(m.last_time_s, time_s);
+  ++planning_steps_;
+
+  last_scan_ = scan;
+  last_scan_pose_ = pose_map;
+  m.obstacles_map.clear();
+  for (const ScanPoint& p : scan.points)
+    m.obstacles_map.push_back(pose_map.to_parent(p.point_base));
+
+  ExplorerOutput& out = output_;
+  out.new_phi = false;
+  out.new_area_m2 = 0.0;
+
+  std::size_t observed = 0;
+  for (bool b : scan.free_space.observed) observed += b ? 1 : 0;
+  out.blind = scan.free_space.size() == 0 ||
+              static_cast<double>(observed) <
+                  e.min_observed_fraction * static_cast<double>(scan.free_space.size());
+  if (!out.blind) {
+    out.new_area_m2 = grid_.mark_scan(scan, pose_map);  // Line 10
+    m.gains.emplace_back(time_s, out.new_area_m2);
+  }
+  while (!m.gains.empty() && m.gains.front().first < time_s - e.exhausted_window_s) {
+    m.gains.pop_front();
+  }
+  out.explored_area_m2 = grid_.explored_area_m2();
+  out.coverage = grid_.boundary_coverage();
+
+  const ExplorerState state = out.state;
+  if (state == ExplorerState::kManual || state == ExplorerState::kDone) return out;
+
+  // Line 2: the bounded space is covered.
+  if (!grid_.boundary().empty() && out.coverage >= e.done_coverage_fraction) {
+    out.state = ExplorerState::kDone;
+    m.hold = true;
+    return out;
+  }
+
+  if (out.blind) {
+    // No valid depth is never free space: stand still, ask for help if it lasts.
+    m.hold = true;
+    if (++m.blind_frames >= e.blind_frames_to_stuck && state != ExplorerState::kStuck) {
+      out.state = ExplorerState::kStuck;
+      out.stuck_reason = StuckReason::kBlind;
+    }
+    return out;
+  }
+  m.blind_frames = 0;
+  if (state == ExplorerState::kStuck) {
+    if (out.stuck_reason != StuckReason::kBlind) return out;  // waits for a person
+    out.state = ExplorerState::kExploring;                    // the camera sees again
+    out.stuck_reason = StuckReason::kNone;
+  }
+
+  const PlanResult& plan = m.planner.update(scan, pose_map);  // Lines 5-8
+  const auto adopt = [&](const PathFunction& phi) {
+    m.controller.set_path(phi, pose_map.position(), pose_map.heading());
+    out.phi = phi;
+    out.direction_sign = m.controller.direction_sign();
+    out.k_e = m.controller.k_e();
+    out.new_phi = true;
+    coverage_stack_.push_back({time_s, phi, pose_map});  // Line 9
+    m.hold = false;
+  };
+  const auto local_view_exhausted = [&]() {
+    if (time_s - m.exploring_since_s < e.exhausted_window_s) return false;
+    double gain = 0.0;
+    for (const auto& g : m.gains) gain += g.second;
+    return gain < e.exhausted_min_gain_m2;
+  };
+
+  switch (out.state) {
+    case ExplorerState::kExploring: {
+      if (!plan.stuck) {
+        adopt(plan.phi);
+        if (local_view_exhausted()) start_travel(pose_map, time_s, false);
+      } else {
+        // Line 6: no feasible candidate. Recover before asking for help.
+        out.state = ExplorerState::kRecovering;
+        m.phase = Impl::RecoveryPhase::kTurn;
+        m.turned_rad = 0.0;
+        double left = 0.0, right = 0.0;
+        const FreeSpaceProfile& f = scan.free_space;
+        for (std::size_t k = 0; k < f.size(); ++k)
+          (f.bearing_of(k) > 0 ? left : right) += f.range_m[k];
+        m.turn_sign = left >= right ? 1.0 : -1.0;
+        m.hold = false;
+      }
+      break;
+    }
+    case ExplorerState::kRecovering: {
+      if (!plan.stuck && !plan.fallback) {
+        out.state = ExplorerState::kExploring;
+        m.exploring_since_s = time_s;
+        m.gains.clear();
+        adopt(plan.phi);
+      } else if (m.phase == Impl::RecoveryPhase::kFinished) {
+        start_travel(pose_map, time_s, true);
+      }
+      break;
+    }
+    case ExplorerState::kTravelling: {
+      const bool timed_out = time_s - m.travel_since_s > e.travel_timeout_s;
+      const auto target = grid_.index_of(out.target_map);
+      const bool seen = !target || !grid_.is_frontier(*target);
+      if (timed_out) m.blacklist.push_back(out.target_map);
+      if (timed_out || seen || travel_path_.empty() || m.waypoint >= travel_path_.size()) {
+        travel_path_.clear();
+        out.state = ExplorerState::kExploring;
+        m.exploring_since_s = time_s;
+        m.gains.clear();
+        if (!plan.stuck) adopt(plan.phi);
+      }
+      break;
+    }
+    default:
+      break;
+  }
+  return out;
+}
+
+void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_recovery) {
+  Impl& m = *impl_;
+  ExplorerOutput& out = output_;
+  const FrontierSearch found = find_frontier(pose_map);
+  out.frontier_cells = found.reachable_frontier_cells;
+  if (found.found) {
+    out.state = ExplorerState::kTravelling;
+    out.target_map = found.target_map;
+    m.waypoint = 0;
+    m.travel_since_s = time_s;
+    m.safety_stopped_since_s = -1.0;
+    m.hold = false;
+    if (!travel_path_.empty()) {
+      const PathFunction line = make_line(pose_map.position(), travel_path_.front());
+      m.controller.set_path(line, 1.0, m.config.control.k_e_normal);
+      out.phi = line;
+      out.direction_sign = 1.0;
+      out.k_e = m.config.control.k_e_normal;
+    }
+    return;
+  }
+  if (!found.real_frontier) {
+    out.state = ExplorerState::kDone;  // Line 2: nothing left to see that is within reach
+    m.hold = true;
+    return;
+  }
+  if (after_recovery) {
+    out.state = ExplorerState::kStuck;  // Line 6: ask a person for help
+    out.stuck_reason = StuckReason::kNoFeasiblePath;
+    m.hold = true;
+  } else {
+    // Frontiers remain but none is reachable by the planner's clearance: ask for help.
+    out.state = ExplorerState::kStuck;
+    out.stuck_reason = StuckReason::kNoReachableFrontier;
+    m.hold = true;
+  }
+}
+
+Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
+  Impl& m = *impl_;
+  const ExplorerConfig& e = m.config.explorer;
+  FrontierSearch result;
+  travel_path_.clear();
+  if (grid_.empty() || grid_.touched_min().ix > grid_.touched_max().ix) return result;
+  const GridIndex lo{std::max(0, grid_.touched_min().ix - 1),
+                     std::max(0, grid_.touched_min().iy - 1)};
+  const GridIndex hi{std::min(grid_.width() - 1, grid_.touched_max().ix + 1),
+                     std::min(grid_.height() - 1, grid_.touched_max().iy + 1)};
+  const int w = hi.ix - lo.ix + 1, h = hi.iy - lo.iy + 1;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const double cell = grid_.cell_m();
+  const auto local = [&](int ix, int iy) {
+    return static_cast<std::size_t>(iy - lo.iy) * static_cast<std::size_t>(w) +
+           static_cast<std::size_t>(ix - lo.ix);
+  };
+
+  // Distance to the nearest occupied cell, up to the planning clearance (brute-force inflation).
+  m.clearance.assign(n, std::numeric_limits<float>::infinity());
+  const int r_cells = static_cast<int>(std::ceil(m.clearance_m / cell)) + 1;
+  for (int iy = lo.iy; iy <= hi.iy; ++iy) {
+    for (int ix = lo.ix; ix <= hi.ix; ++ix) {
+      if (grid_.at(GridIndex{ix, iy}) != CellState::kOccupied) continue;
+      for (int dy = -r_cells; dy <= r_cells; ++dy) {
+        for (int dx = -r_cells; dx <= r_cells; ++dx) {
+          const int jx = ix + dx, jy = iy + dy;
+          if (jx < lo.ix || jy < lo.iy || jx > hi.ix || jy > hi.iy) continue;
+          float& c = m.clearance[local(jx, jy)];
+          c = std::min(c, static_cast<float>(cell * std::hypot(dx, dy)));
+        }
+      }
+    }
+  }
+  const double half_width = m.config.robot.half_width_m();
+  // A real frontier: a frontier cell the robot's body fits at (the margin aside), in a cluster.
+  const auto real_frontier = [&](int ix, int iy) {
+    if (!grid_.is_frontier(GridIndex{ix, iy}) ||
+        static_cast<double>(m.clearance[local(ix, iy)]) <= half_width) {
+      return false;
+    }
+    int neighbours = 0;
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        const int jx = ix + dx, jy = iy + dy;
+        if (jx < lo.ix || jy < lo.iy || jx > hi.ix || jy > hi.iy) continue;
+        neighbours += grid_.is_frontier(GridIndex{jx, jy}) ? 1 : 0;
+      }
+    }
+    return neighbours >= e.frontier_min_cells;
+  };
+  for (int iy = lo.iy; iy <= hi.iy && !result.real_frontier; ++iy) {
+    for (int ix = lo.ix; ix <= hi.ix && !result.real_frontier; ++ix) {
+      result.real_frontier = real_frontier(ix, iy);
+    }
+  }
+
+  // Breadth-first search from the robot over free cells with the planning clearance (cells near
+  // the start may have less: the robot has to be able to leave where it stands).
+  const auto start = grid_.index_of(pose_map.position());
+  if (!start || start->ix < lo.ix || start->iy < lo.iy || start->ix > hi.ix || start->iy > hi.iy) {
+    return result;
+  }
+  m.parent.assign(n, -1);
+  m.queue.clear();
+  const int start_local = static_cast<int>(local(start->ix, start->iy));
+  m.parent[static_cast<std::size_t>(start_local)] = start_local;
+  m.queue.push_back(start_local);
+  const Vec2 start_map = pose_map.position();
+  int target = -1;
+  for (std::size_t head = 0; head < m.queue.size(); ++head) {
+    const int cur = m.queue[head];
+    const int cx = lo.ix + cur % w, cy = lo.iy + cur / w;
+    const Vec2 c_map = grid_.centre_of(GridIndex{cx, cy});
+    if ((c_map - start_map).norm() >= 1.0 && real_frontier(cx, cy)) {
+      bool banned = false;
+      for (const Vec2& b : m.blacklist) banned = banned || (b - c_map).norm() < 1.0;
+      if (!banned) {
+        ++result.reachable_frontier_cells;
+        if (target < 0) target = cur;
+      }
+    }
+    if (target >= 0) break;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = cx + dx, ny = cy + dy;
+        if ((dx == 0 && dy == 0) || nx < lo.ix || ny < lo.iy || nx > hi.ix || ny > hi.iy) continue;
+        const int nl = static_cast<int>(local(nx, ny));
+        if (m.parent[static_cast<std::size_t>(nl)] >= 0) continue;
+        const GridIndex ni{nx, ny};
+        if (grid_.at(ni) != CellState::kFree) continue;
+        const bool near_start = (grid_.centre_of(ni) - start_map).norm() < m.clearance_m;
+        if (!near_start &&
+            static_cast<double>(m.clearance[static_cast<std::size_t>(nl)]) < m.clearance_m)
+          continue;
+        m.parent[static_cast<std::size_t>(nl)] = cur;
+        m.queue.push_back(nl);
+      }
+    }
+  }
+  if (target < 0) return result;
+  result.found = true;
+  result.target_map = grid_.centre_of(GridIndex{lo.ix + target % w, lo.iy + target / w});
+  // Waypoints every ~0.5 m along the cell path, from the robot to the frontier.
+  for (int cur = target; cur != start_local; cur = m.parent[static_cast<std::size_t>(cur)]) {
+    travel_path_.push_back(grid_.centre_of(GridIndex{lo.ix + cur % w, lo.iy + cur / w}));
+  }
+  std::reverse(travel_path_.begin(), travel_path_.end());
+  const std::size_t stride = std::max<std::size_t>(1, static_cast<std::size_t>(0.5 / cell));
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < travel_path_.size(); ++i) {
+    if ((i + 1) % stride == 0 || i + 1 == travel_path_.size())
+      travel_path_[kept++] = travel_path_[i];
+  }
+  travel_path_.resize(kept);
+  return result;
+}
+
+WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
+  Impl& m = *impl_;
+  require_finite(pose_map, time_s, "Explorer::control");
+  if (m.have_control && time_s < m.last_control_s) {
+    throw std::invalid_argument("Explorer::control: time_s " + std::to_string(time_s) +
+                                " is before the previous tick's " +
+                                std::to_string(m.last_control_s));
+  }
+  const ExplorerConfig& e = m.config.explorer;
+  const RobotConfig& robot = m.config.robot;
+  const ControlConfig& cc = m.config.control;
+  ControlOutput& out = control_output_;
+  out = ControlOutput{};
+  const double dt = m.have_control ? std::clamp(time_s - m.last_control_s, 0.0, 0.5) : 0.0;
+  if (m.have_pose && is_jump(m.last_pose, pose_map, time_s - m.last_time_s, robot, e)) {
+    out.pose_jump = true;
+    const Pose2 correction = pose_map.compose(m.last_pose.inverse());
+    reanchor(correction, m.obstacles_map, travel_path_);
+    if (m.controller.has_path()) {
+      m.controller.set_path(transformed(m.controller.path(), correction),
+                            m.controller.direction_sign(), m.controller.k_e());
+    }
+    m.hold = true;  // re-plan at the next planning step rather than track a stale phi
+  }
+  if (m.have_pose && output_.state == ExplorerState::kRecovering &&
+      m.phase == Impl::RecoveryPhase::kTurn) {
+    m.turned_rad += std::abs(wrap_angle(pose_map.yaw_rad - m.last_pose.yaw_rad));
+  }
+  m.have_control = true;
+  m.last_control_s = time_s;
+  m.have_pose = true;
+  m.last_pose = pose_map;
+  m.last_time_s = std::max(m.last_time_s, time_s);
+
+  // Obstacles to respect: the last scan's points and the occupied cells of P within 2 m.
+  m.nearby_map.assign(m.obstacles_map.begin(), m.obstacles_map.end());
+  if (!grid_.empty()) {
+    const int r = static_cast<int>(2.0 / grid_.cell_m());
+    if (const auto c = grid_.index_of(pose_map.position())) {
+      for (int iy = c->iy - r; iy <= c->iy + r; ++iy) {
+        for (int ix = c->ix - r; ix <= c->ix + r; ++ix) {
+          const GridIndex i{ix, iy};
+          if (grid_.inside_bounds(i) && grid_.at(i) == CellState::kOccupied) {
+            m.nearby_map.push_back(grid_.centre_of(i));
+          }
+        }
+      }
+    }
+  }
+  const double half_length = 0.5 * robot.length_m, half_width = robot.half_width_m();
+  out.obstacle_ahead_m = std::numeric_limits<double>::infinity();
+  for (const Vec2& p : m.nearby_map) {
+    const Vec2 q = pose_map.to_child(p);
+    if (q.x() > 0.0 && std::abs(q.y()) <= half_width + cc.footprint_margin_m) {
+      out.obstacle_ahead_m = std::min(out.obstacle_ahead_m, std::max(0.0, q.x() - half_length));
+    }
+  }
+
+  WheelCommand cmd;
+  switch (output_.state) {
+    case ExplorerState::kExploring:
+      if (!m.hold) cmd = m.controller.update({pose_map, dt, out.obstacle_ahead_m}).command;
+      break;
+    case ExplorerState::kTravelling: {
+      if (m.hold) break;
+      // Follow the waypoints as straight segments, each tracked with the field of a line.
+      while (m.waypoint < travel_path_.size() &&
+             (travel_path_[m.waypoint] - pose_map.position()).norm() <
+                 e.travel_waypoint_tolerance_m) {
+        ++m.waypoint;
+        if (m.waypoint < travel_path_.size()) {
+          m.controller.set_path(make_line(travel_path_[m.waypoint - 1], travel_path_[m.waypoint]),
+                                1.0, cc.k_e_sharp);
+        }
+      }
+      if (m.waypoint < travel_path_.size()) {
+        cmd = m.controller.update({pose_map, dt, out.obstacle_ahead_m}).command;
+      }
+      break;
+    }
+    case ExplorerState::kRecovering:
+      if (m.phase == Impl::RecoveryPhase::kTurn) {
+        cmd = {0.0, m.turn_sign * e.recovery_turn_rate_radps};
+        if (m.turned_rad >= e.recovery_turn_rad) {
+          m.phase = Impl::RecoveryPhase::kBackoff;
+          m.backoff_start = pose_map.position();
+        }
+      }
+      if (m.phase == Impl::RecoveryPhase::kBackoff) {
+        cmd = {-e.recovery_backoff_speed_mps, 0.0};
+        if ((pose_map.position() - m.backoff_start).norm() >= e.recovery_backoff_m) {
+          m.phase = Impl::RecoveryPhase::kFinished;
+        }
+      }
+      if (m.phase == Impl::RecoveryPhase::kFinished) cmd = {};
+      break;
+    default:
+      break;  // stuck, manual, done: stand still
+  }
+  cmd = saturate_skid_steer(cmd, robot, cc.track_width_m);
+
+  // Safety: predict the footprint under the command; never get closer than the margin to a seen
+  // obstacle (unless the command moves away from it).
+  const auto min_clearance = [&](const WheelCommand& c) {
+    double worst = std::numeric_limits<double>::infinity();
+    constexpr int kSteps = 6;
+    for (int k = 0; k <= kSteps; ++k) {
+      const double t = cc.safety_horizon_s * k / kSteps;
+      const double yaw = pose_map.yaw_rad + c.angular_radps * t;
+      Pose2 p = pose_map;
+      if (std::abs(c.angular_radps) < 1e-6) {
+        p.x_m += c.linear_mps * t * std::cos(pose_map.yaw_rad);
+        p.y_m += c.linear_mps * t * std::sin(pose_map.yaw_rad);
+      } else {
+        const double r = c.linear_mps / c.angular_radps;
+        p.x_m += r * (std::sin(yaw) - std::sin(pose_map.yaw_rad));
+        p.y_m -= r * (std::cos(yaw) - std::cos(pose_map.yaw_rad));
+      }
+      p.yaw_rad = yaw;
+      for (const Vec2& o : m.nearby_map) {
+        worst = std::min(worst, footprint_distance(p.to_child(o), half_length, half_width));
+      }
+    }
+    return worst;
+  };
+  if (cmd.linear_mps != 0.0 || cmd.angular_radps != 0.0) {
+    const double now = min_clearance(WheelCommand{});
+    const auto safe = [&](const WheelCommand& c) {
+      const double d = min_clearance(c);
+      return d >= cc.footprint_margin_m || d >= now - 1e-4;
+    };
+    if (!safe(cmd)) {
+      out.safety_stop = true;
+      const WheelCommand turn_only{0.0, cmd.angular_radps};
+      cmd = (cmd.angular_radps != 0.0 && safe(turn_only)) ? turn_only : WheelCommand{};
+      if (output_.state == ExplorerState::kRecovering &&
+          m.phase != Impl::RecoveryPhase::kFinished) {
+        m.phase = Impl::RecoveryPhase::kFinished;  // cannot turn or back off here safely
+      }
+    }
+  }
+  if (output_.state == ExplorerState::kTravelling) {
+    if (out.safety_stop) {
+      if (m.safety_stopped_since_s < 0.0) m.safety_stopped_since_s = time_s;
+      if (time_s - m.safety_stopped_since_s > 10.0) {
+        m.blacklist.push_back(output_.target_map);  // blocked on the way: try elsewhere
+        travel_path_.clear();
+      }
+    } else {
+      m.safety_stopped_since_s = -1.0;
+    }
+  }
+  out.command = cmd;
+  return cmd;
+}
+
+}  // namespace rb5
