@@ -1,0 +1,12 @@
+// Reported in every STATUS frame.
+#pragma once
+
+#include <cstdint>
+
+namespace rb5::motor {
+
+constexpr std::uint8_t kFirmwareMajor = 0;
+constexpr std::uint8_t kFirmwareMinor = 1;
+constexpr std::uint8_t kFirmwarePatch = 0;
+
+}  // namespace rb5::motor

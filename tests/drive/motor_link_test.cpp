@@ -1,0 +1,223 @@
+// Host <-> board over a real pseudo-terminal: MotorLink against the real rb5-motor-emulator
+// binary (the firmware core behind a pty), reading the emulator's JSON events from its stdout.
+#include "drive/motor_link.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "core/frame_parser.hpp"
+#include "emulator_process.hpp"
+#include "serial/serial_port.hpp"
+
+namespace rb5 {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::EmulatorProcess;
+
+class MotorLinkTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("rb5_motor_link_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+    link_ = (dir_ / "ttyTEENSY").string();
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::unique_ptr<EmulatorProcess> start_emulator() {
+    auto emu = std::make_unique<EmulatorProcess>(std::vector<std::string>{"--link", link_});
+    const auto ready = emu->wait_for_event("ready", 5s);
+    EXPECT_TRUE(ready.has_value());
+    if (ready) {
+      EXPECT_EQ((*ready)["link"], link_);
+    }
+    return emu;
+  }
+  MotorLinkOptions options() const {
+    MotorLinkOptions o;
+    o.serial.device = link_;
+    o.reconnect_period = 50ms;
+    return o;
+  }
+  static void run(MotorLink& link, std::chrono::milliseconds duration) {
+    const auto end = std::chrono::steady_clock::now() + duration;
+    while (std::chrono::steady_clock::now() < end) link.update(10ms);
+  }
+
+  std::filesystem::path dir_;
+  std::string link_;
+};
+
+TEST_F(MotorLinkTest, RoundTripAndStatusAtItsRate) {
+  auto emu = start_emulator();
+  MotorLink link(options());
+  run(link, 300ms);  // connect, first STATUS
+  ASSERT_TRUE(link.connected());
+  ASSERT_TRUE(link.link_up());
+  const auto before = link.stats().status_received;
+  run(link, 1000ms);
+  const auto per_second = link.stats().status_received - before;
+  // 50 ms period: 20 per second (a little slack for scheduling on a loaded CI machine).
+  EXPECT_GE(per_second, 17u);
+  EXPECT_LE(per_second, 22u);
+  EXPECT_EQ(link.stats().status_lost, 0u);
+  EXPECT_EQ(link.stats().rx.errors(), 0u);
+  ASSERT_TRUE(link.latest_status());
+  EXPECT_EQ(link.latest_status()->mode, motor::Mode::kIdle);
+  EXPECT_EQ(link.latest_status()->firmware_minor, 1);
+  EXPECT_NEAR(link.latest_status()->battery_mv, 25600, 10);
+
+  link.set_command({0.3, 0.0});  // 0.3 m/s of 0.6 m/s at full duty: 0.5 per side
+  run(link, 700ms);
+  const auto s1 = *link.latest_status();
+  EXPECT_EQ(s1.mode, motor::Mode::kVelocity);
+  EXPECT_EQ(s1.target_left, 5000);
+  EXPECT_EQ(s1.target_right, 5000);
+  EXPECT_EQ(s1.output_left, 5000);  // ramp of 2.0/s: at 0.5 after 250 ms
+  run(link, 300ms);
+  const auto s2 = *link.latest_status();
+  EXPECT_GT(s2.encoder_left, s1.encoder_left);  // the simulated wheels turn
+  EXPECT_GT(s2.encoder_right, s1.encoder_right);
+  EXPECT_EQ(s2.rx_crc_errors + s2.rx_framing_errors + s2.rx_invalid + s2.rx_oversize_errors, 0);
+  EXPECT_EQ(s2.watchdog_trips, 0);
+
+  link.stop();
+  run(link, 600ms);
+  EXPECT_EQ(link.latest_status()->mode, motor::Mode::kStopped);
+  EXPECT_EQ(link.latest_status()->output_left, 0);
+  emu->terminate();
+  bool saw_velocity = false;
+  for (const auto& e : emu->events()) {
+    if (e["event"] == "command" && e["mode"] == "velocity") saw_velocity = true;
+  }
+  EXPECT_TRUE(saw_velocity);
+}
+
+TEST_F(MotorLinkTest, WatchdogStopsTheBoardWhenTheHostFallsSilent) {
+  auto emu = start_emulator();
+  MotorLink link(options());
+  link.set_command({0.4, 0.2});
+  run(link, 600ms);
+  ASSERT_TRUE(link.link_up());
+  ASSERT_GT(link.latest_status()->output_left, 0);
+  // The host process "hangs": no more update(), so no frames.
+  const auto stopped = emu->wait_for_event("motors_stopped", 2s);
+  ASSERT_TRUE(stopped.has_value());
+  const auto trip = std::find_if(emu->events().begin(), emu->events().end(),
+                                 [](const auto& e) { return e["event"] == "watchdog_stop"; });
+  ASSERT_NE(trip, emu->events().end());
+  const int since = (*trip)["ms_since_last_valid"];
+  const int zero_since = (*stopped)["ms_since_last_valid"];
+  std::printf("watchdog_stop after %d ms, motors at zero %d ms after the last valid frame\n", since,
+              zero_since);
+  EXPECT_GE(since, 300);
+  // 300 ms + one 10 ms tick; the exact bound holds in simulated time (motor_controller_test).
+  // Here the emulator runs in real time on a shared machine: allow its scheduling jitter.
+  EXPECT_LE(zero_since, 300 + 10 + 40);
+  EXPECT_EQ((*stopped)["mode"], "watchdog");
+  // The board reports the trip once the host talks again.
+  link.update(200ms);
+  ASSERT_TRUE(link.latest_status());
+  EXPECT_EQ(link.latest_status()->watchdog_trips, 1);
+}
+
+TEST_F(MotorLinkTest, GarbageOverThePtyIsCountedAndNeverMovesAMotor) {
+  auto emu = start_emulator();
+  SerialPort port;
+  port.open({.device = link_});
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::vector<std::uint8_t> noise(4096);
+  for (auto& b : noise) b = static_cast<std::uint8_t>(byte(rng));
+  port.write(noise);
+  const std::vector<std::uint8_t> delimiter{0};
+  port.write(delimiter);  // ends the noise's last partial frame
+  // A drive frame with a broken CRC, and a frame cut short.
+  motor::Message m;
+  m.type = motor::MessageType::kDriveSides;
+  m.sides = {9000, 9000};
+  std::vector<std::uint8_t> frame(motor::kMaxWireSize);
+  frame.resize(motor::encode_frame(m, frame.data(), frame.size()));
+  std::vector<std::uint8_t> bad = frame;
+  bad[bad.size() - 2] ^= 0x10;
+  port.write(bad);
+  std::vector<std::uint8_t> cut(frame.begin(), frame.begin() + 4);
+  cut.push_back(0);
+  port.write(cut);
+  std::vector<std::uint8_t> huge(200, 0x33);
+  huge.push_back(0);
+  port.write(huge);
+
+  motor::FrameParser parser;
+  std::optional<motor::Status> last;
+  std::array<std::uint8_t, 256> buf{};
+  const auto end = std::chrono::steady_clock::now() + 500ms;
+  while (std::chrono::steady_clock::now() < end) {
+    const std::size_t n = port.read_some(buf, 20ms);
+    for (std::size_t i = 0; i < n; ++i) {
+      motor::Message in;
+      if (parser.feed(buf[i], in) == motor::FrameParser::Result::kMessage) last = in.status;
+    }
+  }
+  ASSERT_TRUE(last.has_value());
+  EXPECT_EQ(last->mode, motor::Mode::kIdle);
+  EXPECT_EQ(last->output_left, 0);
+  EXPECT_EQ(last->output_right, 0);
+  EXPECT_EQ(last->rx_ok, 0);
+  EXPECT_GE(last->rx_crc_errors, 1);
+  EXPECT_GE(last->rx_oversize_errors, 1);
+  // Random bytes: about one 0x00 per 256, so most noise "frames" are oversize.
+  EXPECT_GE(
+      last->rx_framing_errors + last->rx_crc_errors + last->rx_invalid + last->rx_oversize_errors,
+      10);
+  emu->terminate();
+  int rx_errors = 0;
+  for (const auto& e : emu->events()) {
+    EXPECT_NE(e["event"], "motors_moving");
+    EXPECT_NE(e["event"], "command");
+    if (e["event"] == "rx_error") ++rx_errors;
+  }
+  EXPECT_GE(rx_errors, 10);
+}
+
+TEST_F(MotorLinkTest, ReconnectsAfterTheTtyDisappearsAndReturns) {
+  auto emu = start_emulator();
+  MotorLink link(options());
+  link.set_command({0.2, 0.0});
+  run(link, 400ms);
+  ASSERT_TRUE(link.link_up());
+  EXPECT_EQ(link.stats().opens, 1u);
+
+  emu->terminate();  // the board goes away: pty closed, link removed
+  emu.reset();
+  run(link, 400ms);
+  EXPECT_FALSE(link.connected());
+  EXPECT_FALSE(link.link_up());
+  EXPECT_EQ(link.stats().disconnects, 1u);
+  EXPECT_FALSE(link.stats().last_error.empty());
+
+  auto emu2 = start_emulator();  // it comes back under the same name
+  const auto received = link.stats().status_received;
+  run(link, 700ms);
+  EXPECT_TRUE(link.connected());
+  EXPECT_TRUE(link.link_up());
+  EXPECT_EQ(link.stats().opens, 2u);
+  EXPECT_GT(link.stats().status_received, received + 5);
+  // The command was re-sent to the new board without the caller doing anything.
+  ASSERT_TRUE(link.latest_status());
+  EXPECT_EQ(link.latest_status()->mode, motor::Mode::kVelocity);
+  const auto cmd = emu2->wait_for(
+      [](const nlohmann::json& e) { return e["event"] == "command" && e["mode"] == "velocity"; },
+      1s);
+  EXPECT_TRUE(cmd.has_value());
+}
+
+}  // namespace
+}  // namespace rb5
