@@ -1,8 +1,9 @@
 # Perception and sensor-data loader tests (label core).
+find_package(liblzf REQUIRED)  # to build binary_compressed PCD test data
 rb5_add_test(NAME rb5_perception_tests LABEL core
   SOURCES perception_config_test.cpp perception_scene_test.cpp perception_input_test.cpp
           perception_real_data_test.cpp io_test.cpp
-  LIBS rb5::perception rb5::io PNG::PNG)
+  LIBS rb5::perception rb5::io PNG::PNG liblzf::liblzf)
 # Its own program: it replaces the global operator new to count allocations.
 rb5_add_test(NAME rb5_perception_alloc_tests LABEL core
   SOURCES perception_alloc_test.cpp

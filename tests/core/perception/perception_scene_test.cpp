@@ -13,6 +13,7 @@ namespace rb5 {
 namespace {
 
 using testing::box;
+using testing::expect_well_formed;
 using testing::SceneRun;
 
 // A bin's bearing -> its index.
@@ -24,40 +25,6 @@ std::size_t bin_at(const FreeSpaceProfile& fs, double bearing_rad) {
 void expect_near(const Vec2& a, const Vec2& b, double tol, const char* what) {
   EXPECT_LT((a - b).norm(), tol) << what << ": got (" << a.x() << ", " << a.y() << "), want ("
                                  << b.x() << ", " << b.y() << ")";
-}
-
-// Structural invariants every scan must satisfy.
-void expect_well_formed(const Scan& s, double eps) {
-  for (std::size_t i = 1; i < s.points.size(); ++i) {
-    EXPECT_LT(s.points[i - 1].bearing_rad, s.points[i].bearing_rad) << "points not by bearing";
-  }
-  std::size_t next = 0;
-  for (const Obstacle& o : s.obstacles) {
-    ASSERT_EQ(o.first_index, next) << "obstacles must partition the points in order";
-    ASSERT_LE(o.first_index, o.last_index);
-    ASSERT_LT(o.last_index, s.points.size());
-    for (std::size_t i = o.first_index + 1; i <= o.last_index; ++i) {
-      EXPECT_LT((s.points[i].point_base - s.points[i - 1].point_base).norm(), eps);
-    }
-    if (o.first_index > 0) {
-      EXPECT_GE(
-          (s.points[o.first_index].point_base - s.points[o.first_index - 1].point_base).norm(),
-          eps);
-    }
-    EXPECT_EQ(o.right_vertex_base, s.points[o.first_index].point_base);
-    EXPECT_EQ(o.left_vertex_base, s.points[o.last_index].point_base);
-    for (std::size_t i = o.first_index; i <= o.last_index; ++i) {
-      EXPECT_LE(o.nearest_range_m, s.points[i].range_m);
-    }
-    next = o.last_index + 1;
-  }
-  EXPECT_EQ(next, s.points.size());
-  for (std::size_t k = 0; k < s.free_space.size(); ++k) {
-    EXPECT_LE(s.free_space.range_m[k], s.range_limit_m + 1e-9);
-    if (!s.free_space.observed[k]) {
-      EXPECT_DOUBLE_EQ(s.free_space.range_m[k], s.range_limit_m);
-    }
-  }
 }
 
 TEST(PerceptionScene, FlatFloorIsFreeAndObserved) {

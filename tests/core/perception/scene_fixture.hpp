@@ -1,7 +1,11 @@
 // Helpers shared by the perception tests: render a synthetic scene and run perception on it.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "perception/perception.hpp"
@@ -25,6 +29,72 @@ struct SceneRun {
 
 inline SyntheticBox box(double x0, double x1, double y0, double y1, double z0, double z1) {
   return SyntheticBox{Vec3(x0, y0, z0), Vec3(x1, y1, z1)};
+}
+
+// Structural invariants every scan must satisfy.
+inline void expect_well_formed(const Scan& s, double eps) {
+  for (std::size_t i = 1; i < s.points.size(); ++i) {
+    EXPECT_LT(s.points[i - 1].bearing_rad, s.points[i].bearing_rad) << "points not by bearing";
+  }
+  std::size_t next = 0;
+  for (const Obstacle& o : s.obstacles) {
+    ASSERT_EQ(o.first_index, next) << "obstacles must partition the points in order";
+    ASSERT_LE(o.first_index, o.last_index);
+    ASSERT_LT(o.last_index, s.points.size());
+    for (std::size_t i = o.first_index + 1; i <= o.last_index; ++i) {
+      EXPECT_LT((s.points[i].point_base - s.points[i - 1].point_base).norm(), eps);
+    }
+    if (o.first_index > 0) {
+      EXPECT_GE(
+          (s.points[o.first_index].point_base - s.points[o.first_index - 1].point_base).norm(),
+          eps);
+    }
+    EXPECT_EQ(o.right_vertex_base, s.points[o.first_index].point_base);
+    EXPECT_EQ(o.left_vertex_base, s.points[o.last_index].point_base);
+    for (std::size_t i = o.first_index; i <= o.last_index; ++i) {
+      EXPECT_LE(o.nearest_range_m, s.points[i].range_m);
+    }
+    next = o.last_index + 1;
+  }
+  EXPECT_EQ(next, s.points.size());
+  for (std::size_t k = 0; k < s.free_space.size(); ++k) {
+    EXPECT_LE(s.free_space.range_m[k], s.range_limit_m + 1e-9);
+    if (!s.free_space.observed[k]) {
+      EXPECT_DOUBLE_EQ(s.free_space.range_m[k], s.range_limit_m);
+    }
+  }
+}
+
+/// Brute-force reference for the free-space profile: per bin of `fs`, the smallest horizontal
+/// range of a point of `xyz_optical` (3 floats per point) in the band and range limit, computed
+/// in double precision with std::atan2, independently of Perception's look-up tables.
+inline std::vector<double> reference_profile(const std::vector<float>& xyz_optical,
+                                             const CameraExtrinsics& e, const FreeSpaceProfile& fs,
+                                             double band_min_m, double band_max_m,
+                                             double range_limit_m) {
+  std::vector<double> ref(fs.size(), range_limit_m);
+  const double c = std::cos(e.pitch_down_rad), s = std::sin(e.pitch_down_rad);
+  for (std::size_t i = 0; i + 2 < xyz_optical.size(); i += 3) {
+    const double xo = xyz_optical[i], yo = xyz_optical[i + 1], zo = xyz_optical[i + 2];
+    if (!std::isfinite(xo) || !std::isfinite(yo) || !std::isfinite(zo) || zo <= 0.0) continue;
+    const double xg = -s * yo + c * zo, yg = -xo, zg = e.z_m - c * yo - s * zo;
+    const double range = std::hypot(xg, yg);
+    if (range > range_limit_m || zg < band_min_m || zg > band_max_m) continue;
+    const double b = e.yaw_rad + std::atan2(yg, xg);
+    const double k = std::floor((b - fs.bearing_min_rad) / fs.bearing_step_rad);
+    if (k < 0 || k >= static_cast<double>(fs.size())) continue;
+    double& r = ref[static_cast<std::size_t>(k)];
+    r = std::min(r, range);
+  }
+  return ref;
+}
+
+/// Bins where the scan's free range differs from the reference by more than tol_m.
+inline std::size_t bins_off_reference(const FreeSpaceProfile& fs, const std::vector<double>& ref,
+                                      double tol_m) {
+  std::size_t off = 0;
+  for (std::size_t k = 0; k < fs.size(); ++k) off += std::fabs(fs.range_m[k] - ref[k]) > tol_m;
+  return off;
 }
 
 }  // namespace rb5::testing
