@@ -1,13 +1,156 @@
-// Placeholder until the explore command's issue lands.
+// `rb5 explore`: a simulated exploration run (the main job). Without arguments it runs the
+// shipped worlds/hallway-loop.yaml; see docs/simulator.md.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "cli/commands.hpp"
+#include "config/config.hpp"
+#include "sim/run_report.hpp"
+#include "sim/simulation.hpp"
+#include "sim/world_loader.hpp"
+#include "sim/world_paths.hpp"
 
 namespace rb5::cli {
 
+namespace {
+
+struct ExploreOptions {
+  std::string world = "hallway-loop";
+  double rate_hz = 2.0;
+  std::uint64_t seed = 1;
+  double max_time_s = 1200.0;
+  std::string out_dir = "out";
+  std::string config_path;
+  std::string pose = "slam";
+  std::vector<double> start;  // x_m, y_m, yaw_deg
+  double latency_s = 0.05;
+  double busy_probability = 0.05;
+  double map_wall_height_m = 2.5;
+  bool quiet = false;
+};
+
+double wall_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void print_progress(const sim::Simulation& s, bool final_line) {
+  const double c = s.coverage();
+  constexpr int kWidth = 24;
+  const int filled = std::clamp(static_cast<int>(c * kWidth + 0.5), 0, kWidth);
+  std::fprintf(stderr, "\r[%s%s] %5.1f %% coverage  t = %6.1f s  d = %6.1f m  %-10s%s",
+               std::string(static_cast<std::size_t>(filled), '#').c_str(),
+               std::string(static_cast<std::size_t>(kWidth - filled), '-').c_str(), 100.0 * c,
+               s.time_s(), s.metrics().distance_m, to_string(s.explorer().state()),
+               final_line ? "\n" : "");
+  std::fflush(stderr);
+}
+
+int run_explore(const ExploreOptions& o) {
+  Config core;
+  if (!o.config_path.empty()) core = load_config_yaml(o.config_path);
+  const std::string world_path = sim::resolve_world_path(o.world);
+  sim::WorldLoadOptions load;
+  load.robot = core.robot;
+  load.map_wall_height_m = o.map_wall_height_m;
+  sim::World world = sim::load_world(world_path, load);
+  if (!o.start.empty()) {
+    if (o.start.size() != 3) throw std::runtime_error("--start takes X_M,Y_M,YAW_DEG");
+    world.start_map = {o.start[0], o.start[1], wrap_angle(deg_to_rad(o.start[2]))};
+    sim::check_start_pose(world, core.robot);
+  }
+
+  sim::SimulationConfig config;
+  config.core = core;
+  config.compute.planning_rate_hz = o.rate_hz;
+  config.compute.latency_mean_s = o.latency_s;
+  config.compute.latency_jitter_s = 0.6 * o.latency_s;
+  config.compute.busy_probability = o.busy_probability;
+  config.seed = o.seed;
+  config.max_time_s = o.max_time_s;
+  config.pose_mode = o.pose == "perfect" ? sim::PoseMode::kPerfect : sim::PoseMode::kSlam;
+
+  if (!o.quiet) {
+    std::fprintf(stderr, "rb5 explore: %s (%s), planning %.1f Hz, pose %s, seed %llu\n",
+                 world.name.c_str(), world_path.c_str(), o.rate_hz, o.pose.c_str(),
+                 static_cast<unsigned long long>(o.seed));
+  }
+  sim::Simulation simulation(world, config);
+  double next_print = 0.0;
+  simulation.run(
+      [&](const sim::Simulation& s) {
+        if (o.quiet) return;
+        const double now = wall_s();
+        if (now < next_print && !s.finished()) return;
+        next_print = now + 0.2;
+        print_progress(s, s.finished());
+      },
+      1.0);
+  sim::write_run_report(simulation, o.out_dir);
+  const sim::RunMetrics& m = simulation.metrics();
+  std::printf(
+      "%s: %s after %.1f s simulated (%.1f s wall): coverage %.1f %%, collisions %d, "
+      "interventions %d, stuck events %d, distance %.1f m, t90 %s, planning %zu steps "
+      "(mean %.2f ms, max %.2f ms)\n",
+      m.world.c_str(), m.end_reason.c_str(), m.sim_time_s, m.wall_time_s, 100.0 * m.coverage,
+      m.collisions, m.interventions, m.stuck_events, m.distance_m,
+      m.t90_s ? (std::to_string(static_cast<int>(*m.t90_s)) + " s").c_str() : "not reached",
+      m.planning_steps, m.planning_ms_mean, m.planning_ms_max);
+  std::printf(
+      "wrote "
+      "%s/{metrics.json,trajectory.csv,coverage_stack.json,exploration.svg,exploration.png}\n",
+      o.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace
+
 void add_explore_command(CLI::App& app) {
-  app.add_subcommand("explore", "(not built yet)")->callback([] {
-    throw std::runtime_error("the explore command is not built yet");
+  auto options = std::make_shared<ExploreOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "explore",
+      "Simulated exploration (the main job): runs the explorer in a world and writes metrics, "
+      "trajectory, coverage stack and a picture");
+  cmd->add_option("--world", options->world,
+                  "rb5 world or ROS map_server YAML, or a shipped world's name (worlds/)")
+      ->capture_default_str();
+  cmd->add_option("--rate", options->rate_hz, "planning rate [Hz], 0.5-10")
+      ->check(CLI::Range(0.5, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--seed", options->seed, "random seed (noise, slip, drift, busy periods)")
+      ->capture_default_str();
+  cmd->add_option("--max-time", options->max_time_s, "simulated time limit [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--out", options->out_dir, "output folder")->capture_default_str();
+  cmd->add_option("--config", options->config_path, "exploration-core configuration YAML");
+  cmd->add_option("--pose", options->pose, "pose source given to the explorer")
+      ->check(CLI::IsMember({"perfect", "slam"}))
+      ->capture_default_str();
+  cmd->add_option("--start", options->start,
+                  "start pose X_M,Y_M,YAW_DEG (maps pick one themselves)")
+      ->delimiter(',')
+      ->expected(3);
+  cmd->add_option("--latency", options->latency_s, "mean frame-to-plan latency [s]")
+      ->check(CLI::Range(0.0, 5.0))
+      ->capture_default_str();
+  cmd->add_option("--busy", options->busy_probability,
+                  "chance per planning step that the computer turns busy for ~1 s")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--map-wall-height", options->map_wall_height_m,
+                  "height of occupied map_server cells [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--quiet", options->quiet, "no progress bar");
+  cmd->callback([options] {
+    const int rc = run_explore(*options);
+    if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }
 

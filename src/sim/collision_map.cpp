@@ -1,0 +1,48 @@
+#include "sim/collision_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rb5::sim {
+
+CollisionMap::CollisionMap(const HeightGrid& grid, const RobotConfig& robot)
+    : grid_(grid),
+      robot_(robot),
+      blocking_(blocking_mask(grid, robot.clearance_m)),
+      clearance_m_(distance_to_mask_m(blocking_, grid.width, grid.height, grid.resolution_m)),
+      circumradius_m_(0.5 * std::hypot(robot.length_m, robot.width_m)) {}
+
+double CollisionMap::clearance_m(int ix, int iy) const {
+  if (!grid_.contains(ix, iy)) return 1e9;
+  return clearance_m_[grid_.index(ix, iy)];
+}
+
+double CollisionMap::clearance_m(const Vec2& p_map) const {
+  const GridIndex c = grid_.cell_of(p_map);
+  return clearance_m(c.ix, c.iy);
+}
+
+bool CollisionMap::collides(const Pose2& pose_map) const {
+  const double res = grid_.resolution_m;
+  // Cells are squares: a blocking cell touches the rectangle when its centre lies within the
+  // rectangle grown by half a cell (exact along the axes, slightly conservative at corners).
+  if (clearance_m(pose_map.position()) > circumradius_m_ + res) return false;
+  const double half_l = 0.5 * robot_.length_m + 0.5 * res;
+  const double half_w = 0.5 * robot_.width_m + 0.5 * res;
+  const double reach = circumradius_m_ + res;
+  const GridIndex lo = grid_.cell_of(pose_map.position() - Vec2(reach, reach));
+  const GridIndex hi = grid_.cell_of(pose_map.position() + Vec2(reach, reach));
+  const double c = std::cos(pose_map.yaw_rad), s = std::sin(pose_map.yaw_rad);
+  for (int iy = std::max(lo.iy, 0); iy <= std::min(hi.iy, grid_.height - 1); ++iy) {
+    for (int ix = std::max(lo.ix, 0); ix <= std::min(hi.ix, grid_.width - 1); ++ix) {
+      if (!blocking_[grid_.index(ix, iy)]) continue;
+      const Vec2 d = grid_.centre_of(ix, iy) - pose_map.position();
+      const double along = c * d.x() + s * d.y();
+      const double across = -s * d.x() + c * d.y();
+      if (std::abs(along) < half_l && std::abs(across) < half_w) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace rb5::sim

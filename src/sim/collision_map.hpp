@@ -1,0 +1,40 @@
+// Collision checks of the robot's rectangular footprint against the cells that block it
+// (height >= clearance), in the `map` frame. Precomputes the clearance of every cell (distance to
+// the nearest blocking cell) so that most checks are one lookup.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/geometry.hpp"
+#include "common/robot_config.hpp"
+#include "sim/height_grid.hpp"
+
+namespace rb5::sim {
+
+class CollisionMap {
+ public:
+  CollisionMap(const HeightGrid& grid, const RobotConfig& robot);
+
+  /// True when the footprint (length x width rectangle centred on base_link) at `pose_map`
+  /// overlaps a blocking cell. Outside the grid is free.
+  bool collides(const Pose2& pose_map) const;
+  /// Distance [m] from a point to the nearest blocking cell centre (large when none).
+  double clearance_m(const Vec2& p_map) const;
+  double clearance_m(int ix, int iy) const;
+  bool blocked(int ix, int iy) const {
+    return grid_.contains(ix, iy) && blocking_[grid_.index(ix, iy)] != 0;
+  }
+  const HeightGrid& grid() const { return grid_; }
+  const RobotConfig& robot() const { return robot_; }
+  const std::vector<float>& clearance_grid_m() const { return clearance_m_; }
+
+ private:
+  const HeightGrid& grid_;
+  RobotConfig robot_;
+  std::vector<std::uint8_t> blocking_;
+  std::vector<float> clearance_m_;
+  double circumradius_m_ = 0.0;
+};
+
+}  // namespace rb5::sim

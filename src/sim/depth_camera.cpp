@@ -1,0 +1,211 @@
+#include "sim/depth_camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+namespace rb5::sim {
+
+namespace {
+
+constexpr double kBinStepRad = 0.1 * std::numbers::pi / 180.0;
+constexpr std::size_t kGaussianTableSize = 1u << 16;
+
+inline std::uint64_t next_random(std::uint64_t& s) {  // xorshift64*
+  s ^= s >> 12;
+  s ^= s << 25;
+  s ^= s >> 27;
+  return s * 2685821657736338717ull;
+}
+
+}  // namespace
+
+DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noise,
+                         std::uint64_t seed)
+    : camera_(camera), noise_(noise), rng_state_(seed * 0x9E3779B97F4A7C15ull + 1ull) {
+  const CameraIntrinsics& in = camera_.intrinsics;
+  if (in.width_px <= 0 || in.height_px <= 0 || !(in.fx_px > 0.0) || !(in.fy_px > 0.0)) {
+    throw std::invalid_argument("DepthCamera: bad intrinsics");
+  }
+  if (!(noise_.depth_rms_per_m2 >= 0.0) || !(noise_.dropout_probability >= 0.0) ||
+      noise_.dropout_probability > 1.0 || !(noise_.max_range_m > camera_.min_range_m)) {
+    throw std::invalid_argument("DepthCamera: bad noise configuration");
+  }
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  gaussian_table_.resize(kGaussianTableSize);
+  for (float& g : gaussian_table_) g = normal(gen);
+
+  const std::size_t n =
+      static_cast<std::size_t>(in.width_px) * static_cast<std::size_t>(in.height_px);
+  std::vector<double> bearing(n);
+  pixel_slope_.resize(n);
+  pixel_depth_per_m_.resize(n);
+  const double th = camera_.extrinsics.pitch_down_rad;
+  const double ct = std::cos(th), st = std::sin(th);
+  const double cy = std::cos(camera_.extrinsics.yaw_rad), sy = std::sin(camera_.extrinsics.yaw_rad);
+  double bmin = std::numeric_limits<double>::max(), bmax = -bmin;
+  max_slope_ = -std::numeric_limits<double>::max();
+  for (int v = 0; v < in.height_px; ++v) {
+    for (int u = 0; u < in.width_px; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width_px) +
+                            static_cast<std::size_t>(u);
+      const double left = -(u - in.cx_px) / in.fx_px;
+      const double up = -(v - in.cy_px) / in.fy_px;
+      // Optical ray (x right, y down, z = 1) in the camera body frame pitched down by th.
+      const double fx = ct + up * st;
+      const double fz = -st + up * ct;
+      const double dx = cy * fx - sy * left;
+      const double dy = sy * fx + cy * left;
+      const double h = std::hypot(dx, dy);
+      pixel_slope_[i] = static_cast<float>(fz / h);
+      pixel_depth_per_m_[i] = static_cast<float>(1.0 / h);
+      bearing[i] = std::atan2(dy, dx);
+      bmin = std::min(bmin, bearing[i]);
+      bmax = std::max(bmax, bearing[i]);
+      max_slope_ = std::max(max_slope_, static_cast<double>(pixel_slope_[i]));
+    }
+  }
+  bin_step_rad_ = kBinStepRad;
+  bin_min_rad_ = bmin - 0.5 * bin_step_rad_;
+  bin_count_ = static_cast<std::size_t>(std::ceil((bmax - bin_min_rad_) / bin_step_rad_)) + 1;
+  if (bin_count_ > 65535) throw std::invalid_argument("DepthCamera: field of view too wide");
+  pixel_bin_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pixel_bin_[i] = static_cast<std::uint16_t>(std::min<std::size_t>(
+        bin_count_ - 1, static_cast<std::size_t>((bearing[i] - bin_min_rad_) / bin_step_rad_)));
+  }
+  runs_.resize(bin_count_ * kMaxRunsPerBin);
+  run_count_.assign(bin_count_, 0);
+  cast_range_m_.assign(bin_count_, 0.0f);
+  block_range_m_.assign(bin_count_, 0.0);
+  depth_.assign(n, 0);
+}
+
+double DepthCamera::bin_bearing_base_rad(std::size_t bin) const {
+  return camera_.extrinsics.yaw_rad + bin_min_rad_ +
+         (static_cast<double>(bin) + 0.5) * bin_step_rad_;
+}
+
+void DepthCamera::cast_bins(const HeightGrid& grid) {
+  const double res = grid.resolution_m;
+  const double limit = noise_.max_range_m;
+  const double zc = camera_height_m_;
+  const double blocking = static_cast<double>(blocking_height_m_);
+  for (std::size_t b = 0; b < bin_count_; ++b) {
+    Run* runs = &runs_[b * kMaxRunsPerBin];
+    std::size_t count = 0;
+    block_range_m_[b] = limit;
+    const double a =
+        camera_yaw_map_rad_ + bin_min_rad_ + (static_cast<double>(b) + 0.5) * bin_step_rad_;
+    const double dx = std::cos(a), dy = std::sin(a);
+    // Amanatides & Woo traversal in cell units.
+    const double gx = (camera_ground_map_.x() - grid.origin_map.x()) / res;
+    const double gy = (camera_ground_map_.y() - grid.origin_map.y()) / res;
+    int ix = static_cast<int>(std::floor(gx)), iy = static_cast<int>(std::floor(gy));
+    const int step_x = dx >= 0.0 ? 1 : -1, step_y = dy >= 0.0 ? 1 : -1;
+    const double inf = std::numeric_limits<double>::infinity();
+    const double t_dx = dx != 0.0 ? res / std::abs(dx) : inf;
+    const double t_dy = dy != 0.0 ? res / std::abs(dy) : inf;
+    double t_x = dx != 0.0 ? ((step_x > 0 ? (ix + 1 - gx) : (gx - ix)) * res) / std::abs(dx) : inf;
+    double t_y = dy != 0.0 ? ((step_y > 0 ? (iy + 1 - gy) : (gy - iy)) * res) / std::abs(dy) : inf;
+    double t = 0.0;
+    float current = 0.0f;
+    bool blocked_found = false;
+    while (t < limit) {
+      const float h = grid.at(ix, iy);
+      if (h != current) {
+        if (current > 0.0f && count > 0) runs[count - 1].r_out_m = static_cast<float>(t);
+        if (h > 0.0f) {
+          if (count == kMaxRunsPerBin) break;
+          runs[count++] = {static_cast<float>(t), std::numeric_limits<float>::max(), h};
+          if (!blocked_found && static_cast<double>(h) >= blocking) {
+            block_range_m_[b] = t;
+            blocked_found = true;
+          }
+          // Every pixel ray of this bin meets this run's face: nothing behind it is visible.
+          if (static_cast<double>(h) >= zc + max_slope_ * t) break;
+        }
+        current = h;
+      }
+      if (t_x < t_y) {
+        t = t_x;
+        t_x += t_dx;
+        ix += step_x;
+      } else {
+        t = t_y;
+        t_y += t_dy;
+        iy += step_y;
+      }
+    }
+    run_count_[b] = static_cast<std::uint8_t>(count);
+    cast_range_m_[b] = static_cast<float>(std::min(t, limit));
+  }
+}
+
+DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map) {
+  const CameraExtrinsics& ex = camera_.extrinsics;
+  camera_ground_map_ = pose_map.to_parent({ex.x_m, ex.y_m});
+  camera_yaw_map_rad_ = pose_map.yaw_rad;  // bins are measured from base_link's heading
+  camera_height_m_ = ex.z_m;
+  cast_bins(grid);
+
+  const float zc = static_cast<float>(camera_height_m_);
+  const float min_range = static_cast<float>(camera_.min_range_m);
+  const float max_range = static_cast<float>(noise_.max_range_m);
+  const float sigma_k = static_cast<float>(noise_.depth_rms_per_m2);
+  const auto drop_threshold =
+      static_cast<std::uint32_t>(noise_.dropout_probability * 16777216.0);  // of 2^24
+  const float inv_scale = static_cast<float>(1.0 / camera_.depth_scale_m);
+  const bool noisy = noise_enabled_;
+  const std::size_t n = depth_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t b = pixel_bin_[i];
+    const float s = pixel_slope_[i];
+    const float r_floor = s < 0.0f ? zc / -s : std::numeric_limits<float>::max();
+    const Run* runs = &runs_[b * kMaxRunsPerBin];
+    const std::size_t count = run_count_[b];
+    float hit = std::numeric_limits<float>::max();
+    for (std::size_t k = 0; k < count; ++k) {
+      const Run& run = runs[k];
+      if (r_floor <= run.r_in_m) break;
+      if (zc + s * run.r_in_m <= run.height_m) {
+        hit = run.r_in_m;
+        break;
+      }
+      if (s < 0.0f) {
+        const float r_top = (run.height_m - zc) / s;
+        if (r_top < run.r_out_m) {
+          hit = r_top;
+          break;
+        }
+      }
+    }
+    if (hit == std::numeric_limits<float>::max() && r_floor <= cast_range_m_[b]) hit = r_floor;
+    std::uint16_t out = 0;
+    if (hit < std::numeric_limits<float>::max()) {
+      float z = hit * pixel_depth_per_m_[i];
+      if (noisy) {
+        const std::uint64_t r = next_random(rng_state_);
+        z += sigma_k * z * z * gaussian_table_[r & (kGaussianTableSize - 1)];
+        if (static_cast<std::uint32_t>((r >> 20) & 0xFFFFFF) < drop_threshold) z = 0.0f;
+      }
+      if (z >= min_range && z <= max_range) {
+        out = static_cast<std::uint16_t>(std::min(65535.0f, z * inv_scale + 0.5f));
+      }
+    }
+    depth_[i] = out;
+  }
+  DepthImageView view;
+  view.data = depth_.data();
+  view.width_px = camera_.intrinsics.width_px;
+  view.height_px = camera_.intrinsics.height_px;
+  view.row_stride_px = static_cast<std::size_t>(camera_.intrinsics.width_px);
+  view.depth_scale_m = camera_.depth_scale_m;
+  view.intrinsics = camera_.intrinsics;
+  return view;
+}
+
+}  // namespace rb5::sim

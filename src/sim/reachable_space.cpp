@@ -1,0 +1,82 @@
+#include "sim/reachable_space.hpp"
+
+#include <deque>
+
+namespace rb5::sim {
+
+namespace {
+
+bool centre_ok(const CollisionMap& collision, int ix, int iy) {
+  return collision.grid().contains(ix, iy) && !collision.blocked(ix, iy) &&
+         collision.clearance_m(ix, iy) >= collision.robot().half_width_m();
+}
+
+template <typename Visit>
+void flood(const CollisionMap& collision, int sx, int sy, std::vector<std::uint8_t>& seen,
+           Visit&& visit) {
+  const HeightGrid& g = collision.grid();
+  std::deque<GridIndex> queue;
+  queue.push_back({sx, sy});
+  seen[g.index(sx, sy)] = 1;
+  while (!queue.empty()) {
+    const GridIndex c = queue.front();
+    queue.pop_front();
+    visit(c);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = c.ix + dx, ny = c.iy + dy;
+        if ((dx == 0 && dy == 0) || !centre_ok(collision, nx, ny)) continue;
+        const std::size_t i = g.index(nx, ny);
+        if (seen[i]) continue;
+        seen[i] = 1;
+        queue.push_back({nx, ny});
+      }
+    }
+  }
+}
+
+}  // namespace
+
+ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2& start_map) {
+  const HeightGrid& g = collision.grid();
+  ReachableSpace out;
+  out.centre.assign(g.size(), 0);
+  out.free.assign(g.size(), 0);
+  const GridIndex s = g.cell_of(start_map);
+  if (!g.contains(s.ix, s.iy) || collision.blocked(s.ix, s.iy)) return out;
+  // The start itself may be tighter than half the width (a start in a narrow spot): seed from it
+  // and its fitting neighbours.
+  out.centre[g.index(s.ix, s.iy)] = 1;
+  std::vector<std::uint8_t> seen(g.size(), 0);
+  flood(collision, s.ix, s.iy, seen,
+        [&](const GridIndex& c) { out.centre[g.index(c.ix, c.iy)] = 1; });
+  std::vector<float> to_centre = distance_to_mask_m(out.centre, g.width, g.height, g.resolution_m);
+  const double reach = collision.robot().half_width_m() + 0.5 * g.resolution_m;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (out.centre[i]) ++out.centre_cells;
+    const bool blocking = static_cast<double>(g.height_m[i]) >= collision.robot().clearance_m;
+    if (!blocking && g.unknown[i] == 0 && static_cast<double>(to_centre[i]) <= reach) {
+      out.free[i] = 1;
+      ++out.free_cells;
+    }
+  }
+  return out;
+}
+
+std::vector<int> label_centre_components(const CollisionMap& collision, int& component_count) {
+  const HeightGrid& g = collision.grid();
+  std::vector<int> label(g.size(), 0);
+  component_count = 0;
+  std::vector<std::uint8_t> seen(g.size(), 0);
+  for (int iy = 0; iy < g.height; ++iy) {
+    for (int ix = 0; ix < g.width; ++ix) {
+      if (label[g.index(ix, iy)] != 0 || !centre_ok(collision, ix, iy)) continue;
+      ++component_count;
+      const int id = component_count;
+      flood(collision, ix, iy, seen, [&](const GridIndex& c) { label[g.index(c.ix, c.iy)] = id; });
+    }
+  }
+  return label;
+}
+
+}  // namespace rb5::sim

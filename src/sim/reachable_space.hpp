@@ -1,0 +1,29 @@
+// The ground truth of "what there is to explore": the free space reachable by the robot's
+// footprint from the start. Centre positions where the footprint fits (clearance >= half width,
+// so the robot fits lengthwise in any passage at least as wide as it is) are flood-filled
+// (8-connected) from the start; the reachable free space is every non-blocking cell within half
+// the width of a reachable centre (the reachable centres dilated by the footprint).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "common/geometry.hpp"
+#include "sim/collision_map.hpp"
+
+namespace rb5::sim {
+
+struct ReachableSpace {
+  std::vector<std::uint8_t> centre;  ///< per cell: 1 = a reachable centre position
+  std::vector<std::uint8_t> free;    ///< per cell: 1 = reachable free space (the coverage truth)
+  std::size_t centre_cells = 0;
+  std::size_t free_cells = 0;
+};
+
+ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2& start_map);
+
+/// Cells with clearance >= half width, labelled by 8-connected component (0 = not a centre).
+std::vector<int> label_centre_components(const CollisionMap& collision, int& component_count);
+
+}  // namespace rb5::sim

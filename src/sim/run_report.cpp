@@ -1,0 +1,123 @@
+#include "sim/run_report.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "sim/exploration_figure.hpp"
+
+namespace rb5::sim {
+
+namespace {
+
+nlohmann::json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json pose_json(const Pose2& p) {
+  return {p.x_m, p.y_m, p.yaw_rad};
+}
+
+std::ofstream open_out(const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json path_json(const PathFunction& phi) {
+  if (const auto* line = std::get_if<LinePath>(&phi)) {
+    return {{"type", "line"},
+            {"point_map", {line->point_map.x(), line->point_map.y()}},
+            {"heading_rad", line->heading_rad}};
+  }
+  if (const auto* circle = std::get_if<CirclePath>(&phi)) {
+    return {{"type", "circle"},
+            {"centre_map", {circle->centre_map.x(), circle->centre_map.y()}},
+            {"radius_m", circle->radius_m}};
+  }
+  const auto& cubic = std::get<CubicPath>(phi);
+  return {{"type", "cubic"},
+          {"origin_map", pose_json(cubic.origin_map)},
+          {"a", cubic.a},
+          {"b", cubic.b},
+          {"c", cubic.c},
+          {"d", cubic.d},
+          {"x_end_m", cubic.x_end_m}};
+}
+
+nlohmann::json metrics_json(const Simulation& sim) {
+  const RunMetrics& m = sim.metrics();
+  nlohmann::json interventions = nlohmann::json::array();
+  for (const Intervention& iv : sim.interventions()) {
+    interventions.push_back({{"start_s", iv.start_s},
+                             {"end_s", iv.end_s},
+                             {"start_true_map", pose_json(iv.start_true_map)},
+                             {"reason", iv.reason},
+                             {"driven_m", iv.driven_m},
+                             {"gave_up", iv.gave_up}});
+  }
+  return {{"world", m.world},
+          {"end_reason", m.end_reason},
+          {"coverage", m.coverage},
+          {"reachable_free_area_m2", m.reachable_free_area_m2},
+          {"collisions", m.collisions},
+          {"interventions", m.interventions},
+          {"intervention_log", interventions},
+          {"stuck_events", m.stuck_events},
+          {"recoveries", m.recoveries},
+          {"loop_closures", m.loop_closures},
+          {"distance_m", m.distance_m},
+          {"sim_time_s", m.sim_time_s},
+          {"wall_time_s", m.wall_time_s},
+          {"t90_s", optional_json(m.t90_s)},
+          {"t99_s", optional_json(m.t99_s)},
+          {"planning_rate_hz", m.planning_rate_hz},
+          {"planning_steps", m.planning_steps},
+          {"planning_skipped", m.planning_skipped},
+          {"planning_ms_mean", m.planning_ms_mean},
+          {"planning_ms_max", m.planning_ms_max},
+          {"goal_reached", m.goal_reached},
+          {"final_pose_error_m", m.final_pose_error_m},
+          {"max_pose_error_m", m.max_pose_error_m},
+          {"explorer_state", to_string(sim.explorer().state())}};
+}
+
+nlohmann::json coverage_stack_json(const Simulation& sim) {
+  nlohmann::json stack = nlohmann::json::array();
+  for (const CoverageEntry& e : sim.explorer().coverage_stack()) {
+    stack.push_back(
+        {{"time_s", e.time_s}, {"pose_map", pose_json(e.pose_map)}, {"phi", path_json(e.phi)}});
+  }
+  return stack;
+}
+
+void write_run_report(const Simulation& sim, const std::string& out_dir) {
+  const std::filesystem::path dir(out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(out_dir + ": cannot create the output folder: " + ec.message());
+  {
+    auto out = open_out(dir / "metrics.json");
+    out << metrics_json(sim).dump(2) << "\n";
+  }
+  {
+    auto out = open_out(dir / "coverage_stack.json");
+    out << coverage_stack_json(sim).dump(1) << "\n";
+  }
+  {
+    auto out = open_out(dir / "trajectory.csv");
+    out << "time_s,true_x_m,true_y_m,true_yaw_rad,slam_x_m,slam_y_m,slam_yaw_rad,coverage,state,"
+           "manual\n";
+    for (const TrajectorySample& s : sim.trajectory()) {
+      out << s.time_s << ',' << s.true_map.x_m << ',' << s.true_map.y_m << ',' << s.true_map.yaw_rad
+          << ',' << s.slam_map.x_m << ',' << s.slam_map.y_m << ',' << s.slam_map.yaw_rad << ','
+          << s.coverage << ',' << to_string(s.state) << ',' << (s.manual ? 1 : 0) << '\n';
+    }
+  }
+  write_exploration_figure(sim, (dir / "exploration.svg").string(),
+                           (dir / "exploration.png").string());
+}
+
+}  // namespace rb5::sim

@@ -1,0 +1,25 @@
+// Writes a finished run's files (the simulator's output adapter):
+//  - metrics.json: RunMetrics (coverage, collisions, interventions, stuck_events, distance_m,
+//    sim_time_s, wall_time_s, t90_s/t99_s (null when not reached), planning_* ...);
+//  - trajectory.csv: time, true and SLAM pose, coverage, explorer state, manual flag;
+//  - coverage_stack.json: the coverage stack <phi, t> (each chosen phi with its time);
+//  - exploration.svg and exploration.png (see exploration_figure.hpp).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "sim/simulation.hpp"
+
+namespace rb5::sim {
+
+nlohmann::json metrics_json(const Simulation& sim);
+nlohmann::json coverage_stack_json(const Simulation& sim);
+/// A path function as JSON: {"type": "line"|"circle"|"cubic", parameters in the map frame}.
+nlohmann::json path_json(const PathFunction& phi);
+
+/// Writes all files into `out_dir` (created if missing). Throws std::runtime_error naming the
+/// file that could not be written.
+void write_run_report(const Simulation& sim, const std::string& out_dir);
+
+}  // namespace rb5::sim

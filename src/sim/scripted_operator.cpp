@@ -1,0 +1,159 @@
+#include "sim/scripted_operator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+
+namespace rb5::sim {
+
+WheelCommand to_wheel_command(const JoystickCommand& command, const RobotConfig& robot) {
+  const double turn = std::clamp(command.turn, -100, 100) / 100.0;
+  const double forward = std::clamp(command.forward, -100, 100) / 100.0;
+  return {forward * robot.max_speed_mps, turn * robot.max_turn_rate_radps};
+}
+
+ScriptedOperator::ScriptedOperator(const CollisionMap& collision, const ReachableSpace& reachable,
+                                   const OperatorConfig& config)
+    : collision_(collision), reachable_(reachable), config_(config) {}
+
+bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_t>& seen) {
+  const HeightGrid& g = collision_.grid();
+  const double need = collision_.robot().half_width_m() + config_.clearance_margin_m;
+  const GridIndex s = g.cell_of(true_map.position());
+  if (!g.contains(s.ix, s.iy)) return false;
+  std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());
+  std::vector<int> parent(g.size(), -1);
+  using Item = std::pair<float, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  const int start = static_cast<int>(g.index(s.ix, s.iy));
+  dist[static_cast<std::size_t>(start)] = 0.0f;
+  open.push({0.0f, start});
+  int best_ahead = -1, best_any = -1;
+  const float res = static_cast<float>(g.resolution_m);
+  while (!open.empty()) {
+    const auto [d, i] = open.top();
+    open.pop();
+    if (d > dist[static_cast<std::size_t>(i)]) continue;
+    const int ix = i % g.width, iy = i / g.width;
+    const auto ui = static_cast<std::size_t>(i);
+    if (!seen[ui] && reachable_.free[ui] && reachable_.centre[ui]) {
+      const Vec2 to = g.centre_of(ix, iy) - true_map.position();
+      const double bearing = std::abs(wrap_angle(std::atan2(to.y(), to.x()) - true_map.yaw_rad));
+      if (best_any < 0) best_any = i;
+      if (bearing <= config_.ahead_half_angle_rad) {
+        best_ahead = i;
+        break;
+      }
+      // Do not settle for a target behind once one ahead is far costlier: explore up to 30 m.
+      if (d > 30.0f) break;
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const int nx = ix + dx, ny = iy + dy;
+        if (!g.contains(nx, ny) || collision_.blocked(nx, ny)) continue;
+        // The start cell may be tight (the robot is stuck in a tight spot): let it leave.
+        if (collision_.clearance_m(nx, ny) < need && d > 0.5f) continue;
+        const int j = static_cast<int>(g.index(nx, ny));
+        const float nd = d + res * ((dx != 0 && dy != 0) ? 1.41421356f : 1.0f);
+        if (nd < dist[static_cast<std::size_t>(j)]) {
+          dist[static_cast<std::size_t>(j)] = nd;
+          parent[static_cast<std::size_t>(j)] = i;
+          open.push({nd, j});
+        }
+      }
+    }
+  }
+  const int goal = best_ahead >= 0 ? best_ahead : best_any;
+  if (goal < 0) return false;
+  std::vector<Vec2> reversed;
+  for (int i = goal; i >= 0; i = parent[static_cast<std::size_t>(i)]) {
+    reversed.push_back(g.centre_of(i % g.width, i / g.width));
+  }
+  path_map_.assign(reversed.rbegin(), reversed.rend());
+  return path_map_.size() >= 2;
+}
+
+bool ScriptedOperator::begin(const Pose2& true_map, const std::vector<std::uint8_t>& seen,
+                             double time_s) {
+  path_map_.clear();
+  progress_ = 0;
+  gave_up_ = false;
+  driven_m_ = 0.0;
+  last_position_ = true_map.position();
+  started_s_ = time_s;
+  next_command_s_ = time_s;
+  current_ = {};
+  done_ = !plan(true_map, seen);
+  return !done_;
+}
+
+bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& command) const {
+  // A careful person looks a little ahead: the pose after 0.4 s of this command, in steps.
+  const WheelCommand w = to_wheel_command(command, collision_.robot());
+  Pose2 p = true_map;
+  for (int k = 0; k < 4; ++k) {
+    p.x_m += 0.1 * w.linear_mps * std::cos(p.yaw_rad);
+    p.y_m += 0.1 * w.linear_mps * std::sin(p.yaw_rad);
+    p.yaw_rad = wrap_angle(p.yaw_rad + 0.1 * w.angular_radps);
+    if (collision_.collides(p)) return false;
+  }
+  return true;
+}
+
+JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
+  if (done_) return {};
+  driven_m_ += (true_map.position() - last_position_).norm();
+  last_position_ = true_map.position();
+  if (time_s - started_s_ > config_.max_time_s) {
+    done_ = true;
+    gave_up_ = true;
+    return {};
+  }
+  if (time_s + 1e-9 < next_command_s_) return current_;
+  next_command_s_ = time_s + config_.command_period_s;
+  // Progress along the path: the nearest path point ahead of the last one.
+  const Vec2 p = true_map.position();
+  std::size_t best = progress_;
+  double best_d = std::numeric_limits<double>::max();
+  for (std::size_t k = progress_; k < std::min(path_map_.size(), progress_ + 40); ++k) {
+    const double d = (path_map_[k] - p).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  progress_ = best;
+  if ((path_map_.back() - p).norm() < config_.goal_tolerance_m) {
+    done_ = true;
+    current_ = {};
+    return current_;
+  }
+  std::size_t look = progress_;
+  while (look + 1 < path_map_.size() && (path_map_[look] - p).norm() < config_.lookahead_m) ++look;
+  const Vec2 to = path_map_[look] - p;
+  const double error = wrap_angle(std::atan2(to.y(), to.x()) - true_map.yaw_rad);
+  JoystickCommand want;
+  if (std::abs(error) > config_.turn_in_place_above_rad) {
+    want = {error > 0 ? config_.turn_in_place : -config_.turn_in_place, 0};
+  } else {
+    const int turn = static_cast<int>(std::lround(std::clamp(2.0 * error, -1.0, 1.0) * 60.0));
+    const double slow = 1.0 - std::abs(error) / (2.0 * config_.turn_in_place_above_rad);
+    want = {turn, static_cast<int>(std::lround(config_.cruise_forward * slow))};
+  }
+  // Check before sending; fall back to gentler commands, else stop.
+  const JoystickCommand options[] = {
+      want, {want.turn, want.forward / 2}, {want.turn, 0}, {0, want.forward / 2}, {0, -15}};
+  current_ = {};
+  for (const JoystickCommand& c : options) {
+    if ((c.turn != 0 || c.forward != 0) && safe(true_map, c)) {
+      current_ = c;
+      break;
+    }
+  }
+  return current_;
+}
+
+}  // namespace rb5::sim

@@ -1,0 +1,77 @@
+// The remote person, scripted: when the explorer is stuck and asks for help, it looks at the true
+// map (as a person looks at the camera view and the map), plans a collision-free path for the
+// footprint to the nearest not-yet-seen reachable place ahead (through the hard spot), and drives
+// it there slowly with the joystick commands a person sends over LoRa (turn and forward, each
+// -100..100, at the radio's command rate), checking each command against the true map before
+// sending it. Then it hands control back.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/geometry.hpp"
+#include "common/robot_config.hpp"
+#include "common/wheel_command.hpp"
+#include "sim/collision_map.hpp"
+#include "sim/reachable_space.hpp"
+
+namespace rb5::sim {
+
+/// A joystick command as the base station sends it: turn > 0 turns left, forward > 0 drives
+/// forward; each in -100..100 (percent of the robot's top turn rate / speed).
+struct JoystickCommand {
+  int turn = 0;
+  int forward = 0;
+  bool operator==(const JoystickCommand&) const = default;
+};
+
+/// What the robot does with a joystick command.
+WheelCommand to_wheel_command(const JoystickCommand& command, const RobotConfig& robot);
+
+struct OperatorConfig {
+  double clearance_margin_m = 0.03;       ///< the path keeps half width + this from blocking cells
+  int cruise_forward = 35;                ///< careful: 35 % of top speed
+  int turn_in_place = 45;                 ///< percent of the top turn rate when turning in place
+  double turn_in_place_above_rad = 0.45;  ///< heading error above which it turns in place
+  double lookahead_m = 0.35;
+  double goal_tolerance_m = 0.25;
+  double command_period_s = 0.2;       ///< joystick updates over LoRa (5 Hz)
+  double max_time_s = 180.0;           ///< give up after this long
+  double ahead_half_angle_rad = 1.05;  ///< prefer targets within this of the heading (60 deg)
+};
+
+class ScriptedOperator {
+ public:
+  ScriptedOperator(const CollisionMap& collision, const ReachableSpace& reachable,
+                   const OperatorConfig& config);
+
+  /// Takes over at the true pose: plans to the nearest unseen reachable place (`seen` per cell).
+  /// False when there is nowhere left to go (everything reachable is seen).
+  bool begin(const Pose2& true_map, const std::vector<std::uint8_t>& seen, double time_s);
+  /// The joystick command for now (call at the control rate; it changes at command_period_s).
+  JoystickCommand step(const Pose2& true_map, double time_s);
+  /// The target is reached, or the time is up: hand control back.
+  bool done() const { return done_; }
+  bool gave_up() const { return gave_up_; }
+  const std::vector<Vec2>& path_map() const { return path_map_; }
+  double driven_m() const { return driven_m_; }
+
+ private:
+  bool plan(const Pose2& true_map, const std::vector<std::uint8_t>& seen);
+  bool safe(const Pose2& true_map, const JoystickCommand& command) const;
+
+  const CollisionMap& collision_;
+  const ReachableSpace& reachable_;
+  OperatorConfig config_;
+  std::vector<Vec2> path_map_;
+  std::size_t progress_ = 0;
+  JoystickCommand current_;
+  double next_command_s_ = 0.0;
+  double started_s_ = 0.0;
+  bool done_ = true;
+  bool gave_up_ = false;
+  Vec2 last_position_ = Vec2::Zero();
+  double driven_m_ = 0.0;
+};
+
+}  // namespace rb5::sim

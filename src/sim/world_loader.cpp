@@ -1,0 +1,412 @@
+#include "sim/world_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <variant>
+
+#include "sim/collision_map.hpp"
+#include "sim/reachable_space.hpp"
+
+namespace rb5::sim {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& file, const std::string& what) {
+  throw WorldError(file + ": " + what);
+}
+
+// Shapes of the rb5 world format, before rasterisation.
+struct PolygonShape {
+  std::vector<Vec2> points;
+};
+struct CapsuleShape {  // a thick polyline (or a disc when it has one point)
+  std::vector<Vec2> points;
+  double radius_m = 0.1;
+};
+using Shape = std::variant<PolygonShape, CapsuleShape>;
+
+struct Solid {
+  Shape shape;
+  double height_m = 0.0;
+};
+
+// Reads one YAML node with the path of keys that led to it, for error messages.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail_at(const std::string& where, const std::string& what) const {
+    fail(file_, where + ": " + what);
+  }
+  void check_keys(const YAML::Node& node, const std::string& where,
+                  const std::set<std::string>& allowed) const {
+    if (!node.IsMap()) fail_at(where, "expected a mapping");
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
+        fail_at(where, "unknown key '" + key + "' (allowed: " + list + ")");
+      }
+    }
+  }
+  double number(const YAML::Node& node, const std::string& where) const {
+    if (!node || !node.IsScalar()) fail_at(where, "expected a number");
+    try {
+      const double v = node.as<double>();
+      if (!std::isfinite(v)) fail_at(where, "not a finite number");
+      return v;
+    } catch (const YAML::Exception&) {
+      fail_at(where, "'" + node.as<std::string>() + "' is not a number");
+    }
+  }
+  double positive(const YAML::Node& node, const std::string& where) const {
+    const double v = number(node, where);
+    if (!(v > 0.0)) fail_at(where, "must be positive");
+    return v;
+  }
+  Vec2 point(const YAML::Node& node, const std::string& where) const {
+    if (!node.IsSequence() || node.size() != 2) fail_at(where, "expected a point [x, y]");
+    return {number(node[0], where), number(node[1], where)};
+  }
+  std::vector<Vec2> points(const YAML::Node& node, const std::string& where,
+                           std::size_t min_count) const {
+    if (!node.IsSequence()) fail_at(where, "expected a list of points [[x, y], ...]");
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      out.push_back(point(node[i], where + "[" + std::to_string(i) + "]"));
+    }
+    if (out.size() < min_count) {
+      fail_at(where, "needs at least " + std::to_string(min_count) + " points");
+    }
+    return out;
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+std::vector<Vec2> box_polygon(const Vec2& centre, const Vec2& size, double yaw_rad) {
+  const Pose2 pose{centre.x(), centre.y(), yaw_rad};
+  const double hx = 0.5 * size.x(), hy = 0.5 * size.y();
+  return {pose.to_parent({-hx, -hy}), pose.to_parent({hx, -hy}), pose.to_parent({hx, hy}),
+          pose.to_parent({-hx, hy})};
+}
+
+// One entry of `walls` or `obstacles`: exactly one shape key.
+Solid read_solid(const Reader& r, const YAML::Node& node, const std::string& where,
+                 double default_height_m, bool is_obstacle, std::string* name) {
+  std::set<std::string> allowed = {"polyline", "thickness_m", "closed",  "box",
+                                   "polygon",  "circle",      "height_m"};
+  if (is_obstacle) allowed.insert("name");
+  r.check_keys(node, where, allowed);
+  int shapes = 0;
+  for (const char* k : {"polyline", "box", "polygon", "circle"}) shapes += node[k] ? 1 : 0;
+  if (shapes != 1) r.fail_at(where, "needs exactly one of polyline, box, polygon, circle");
+  Solid solid;
+  if (node["height_m"]) {
+    solid.height_m = r.positive(node["height_m"], where + ".height_m");
+  } else if (is_obstacle) {
+    r.fail_at(where, "an obstacle needs height_m");
+  } else {
+    solid.height_m = default_height_m;
+  }
+  if (name != nullptr) *name = node["name"] ? node["name"].as<std::string>() : "";
+  if ((node["thickness_m"] || node["closed"]) && !node["polyline"]) {
+    r.fail_at(where, "thickness_m and closed belong to a polyline");
+  }
+  if (node["polyline"]) {
+    CapsuleShape cap;
+    cap.points = r.points(node["polyline"], where + ".polyline", 2);
+    const double thickness =
+        node["thickness_m"] ? r.positive(node["thickness_m"], where + ".thickness_m") : 0.2;
+    cap.radius_m = 0.5 * thickness;
+    if (node["closed"] && node["closed"].as<bool>(false)) cap.points.push_back(cap.points.front());
+    solid.shape = cap;
+  } else if (node["polygon"]) {
+    solid.shape = PolygonShape{r.points(node["polygon"], where + ".polygon", 3)};
+  } else if (node["box"]) {
+    const YAML::Node b = node["box"];
+    r.check_keys(b, where + ".box", {"centre", "size", "yaw_deg"});
+    if (!b["centre"] || !b["size"]) r.fail_at(where + ".box", "needs centre and size");
+    const Vec2 centre = r.point(b["centre"], where + ".box.centre");
+    const Vec2 size = r.point(b["size"], where + ".box.size");
+    if (!(size.x() > 0.0 && size.y() > 0.0)) r.fail_at(where + ".box.size", "must be positive");
+    const double yaw =
+        b["yaw_deg"] ? deg_to_rad(r.number(b["yaw_deg"], where + ".box.yaw_deg")) : 0.0;
+    solid.shape = PolygonShape{box_polygon(centre, size, yaw)};
+  } else {
+    const YAML::Node c = node["circle"];
+    r.check_keys(c, where + ".circle", {"centre", "radius_m"});
+    if (!c["centre"] || !c["radius_m"]) r.fail_at(where + ".circle", "needs centre and radius_m");
+    CapsuleShape cap;
+    cap.points = {r.point(c["centre"], where + ".circle.centre")};
+    cap.radius_m = r.positive(c["radius_m"], where + ".circle.radius_m");
+    solid.shape = cap;
+  }
+  return solid;
+}
+
+bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
+  bool inside = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+void bounds_of(const Shape& shape, Vec2& lo, Vec2& hi) {
+  std::visit(
+      [&](const auto& s) {
+        double pad = 0.0;
+        if constexpr (std::is_same_v<std::decay_t<decltype(s)>, CapsuleShape>) pad = s.radius_m;
+        for (const Vec2& p : s.points) {
+          lo = lo.cwiseMin(p - Vec2(pad, pad));
+          hi = hi.cwiseMax(p + Vec2(pad, pad));
+        }
+      },
+      shape);
+}
+
+void rasterise(HeightGrid& grid, const Solid& solid) {
+  Vec2 lo(std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
+  Vec2 hi = -lo;
+  bounds_of(solid.shape, lo, hi);
+  const GridIndex a = grid.cell_of(lo), b = grid.cell_of(hi);
+  for (int iy = std::max(0, a.iy); iy <= std::min(grid.height - 1, b.iy); ++iy) {
+    for (int ix = std::max(0, a.ix); ix <= std::min(grid.width - 1, b.ix); ++ix) {
+      const Vec2 c = grid.centre_of(ix, iy);
+      bool in = false;
+      if (const auto* poly = std::get_if<PolygonShape>(&solid.shape)) {
+        in = inside_polygon(poly->points, c);
+      } else {
+        const auto& cap = std::get<CapsuleShape>(solid.shape);
+        if (cap.points.size() == 1) {
+          in = (c - cap.points[0]).norm() <= cap.radius_m;
+        } else {
+          for (std::size_t k = 0; k + 1 < cap.points.size() && !in; ++k) {
+            in = distance_to_segment(c, cap.points[k], cap.points[k + 1]) <= cap.radius_m;
+          }
+        }
+      }
+      if (in) {
+        float& h = grid.height_m[grid.index(ix, iy)];
+        h = std::max(h, static_cast<float>(solid.height_m));
+      }
+    }
+  }
+}
+
+std::vector<Vec2> outline_of(const Shape& shape) {
+  if (const auto* poly = std::get_if<PolygonShape>(&shape)) return poly->points;
+  const auto& cap = std::get<CapsuleShape>(shape);
+  std::vector<Vec2> out;
+  if (cap.points.size() == 1) {
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / 16.0;
+      out.push_back(cap.points[0] + cap.radius_m * Vec2(std::cos(a), std::sin(a)));
+    }
+  } else {
+    out = cap.points;
+  }
+  return out;
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+
+void check_start(const World& world, const RobotConfig& robot, const std::string& file) {
+  const HeightGrid& g = world.grid;
+  const GridIndex c = g.cell_of(world.start_map.position());
+  const std::string where =
+      "start pose (" + fmt(world.start_map.x_m) + ", " + fmt(world.start_map.y_m) + ")";
+  if (!g.contains(c.ix, c.iy)) fail(file, where + " is outside the world");
+  const CollisionMap collision(g, robot);
+  if (collision.blocked(c.ix, c.iy)) fail(file, where + " is inside a wall or obstacle");
+  if (collision.collides(world.start_map)) {
+    fail(file, where + ": the robot's footprint overlaps a wall or obstacle");
+  }
+}
+
+World load_rb5_world(const YAML::Node& doc, const std::string& file,
+                     const WorldLoadOptions& options) {
+  const Reader r(file);
+  r.check_keys(doc, "world",
+               {"rb5_world", "name", "description", "resolution_m", "wall_height_m", "start",
+                "boundary", "goal", "walls", "obstacles"});
+  if (!doc["rb5_world"] || doc["rb5_world"].as<std::string>("") != "1") {
+    r.fail_at("rb5_world", "must be 1 (the format version)");
+  }
+  World world;
+  world.source_path = file;
+  world.name =
+      doc["name"] ? doc["name"].as<std::string>() : std::filesystem::path(file).stem().string();
+  const double res = doc["resolution_m"] ? r.number(doc["resolution_m"], "resolution_m") : 0.05;
+  if (!(res >= 0.01 && res <= 0.5)) {
+    r.fail_at("resolution_m", "bad resolution " + fmt(res) + " (must be in [0.01, 0.5] m)");
+  }
+  const double wall_h =
+      doc["wall_height_m"] ? r.positive(doc["wall_height_m"], "wall_height_m") : 2.5;
+  if (!doc["start"]) r.fail_at("start", "missing (start: {x_m, y_m, yaw_deg})");
+  r.check_keys(doc["start"], "start", {"x_m", "y_m", "yaw_deg"});
+  world.start_map = {
+      r.number(doc["start"]["x_m"], "start.x_m"), r.number(doc["start"]["y_m"], "start.y_m"),
+      doc["start"]["yaw_deg"]
+          ? wrap_angle(deg_to_rad(r.number(doc["start"]["yaw_deg"], "start.yaw_deg")))
+          : 0.0};
+  if (doc["boundary"]) world.boundary_map = r.points(doc["boundary"], "boundary", 3);
+  if (doc["goal"]) {
+    r.check_keys(doc["goal"], "goal", {"x_m", "y_m", "radius_m"});
+    world.goal = GoalRegion{
+        {r.number(doc["goal"]["x_m"], "goal.x_m"), r.number(doc["goal"]["y_m"], "goal.y_m")},
+        r.positive(doc["goal"]["radius_m"], "goal.radius_m")};
+  }
+  std::vector<Solid> solids;
+  if (!doc["walls"] || !doc["walls"].IsSequence() || doc["walls"].size() == 0) {
+    r.fail_at("walls", "missing or empty (a list of polyline/box/polygon/circle)");
+  }
+  for (std::size_t i = 0; i < doc["walls"].size(); ++i) {
+    solids.push_back(
+        read_solid(r, doc["walls"][i], "walls[" + std::to_string(i) + "]", wall_h, false, nullptr));
+  }
+  if (doc["obstacles"]) {
+    if (!doc["obstacles"].IsSequence()) r.fail_at("obstacles", "expected a list");
+    for (std::size_t i = 0; i < doc["obstacles"].size(); ++i) {
+      const std::string where = "obstacles[" + std::to_string(i) + "]";
+      std::string name;
+      solids.push_back(read_solid(r, doc["obstacles"][i], where, wall_h, true, &name));
+      world.obstacles.push_back(
+          {name.empty() ? where : name, outline_of(solids.back().shape), solids.back().height_m});
+    }
+  }
+  // Grid bounds: all geometry, the boundary and the start, plus a margin.
+  Vec2 lo = world.start_map.position(), hi = lo;
+  for (const Solid& s : solids) bounds_of(s.shape, lo, hi);
+  for (const Vec2& p : world.boundary_map) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  lo -= Vec2(1.0, 1.0);
+  hi += Vec2(1.0, 1.0);
+  const double cells = (hi.x() - lo.x()) / res * (hi.y() - lo.y()) / res;
+  if (cells > 1e8) r.fail_at("resolution_m", "the world would need " + fmt(cells) + " cells");
+  world.grid.resolution_m = res;
+  world.grid.origin_map = lo;
+  world.grid.resize(static_cast<int>(std::ceil((hi.x() - lo.x()) / res)),
+                    static_cast<int>(std::ceil((hi.y() - lo.y()) / res)));
+  for (const Solid& s : solids) rasterise(world.grid, s);
+  check_start(world, options.robot, file);
+  return world;
+}
+
+}  // namespace
+
+void check_start_pose(const World& world, const RobotConfig& robot) {
+  check_start(world, robot, world.source_path);
+}
+
+World world_from_occupancy(const OccupancyGrid& occupancy, const WorldLoadOptions& options,
+                           const std::string& name, const std::string& source_path) {
+  World world;
+  world.name = name;
+  world.source_path = source_path;
+  world.grid.resolution_m = occupancy.resolution_m;
+  world.grid.origin_map = occupancy.origin_map;
+  world.grid.resize(occupancy.width, occupancy.height);
+  const auto wall_h = static_cast<float>(options.map_wall_height_m);
+  for (std::size_t i = 0; i < occupancy.data.size(); ++i) {
+    const int v = occupancy.data[i];
+    if (v < 0) {
+      world.grid.unknown[i] = 1;
+      if (options.map_unknown_is_wall) world.grid.height_m[i] = wall_h;
+    } else if (v > 50) {
+      world.grid.height_m[i] = wall_h;
+    }
+  }
+  return world;
+}
+
+Pose2 automatic_start(const World& world, const RobotConfig& robot) {
+  const CollisionMap collision(world.grid, robot);
+  int count = 0;
+  const std::vector<int> label = label_centre_components(collision, count);
+  if (count == 0) {
+    throw WorldError(world.source_path + ": the robot's footprint fits nowhere in the map");
+  }
+  std::vector<std::size_t> size(static_cast<std::size_t>(count) + 1, 0);
+  for (int l : label) ++size[static_cast<std::size_t>(l)];
+  size[0] = 0;
+  const int best = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  const HeightGrid& g = world.grid;
+  std::size_t best_cell = 0;
+  double best_clearance = -1.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (label[i] == best && static_cast<double>(collision.clearance_grid_m()[i]) > best_clearance) {
+      best_clearance = static_cast<double>(collision.clearance_grid_m()[i]);
+      best_cell = i;
+    }
+  }
+  const int ix = static_cast<int>(best_cell % static_cast<std::size_t>(g.width));
+  const int iy = static_cast<int>(best_cell / static_cast<std::size_t>(g.width));
+  const Vec2 c = g.centre_of(ix, iy);
+  for (int k = 0; k < 8; ++k) {
+    const Pose2 pose{c.x(), c.y(), wrap_angle(k * std::numbers::pi / 4.0)};
+    if (!collision.collides(pose)) return pose;
+  }
+  throw WorldError(world.source_path + ": no collision-free start pose found");
+}
+
+World load_world(const std::string& yaml_path, const WorldLoadOptions& options) {
+  YAML::Node doc;
+  try {
+    doc = YAML::LoadFile(yaml_path);
+  } catch (const YAML::BadFile&) {
+    fail(yaml_path, "cannot open the world file");
+  } catch (const YAML::Exception& e) {
+    fail(yaml_path, std::string("not valid YAML: ") + e.what());
+  }
+  if (!doc.IsMap()) fail(yaml_path, "expected a mapping (an rb5 world or a map_server YAML)");
+  if (doc["image"]) {
+    const MapServerMetadata meta = read_map_server_yaml(yaml_path);
+    const MapImage image = read_map_image(meta.image_path);
+    World world = world_from_occupancy(
+        occupancy_from_image(image, meta), options,
+        std::filesystem::path(yaml_path).parent_path().filename().string(), yaml_path);
+    if (world.name.empty() || world.name == ".") {
+      world.name = std::filesystem::path(yaml_path).stem().string();
+    }
+    world.start_map = automatic_start(world, options.robot);
+    return world;
+  }
+  if (!doc["rb5_world"]) {
+    fail(yaml_path,
+         "neither an rb5 world (no 'rb5_world: 1' key) nor a map_server map (no 'image' key)");
+  }
+  return load_rb5_world(doc, yaml_path, options);
+}
+
+}  // namespace rb5::sim

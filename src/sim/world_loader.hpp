@@ -1,0 +1,34 @@
+// Loads a world from a YAML file: either a ROS map_server map (a YAML with an `image` key) or an
+// rb5 world (walls and obstacles as shapes with heights; see docs/simulator.md). This is the
+// simulator's file adapter: errors are WorldError naming the file and the problem.
+#pragma once
+
+#include <string>
+
+#include "common/robot_config.hpp"
+#include "sim/map_server_map.hpp"
+#include "sim/world.hpp"
+
+namespace rb5::sim {
+
+struct WorldLoadOptions {
+  RobotConfig robot;                ///< footprint for the start-pose check and the automatic start
+  double map_wall_height_m = 2.5;   ///< height of occupied map_server cells [m]
+  bool map_unknown_is_wall = true;  ///< map_server "unknown" (-1) cells become walls too
+};
+
+World load_world(const std::string& yaml_path, const WorldLoadOptions& options = {});
+
+/// Throws WorldError (naming the world's file) when the start pose is outside the world or the
+/// footprint there overlaps a wall or obstacle.
+void check_start_pose(const World& world, const RobotConfig& robot);
+
+/// map_server occupancy -> heights: value > 50 is a wall, 0..50 floor, negative unknown.
+World world_from_occupancy(const OccupancyGrid& occupancy, const WorldLoadOptions& options,
+                           const std::string& name, const std::string& source_path);
+
+/// Picks a start for a map without one: the cell with the largest clearance in the largest
+/// region the footprint can reach. Throws WorldError when the footprint fits nowhere.
+Pose2 automatic_start(const World& world, const RobotConfig& robot);
+
+}  // namespace rb5::sim
