@@ -1,4 +1,6 @@
 # Tests labelled 'radio'.
 rb5_add_test(NAME rb5_radio_tests LABEL radio
-  SOURCES airtime_test.cpp cmac_test.cpp key_file_test.cpp frame_test.cpp
+  SOURCES airtime_test.cpp cmac_test.cpp key_file_test.cpp frame_test.cpp rn2903_reply_test.cpp
+          rn2903_emulator_test.cpp teleop_state_machine_test.cpp tx_scheduler_test.cpp
+          rn2903_driver_test.cpp link_end_to_end_test.cpp udp_link_test.cpp
   LIBS rb5::radio)

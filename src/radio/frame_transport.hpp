@@ -1,0 +1,28 @@
+// What the link needs from a radio: send one frame, receive one frame. Implemented by the
+// RN2903 driver (LoRa) and by UdpTransport (Wi-Fi), so the base station can use either.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace rb5::radio {
+
+struct ReceivedFrame {
+  std::vector<std::uint8_t> bytes;
+  std::optional<int> rssi_dbm;  ///< LoRa only
+  std::optional<int> snr_db;    ///< LoRa only
+};
+
+class FrameTransport {
+ public:
+  virtual ~FrameTransport() = default;
+  /// Sends one frame; false when the radio failed to send it (the caller's retry logic decides).
+  virtual bool send(std::span<const std::uint8_t> frame) = 0;
+  /// Waits up to `timeout` for one frame.
+  virtual std::optional<ReceivedFrame> receive(std::chrono::milliseconds timeout) = 0;
+};
+
+}  // namespace rb5::radio

@@ -1,0 +1,291 @@
+#include "radio/rn2903_emulator.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+#include "radio/airtime.hpp"
+#include "radio/frame.hpp"
+
+namespace rb5::radio {
+namespace {
+
+template <class T>
+std::optional<T> parse_number(std::string_view text) {
+  T value{};
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) return std::nullopt;
+  return value;
+}
+
+// Splits off the first space-separated word.
+std::string_view next_word(std::string_view& rest) {
+  while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
+  const std::size_t end = rest.find(' ');
+  std::string_view word = rest.substr(0, end);
+  rest = end == std::string_view::npos ? std::string_view{} : rest.substr(end + 1);
+  return word;
+}
+
+}  // namespace
+
+Rn2903Emulator::Rn2903Emulator(Rn2903EmulatorConfig config) : config_(std::move(config)) {
+  reset_to_defaults();
+}
+
+void Rn2903Emulator::reset_to_defaults() {
+  // The module's power-on radio settings (DS40001811, radio get defaults).
+  params_ = LoraParams{};
+  params_.spreading_factor = 12;
+  params_.bandwidth_khz = 125;
+  params_.coding_rate_denominator = 5;
+  params_.frequency_hz = 923'300'000;
+  params_.tx_power_dbm = 2;
+  params_.sync_word = 0x34;
+  params_.preamble_symbols = 8;
+  params_.crc_on = true;
+  fsk_ = false;
+  watchdog_ms_ = 15000;
+  state_ = State::idle;
+  paused_ = false;
+  last_snr_db_ = -128;
+  last_rssi_dbm_ = -128;
+}
+
+std::string Rn2903Emulator::radio_set(std::string_view name, std::string_view value) {
+  if (name == "mod") {
+    if (value != "lora" && value != "fsk") return "invalid_param";
+    fsk_ = value == "fsk";
+    return "ok";
+  }
+  if (name == "freq") {
+    const auto f = parse_number<std::uint32_t>(value);
+    if (!f || *f < 902'000'000u || *f > 928'000'000u) return "invalid_param";
+    params_.frequency_hz = *f;
+    return "ok";
+  }
+  if (name == "sf") {
+    if (value.size() < 3 || value.substr(0, 2) != "sf") return "invalid_param";
+    const auto sf = parse_number<int>(value.substr(2));
+    if (!sf || *sf < 7 || *sf > 12) return "invalid_param";
+    params_.spreading_factor = *sf;
+    return "ok";
+  }
+  if (name == "bw") {
+    const auto bw = parse_number<int>(value);
+    if (!bw || (*bw != 125 && *bw != 250 && *bw != 500)) return "invalid_param";
+    params_.bandwidth_khz = *bw;
+    return "ok";
+  }
+  if (name == "cr") {
+    if (value.size() != 3 || value.substr(0, 2) != "4/" || value[2] < '5' || value[2] > '8')
+      return "invalid_param";
+    params_.coding_rate_denominator = value[2] - '0';
+    return "ok";
+  }
+  if (name == "pwr") {
+    const auto p = parse_number<int>(value);
+    if (!p || *p < 2 || *p > 20) return "invalid_param";
+    params_.tx_power_dbm = *p;
+    return "ok";
+  }
+  if (name == "sync") {
+    std::uint8_t sync = 0;
+    const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), sync, 16);
+    if (value.empty() || value.size() > 2 || ec != std::errc() ||
+        ptr != value.data() + value.size())
+      return "invalid_param";
+    params_.sync_word = sync;
+    return "ok";
+  }
+  if (name == "prlen") {
+    const auto n = parse_number<std::uint16_t>(value);
+    if (!n) return "invalid_param";
+    params_.preamble_symbols = *n;
+    return "ok";
+  }
+  if (name == "crc") {
+    if (value != "on" && value != "off") return "invalid_param";
+    params_.crc_on = value == "on";
+    return "ok";
+  }
+  if (name == "wdt") {
+    const auto n = parse_number<std::uint32_t>(value);
+    if (!n) return "invalid_param";
+    watchdog_ms_ = *n;
+    return "ok";
+  }
+  if (name == "iqi") return value == "on" || value == "off" ? "ok" : "invalid_param";
+  return "invalid_param";
+}
+
+std::string Rn2903Emulator::radio_get(std::string_view name) const {
+  if (name == "snr") return std::to_string(last_snr_db_);
+  if (name == "rssi") return std::to_string(last_rssi_dbm_);
+  if (name == "mod") return fsk_ ? "fsk" : "lora";
+  if (name == "freq") return std::to_string(params_.frequency_hz);
+  if (name == "sf") return "sf" + std::to_string(params_.spreading_factor);
+  if (name == "bw") return std::to_string(params_.bandwidth_khz);
+  if (name == "cr") return params_.coding_rate_text();
+  if (name == "pwr") return std::to_string(params_.tx_power_dbm);
+  if (name == "prlen") return std::to_string(params_.preamble_symbols);
+  if (name == "crc") return params_.crc_on ? "on" : "off";
+  if (name == "wdt") return std::to_string(watchdog_ms_);
+  if (name == "sync") {
+    static constexpr char kDigits[] = "0123456789abcdef";
+    return {kDigits[params_.sync_word >> 4], kDigits[params_.sync_word & 0xF]};
+  }
+  return "invalid_param";
+}
+
+Rn2903Emulator::Output Rn2903Emulator::on_command(std::string_view line, double now_ms) {
+  Output out;
+  if (mute_) return out;
+  // Time first: a transmission that has ended reports before the new command is handled.
+  out.lines = update(now_ms);
+  auto reply = [&](std::string text) {
+    if (text == "busy") ++stats_.busy_replies;
+    if (text == "invalid_param") ++stats_.invalid_param_replies;
+    out.lines.push_back(std::move(text));
+  };
+  std::string_view rest = line;
+  const std::string_view group = next_word(rest);
+  const std::string_view verb = next_word(rest);
+  if (group == "sys") {
+    if (verb == "reset") {
+      reset_to_defaults();
+      ++stats_.resets;
+      reply(config_.version);
+    } else if (verb == "get" && next_word(rest) == "ver") {
+      reply(config_.version);
+    } else {
+      reply("invalid_param");
+    }
+    return out;
+  }
+  if (group == "mac") {
+    if (verb == "pause") {
+      ++stats_.mac_pause_commands;
+      paused_ = true;
+      pause_end_ms_ = now_ms + static_cast<double>(config_.mac_pause_ms);
+      reply(std::to_string(config_.mac_pause_ms));
+    } else if (verb == "resume") {
+      paused_ = false;
+      reply("ok");
+    } else {
+      reply("invalid_param");
+    }
+    return out;
+  }
+  if (group != "radio") {
+    reply("invalid_param");
+    return out;
+  }
+  if (verb == "set") {
+    const std::string_view name = next_word(rest);
+    const std::string_view value = next_word(rest);
+    if (!rest.empty()) {
+      reply("invalid_param");
+      return out;
+    }
+    reply(radio_set(name, value));
+    return out;
+  }
+  if (verb == "get") {
+    reply(radio_get(next_word(rest)));
+    return out;
+  }
+  if (verb == "rxstop") {
+    if (state_ == State::receiving) state_ = State::idle;
+    reply("ok");
+    return out;
+  }
+  if (verb == "tx") {
+    const std::string_view hex = next_word(rest);
+    const auto bytes = from_hex(hex);
+    if (hex.empty() || !rest.empty() || !bytes || bytes->size() > 255) {
+      reply("invalid_param");
+      return out;
+    }
+    if (!mac_paused(now_ms) || state_ != State::idle) {
+      reply("busy");
+      return out;
+    }
+    reply("ok");
+    AirFrame frame;
+    frame.payload = *bytes;
+    frame.params = params_;
+    frame.start_ms = now_ms;
+    frame.airtime_ms = airtime_ms(params_, bytes->size());
+    frame.crc_on = params_.crc_on;
+    state_ = State::transmitting;
+    state_end_ms_ = now_ms + frame.airtime_ms;
+    tx_fails_ = failing_tx_ > 0;
+    if (failing_tx_ > 0) {
+      --failing_tx_;
+    } else {
+      out.transmit = std::move(frame);
+      ++stats_.frames_sent;
+    }
+    return out;
+  }
+  if (verb == "rx") {
+    const auto window = parse_number<std::uint16_t>(next_word(rest));
+    if (!window || !rest.empty()) {
+      reply("invalid_param");
+      return out;
+    }
+    if (!mac_paused(now_ms) || state_ != State::idle) {
+      reply("busy");
+      return out;
+    }
+    reply("ok");
+    state_ = State::receiving;
+    rx_since_ms_ = now_ms;
+    // rx 0 listens until a frame arrives or the watchdog (if set) runs out; rx N for N symbols.
+    if (*window > 0)
+      state_end_ms_ = now_ms + *window * symbol_time_ms(params_);
+    else
+      state_end_ms_ =
+          watchdog_ms_ > 0 ? now_ms + watchdog_ms_ : std::numeric_limits<double>::infinity();
+    return out;
+  }
+  reply("invalid_param");
+  return out;
+}
+
+std::vector<std::string> Rn2903Emulator::update(double now_ms) {
+  std::vector<std::string> lines;
+  if (mute_) return lines;
+  if (state_ == State::transmitting && now_ms >= state_end_ms_) {
+    state_ = State::idle;
+    lines.push_back(tx_fails_ ? "radio_err" : "radio_tx_ok");
+  } else if (state_ == State::receiving && now_ms >= state_end_ms_) {
+    state_ = State::idle;
+    lines.push_back("radio_err");
+  }
+  return lines;
+}
+
+std::vector<std::string> Rn2903Emulator::on_air_frame(const AirFrame& frame, double rssi_dbm,
+                                                      double snr_db, double now_ms) {
+  std::vector<std::string> lines = update(now_ms);
+  if (mute_) return lines;
+  const LoraParams& p = params_;
+  const bool same_settings = !fsk_ && frame.params.frequency_hz == p.frequency_hz &&
+                             frame.params.spreading_factor == p.spreading_factor &&
+                             frame.params.bandwidth_khz == p.bandwidth_khz &&
+                             frame.params.sync_word == p.sync_word;
+  if (state_ != State::receiving || rx_since_ms_ > frame.start_ms || !same_settings) {
+    ++stats_.frames_missed;
+    return lines;
+  }
+  state_ = State::idle;  // rx 0 ends with the first frame received
+  last_rssi_dbm_ = static_cast<int>(std::lround(rssi_dbm));
+  last_snr_db_ = static_cast<int>(std::lround(snr_db));
+  ++stats_.frames_received;
+  lines.push_back("radio_rx  " + to_hex(frame.payload));
+  return lines;
+}
+
+}  // namespace rb5::radio

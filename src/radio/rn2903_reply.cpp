@@ -1,0 +1,145 @@
+#include "radio/rn2903_reply.hpp"
+
+#include <charconv>
+
+namespace rb5::radio {
+namespace {
+
+int hex_digit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+Rn2903Reply malformed(std::string error) {
+  Rn2903Reply r;
+  r.kind = ReplyKind::malformed;
+  r.error = std::move(error);
+  return r;
+}
+
+Rn2903Reply simple(ReplyKind kind) {
+  Rn2903Reply r;
+  r.kind = kind;
+  return r;
+}
+
+}  // namespace
+
+Rn2903Reply parse_rn2903_reply(std::string_view line) {
+  if (line.empty()) return malformed("empty line");
+  for (char c : line) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u > 0x7E)
+      return malformed("non-printable byte 0x" + std::string(1, "0123456789ABCDEF"[u >> 4]) +
+                       std::string(1, "0123456789ABCDEF"[u & 0xF]) + " in reply");
+  }
+  if (line == "ok") return simple(ReplyKind::ok);
+  if (line == "invalid_param") return simple(ReplyKind::invalid_param);
+  if (line == "busy") return simple(ReplyKind::busy);
+  if (line == "radio_tx_ok") return simple(ReplyKind::radio_tx_ok);
+  if (line == "radio_err") return simple(ReplyKind::radio_err);
+  constexpr std::string_view kRx = "radio_rx";
+  if (line.substr(0, kRx.size()) == kRx) {
+    std::string_view rest = line.substr(kRx.size());
+    // The module prints two spaces before the data; accept any positive number.
+    std::size_t spaces = 0;
+    while (spaces < rest.size() && rest[spaces] == ' ') ++spaces;
+    if (spaces == 0) return malformed("radio_rx without a space before the data");
+    rest.remove_prefix(spaces);
+    if (rest.empty()) return malformed("radio_rx without data");
+    if (rest.size() % 2 != 0)
+      return malformed("radio_rx data has an odd number of hex digits (" +
+                       std::to_string(rest.size()) + ")");
+    if (rest.size() / 2 > kMaxRadioPayload)
+      return malformed("radio_rx data is " + std::to_string(rest.size() / 2) +
+                       " bytes, more than the 255-byte maximum");
+    Rn2903Reply r;
+    r.kind = ReplyKind::radio_rx;
+    r.data.reserve(rest.size() / 2);
+    for (std::size_t i = 0; i < rest.size(); i += 2) {
+      const int hi = hex_digit(rest[i]), lo = hex_digit(rest[i + 1]);
+      if (hi < 0 || lo < 0)
+        return malformed("radio_rx data has a non-hex character at position " + std::to_string(i));
+      r.data.push_back(static_cast<std::uint8_t>(hi * 16 + lo));
+    }
+    return r;
+  }
+  constexpr std::string_view kVersion = "RN2903 ";
+  if (line.substr(0, kVersion.size()) == kVersion) {
+    Rn2903Reply r;
+    r.kind = ReplyKind::version;
+    r.text = std::string(line);
+    return r;
+  }
+  const bool looks_numeric =
+      (line[0] == '-' || (line[0] >= '0' && line[0] <= '9')) && line.size() <= 20;
+  if (looks_numeric) {
+    std::int64_t value = 0;
+    const char* end = line.data() + line.size();
+    const auto [ptr, ec] = std::from_chars(line.data(), end, value);
+    if (ec == std::errc() && ptr == end) {
+      Rn2903Reply r;
+      r.kind = ReplyKind::number;
+      r.number = value;
+      return r;
+    }
+    if (ec == std::errc::result_out_of_range)
+      return malformed("number out of range: " + std::string(line));
+  }
+  Rn2903Reply r;
+  r.kind = ReplyKind::other;
+  r.text = std::string(line);
+  return r;
+}
+
+const char* to_string(ReplyKind kind) {
+  switch (kind) {
+    case ReplyKind::ok:
+      return "ok";
+    case ReplyKind::invalid_param:
+      return "invalid_param";
+    case ReplyKind::busy:
+      return "busy";
+    case ReplyKind::radio_tx_ok:
+      return "radio_tx_ok";
+    case ReplyKind::radio_rx:
+      return "radio_rx";
+    case ReplyKind::radio_err:
+      return "radio_err";
+    case ReplyKind::number:
+      return "number";
+    case ReplyKind::version:
+      return "version";
+    case ReplyKind::other:
+      return "other";
+    case ReplyKind::malformed:
+      return "malformed";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> LineAssembler::feed(std::string_view bytes) {
+  std::vector<std::string> lines;
+  for (char c : bytes) {
+    if (c == '\n') {
+      if (!discarding_) lines.push_back(partial_);
+      partial_.clear();
+      discarding_ = false;
+      continue;
+    }
+    if (c == '\r') continue;
+    if (discarding_) continue;
+    if (partial_.size() >= max_line_) {
+      partial_.clear();
+      discarding_ = true;
+      ++overlong_;
+      continue;
+    }
+    partial_.push_back(c);
+  }
+  return lines;
+}
+
+}  // namespace rb5::radio

@@ -1,0 +1,68 @@
+#include "radio/robot_link.hpp"
+
+#include <algorithm>
+
+namespace rb5::radio {
+
+RobotLink::RobotLink(const Key128& key, RobotLinkConfig config)
+    : config_(config),
+      opener_(key, config.robot_id, Direction::uplink),
+      sealer_(key, config.robot_id, Direction::downlink),
+      teleop_(config.teleop),
+      help_(config.help) {}
+
+RobotLink::Incoming RobotLink::on_frame(std::span<const std::uint8_t> frame, double now_s,
+                                        std::optional<int> rssi_dbm, std::optional<int> snr_db) {
+  Incoming in{opener_.open(frame), std::nullopt};
+  if (!in.result.frame) {
+    ++stats_.rejected;
+    if (in.result.reason == RejectReason::bad_mic) ++stats_.rejected_bad_mic;
+    if (in.result.reason == RejectReason::replay || in.result.reason == RejectReason::too_old)
+      ++stats_.rejected_replay;
+    return in;
+  }
+  ++stats_.accepted;
+  if (rssi_dbm) last_rssi_dbm_ = *rssi_dbm;
+  if (snr_db) last_snr_db_ = *snr_db;
+  const OpenedFrame& opened = *in.result.frame;
+  if (const auto* ack = std::get_if<Ack>(&opened.message)) {
+    if (auto report = help_.on_ack(*ack)) help_reports_.push_back(*report);
+    teleop_.on_message(opened.message, now_s);  // still proof the link is alive
+    return in;
+  }
+  const AckStatus status = teleop_.on_message(opened.message, now_s);
+  if (needs_ack(opened.header.type)) {
+    in.reply = sealer_.seal(Ack{static_cast<std::uint16_t>(opened.counter & 0xFFFF), status});
+    if (in.reply) ++stats_.acks_sent;
+  }
+  return in;
+}
+
+std::optional<std::vector<std::uint8_t>> RobotLink::next_frame(double now_s, Telemetry status) {
+  for (auto& report : help_.take_failures()) help_reports_.push_back(std::move(report));
+  if (auto help = help_.due(now_s)) {
+    std::uint32_t counter = 0;
+    auto frame = sealer_.seal(*help, &counter);
+    if (frame) help_.sent(counter, now_s);
+    return frame;
+  }
+  if (now_s < next_telemetry_s_) return std::nullopt;
+  next_telemetry_s_ = now_s + config_.telemetry_interval_s;
+  const TeleopOutput& out = teleop_.output();
+  status.mode = out.mode;
+  status.estop_latched = out.estop_latched;
+  status.uplink_rssi_dbm = last_rssi_dbm_;
+  status.uplink_snr_db = last_snr_db_;
+  status.uplink_lost = static_cast<int>(std::min<std::uint64_t>(opener_.lost_frames(), 255));
+  auto frame = sealer_.seal(status);
+  if (frame) ++stats_.telemetry_sent;
+  return frame;
+}
+
+std::vector<DeliveryReport> RobotLink::take_help_reports() {
+  std::vector<DeliveryReport> out;
+  out.swap(help_reports_);
+  return out;
+}
+
+}  // namespace rb5::radio

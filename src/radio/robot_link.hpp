@@ -1,0 +1,67 @@
+// The robot's end of the link, transport-independent and pure: verifies uplink frames, feeds the
+// teleoperation state machine, answers with acks, sends telemetry periodically and help
+// requests reliably. The caller moves the frames over a FrameTransport (LoRa or UDP).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "radio/frame.hpp"
+#include "radio/reliable_sender.hpp"
+#include "radio/teleop_state_machine.hpp"
+
+namespace rb5::radio {
+
+struct RobotLinkConfig {
+  std::uint8_t robot_id = 1;
+  TeleopConfig teleop;
+  double telemetry_interval_s = 2.0;
+  ReliableConfig help;  ///< retries of help requests
+};
+
+struct RobotLinkStats {
+  int accepted = 0;
+  int rejected = 0;
+  int rejected_bad_mic = 0;
+  int rejected_replay = 0;  ///< replays and too-old counters
+  int acks_sent = 0;
+  int telemetry_sent = 0;
+};
+
+class RobotLink {
+ public:
+  RobotLink(const Key128& key, RobotLinkConfig config);
+
+  struct Incoming {
+    OpenResult result;                               ///< what the frame was, or why it was rejected
+    std::optional<std::vector<std::uint8_t>> reply;  ///< an ack to send back
+  };
+  /// One frame from the radio. A rejected frame changes nothing (and gets no reply).
+  Incoming on_frame(std::span<const std::uint8_t> frame, double now_s,
+                    std::optional<int> rssi_dbm = {}, std::optional<int> snr_db = {});
+  void request_help(const HelpRequest& request) { help_.enqueue(request); }
+  /// The next frame to send now, if any: a help request (retry), else telemetry when due.
+  /// `status` is the explorer's part of the telemetry; the link fills mode and link statistics.
+  std::optional<std::vector<std::uint8_t>> next_frame(double now_s, Telemetry status);
+  /// Once per tick.
+  const TeleopOutput& update(double now_s) { return teleop_.update(now_s); }
+
+  const TeleopOutput& output() const { return teleop_.output(); }
+  TeleopStateMachine& teleop() { return teleop_; }
+  const RobotLinkStats& stats() const { return stats_; }
+  std::vector<DeliveryReport> take_help_reports();
+
+ private:
+  RobotLinkConfig config_;
+  FrameOpener opener_;
+  FrameSealer sealer_;
+  TeleopStateMachine teleop_;
+  ReliableSender help_;
+  std::vector<DeliveryReport> help_reports_;
+  double next_telemetry_s_ = 0.0;
+  int last_rssi_dbm_ = 0;
+  int last_snr_db_ = 0;
+  RobotLinkStats stats_;
+};
+
+}  // namespace rb5::radio
