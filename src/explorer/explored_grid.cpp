@@ -70,7 +70,12 @@ double ExploredGrid::set_free(const GridIndex& i) {
   if (c != CellState::kUnknown) return 0.0;
   c = CellState::kFree;
   ++free_cells_;
-  if (!in_boundary_.empty() && in_boundary_[flat(i)]) ++free_in_boundary_;
+  if (in_boundary_.empty()) {
+    last_gain_in_boundary_m2_ += cell_m_ * cell_m_;
+  } else if (in_boundary_[flat(i)]) {
+    ++free_in_boundary_;
+    last_gain_in_boundary_m2_ += cell_m_ * cell_m_;
+  }
   touch(i);
   return cell_m_ * cell_m_;
 }
@@ -78,6 +83,7 @@ double ExploredGrid::set_free(const GridIndex& i) {
 double ExploredGrid::mark_scan(const Scan& scan, const Pose2& pose_map) {
   if (empty()) throw std::logic_error("ExploredGrid::mark_scan on an empty grid");
   const FreeSpaceProfile& profile = scan.free_space;
+  last_gain_in_boundary_m2_ = 0.0;
   if (profile.size() == 0) return 0.0;
   const double limit = scan.range_limit_m > 0.0
                            ? scan.range_limit_m

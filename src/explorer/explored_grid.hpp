@@ -43,6 +43,9 @@ class ExploredGrid {
   /// occupied. `pose_map` is base_link in map at the scan's time. Returns the newly seen area
   /// [m^2]. An occupied cell stays occupied.
   double mark_scan(const Scan& scan, const Pose2& pose_map);
+  /// Of the area the last mark_scan() newly saw, the part inside the boundary [m^2] (all of it
+  /// without a boundary).
+  double last_gain_in_boundary_m2() const { return last_gain_in_boundary_m2_; }
 
   /// Restricts frontiers and coverage to the polygon V (map frame); empty = no boundary.
   void set_boundary(const std::vector<Vec2>& polygon_map);
@@ -79,6 +82,7 @@ class ExploredGrid {
   std::vector<Vec2> boundary_;
   std::size_t boundary_cells_ = 0;
   std::size_t free_cells_ = 0;
+  double last_gain_in_boundary_m2_ = 0.0;
   std::size_t free_in_boundary_ = 0;
   std::size_t occupied_in_boundary_ = 0;
   GridIndex touched_min_{1, 1};

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <queue>
 #include <stdexcept>
 #include <string>
 
@@ -121,18 +122,22 @@ struct Explorer::Impl {
 
   // Exploration progress: (time, new area) over the exhaustion window.
   std::deque<std::pair<double, double>> gains;
-  double exploring_since_s = 0.0;
+  double exploring_since_s = 0.0;  // start of the current exhaustion window (reset on hand back)
+  bool approaching = false;        // Travelling towards an unreachable frontier, then Stuck
   int blind_frames = 0;
 
   // Travelling.
   std::size_t waypoint = 0;
   double travel_since_s = 0.0;
+  Vec2 progress_map = Vec2::Zero();  // where the robot was when it last made 0.3 m of progress
+  double progress_s = 0.0;
   double safety_stopped_since_s = -1.0;
   std::vector<Vec2> blacklist;
 
   // Frontier search buffers (bounding box of the touched cells).
   std::vector<float> clearance;
   std::vector<int> parent;
+  std::vector<float> cost;
   std::vector<int> queue;
 
   explicit Impl(const Config& c)
@@ -274,7 +279,7 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
                   e.min_observed_fraction * static_cast<double>(scan.free_space.size());
   if (!out.blind) {
     out.new_area_m2 = grid_.mark_scan(scan, pose_map);  // Line 10
-    m.gains.emplace_back(time_s, out.new_area_m2);
+    m.gains.emplace_back(time_s, grid_.last_gain_in_boundary_m2());
   }
   while (!m.gains.empty() && m.gains.front().first < time_s - e.exhausted_window_s) {
     m.gains.pop_front();
@@ -345,12 +350,10 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
       break;
     }
     case ExplorerState::kRecovering: {
-      if (!plan.stuck && !plan.fallback) {
+      if (!plan.stuck && !plan.fallback && !local_view_exhausted()) {
         out.state = ExplorerState::kExploring;
-        m.exploring_since_s = time_s;
-        m.gains.clear();
         adopt(plan.phi);
-      } else if (m.phase == Impl::RecoveryPhase::kFinished) {
+      } else if (m.phase == Impl::RecoveryPhase::kFinished || local_view_exhausted()) {
         start_travel(pose_map, time_s, true);
       }
       break;
@@ -360,7 +363,17 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
       const auto target = grid_.index_of(out.target_map);
       const bool seen = !target || !grid_.is_frontier(*target);
       if (timed_out) m.blacklist.push_back(out.target_map);
-      if (timed_out || seen || travel_path_.empty() || m.waypoint >= travel_path_.size()) {
+      const bool arrived = travel_path_.empty() || m.waypoint >= travel_path_.size();
+      if (m.approaching && arrived && !timed_out &&
+          (out.target_map - pose_map.position()).norm() < 1.0) {
+        // As near as the planner's clearance allows to the frontier it cannot reach: ask for help.
+        travel_path_.clear();
+        out.state = ExplorerState::kStuck;
+        out.stuck_reason = StuckReason::kNoFeasiblePath;
+        m.hold = true;
+        break;
+      }
+      if (timed_out || (seen && !m.approaching) || arrived) {
         travel_path_.clear();
         out.state = ExplorerState::kExploring;
         m.exploring_since_s = time_s;
@@ -380,11 +393,15 @@ void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_rec
   ExplorerOutput& out = output_;
   const FrontierSearch found = find_frontier(pose_map);
   out.frontier_cells = found.reachable_frontier_cells;
-  if (found.found) {
+  m.approaching = !found.found && found.approach_found &&
+                  (found.approach_map - pose_map.position()).norm() > 1.0;
+  if (found.found || m.approaching) {
     out.state = ExplorerState::kTravelling;
-    out.target_map = found.target_map;
+    out.target_map = found.found ? found.target_map : found.approach_map;
     m.waypoint = 0;
     m.travel_since_s = time_s;
+    m.progress_map = pose_map.position();
+    m.progress_s = time_s;
     m.safety_stopped_since_s = -1.0;
     m.hold = false;
     if (!travel_path_.empty()) {
@@ -433,7 +450,7 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
 
   // Distance to the nearest occupied cell, up to the planning clearance (brute-force inflation).
   m.clearance.assign(n, std::numeric_limits<float>::infinity());
-  const int r_cells = static_cast<int>(std::ceil(m.clearance_m / cell)) + 1;
+  const int r_cells = static_cast<int>(std::ceil(1.0 / cell)) + 1;  // clearance known up to 1 m
   for (int iy = lo.iy; iy <= hi.iy; ++iy) {
     for (int ix = lo.ix; ix <= hi.ix; ++ix) {
       if (grid_.at(GridIndex{ix, iy}) != CellState::kOccupied) continue;
@@ -471,50 +488,98 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
   }
 
   // Breadth-first search from the robot over free cells with the planning clearance (cells near
-  // the start may have less: the robot has to be able to leave where it stands).
+  // the start may have less: the robot has to be able to leave where it stands). A first pass
+  // keeps a comfortable distance from walls (paths through the middle); the second allows the
+  // planning clearance itself.
   const auto start = grid_.index_of(pose_map.position());
   if (!start || start->ix < lo.ix || start->iy < lo.iy || start->ix > hi.ix || start->iy > hi.iy) {
     return result;
   }
-  m.parent.assign(n, -1);
-  m.queue.clear();
   const int start_local = static_cast<int>(local(start->ix, start->iy));
-  m.parent[static_cast<std::size_t>(start_local)] = start_local;
-  m.queue.push_back(start_local);
   const Vec2 start_map = pose_map.position();
   int target = -1;
-  for (std::size_t head = 0; head < m.queue.size(); ++head) {
-    const int cur = m.queue[head];
-    const int cx = lo.ix + cur % w, cy = lo.iy + cur / w;
-    const Vec2 c_map = grid_.centre_of(GridIndex{cx, cy});
-    if ((c_map - start_map).norm() >= 1.0 && real_frontier(cx, cy)) {
-      bool banned = false;
-      for (const Vec2& b : m.blacklist) banned = banned || (b - c_map).norm() < 1.0;
-      if (!banned) {
-        ++result.reachable_frontier_cells;
-        if (target < 0) target = cur;
+  // Dijkstra over free cells: step length times a penalty growing as the clearance falls under
+  // 1 m, so that paths run down the middle of corridors rather than along a wall.
+  const auto search = [&](double min_clearance_m) {
+    m.parent.assign(n, -1);
+    m.cost.assign(n, std::numeric_limits<float>::infinity());
+    std::priority_queue<std::pair<float, int>, std::vector<std::pair<float, int>>, std::greater<>>
+        open;
+    m.queue.clear();
+    m.parent[static_cast<std::size_t>(start_local)] = start_local;
+    m.cost[static_cast<std::size_t>(start_local)] = 0.0F;
+    open.emplace(0.0F, start_local);
+    result.reachable_frontier_cells = 0;
+    while (!open.empty()) {
+      const auto [cost, cur] = open.top();
+      open.pop();
+      if (cost > m.cost[static_cast<std::size_t>(cur)]) continue;
+      m.queue.push_back(cur);  // settled cells, in order
+      const int cx = lo.ix + cur % w, cy = lo.iy + cur / w;
+      const Vec2 c_map = grid_.centre_of(GridIndex{cx, cy});
+      if ((c_map - start_map).norm() >= 1.0 && real_frontier(cx, cy)) {
+        bool banned = false;
+        for (const Vec2& b : m.blacklist) banned = banned || (b - c_map).norm() < 1.0;
+        if (!banned) {
+          ++result.reachable_frontier_cells;
+          target = cur;
+          return;
+        }
+      }
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = cx + dx, ny = cy + dy;
+          if ((dx == 0 && dy == 0) || nx < lo.ix || ny < lo.iy || nx > hi.ix || ny > hi.iy) {
+            continue;
+          }
+          const int nl = static_cast<int>(local(nx, ny));
+          const GridIndex ni{nx, ny};
+          if (grid_.at(ni) != CellState::kFree) continue;
+          const double clear = static_cast<double>(m.clearance[static_cast<std::size_t>(nl)]);
+          const bool near_start = (grid_.centre_of(ni) - start_map).norm() < min_clearance_m;
+          if (!near_start && clear < min_clearance_m) continue;
+          const double penalty = 1.0 + 4.0 * std::max(0.0, 1.0 - std::min(clear, 1.0));
+          const float next =
+              cost + static_cast<float>((dx != 0 && dy != 0 ? 1.4142 : 1.0) * penalty);
+          if (next >= m.cost[static_cast<std::size_t>(nl)]) continue;
+          m.cost[static_cast<std::size_t>(nl)] = next;
+          m.parent[static_cast<std::size_t>(nl)] = cur;
+          open.emplace(next, nl);
+        }
       }
     }
-    if (target >= 0) break;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int nx = cx + dx, ny = cy + dy;
-        if ((dx == 0 && dy == 0) || nx < lo.ix || ny < lo.iy || nx > hi.ix || ny > hi.iy) continue;
-        const int nl = static_cast<int>(local(nx, ny));
-        if (m.parent[static_cast<std::size_t>(nl)] >= 0) continue;
-        const GridIndex ni{nx, ny};
-        if (grid_.at(ni) != CellState::kFree) continue;
-        const bool near_start = (grid_.centre_of(ni) - start_map).norm() < m.clearance_m;
-        if (!near_start &&
-            static_cast<double>(m.clearance[static_cast<std::size_t>(nl)]) < m.clearance_m)
-          continue;
-        m.parent[static_cast<std::size_t>(nl)] = cur;
-        m.queue.push_back(nl);
+  };
+  search(m.clearance_m + 0.25);
+  if (target < 0) search(m.clearance_m);
+  if (target < 0 && result.real_frontier) {
+    // The real frontier nearest to the robot, and the reached cell nearest to that frontier.
+    double best = std::numeric_limits<double>::infinity();
+    Vec2 frontier = Vec2::Zero();
+    for (int iy = lo.iy; iy <= hi.iy; ++iy) {
+      for (int ix = lo.ix; ix <= hi.ix; ++ix) {
+        if (!real_frontier(ix, iy)) continue;
+        const Vec2 c = grid_.centre_of(GridIndex{ix, iy});
+        const double d = (c - start_map).norm();
+        if (d < best) best = d, frontier = c;
       }
+    }
+    // Where the robot can stand with its front short of the stop distance from any obstacle.
+    const double stand_m = 0.5 * m.config.robot.length_m + m.config.control.stop_distance_m;
+    best = std::numeric_limits<double>::infinity();
+    for (const int cell_local : m.queue) {
+      const Vec2 c = grid_.centre_of(GridIndex{lo.ix + cell_local % w, lo.iy + cell_local / w});
+      if (static_cast<double>(m.clearance[static_cast<std::size_t>(cell_local)]) < stand_m)
+        continue;
+      const double d = (c - frontier).norm();
+      if (d < best) best = d, target = cell_local;
+    }
+    if (target >= 0) {
+      result.approach_found = true;
+      result.approach_map = grid_.centre_of(GridIndex{lo.ix + target % w, lo.iy + target / w});
     }
   }
   if (target < 0) return result;
-  result.found = true;
+  result.found = !result.approach_found;
   result.target_map = grid_.centre_of(GridIndex{lo.ix + target % w, lo.iy + target / w});
   // Waypoints every ~0.5 m along the cell path, from the robot to the frontier.
   for (int cur = target; cur != start_local; cur = m.parent[static_cast<std::size_t>(cur)]) {
@@ -596,18 +661,33 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
       break;
     case ExplorerState::kTravelling: {
       if (m.hold) break;
-      // Follow the waypoints as straight segments, each tracked with the field of a line.
+      // Pure pursuit along the grid path: drop waypoints within tolerance, aim at the farthest
+      // one within 1 m, tracked as the field of the line from here to it.
+      const Vec2 p = pose_map.position();
       while (m.waypoint < travel_path_.size() &&
-             (travel_path_[m.waypoint] - pose_map.position()).norm() <
-                 e.travel_waypoint_tolerance_m) {
+             (travel_path_[m.waypoint] - p).norm() < e.travel_waypoint_tolerance_m) {
         ++m.waypoint;
-        if (m.waypoint < travel_path_.size()) {
-          m.controller.set_path(make_line(travel_path_[m.waypoint - 1], travel_path_[m.waypoint]),
-                                1.0, cc.k_e_sharp);
-        }
       }
-      if (m.waypoint < travel_path_.size()) {
-        cmd = m.controller.update({pose_map, dt, out.obstacle_ahead_m}).command;
+      if (m.waypoint >= travel_path_.size()) break;
+      if (!m.approaching && (output_.target_map - p).norm() < 1.5) {
+        // Near enough to see the frontier: face it (the next planning step marks it seen).
+        const Vec2 d = output_.target_map - p;
+        const double error = wrap_angle(std::atan2(d.y(), d.x()) - pose_map.yaw_rad);
+        if (std::abs(error) > 0.3) cmd = {0.0, std::copysign(e.recovery_turn_rate_radps, error)};
+        break;
+      }
+      std::size_t aim = m.waypoint;
+      while (aim + 1 < travel_path_.size() && (travel_path_[aim + 1] - p).norm() <= 1.0) ++aim;
+      m.controller.set_path(make_line(p, travel_path_[aim]), 1.0, cc.k_e_sharp);
+      cmd = m.controller.update({pose_map, dt, out.obstacle_ahead_m}).command;
+      // No progress for a while (blocked, or the path runs too close to a wall): give up on it.
+      if ((p - m.progress_map).norm() > 0.3) {
+        m.progress_map = p;
+        m.progress_s = time_s;
+      } else if (time_s - m.progress_s > 15.0) {
+        m.blacklist.push_back(output_.target_map);
+        travel_path_.clear();
+        cmd = {};
       }
       break;
     }

@@ -141,6 +141,10 @@ class Explorer {
     bool real_frontier = false;  ///< any frontier the robot's body fits at (reachable or not)
     Vec2 target_map = Vec2::Zero();
     std::size_t reachable_frontier_cells = 0;
+    /// No reachable frontier but a real one exists: the reachable cell nearest to it (the robot
+    /// goes there before asking for help, e.g. right at a too-narrow tunnel entrance).
+    bool approach_found = false;
+    Vec2 approach_map = Vec2::Zero();
   };
   void start_travel(const Pose2& pose_map, double time_s, bool after_recovery);
   FrontierSearch find_frontier(const Pose2& pose_map);
