@@ -1,5 +1,8 @@
 // `rb5 drive`: bring-up tool for the motor controller. Sends a body velocity (or per-side duty)
 // for a duration, or a stop, and prints the board's STATUS stream as JSON lines.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -59,6 +62,8 @@ struct DriveArgs {
 };
 
 void run(const DriveArgs& a) {
+  // stdout carries the JSON stream; the link's log lines go to stderr.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("drive"));
   MotorLinkOptions options;
   options.serial.device = a.port;
   options.serial.baud = a.baud;
@@ -73,9 +78,10 @@ void run(const DriveArgs& a) {
     link.update(std::chrono::milliseconds(20));
   }
   if (!link.link_up()) {
+    char waited[32];
+    std::snprintf(waited, sizeof waited, "%.1f", a.connect_timeout_s);
     throw std::runtime_error("no STATUS from the motor controller on " + a.port + " within " +
-                             std::to_string(a.connect_timeout_s) + " s (" +
-                             link.stats().last_error + ")");
+                             waited + " s (" + link.stats().last_error + ")");
   }
 
   const bool drive = a.velocity_mps || a.omega_radps;
