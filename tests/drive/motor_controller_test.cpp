@@ -311,6 +311,25 @@ TEST(MotorController, StatusAtItsRateWithCounters) {
   EXPECT_EQ(slower.back().rx_framing_errors, 1);
 }
 
+TEST(MotorController, StatusKeepsItsAverageRateWithIrregularTicks) {
+  MotorController core;
+  FrameParser parser;
+  int statuses = 0;
+  for (std::uint32_t now = 0; now <= 13000; now += 13) {  // 13 ms ticks, 50 ms period
+    BoardInputs in;
+    in.now_ms = now;
+    core.step(in);
+    std::uint8_t buf[256];
+    const std::size_t n = core.read_tx(buf, sizeof buf);
+    for (std::size_t i = 0; i < n; ++i) {
+      Message m;
+      if (parser.feed(buf[i], m) == FrameParser::Result::kMessage) ++statuses;
+    }
+  }
+  // 13 s at 20 Hz plus the one at boot; a period restarted at each late tick would give 251.
+  EXPECT_NEAR(statuses, 261, 1);
+}
+
 TEST(MotorController, StallIsFlaggedWhenEncodersDoNotMove) {
   MotorController core;
   std::uint32_t now = 0;

@@ -148,8 +148,12 @@ void MotorController::step(const BoardInputs& in) {
   update_faults(in);
   last_inputs_ = in;
 
-  if (!have_step_ || ms_between(last_status_ms_, now) >= config_.status_period_ms) {
-    last_status_ms_ = now;
+  const std::uint32_t since_status = ms_between(last_status_ms_, now);
+  if (!have_step_ || since_status >= config_.status_period_ms) {
+    // Keep the average rate when ticks come late; after a long stall restart instead of bursting.
+    last_status_ms_ = (!have_step_ || since_status >= 2u * config_.status_period_ms)
+                          ? now
+                          : last_status_ms_ + config_.status_period_ms;
     Message m;
     m.type = MessageType::kStatus;
     m.seq = status_seq_++;
