@@ -4,3 +4,7 @@ rb5_add_test(NAME rb5_radio_tests LABEL radio
           rn2903_emulator_test.cpp teleop_state_machine_test.cpp tx_scheduler_test.cpp
           rn2903_driver_test.cpp link_end_to_end_test.cpp udp_link_test.cpp
   LIBS rb5::radio)
+
+# The `rb5 radio` commands, through the real program.
+add_test(NAME radio_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/radio_cli_test.sh $<TARGET_FILE:rb5>)
+set_tests_properties(radio_cli PROPERTIES LABELS radio TIMEOUT 60)
