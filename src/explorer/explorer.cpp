@@ -118,6 +118,7 @@ struct Explorer::Impl {
   RecoveryPhase phase = RecoveryPhase::kTurn;
   double turned_rad = 0.0;
   double turn_sign = 1.0;
+  bool backed_off = false;
   Vec2 backoff_start = Vec2::Zero();
 
   // Exploration progress: (time, new area) over the exhaustion window.
@@ -340,6 +341,7 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
         out.state = ExplorerState::kRecovering;
         m.phase = Impl::RecoveryPhase::kTurn;
         m.turned_rad = 0.0;
+        m.backed_off = false;
         double left = 0.0, right = 0.0;
         const FreeSpaceProfile& f = scan.free_space;
         for (std::size_t k = 0; k < f.size(); ++k)
@@ -695,14 +697,16 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
       if (m.phase == Impl::RecoveryPhase::kTurn) {
         cmd = {0.0, m.turn_sign * e.recovery_turn_rate_radps};
         if (m.turned_rad >= e.recovery_turn_rad) {
-          m.phase = Impl::RecoveryPhase::kBackoff;
+          m.phase = m.backed_off ? Impl::RecoveryPhase::kFinished : Impl::RecoveryPhase::kBackoff;
           m.backoff_start = pose_map.position();
         }
       }
       if (m.phase == Impl::RecoveryPhase::kBackoff) {
         cmd = {-e.recovery_backoff_speed_mps, 0.0};
         if ((pose_map.position() - m.backoff_start).norm() >= e.recovery_backoff_m) {
-          m.phase = Impl::RecoveryPhase::kFinished;
+          m.backed_off = true;  // turn (again) from here unless the look-around is complete
+          m.phase = m.turned_rad >= e.recovery_turn_rad ? Impl::RecoveryPhase::kFinished
+                                                        : Impl::RecoveryPhase::kTurn;
         }
       }
       if (m.phase == Impl::RecoveryPhase::kFinished) cmd = {};
@@ -746,9 +750,14 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
       out.safety_stop = true;
       const WheelCommand turn_only{0.0, cmd.angular_radps};
       cmd = (cmd.angular_radps != 0.0 && safe(turn_only)) ? turn_only : WheelCommand{};
-      if (output_.state == ExplorerState::kRecovering &&
-          m.phase != Impl::RecoveryPhase::kFinished) {
-        m.phase = Impl::RecoveryPhase::kFinished;  // cannot turn or back off here safely
+      if (output_.state == ExplorerState::kRecovering) {
+        // Cannot turn here safely: back off first; cannot back off either: recovery is over.
+        if (m.phase == Impl::RecoveryPhase::kTurn && !m.backed_off) {
+          m.phase = Impl::RecoveryPhase::kBackoff;
+          m.backoff_start = pose_map.position();
+        } else {
+          m.phase = Impl::RecoveryPhase::kFinished;
+        }
       }
     }
   }
