@@ -18,7 +18,10 @@
 namespace rb5 {
 
 struct MotorLinkOptions {
-  SerialOptions serial;  ///< device and baud (Teensy USB: any baud; Jetson UART: 115200)
+  /// Device and baud (Teensy USB: any baud; Jetson UART: 115200). A 12-byte command that cannot
+  /// be written in 200 ms means the board is not reading: treated as lost, then re-opened.
+  SerialOptions serial{
+      .device = {}, .baud = 115200, .write_timeout = std::chrono::milliseconds(200)};
   /// The command in force is re-sent at this period: a lost frame is repaired by the next one,
   /// and the board's 300 ms watchdog sees several frames per period.
   std::chrono::milliseconds command_period{50};

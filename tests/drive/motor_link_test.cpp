@@ -75,7 +75,7 @@ TEST_F(MotorLinkTest, RoundTripAndStatusAtItsRate) {
   EXPECT_NEAR(link.latest_status()->battery_mv, 25600, 10);
 
   link.set_command({0.3, 0.0});  // 0.3 m/s of 0.6 m/s at full duty: 0.5 per side
-  run(link, 700ms);
+  run(link, 500ms);
   const auto s1 = *link.latest_status();
   EXPECT_EQ(s1.mode, motor::Mode::kVelocity);
   EXPECT_EQ(s1.target_left, 5000);
@@ -89,7 +89,7 @@ TEST_F(MotorLinkTest, RoundTripAndStatusAtItsRate) {
   EXPECT_EQ(s2.watchdog_trips, 0);
 
   link.stop();
-  run(link, 600ms);
+  run(link, 400ms);
   EXPECT_EQ(link.latest_status()->mode, motor::Mode::kStopped);
   EXPECT_EQ(link.latest_status()->output_left, 0);
   emu->terminate();
@@ -189,11 +189,16 @@ TEST_F(MotorLinkTest, GarbageOverThePtyIsCountedAndNeverMovesAMotor) {
 
 TEST_F(MotorLinkTest, ReconnectsAfterTheTtyDisappearsAndReturns) {
   auto emu = start_emulator();
-  MotorLink link(options());
-  link.set_command({0.2, 0.0});
+  MotorLinkOptions o = options();
+  o.config = motor::Config{};
+  o.config->max_speed_mmps = 150;  // so that the status shows the config is in force
+  MotorLink link(o);
+  link.set_command({0.3, 0.0});
   run(link, 400ms);
   ASSERT_TRUE(link.link_up());
   EXPECT_EQ(link.stats().opens, 1u);
+  EXPECT_EQ(link.latest_status()->config_generation, 1);
+  EXPECT_EQ(link.latest_status()->target_left, 2500);  // clamped to 0.15 m/s of 0.6
 
   emu->terminate();  // the board goes away: pty closed, link removed
   emu.reset();
@@ -213,6 +218,9 @@ TEST_F(MotorLinkTest, ReconnectsAfterTheTtyDisappearsAndReturns) {
   // The command was re-sent to the new board without the caller doing anything.
   ASSERT_TRUE(link.latest_status());
   EXPECT_EQ(link.latest_status()->mode, motor::Mode::kVelocity);
+  // ...and so was the configuration: the new board has it too.
+  EXPECT_EQ(link.latest_status()->config_generation, 1);
+  EXPECT_EQ(link.latest_status()->target_left, 2500);
   const auto cmd = emu2->wait_for(
       [](const nlohmann::json& e) { return e["event"] == "command" && e["mode"] == "velocity"; },
       1s);
