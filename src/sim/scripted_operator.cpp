@@ -38,7 +38,9 @@ bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_
     if (d > dist[static_cast<std::size_t>(i)]) continue;
     const int ix = i % g.width, iy = i / g.width;
     const auto ui = static_cast<std::size_t>(i);
-    if (!seen[ui] && reachable_.free[ui] && reachable_.centre[ui]) {
+    if (!seen[ui] && reachable_.free[ui] && reachable_.centre[ui] &&
+        static_cast<double>(d) >= config_.min_target_m &&
+        collision_.clearance_m(ix, iy) >= config_.target_clearance_m) {
       const Vec2 to = g.centre_of(ix, iy) - true_map.position();
       const double bearing = std::abs(wrap_angle(std::atan2(to.y(), to.x()) - true_map.yaw_rad));
       if (best_any < 0) best_any = i;

@@ -63,11 +63,16 @@ SkidSteerRobot::StepResult SkidSteerRobot::step(const WheelCommand& command, dou
       result.new_collision = true;
     }
     in_contact_ = true;
+    contact_pose_map_ = pose_map_;
     linear_mps_ = 0.0;
     angular_radps_ = 0.0;
     return result;
   }
-  in_contact_ = false;
+  // One contact lasts until the robot has moved clear of where it hit (5 cm or 0.1 rad).
+  if (in_contact_ && ((next.position() - contact_pose_map_.position()).norm() >= 0.05 ||
+                      std::abs(wrap_angle(next.yaw_rad - contact_pose_map_.yaw_rad)) >= 0.1)) {
+    in_contact_ = false;
+  }
   result.distance_m = (next.position() - pose_map_.position()).norm();
   pose_map_ = next;
   return result;

@@ -2,7 +2,7 @@
 // `map` frame with speed, turn-rate and acceleration limits, wheel slip, and collisions of the
 // real footprint (RobotConfig length x width) against cells taller than the clearance. A
 // collision stops the robot where it was (it does not pass through) and is counted once per
-// contact.
+// contact (a contact ends when the robot has moved 5 cm or turned 0.1 rad away from it).
 #pragma once
 
 #include <cstdint>
@@ -55,6 +55,7 @@ class SkidSteerRobot {
   double slip_timer_s_ = 0.0;
   int collisions_ = 0;
   bool in_contact_ = false;
+  Pose2 contact_pose_map_;
   std::mt19937_64 rng_;
 };
 

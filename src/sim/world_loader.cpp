@@ -392,7 +392,12 @@ World load_world(const std::string& yaml_path, const WorldLoadOptions& options) 
   if (!doc.IsMap()) fail(yaml_path, "expected a mapping (an rb5 world or a map_server YAML)");
   if (doc["image"]) {
     const MapServerMetadata meta = read_map_server_yaml(yaml_path);
-    const MapImage image = read_map_image(meta.image_path);
+    MapImage image;
+    try {
+      image = read_map_image(meta.image_path);
+    } catch (const WorldError& e) {
+      fail(yaml_path, std::string("image: ") + e.what());
+    }
     World world = world_from_occupancy(
         occupancy_from_image(image, meta), options,
         std::filesystem::path(yaml_path).parent_path().filename().string(), yaml_path);

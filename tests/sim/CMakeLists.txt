@@ -1,1 +1,12 @@
-# Tests labelled 'sim'.
+# Tests labelled 'sim': worlds and map_server rules, the camera, the body, the pose source, the
+# compute model, the scripted operator and a short end-to-end run.
+rb5_add_test(NAME rb5_sim_tests LABEL sim
+  SOURCES
+    map_server_map_test.cpp
+    world_loader_test.cpp
+    depth_camera_test.cpp
+    skid_steer_robot_test.cpp
+    pose_source_test.cpp
+    compute_model_test.cpp
+    scripted_operator_test.cpp
+  LIBS rb5::sim rb5::perception rb5::planning PNG::PNG)

@@ -1,0 +1,80 @@
+// The scripted operator drives through the tunnel entrance that the planner refuses.
+#include "sim/scripted_operator.hpp"
+
+#include <gtest/gtest.h>
+
+#include "perception/perception.hpp"
+#include "planning/candidate_planner.hpp"
+#include "sim/depth_camera.hpp"
+#include "sim/skid_steer_robot.hpp"
+#include "sim/world_loader.hpp"
+
+namespace rb5::sim {
+namespace {
+
+TEST(ScriptedOperator, JoystickCommandsMapToTheRobotsLimits) {
+  const RobotConfig robot;
+  const WheelCommand w = to_wheel_command({50, -100}, robot);
+  EXPECT_DOUBLE_EQ(w.linear_mps, -robot.max_speed_mps);
+  EXPECT_DOUBLE_EQ(w.angular_radps, 0.5 * robot.max_turn_rate_radps);
+  EXPECT_DOUBLE_EQ(to_wheel_command({300, 0}, robot).angular_radps, robot.max_turn_rate_radps);
+}
+
+TEST(ScriptedOperator, DrivesThroughTheConstrictionThePlannerRefuses) {
+  const World world = load_world(std::string(RB5_SOURCE_DIR) + "/worlds/hallway-tunnel.yaml");
+  const RobotConfig robot;
+  const CollisionMap collision(world.grid, robot);
+  const ReachableSpace reachable = compute_reachable_space(collision, world.start_map.position());
+  const Pose2 before{26.1, 23.9, deg_to_rad(88.0)};  // 1.1 m before the constriction, facing it
+
+  // The planner, on what the camera sees there, offers no way through (its margin rejects it).
+  const CameraConfig camera_config;
+  DepthCamera camera(camera_config, DepthNoiseConfig{}, 3);
+  Perception perception(PerceptionConfig{}, camera_config, robot);
+  CandidatePlanner planner(robot, PlanningConfig{});
+  const PlanResult& plan =
+      planner.update(perception.update(camera.render(world.grid, before)), before);
+  ASSERT_FALSE(plan.candidates.empty());
+  for (const Candidate& c : plan.candidates) {
+    const Vec2 end_map = before.to_parent(c.end_base);
+    if (end_map.y() > 25.9) {
+      EXPECT_FALSE(c.feasible()) << "a candidate through, bearing " << c.bearing_rad;
+    }
+  }
+
+  // The person: everything behind the robot has been seen; beyond the entrance has not.
+  std::vector<std::uint8_t> seen(world.grid.size(), 0);
+  for (int iy = 0; iy < world.grid.height; ++iy) {
+    for (int ix = 0; ix < world.grid.width; ++ix) {
+      if (world.grid.centre_of(ix, iy).y() < 25.0) seen[world.grid.index(ix, iy)] = 1;
+    }
+  }
+  ScriptedOperator human(collision, reachable, OperatorConfig{});
+  ASSERT_TRUE(human.begin(before, seen, 0.0));
+  SkidSteerRobot body(collision, robot, SlipConfig{}, before, 11);
+  double t = 0.0;
+  while (!human.done() && t < 120.0) {
+    const WheelCommand w = to_wheel_command(human.step(body.pose_map(), t), robot);
+    for (int k = 0; k < 5; ++k) body.step(w, 0.01);
+    t += 0.05;
+  }
+  EXPECT_TRUE(human.done());
+  EXPECT_FALSE(human.gave_up());
+  EXPECT_EQ(body.collisions(), 0);
+  EXPECT_GT(body.pose_map().y_m - 0.5 * robot.length_m, 25.8)
+      << "not fully through the constriction";
+  EXPECT_LT(t, 60.0);
+}
+
+TEST(ScriptedOperator, NothingLeftToSeeMeansNoTakeOver) {
+  const World world = load_world(std::string(RB5_SOURCE_DIR) + "/worlds/hallway-loop.yaml");
+  const CollisionMap collision(world.grid, RobotConfig{});
+  const ReachableSpace reachable = compute_reachable_space(collision, world.start_map.position());
+  ScriptedOperator human(collision, reachable, OperatorConfig{});
+  const std::vector<std::uint8_t> all_seen(world.grid.size(), 1);
+  EXPECT_FALSE(human.begin(world.start_map, all_seen, 0.0));
+  EXPECT_TRUE(human.done());
+}
+
+}  // namespace
+}  // namespace rb5::sim
