@@ -327,8 +327,15 @@ std::string to_yaml(const Config& config) {
     std::vector<std::string> parts;
     std::stringstream ss(e.key);
     for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
-    YAML::Node leaf = root;
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i) leaf = leaf[parts[i]];
+    // Keys are two or three levels deep; yaml-cpp attaches new children only through
+    // chained subscripts on the root.
+    const auto put = [&](const YAML::Node& value) {
+      if (parts.size() == 2) {
+        root[parts[0]][parts[1]] = value;
+      } else {
+        root[parts[0]][parts[1]][parts[2]] = value;
+      }
+    };
     std::visit(
         [&](auto* v) {
           using T = std::remove_pointer_t<decltype(v)>;
@@ -341,14 +348,15 @@ std::string to_yaml(const Config& config) {
               xy.SetStyle(YAML::EmitterStyle::Flow);
               list.push_back(xy);
             }
-            leaf[parts.back()] = list;
+            put(list);
           } else {
-            leaf[parts.back()] = *v;
+            put(YAML::Node(*v));
           }
         },
         e.field);
   }
   YAML::Emitter out;
+  out.SetDoublePrecision(12);
   out << root;
   return out.c_str();
 }

@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "config/config.hpp"
+#include "perception/synthetic_scene.hpp"
 #include "synthetic_scan.hpp"
 
 namespace rb5 {
@@ -247,6 +248,53 @@ TEST(Explorer, BadInputGivesClearErrors) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key(), "planning.safety_margin_m");
   }
+}
+
+}  // namespace
+}  // namespace rb5
+
+namespace rb5 {
+namespace {
+
+// The whole chain from a D435-style depth image: perception -> planning -> control.
+TEST(Explorer, DepthFrameOfACorridorGivesTheStraightLine) {
+  const Config config;
+  Explorer explorer(config);
+  std::vector<std::uint16_t> depth;
+  render_depth(SyntheticScene::corridor(1.2, 12.0, 1.0), config.camera, depth);
+  const ExplorerOutput& out = explorer.update(depth_view(depth, config.camera), Pose2{}, 0.0);
+  EXPECT_EQ(out.state, ExplorerState::kExploring);
+  EXPECT_TRUE(out.new_phi);
+  EXPECT_TRUE(std::holds_alternative<LinePath>(out.phi));
+  EXPECT_GT(explorer.last_scan().obstacles.size(), 0u);  // the walls
+  EXPECT_GT(explorer.control(Pose2{}, 0.05).linear_mps, 0.4);
+}
+
+TEST(Explorer, DepthFrameOfAWallAheadIsStuck) {
+  const Config config;
+  Explorer explorer(config);
+  SyntheticScene scene;
+  scene.boxes.push_back({Vec3(1.2, -3.0, 0.0), Vec3(1.3, 3.0, 1.0)});
+  std::vector<std::uint16_t> depth;
+  render_depth(scene, config.camera, depth);
+  explorer.update(depth_view(depth, config.camera), Pose2{}, 0.0);
+  EXPECT_TRUE(explorer.last_plan().stuck);
+  EXPECT_EQ(explorer.state(), ExplorerState::kRecovering);
+  EXPECT_LE(explorer.control(Pose2{}, 0.05).linear_mps, 0.0);
+}
+
+// An all-invalid frame (every pixel 0) is blind: no free space, no motion.
+TEST(Explorer, AllInvalidDepthFrameIsBlind) {
+  const Config config;
+  Explorer explorer(config);
+  const std::vector<std::uint16_t> depth(
+      static_cast<std::size_t>(config.camera.intrinsics.width_px *
+                               config.camera.intrinsics.height_px),
+      0);
+  const ExplorerOutput& out = explorer.update(depth_view(depth, config.camera), Pose2{}, 0.0);
+  EXPECT_TRUE(out.blind);
+  EXPECT_EQ(explorer.explored().free_cells(), 0u);
+  EXPECT_EQ(explorer.control(Pose2{}, 0.05), WheelCommand{});
 }
 
 }  // namespace
