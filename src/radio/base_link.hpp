@@ -20,10 +20,13 @@ struct BaseLinkConfig {
   /// Keep below the robot's link timeout (TeleopConfig::link_timeout_s, 3 s): see
   /// ReliableConfig::max_age_s.
   double command_lifetime_s = 2.5;
+  /// LoRa: every frame under the dwell limit (checked at construction) and the duty cycle.
+  std::optional<LoraAirtime> lora;
 };
 
 class BaseLink {
  public:
+  /// Throws std::invalid_argument when a frame cannot stay under the dwell limit.
   BaseLink(const Key128& key, BaseLinkConfig config);
 
   /// The joystick: nullopt when released (no drive frames are sent then).
@@ -52,6 +55,10 @@ class BaseLink {
   FrameOpener opener_;
   FrameSealer sealer_;
   ReliableSender commands_;
+  bool may_send(double now_s, MessageType type) const;
+  void sending(double now_s, MessageType type);
+  std::optional<TxScheduler> scheduler_;
+  std::vector<std::vector<std::uint8_t>> pending_acks_;
   std::optional<DriveCommand> joystick_;
   double next_drive_s_ = 0.0;
   int drive_frames_sent_ = 0;

@@ -9,7 +9,21 @@ RobotLink::RobotLink(const Key128& key, RobotLinkConfig config)
       opener_(key, config.robot_id, Direction::uplink),
       sealer_(key, config.robot_id, Direction::downlink),
       teleop_(config.teleop),
-      help_(config.help) {}
+      help_(config.help) {
+  if (config_.lora) {
+    scheduler_.emplace(*config_.lora);
+    for (auto type : {MessageType::ack, MessageType::telemetry, MessageType::help_request})
+      scheduler_->require_fits_dwell(frame_size(type), to_string(type));
+  }
+}
+
+bool RobotLink::may_send(double now_s, MessageType type) const {
+  return !scheduler_ || scheduler_->can_send(now_s * 1000.0, frame_size(type));
+}
+
+void RobotLink::sending(double now_s, MessageType type) {
+  if (scheduler_) scheduler_->record(now_s * 1000.0, frame_size(type));
+}
 
 RobotLink::Incoming RobotLink::on_frame(std::span<const std::uint8_t> frame, double now_s,
                                         std::optional<int> rssi_dbm, std::optional<int> snr_db) {
@@ -32,21 +46,40 @@ RobotLink::Incoming RobotLink::on_frame(std::span<const std::uint8_t> frame, dou
   }
   const AckStatus status = teleop_.on_message(opened.message, now_s);
   if (needs_ack(opened.header.type)) {
-    in.reply = sealer_.seal(Ack{static_cast<std::uint16_t>(opened.counter & 0xFFFF), status});
-    if (in.reply) ++stats_.acks_sent;
+    auto ack = sealer_.seal(Ack{static_cast<std::uint16_t>(opened.counter & 0xFFFF), status});
+    if (ack && may_send(now_s, MessageType::ack)) {
+      in.reply = std::move(ack);
+      sending(now_s, MessageType::ack);
+      ++stats_.acks_sent;
+    } else if (ack) {
+      pending_acks_.push_back(std::move(*ack));  // next_frame() sends it when allowed
+    }
   }
   return in;
 }
 
 std::optional<std::vector<std::uint8_t>> RobotLink::next_frame(double now_s, Telemetry status) {
   for (auto& report : help_.take_failures()) help_reports_.push_back(std::move(report));
-  if (auto help = help_.due(now_s)) {
-    std::uint32_t counter = 0;
-    auto frame = sealer_.seal(*help, &counter);
-    if (frame) help_.sent(counter, now_s);
+  if (!pending_acks_.empty()) {
+    if (!may_send(now_s, MessageType::ack)) return std::nullopt;
+    auto frame = std::move(pending_acks_.front());
+    pending_acks_.erase(pending_acks_.begin());
+    sending(now_s, MessageType::ack);
+    ++stats_.acks_sent;
     return frame;
   }
-  if (now_s < next_telemetry_s_) return std::nullopt;
+  if (auto help = help_.due(now_s)) {
+    if (!may_send(now_s, MessageType::help_request)) return std::nullopt;
+    std::uint32_t counter = 0;
+    auto frame = sealer_.seal(*help, &counter);
+    if (frame) {
+      help_.sent(counter, now_s);
+      sending(now_s, MessageType::help_request);
+    }
+    return frame;
+  }
+  if (now_s < next_telemetry_s_ || !may_send(now_s, MessageType::telemetry)) return std::nullopt;
+  sending(now_s, MessageType::telemetry);
   next_telemetry_s_ = now_s + config_.telemetry_interval_s;
   const TeleopOutput& out = teleop_.output();
   status.mode = out.mode;

@@ -9,6 +9,7 @@
 #include "radio/frame.hpp"
 #include "radio/reliable_sender.hpp"
 #include "radio/teleop_state_machine.hpp"
+#include "radio/tx_scheduler.hpp"
 
 namespace rb5::radio {
 
@@ -17,6 +18,8 @@ struct RobotLinkConfig {
   TeleopConfig teleop;
   double telemetry_interval_s = 2.0;
   ReliableConfig help;  ///< retries of help requests
+  /// LoRa: every frame under the dwell limit (checked at construction) and the duty cycle.
+  std::optional<LoraAirtime> lora;
 };
 
 struct RobotLinkStats {
@@ -30,6 +33,7 @@ struct RobotLinkStats {
 
 class RobotLink {
  public:
+  /// Throws std::invalid_argument when a frame cannot stay under the dwell limit.
   RobotLink(const Key128& key, RobotLinkConfig config);
 
   struct Incoming {
@@ -40,7 +44,8 @@ class RobotLink {
   Incoming on_frame(std::span<const std::uint8_t> frame, double now_s,
                     std::optional<int> rssi_dbm = {}, std::optional<int> snr_db = {});
   void request_help(const HelpRequest& request) { help_.enqueue(request); }
-  /// The next frame to send now, if any: a help request (retry), else telemetry when due.
+  /// The next frame to send now, if any: a delayed ack, a help request (retry), else telemetry
+  /// when due; nothing while the duty cycle forbids.
   /// `status` is the explorer's part of the telemetry; the link fills mode and link statistics.
   std::optional<std::vector<std::uint8_t>> next_frame(double now_s, Telemetry status);
   /// Once per tick.
@@ -52,7 +57,11 @@ class RobotLink {
   std::vector<DeliveryReport> take_help_reports();
 
  private:
+  bool may_send(double now_s, MessageType type) const;
+  void sending(double now_s, MessageType type);
   RobotLinkConfig config_;
+  std::optional<TxScheduler> scheduler_;
+  std::vector<std::vector<std::uint8_t>> pending_acks_;
   FrameOpener opener_;
   FrameSealer sealer_;
   TeleopStateMachine teleop_;

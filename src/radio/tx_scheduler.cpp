@@ -1,6 +1,8 @@
 #include "radio/tx_scheduler.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "radio/frame.hpp"
 
@@ -25,6 +27,16 @@ double ack_timeout_ms(const LoraParams& params, const TxPolicy& policy) {
 
 LinkTiming lora_link_timing(const LoraParams& params, const TxPolicy& policy) {
   return {drive_interval_ms(params, policy) / 1000.0, ack_timeout_ms(params, policy) / 1000.0};
+}
+
+void TxScheduler::require_fits_dwell(std::size_t frame_bytes, const char* what) const {
+  if (fits_dwell(frame_bytes)) return;
+  throw std::invalid_argument(
+      std::string("a ") + what + " frame (" + std::to_string(frame_bytes) + " bytes) takes " +
+      std::to_string(airtime_ms(params_, frame_bytes)) + " ms on air at SF" +
+      std::to_string(params_.spreading_factor) + "/" + std::to_string(params_.bandwidth_khz) +
+      " kHz, over the dwell limit of " + std::to_string(policy_.dwell_limit_ms) +
+      " ms: use a lower spreading factor or a wider bandwidth");
 }
 
 bool TxScheduler::fits_dwell(std::size_t frame_bytes) const {

@@ -27,9 +27,19 @@ double drive_interval_ms(const LoraParams& params, const TxPolicy& policy);
 double ack_timeout_ms(const LoraParams& params, const TxPolicy& policy);
 LinkTiming lora_link_timing(const LoraParams& params, const TxPolicy& policy);
 
+/// The LoRa settings and policy a link sends under (absent for Wi-Fi).
+struct LoraAirtime {
+  LoraParams params;
+  TxPolicy policy;
+};
+
 class TxScheduler {
  public:
   TxScheduler(LoraParams params, TxPolicy policy) : params_(params), policy_(policy) {}
+  explicit TxScheduler(const LoraAirtime& lora) : TxScheduler(lora.params, lora.policy) {}
+  /// Throws std::invalid_argument naming the frame when a frame of `frame_bytes` cannot stay
+  /// under the dwell limit with these settings (e.g. any frame at SF11 or SF12 / 125 kHz).
+  void require_fits_dwell(std::size_t frame_bytes, const char* what) const;
   /// Whether a frame of this size stays under the dwell limit at all.
   bool fits_dwell(std::size_t frame_bytes) const;
   /// Whether the duty cycle allows starting a frame now (and it fits the dwell limit).
