@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -13,6 +14,7 @@ namespace {
 
 constexpr std::uint16_t kNoBin = std::numeric_limits<std::uint16_t>::max();
 constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr std::size_t kCloudChunk = 512;  // points per pass-1 chunk (scratch buffers in L1)
 
 [[noreturn]] void fail(const std::string& message) {
   throw std::invalid_argument("Perception: " + message);
@@ -22,20 +24,48 @@ void require_finite(double value, const char* name) {
   if (!std::isfinite(value)) fail(std::string(name) + " is not finite");
 }
 
-// atan2 for x > 0 with |error| < 2e-5 rad: bins are >= 1.7e-4 rad wide, and std::atan2 per
-// point would dominate the cloud path.
+// atan2 for x > 0 with |error| < 2e-5 rad, branch-free so that the cloud pass vectorizes: bins
+// are >= 1.7e-4 rad wide, and std::atan2 per point would dominate the cloud path. For x <= 0 the
+// result is meaningless (the caller masks those points out).
 inline float fast_atan2_pos_x(float y, float x) {
-  const bool swap = std::fabs(y) > x;
-  const float r = swap ? x / y : y / x;
+  const float ay = std::fabs(y);
+  const float r = std::min(ay, x) / std::max(ay, x);  // in [0, 1]
   const float r2 = r * r;
-  float a =
+  const float a =
       r *
       (0.99997726F +
        r2 * (-0.33262347F +
              r2 * (0.19354346F + r2 * (-0.11643287F + r2 * (0.05265332F + r2 * -0.01172120F)))));
-  if (swap) a = (y > 0.0F ? std::numbers::pi_v<float> / 2 : -std::numbers::pi_v<float> / 2) - a;
-  return a;
+  // Selects of constants only: a conditional FP operation would stop the vectorizer.
+  const bool swap = ay > x;
+  const float offset = swap ? std::numbers::pi_v<float> / 2 : 0.0F;
+  const float sign = swap ? -1.0F : 1.0F;
+  return std::copysign(offset + sign * a, y);
 }
+
+// Pass 1 of the cloud path for one chunk of m points: step 2 and the bearing bin, pure
+// arithmetic (invalid points give garbage that pass 2 masks out). A plain function with restrict
+// pointers and a compile-time stride for the common layouts (xyz, and xyz + pad as PCL's
+// PointXYZ), so that the compiler vectorizes it, the division of the atan included.
+struct CloudPass {
+  float r1, r2, r3, r7, r8;  // optical -> camera-ground rotation entries (no roll)
+  float bearing_min_rad, inv_resolution, camera_z_m;
+
+  template <std::size_t kStride>
+  void run(const float* __restrict p, std::size_t stride, std::size_t m, float* __restrict xs,
+           float* __restrict ys, float* __restrict zs, float* __restrict bin) const {
+    if constexpr (kStride != 0) stride = kStride;
+    for (std::size_t j = 0; j < m; ++j) {
+      const float xo = p[j * stride], yo = p[j * stride + 1], zo = p[j * stride + 2];
+      const float x = r1 * yo + r2 * zo;
+      const float y = r3 * xo;
+      xs[j] = x;
+      ys[j] = y;
+      zs[j] = camera_z_m + r7 * yo + r8 * zo;
+      bin[j] = (fast_atan2_pos_x(y, x) - bearing_min_rad) * inv_resolution;
+    }
+  }
+};
 
 }  // namespace
 
@@ -83,25 +113,25 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
   const CameraIntrinsics& in = camera_.intrinsics;
   const auto w = static_cast<std::size_t>(in.width_px);
   const auto h = static_cast<std::size_t>(in.height_px);
-  ray_col_.resize(3 * w);
-  ray_row_.resize(3 * h);
+  ray_y_col_.resize(w);
+  ray_x_row_.resize(h);
+  ray_z_row_.resize(h);
   for (std::size_t u = 0; u < w; ++u) {
-    const double xo = (static_cast<double>(u) - in.cx_px) / in.fx_px;
-    for (int i = 0; i < 3; ++i) ray_col_[3 * u + i] = static_cast<float>(rot_[3 * i] * xo);
+    ray_y_col_[u] = static_cast<float>(rot_[3] * (static_cast<double>(u) - in.cx_px) / in.fx_px);
   }
   for (std::size_t v = 0; v < h; ++v) {
     const double yo = (static_cast<double>(v) - in.cy_px) / in.fy_px;
-    for (int i = 0; i < 3; ++i) {
-      ray_row_[3 * v + i] = static_cast<float>(rot_[3 * i + 1] * yo + rot_[3 * i + 2]);
-    }
+    ray_x_row_[v] = static_cast<float>(rot_[1] * yo + rot_[2]);
+    ray_z_row_[v] = static_cast<float>(rot_[7] * yo + rot_[8]);
   }
   std::vector<double> bearing(w * h, std::numeric_limits<double>::quiet_NaN());
   double bmin = std::numeric_limits<double>::infinity(), bmax = -bmin;
   for (std::size_t v = 0; v < h; ++v) {
     for (std::size_t u = 0; u < w; ++u) {
-      const double dx = double{ray_col_[3 * u]} + double{ray_row_[3 * v]};
-      const double dy = double{ray_col_[3 * u + 1]} + double{ray_row_[3 * v + 1]};
-      if (dx <= 1e-6) continue;  // a ray pointing backwards never reaches the ground ahead
+      const double dx = double{ray_x_row_[v]};
+      const double dy = double{ray_y_col_[u]};
+      // A ray pointing backwards never reaches the ground ahead (the same test as update()).
+      if (!(ray_x_row_[v] > 1e-6F)) continue;
       const double b = std::atan2(dy, dx);
       bearing[v * w + u] = b;
       bmin = std::min(bmin, b);
@@ -119,7 +149,25 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
     pixel_bin_[i] = static_cast<std::uint16_t>(bin_of_relative_bearing(bearing[i]));
   }
 
+  // Whether each row's pixels hit every bin between its extremes (bins at least a pixel wide):
+  // then a row without invalid pixels marks its whole bin range observed at once.
+  rows_cover_bins_ = true;
+  for (std::size_t v = 0; v < h && rows_cover_bins_; ++v) {
+    for (std::size_t u = 1; u < w; ++u) {
+      const int a = pixel_bin_[v * w + u - 1], b = pixel_bin_[v * w + u];
+      if (a != kNoBin && b != kNoBin && std::abs(a - b) > 1) rows_cover_bins_ = false;
+    }
+  }
+
   bins_.resize(bin_count_);
+  bin_seen_.assign(bin_count_, 0);
+  seen_rows_diff_.assign(bin_count_ + 1, 0);
+  const std::size_t scratch = std::max(w, kCloudChunk);
+  scratch_key_.resize(scratch);
+  scratch_x_.resize(scratch);
+  scratch_y_.resize(scratch);
+  scratch_z_.resize(scratch);
+  scratch_bin_.resize(kCloudChunk);
   scan_.points.reserve(bin_count_);
   scan_.obstacles.reserve(bin_count_);
   scan_.negative_obstacles.reserve(bin_count_);
@@ -163,40 +211,75 @@ std::size_t Perception::bin_of_relative_bearing(double bearing_rel_rad) const {
 
 void Perception::begin_frame(std::size_t input_points) {
   for (BinAccumulator& b : bins_) {
-    b = BinAccumulator{kInf, 0.0F, 0.0F, 0U, 0U, kInf, 0.0F, 0.0F};
+    b = BinAccumulator{kInf, 0.0F, 0.0F, 0U, kInf, 0.0F, 0.0F};
   }
+  std::fill(bin_seen_.begin(), bin_seen_.end(), std::uint8_t{0});
+  std::fill(seen_rows_diff_.begin(), seen_rows_diff_.end(), 0);
   scan_.input_points = input_points;
   scan_.valid_points = 0;
 }
 
-inline void Perception::accumulate(std::size_t bin, float x_rel_m, float y_rel_m, float z_m) {
-  BinAccumulator& b = bins_[bin];
-  ++b.valid_returns;  // any return: the bin is looked at (step 3)
-  const float range2 = x_rel_m * x_rel_m + y_rel_m * y_rel_m;
-  const auto limit = static_cast<float>(config_.range_limit_m);
-  if (z_m < -static_cast<float>(config_.negative_obstacle_depth_m)) {
-    // Step 4: the ray went below the ground; it crossed z = 0 at this fraction of the way.
-    const auto cam_z = static_cast<float>(camera_height_m_);
-    const float f = cam_z / (cam_z - z_m);
-    const float cross_range = f * std::sqrt(range2);
-    if (cross_range <= limit) {
-      ++b.drop_returns;
-      if (cross_range < b.drop_range_m) {
-        b.drop_range_m = cross_range;
-        b.drop_x_rel_m = f * x_rel_m;
-        b.drop_y_rel_m = f * y_rel_m;
-      }
+// Steps 3-6 run in two passes over each row (depth) or chunk (cloud): a branch-free pass that the
+// compiler vectorizes (transform, range, band: the key is the squared range of an obstacle return,
+// +inf otherwise), then a scalar pass that merges the keys into the bearing bins. The kernel
+// holds the frame's constants as locals so that they stay in registers across the bin stores.
+struct Perception::FrameKernel {
+  BinAccumulator* bins;
+  std::uint8_t* seen;
+  float camera_z_m, range_limit_m, range_limit2_m2, band_min_m, band_max_m, drop_z_m;
+  std::size_t valid = 0;
+
+  explicit FrameKernel(Perception& p)
+      : bins(p.bins_.data()),
+        seen(p.bin_seen_.data()),
+        camera_z_m(static_cast<float>(p.camera_height_m_)),
+        range_limit_m(static_cast<float>(p.config_.range_limit_m)),
+        range_limit2_m2(range_limit_m * range_limit_m),
+        band_min_m(static_cast<float>(p.band_min_m_)),
+        band_max_m(static_cast<float>(p.band_max_m_)),
+        drop_z_m(-static_cast<float>(p.config_.negative_obstacle_depth_m)) {}
+
+  // Pass 1 for one return at (x, y, z) in the camera-ground frame [m]: the merge key, and the
+  // counts of returns within range (Scan::valid_points) and below the ground (drop candidates).
+  float key(bool valid_return, float x, float y, float z, std::uint32_t& in_range,
+            std::uint32_t& below_ground, std::uint32_t& obstacles) const {
+    const float range2 = x * x + y * y;
+    const bool ok = valid_return & (range2 <= range_limit2_m2);        // step 5: range
+    const bool obstacle = ok & (z >= band_min_m) & (z <= band_max_m);  // step 5: band
+    in_range += ok ? 1U : 0U;
+    obstacles += obstacle ? 1U : 0U;
+    below_ground += (valid_return & (z < drop_z_m)) ? 1U : 0U;  // step 4
+    return obstacle ? range2 : kInf;
+  }
+
+  // Pass 2: any valid return marks the bin looked at (step 3: blind is not free) ...
+  void mark_seen(std::size_t bin) const { seen[bin] = 1U; }
+  // ... and the nearest obstacle return per bin is kept (step 6).
+  void merge(std::size_t bin, float key_m2, float x, float y) const {
+    BinAccumulator& b = bins[bin];
+    if (key_m2 < b.nearest_range2_m2) {
+      b.nearest_range2_m2 = key_m2;
+      b.nearest_x_rel_m = x;
+      b.nearest_y_rel_m = y;
     }
   }
-  if (range2 > limit * limit) return;  // step 5
-  ++scan_.valid_points;
-  if (z_m < static_cast<float>(band_min_m_) || z_m > static_cast<float>(band_max_m_)) return;
-  if (range2 < b.nearest_range2_m2) {  // step 6
-    b.nearest_range2_m2 = range2;
-    b.nearest_x_rel_m = x_rel_m;
-    b.nearest_y_rel_m = y_rel_m;
+
+  // Step 4 (rare rows only): the ray went below the ground; it crossed z = 0 at the fraction f
+  // of the way, and there the floor is missing.
+  void add_drop(std::size_t bin, float x, float y, float z) const {
+    if (!(z < drop_z_m)) return;
+    const float f = camera_z_m / (camera_z_m - z);
+    const float cross_range = f * std::sqrt(x * x + y * y);
+    if (cross_range > range_limit_m) return;
+    BinAccumulator& b = bins[bin];
+    ++b.drop_returns;
+    if (cross_range < b.drop_range_m) {
+      b.drop_range_m = cross_range;
+      b.drop_x_rel_m = f * x;
+      b.drop_y_rel_m = f * y;
+    }
   }
-}
+};
 
 const Scan& Perception::update(const DepthImageView& depth) {
   const CameraIntrinsics& in = camera_.intrinsics;
@@ -244,21 +327,55 @@ const Scan& Perception::update(const DepthImageView& depth) {
   const std::size_t h = static_cast<std::size_t>(depth.height_px);
   begin_frame(w * h);
   const auto scale = static_cast<float>(depth.depth_scale_m);
-  const auto cam_z = static_cast<float>(camera_height_m_);
+  FrameKernel kernel(*this);
+  const float* ray_y = ray_y_col_.data();
+  float* key = scratch_key_.data();
   for (std::size_t v = 0; v < h; ++v) {
+    const float ray_x = ray_x_row_[v], ray_z = ray_z_row_[v];
+    if (!(ray_x > 1e-6F)) continue;  // the whole row looks backwards: no pixel reaches ahead
     const std::uint16_t* row = depth.data + v * stride;
     const std::uint16_t* row_bin = pixel_bin_.data() + v * w;
-    const float rx = ray_row_[3 * v], ry = ray_row_[3 * v + 1], rz = ray_row_[3 * v + 2];
-    for (std::size_t u = 0; u < w; ++u) {
+    std::uint32_t in_range = 0, below_ground = 0, valid = 0, obstacles = 0;
+    for (std::size_t u = 0; u < w; ++u) {  // pass 1, vectorized; writes only the key
       const std::uint16_t d = row[u];
-      if (d == 0) continue;  // step 1: no return
-      const std::uint16_t bin = row_bin[u];
-      if (bin == kNoBin) continue;
-      const float z_o = static_cast<float>(d) * scale;
-      const float* col = &ray_col_[3 * u];
-      accumulate(bin, z_o * (col[0] + rx), z_o * (col[1] + ry), cam_z + z_o * (col[2] + rz));
+      const float z_o = static_cast<float>(d) * scale;  // step 2: to the camera-ground frame
+      // Step 1: d = 0 is no return.
+      key[u] = kernel.key(d != 0, z_o * ray_x, z_o * ray_y[u], kernel.camera_z_m + z_o * ray_z,
+                          in_range, below_ground, obstacles);
+      valid += d != 0 ? 1U : 0U;
+    }
+    kernel.valid += in_range;
+    // Pass 2. Observed bins: a row without invalid pixels covers its whole bin range (an
+    // interval, added to a difference array); otherwise pixel by pixel.
+    if (valid == w && rows_cover_bins_) {
+      const std::uint16_t a = row_bin[0], b = row_bin[w - 1];
+      ++seen_rows_diff_[std::min(a, b)];
+      --seen_rows_diff_[std::size_t{std::max(a, b)} + 1];
+    } else if (valid > 0) {
+      for (std::size_t u = 0; u < w; ++u) {
+        if (row[u] != 0) kernel.mark_seen(row_bin[u]);
+      }
+    }
+    if (obstacles > 0) {  // the point itself is recomputed only when it is the nearest so far
+      for (std::size_t u = 0; u < w; ++u) {
+        BinAccumulator& b = kernel.bins[row_bin[u]];
+        if (key[u] < b.nearest_range2_m2) {
+          const float z_o = static_cast<float>(row[u]) * scale;
+          b.nearest_range2_m2 = key[u];
+          b.nearest_x_rel_m = z_o * ray_x;
+          b.nearest_y_rel_m = z_o * ray_y[u];
+        }
+      }
+    }
+    if (below_ground > 0) {
+      for (std::size_t u = 0; u < w; ++u) {
+        if (row[u] == 0) continue;
+        const float z_o = static_cast<float>(row[u]) * scale;
+        kernel.add_drop(row_bin[u], z_o * ray_x, z_o * ray_y[u], kernel.camera_z_m + z_o * ray_z);
+      }
     }
   }
+  scan_.valid_points = kernel.valid;
   finish_frame();
   return scan_;
 }
@@ -275,28 +392,48 @@ const Scan& Perception::update(const PointCloudView& cloud) {
     fail("point cloud point_count * stride_floats overflows");
   }
   begin_frame(cloud.point_count);
-  const float r[9] = {
-      static_cast<float>(rot_[0]), static_cast<float>(rot_[1]), static_cast<float>(rot_[2]),
-      static_cast<float>(rot_[3]), static_cast<float>(rot_[4]), static_cast<float>(rot_[5]),
-      static_cast<float>(rot_[6]), static_cast<float>(rot_[7]), static_cast<float>(rot_[8])};
-  const auto cam_z = static_cast<float>(camera_height_m_);
   const auto bmin = static_cast<float>(bearing_rel_min_rad_);
   const auto inv_res = static_cast<float>(1.0 / config_.bearing_resolution_rad);
   const auto nbins = static_cast<float>(bin_count_);
-  const float* p = cloud.data;
-  for (std::size_t i = 0; i < cloud.point_count; ++i, p += cloud.stride_floats) {
-    const float xo = p[0], yo = p[1], zo = p[2];
-    // Step 1: NaN/inf fail the comparison; all-zero is librealsense's "no return".
-    if (!(std::fabs(xo) <= 1e30F && std::fabs(yo) <= 1e30F && std::fabs(zo) <= 1e30F)) continue;
-    if (xo == 0.0F && yo == 0.0F && zo == 0.0F) continue;
-    const float x = r[0] * xo + r[1] * yo + r[2] * zo;
-    const float y = r[3] * xo + r[4] * yo + r[5] * zo;
-    const float z = cam_z + r[6] * xo + r[7] * yo + r[8] * zo;
-    if (!(x > 1e-6F)) continue;  // behind the camera: outside the field of view
-    const float k = (fast_atan2_pos_x(y, x) - bmin) * inv_res;
-    if (!(k >= 0.0F && k < nbins)) continue;  // outside the field of view
-    accumulate(static_cast<std::size_t>(k), x, y, z);
+  // rot_ has zeros where roll would enter: x_g = r1 y + r2 z, y_g = r3 x, z_g = r7 y + r8 z.
+  const auto r1 = static_cast<float>(rot_[1]), r2 = static_cast<float>(rot_[2]);
+  const auto r3 = static_cast<float>(rot_[3]);
+  const auto r7 = static_cast<float>(rot_[7]), r8 = static_cast<float>(rot_[8]);
+  FrameKernel kernel(*this);
+  float* xs = scratch_x_.data();
+  float* ys = scratch_y_.data();
+  float* zs = scratch_z_.data();
+  float* bins = scratch_bin_.data();
+  const CloudPass pass{r1, r2, r3, r7, r8, bmin, inv_res, kernel.camera_z_m};
+  const std::size_t stride = cloud.stride_floats;
+  for (std::size_t start = 0; start < cloud.point_count; start += kCloudChunk) {
+    const std::size_t m = std::min(kCloudChunk, cloud.point_count - start);
+    const float* p = cloud.data + start * stride;
+    if (stride == 3) {
+      pass.run<3>(p, stride, m, xs, ys, zs, bins);
+    } else if (stride == 4) {
+      pass.run<4>(p, stride, m, xs, ys, zs, bins);
+    } else {
+      pass.run<0>(p, stride, m, xs, ys, zs, bins);
+    }
+    std::uint32_t in_range = 0, below_ground = 0, obstacles = 0;
+    for (std::size_t j = 0; j < m; ++j, p += stride) {  // pass 2
+      // Step 1: NaN/inf fail the comparison; all-zero is librealsense's "no return".
+      if (!(std::fabs(p[0]) <= 1e30F && std::fabs(p[1]) <= 1e30F && std::fabs(p[2]) <= 1e30F)) {
+        continue;
+      }
+      if (p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F) continue;
+      // Behind the camera (x <= 0) or outside the bins: outside the field of view.
+      if (!(xs[j] > 1e-6F && bins[j] >= 0.0F && bins[j] < nbins)) continue;
+      const auto bin = static_cast<std::size_t>(bins[j]);
+      const float k = kernel.key(true, xs[j], ys[j], zs[j], in_range, below_ground, obstacles);
+      kernel.mark_seen(bin);
+      kernel.merge(bin, k, xs[j], ys[j]);
+      kernel.add_drop(bin, xs[j], ys[j], zs[j]);
+    }
+    kernel.valid += in_range;
   }
+  scan_.valid_points = kernel.valid;
   finish_frame();
   return scan_;
 }
@@ -320,9 +457,11 @@ void Perception::finish_frame() {
   const double front_x = 0.5 * robot_.length_m;
   bool in_negative = false;
 
+  int rows_seeing = 0;  // prefix sum of the difference array: full rows covering bin k
   for (std::size_t k = 0; k < bin_count_; ++k) {
     const BinAccumulator& b = bins_[k];
-    scan_.free_space.observed[k] = b.valid_returns > 0;
+    rows_seeing += seen_rows_diff_[k];
+    scan_.free_space.observed[k] = bin_seen_[k] != 0U || rows_seeing > 0;
     const bool has_obstacle = b.nearest_range2_m2 < kInf;
     const bool has_drop = b.drop_returns >= min_drop;
     // Negative obstacles: runs of consecutive bins where the floor stops being seen.

@@ -59,20 +59,19 @@ class Perception {
   std::size_t bin_count() const { return bin_count_; }
 
  private:
+  // Per bearing bin, in the camera-ground frame (origin on the ground under the optical centre,
+  // x = horizontal camera heading, z up) [m].
   struct BinAccumulator {
     float nearest_range2_m2;  // squared horizontal range of the nearest in-band return
-    float nearest_x_rel_m;    // its ground position relative to the camera ground position,
-    float nearest_y_rel_m;    //   in base_link axes
-    std::uint32_t valid_returns;
+    float nearest_x_rel_m;    // its ground position
+    float nearest_y_rel_m;
     std::uint32_t drop_returns;  // returns below the ground by more than the threshold
     float drop_range_m;          // nearest ground crossing of such a return's ray
     float drop_x_rel_m, drop_y_rel_m;
   };
+  struct FrameKernel;  // the per-point work, with the frame's constants in registers
 
   void begin_frame(std::size_t input_points);
-  // Accumulates one valid return given in "camera-ground" axes (base_link axes, origin at the
-  // camera's ground position, x_rel/y_rel horizontal, z_m height above ground) into `bin`.
-  void accumulate(std::size_t bin, float x_rel_m, float y_rel_m, float z_m);
   void finish_frame();
   std::size_t bin_of_relative_bearing(double bearing_rel_rad) const;
   void check_intrinsics(const CameraIntrinsics& intrinsics, const char* what) const;
@@ -89,14 +88,23 @@ class Perception {
   double bearing_rel_min_rad_ = 0.0;  // bin 0's lower edge, relative to the camera yaw
   std::size_t bin_count_ = 0;
 
-  // Depth path look-up tables: ray direction (for z_optical = 1) = column part + row part, and
-  // the bearing bin of every pixel (bearing does not depend on depth).
-  std::vector<float> ray_col_;  // 3 per column
-  std::vector<float> ray_row_;  // 3 per row
+  // Depth path look-up tables. Without roll, the camera-ground ray of pixel (u, v) for
+  // z_optical = 1 is (ray_x_row_[v], ray_y_col_[u], ray_z_row_[v]); its bearing does not depend
+  // on the depth, so every pixel's bin is precomputed.
+  std::vector<float> ray_y_col_;
+  std::vector<float> ray_x_row_;
+  std::vector<float> ray_z_row_;
   std::vector<std::uint16_t> pixel_bin_;
 
   std::vector<BinAccumulator> bins_;
-  float nearest_ahead_x_rel_m_ = 0.0F;
+  // Observed bins: any valid return in the bin (a store, not a count: no dependency chain), or
+  // covered by a row without invalid pixels (difference array over bins, size bin_count_ + 1).
+  std::vector<std::uint8_t> bin_seen_;
+  std::vector<int> seen_rows_diff_;
+  bool rows_cover_bins_ = false;
+  // Pass-1 results of one image row or cloud chunk (see FrameKernel).
+  std::vector<float> scratch_key_, scratch_x_, scratch_y_, scratch_z_;
+  std::vector<float> scratch_bin_;  // bearing bin as a float, -1 = outside the view
   Scan scan_;
 };
 
