@@ -71,6 +71,8 @@ std::vector<Entry> registry(Config& c) {
       {"planning.gap_candidates", &g.gap_candidates},
       {"planning.min_end_range_m", &g.min_end_range_m},
       {"planning.max_end_range_m", &g.max_end_range_m},
+      {"planning.end_range_attempts", &g.end_range_attempts},
+      {"planning.end_range_step_m", &g.end_range_step_m},
       {"planning.end_slope_ratio", &g.end_slope_ratio},
       {"planning.sample_step_m", &g.sample_step_m},
       {"planning.near_field_m", &g.near_field_m},

@@ -103,6 +103,8 @@ struct Explorer::Impl {
   // Obstacles of the last scan in the map frame, and nearby map obstacles (reused buffers).
   std::vector<Vec2> obstacles_map;
   std::vector<Vec2> nearby_map;
+  std::vector<Vec2> memory_base;  // occupied cells of P near the robot, in base_link
+  double blocked_since_s = -1.0;  // Exploring: since when the safety check holds the robot
 
   // Time and pose bookkeeping.
   bool have_pose = false;
@@ -132,6 +134,7 @@ struct Explorer::Impl {
   double travel_since_s = 0.0;
   Vec2 progress_map = Vec2::Zero();  // where the robot was when it last made 0.3 m of progress
   double progress_s = 0.0;
+  bool facing_target = false;  // Travelling: near the frontier and facing it
   double safety_stopped_since_s = -1.0;
   std::vector<Vec2> blacklist;
 
@@ -149,6 +152,7 @@ struct Explorer::Impl {
         clearance_m(c.robot.half_width_m() + c.planning.safety_margin_m) {
     obstacles_map.reserve(4096);
     nearby_map.reserve(4096);
+    memory_base.reserve(8192);
   }
 };
 
@@ -314,7 +318,22 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
     out.stuck_reason = StuckReason::kNone;
   }
 
-  const PlanResult& plan = m.planner.update(scan, pose_map);  // Lines 5-8
+  // Obstacles remembered in P near the robot (e.g. a door leaf that has left the view beside it).
+  m.memory_base.clear();
+  {
+    const int r = static_cast<int>(std::ceil(3.5 / grid_.cell_m()));
+    if (const auto c = grid_.index_of(pose_map.position())) {
+      for (int iy = c->iy - r; iy <= c->iy + r; ++iy) {
+        for (int ix = c->ix - r; ix <= c->ix + r; ++ix) {
+          const GridIndex i{ix, iy};
+          if (grid_.inside_bounds(i) && grid_.at(i) == CellState::kOccupied) {
+            m.memory_base.push_back(pose_map.to_child(grid_.centre_of(i)));
+          }
+        }
+      }
+    }
+  }
+  const PlanResult& plan = m.planner.update(scan, pose_map, m.memory_base);  // Lines 5-8
   const auto adopt = [&](const PathFunction& phi) {
     m.controller.set_path(phi, pose_map.position(), pose_map.heading());
     out.phi = phi;
@@ -333,11 +352,14 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
 
   switch (out.state) {
     case ExplorerState::kExploring: {
-      if (!plan.stuck) {
+      const bool blocked = m.blocked_since_s >= 0.0 && time_s - m.blocked_since_s > 3.0;
+      if (!plan.stuck && !blocked) {
         adopt(plan.phi);
         if (local_view_exhausted()) start_travel(pose_map, time_s, false);
       } else {
-        // Line 6: no feasible candidate. Recover before asking for help.
+        // Line 6: no feasible candidate (or the safety check has held the robot for a while).
+        // Recover before asking for help.
+        m.blocked_since_s = -1.0;
         out.state = ExplorerState::kRecovering;
         m.phase = Impl::RecoveryPhase::kTurn;
         m.turned_rad = 0.0;
@@ -365,7 +387,9 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
       const auto target = grid_.index_of(out.target_map);
       const bool seen = !target || !grid_.is_frontier(*target);
       if (timed_out) m.blacklist.push_back(out.target_map);
-      const bool arrived = travel_path_.empty() || m.waypoint >= travel_path_.size();
+      if (m.facing_target && !seen) m.blacklist.push_back(out.target_map);
+      const bool arrived =
+          m.facing_target || travel_path_.empty() || m.waypoint >= travel_path_.size();
       if (m.approaching && arrived && !timed_out &&
           (out.target_map - pose_map.position()).norm() < 1.0) {
         // As near as the planner's clearance allows to the frontier it cannot reach: ask for help.
@@ -401,6 +425,7 @@ void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_rec
     out.state = ExplorerState::kTravelling;
     out.target_map = found.found ? found.target_map : found.approach_map;
     m.waypoint = 0;
+    m.facing_target = false;
     m.travel_since_s = time_s;
     m.progress_map = pose_map.position();
     m.progress_s = time_s;
@@ -670,27 +695,32 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
              (travel_path_[m.waypoint] - p).norm() < e.travel_waypoint_tolerance_m) {
         ++m.waypoint;
       }
+      if ((p - m.progress_map).norm() > 0.3) {
+        m.progress_map = p;
+        m.progress_s = time_s;
+      } else if (time_s - m.progress_s > 15.0 && !m.facing_target) {
+        // No progress for a while (blocked, or the path runs too close to a wall): give up.
+        m.blacklist.push_back(output_.target_map);
+        travel_path_.clear();
+        break;
+      }
       if (m.waypoint >= travel_path_.size()) break;
       if (!m.approaching && (output_.target_map - p).norm() < 1.5) {
-        // Near enough to see the frontier: face it (the next planning step marks it seen).
+        // Near enough to see the frontier: face it (the next planning step marks it seen; if it
+        // is still a frontier then, it cannot be seen from here and is given up).
         const Vec2 d = output_.target_map - p;
         const double error = wrap_angle(std::atan2(d.y(), d.x()) - pose_map.yaw_rad);
-        if (std::abs(error) > 0.3) cmd = {0.0, std::copysign(e.recovery_turn_rate_radps, error)};
+        if (std::abs(error) > 0.3) {
+          cmd = {0.0, std::copysign(e.recovery_turn_rate_radps, error)};
+        } else {
+          m.facing_target = true;
+        }
         break;
       }
       std::size_t aim = m.waypoint;
       while (aim + 1 < travel_path_.size() && (travel_path_[aim + 1] - p).norm() <= 1.0) ++aim;
       m.controller.set_path(make_line(p, travel_path_[aim]), 1.0, cc.k_e_sharp);
       cmd = m.controller.update({pose_map, dt, out.obstacle_ahead_m}).command;
-      // No progress for a while (blocked, or the path runs too close to a wall): give up on it.
-      if ((p - m.progress_map).norm() > 0.3) {
-        m.progress_map = p;
-        m.progress_s = time_s;
-      } else if (time_s - m.progress_s > 15.0) {
-        m.blacklist.push_back(output_.target_map);
-        travel_path_.clear();
-        cmd = {};
-      }
       break;
     }
     case ExplorerState::kRecovering:
@@ -759,6 +789,16 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
           m.phase = Impl::RecoveryPhase::kFinished;
         }
       }
+    }
+  }
+  if (output_.state == ExplorerState::kExploring && !m.hold) {
+    // Standing still while exploring (held by the safety check or by an obstacle under the stop
+    // distance): after a few seconds the next planning step starts a recovery.
+    const bool stalled = std::abs(cmd.linear_mps) < 1e-3 && std::abs(cmd.angular_radps) < 0.05;
+    if (!stalled) {
+      m.blocked_since_s = -1.0;
+    } else if (m.blocked_since_s < 0.0) {
+      m.blocked_since_s = time_s;
     }
   }
   if (output_.state == ExplorerState::kTravelling) {

@@ -57,6 +57,10 @@ void validate(const PlanningConfig& c) {
           "must be in [0, 100]");
   require(in(c.max_end_range_m, c.min_end_range_m, 100.0), "max_end_range_m", c.max_end_range_m,
           "must be in [min_end_range_m, 100]");
+  require(c.end_range_attempts >= 1 && c.end_range_attempts <= 20, "end_range_attempts",
+          static_cast<double>(c.end_range_attempts), "must be in [1, 20]");
+  require(in(c.end_range_step_m, 0.05, 10.0), "end_range_step_m", c.end_range_step_m,
+          "must be in [0.05, 10]");
   require(in(c.end_slope_ratio, -2.0, 2.0), "end_slope_ratio", c.end_slope_ratio,
           "must be in [-2, 2]");
   require(in(c.sample_step_m, 0.005, 1.0), "sample_step_m", c.sample_step_m,
@@ -94,6 +98,9 @@ Infeasibility CandidatePlanner::check(const Scan& scan, const CubicPath& k) cons
     // Clear of every obstacle point inflated by half width + margin.
     for (const ScanPoint& o : scan.points) {
       if ((o.point_base - q).squaredNorm() < r2) return Infeasibility::kObstacle;
+    }
+    for (const Vec2& o : memory_) {
+      if ((o - q).squaredNorm() < r2) return Infeasibility::kObstacle;
     }
     // Inside the observed field of view, swept disk included, beyond the near field.
     const Vec2 rel = q - profile.origin_base;
@@ -147,7 +154,9 @@ void CandidatePlanner::add_candidate(const Scan& scan, const Pose2& pose_map, co
   result_.candidates.push_back(c);
 }
 
-const PlanResult& CandidatePlanner::update(const Scan& scan, const Pose2& pose_map) {
+const PlanResult& CandidatePlanner::update(const Scan& scan, const Pose2& pose_map,
+                                           std::span<const Vec2> memory_points_base) {
+  memory_ = memory_points_base;
   if (!pose_map.is_finite()) {
     throw std::invalid_argument(
         "CandidatePlanner::update: pose_map is not finite (x " + std::to_string(pose_map.x_m) +
@@ -188,10 +197,21 @@ const PlanResult& CandidatePlanner::update(const Scan& scan, const Pose2& pose_m
     // Nothing seen within the range in this direction: the end is on the far edge (a frontier).
     const bool open = profile.range_m[bin] >= range_cap - 1e-6;
     const double free_m = std::min(profile.range_m[bin], range_cap);
-    const double end_range = std::max(0.0, free_m - clearance_m_);
-    add_candidate(scan, pose_map,
-                  profile.origin_base + end_range * Vec2(std::cos(bearing), std::sin(bearing)),
-                  false, open);
+    // Farthest first; when that curve is infeasible, nearer end points on the same bearing (a
+    // narrow passage is often reachable only by a curve that ends short of the far edge and
+    // then continues straight along the bearing).
+    const Vec2 dir(std::cos(bearing), std::sin(bearing));
+    double end_range = std::max(0.0, free_m - clearance_m_);
+    for (std::size_t attempt = 0;; ++attempt) {
+      add_candidate(scan, pose_map, profile.origin_base + end_range * dir, false, open);
+      const double nearer = end_range - config_.end_range_step_m;
+      if (out.candidates.back().feasible() || attempt + 1 >= config_.end_range_attempts ||
+          nearer < config_.min_end_range_m) {
+        break;
+      }
+      out.candidates.pop_back();
+      end_range = nearer;
+    }
   }
   // The middle of every gap between consecutive obstacles wide enough for the robot.
   if (config_.gap_candidates) {
@@ -233,6 +253,7 @@ const PlanResult& CandidatePlanner::update(const Scan& scan, const Pose2& pose_m
     }
     i = j;
   }
+  memory_ = {};
   if (best_len == 0) return out;  // Line 6: no feasible candidate, the robot is stuck
 
   out.stuck = false;

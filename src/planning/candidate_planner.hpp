@@ -11,6 +11,7 @@
 // through gaps and along open directions rather than up to the nearest obstacle.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "common/robot_config.hpp"
@@ -31,7 +32,11 @@ class CandidatePlanner {
   /// One planning step. `scan` is in base_link at `pose_map` (the robot's map pose at the frame's
   /// time); throws std::invalid_argument on a non-finite pose. The result stays valid until the
   /// next call.
-  const PlanResult& update(const Scan& scan, const Pose2& pose_map);
+  /// `memory_points_base`: obstacles remembered from earlier frames (e.g. the occupied cells of
+  /// the explored region near the robot, in base_link now) that a feasible curve must clear too:
+  /// an obstacle that has left the field of view beside the robot is still there.
+  const PlanResult& update(const Scan& scan, const Pose2& pose_map,
+                           std::span<const Vec2> memory_points_base = {});
 
   const PlanResult& result() const { return result_; }
   const PlanningConfig& config() const { return config_; }
@@ -42,6 +47,7 @@ class CandidatePlanner {
   void add_candidate(const Scan& scan, const Pose2& pose_map, const Vec2& end_base, bool from_gap,
                      bool reaches_frontier);
   Infeasibility check(const Scan& scan, const CubicPath& local_path) const;
+  std::span<const Vec2> memory_;
 
   RobotConfig robot_;
   PlanningConfig config_;

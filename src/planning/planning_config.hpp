@@ -17,6 +17,11 @@ struct PlanningConfig {
   double min_end_range_m = 0.8;
   /// End points farther than this are pulled in [m]; the scan's range limit caps it too.
   double max_end_range_m = 3.0;
+  /// When the curve to a bearing's farthest end point is infeasible, up to this many end points
+  /// in all are tried on that bearing, each `end_range_step_m` nearer (not under
+  /// min_end_range_m); the first feasible one is kept.
+  std::size_t end_range_attempts = 4;
+  double end_range_step_m = 0.4;
   /// The cubic's free degree of freedom (Eq. 9): the slope at the end point, as a fraction of the
   /// end point's own direction: end slope = ratio * y_end / x_end in the robot frame. 1 arrives
   /// along the ray from the robot through the end point (radially outward: the free direction
