@@ -399,6 +399,7 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
         m.hold = true;
         break;
       }
+      m.hold = false;  // keep following the (re-anchored) path after a pose jump
       if (timed_out || (seen && !m.approaching) || arrived) {
         travel_path_.clear();
         out.state = ExplorerState::kExploring;
