@@ -1,6 +1,7 @@
 #include "perception/perception.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -14,6 +15,8 @@ namespace {
 
 constexpr std::uint16_t kNoBin = std::numeric_limits<std::uint16_t>::max();
 constexpr float kInf = std::numeric_limits<float>::infinity();
+// The depth path's "no obstacle" key: finite, so that row bits packed into it keep it a number.
+constexpr float kNoObstacleKey = 1e30F;
 constexpr std::size_t kCloudChunk = 512;  // points per pass-1 chunk (scratch buffers in L1)
 
 [[noreturn]] void fail(const std::string& message) {
@@ -143,27 +146,42 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
   bin_count_ = static_cast<std::size_t>(std::ceil((bmax - bmin) / res));
   if (bin_count_ >= kNoBin) fail("too many bearing bins: raise perception.bearing_resolution_rad");
   bearing_rel_min_rad_ = 0.5 * (bmin + bmax) - 0.5 * static_cast<double>(bin_count_) * res;
-  pixel_bin_.assign(w * h, kNoBin);
-  for (std::size_t i = 0; i < w * h; ++i) {
-    if (std::isnan(bearing[i])) continue;
-    pixel_bin_[i] = static_cast<std::uint16_t>(bin_of_relative_bearing(bearing[i]));
-  }
-
-  // Whether each row's pixels hit every bin between its extremes (bins at least a pixel wide):
-  // then a row without invalid pixels marks its whole bin range observed at once.
-  rows_cover_bins_ = true;
-  for (std::size_t v = 0; v < h && rows_cover_bins_; ++v) {
-    for (std::size_t u = 1; u < w; ++u) {
-      const int a = pixel_bin_[v * w + u - 1], b = pixel_bin_[v * w + u];
-      if (a != kNoBin && b != kNoBin && std::abs(a - b) > 1) rows_cover_bins_ = false;
+  // Bins per column: along a column the bearing changes slowly (only through the row's
+  // horizontal ray component), so each column keeps one bin for runs of rows. Store the bin of
+  // every column at the first row that looks ahead, then per row the columns whose bin changes.
+  first_row_ = h;
+  col_first_bin_.assign(w, 0);
+  change_offsets_.assign(h + 1, 0);
+  change_col_.clear();
+  change_bin_.clear();
+  std::vector<std::uint16_t> current(w, kNoBin);
+  for (std::size_t v = 0; v < h; ++v) {
+    change_offsets_[v] = static_cast<std::uint32_t>(change_col_.size());
+    if (!(ray_x_row_[v] > 1e-6F)) continue;
+    for (std::size_t u = 0; u < w; ++u) {
+      const auto b = static_cast<std::uint16_t>(bin_of_relative_bearing(bearing[v * w + u]));
+      if (first_row_ == h) {
+        col_first_bin_[u] = b;
+      } else if (b != current[u]) {
+        change_col_.push_back(static_cast<std::uint16_t>(u));
+        change_bin_.push_back(b);
+      }
+      current[u] = b;
     }
+    if (first_row_ == h) first_row_ = v;
   }
+  change_offsets_[h] = static_cast<std::uint32_t>(change_col_.size());
+  // The row of a column's nearest return is packed into the low bits of its squared range (see
+  // update(DepthImageView)); with 480 rows that is 9 of the 23 mantissa bits.
+  row_bits_ = 1;
+  while ((std::size_t{1} << row_bits_) < h) ++row_bits_;
+  col_key_.assign(w, 0.0F);
+  col_seen_.assign(w, 0);
+  col_bin_.assign(w, 0);
 
   bins_.resize(bin_count_);
   bin_seen_.assign(bin_count_, 0);
-  seen_rows_diff_.assign(bin_count_ + 1, 0);
   const std::size_t scratch = std::max(w, kCloudChunk);
-  scratch_key_.resize(scratch);
   scratch_x_.resize(scratch);
   scratch_y_.resize(scratch);
   scratch_z_.resize(scratch);
@@ -214,7 +232,6 @@ void Perception::begin_frame(std::size_t input_points) {
     b = BinAccumulator{kInf, 0.0F, 0.0F, 0U, kInf, 0.0F, 0.0F};
   }
   std::fill(bin_seen_.begin(), bin_seen_.end(), std::uint8_t{0});
-  std::fill(seen_rows_diff_.begin(), seen_rows_diff_.end(), 0);
   scan_.input_points = input_points;
   scan_.valid_points = 0;
 }
@@ -329,52 +346,64 @@ const Scan& Perception::update(const DepthImageView& depth) {
   const auto scale = static_cast<float>(depth.depth_scale_m);
   FrameKernel kernel(*this);
   const float* ray_y = ray_y_col_.data();
-  float* key = scratch_key_.data();
-  for (std::size_t v = 0; v < h; ++v) {
+  // Per column, over the current run of rows with one bin: the smallest packed key (the squared
+  // range of an obstacle return, or kNoObstacleKey, with the row in the low bits: comparing
+  // packed keys compares ranges, and the winner's row comes back out) and whether any return was
+  // seen. A column is flushed into its bin when its bin changes and at the end, so the per-pixel
+  // work is a vectorized min/or, with no scatter into the bins.
+  const std::uint32_t row_mask = (std::uint32_t{1} << row_bits_) - 1U;
+  const float no_key =
+      std::bit_cast<float>(std::bit_cast<std::uint32_t>(kNoObstacleKey) & ~row_mask);
+  float* col_key = col_key_.data();
+  std::uint16_t* col_seen = col_seen_.data();
+  std::uint16_t* col_bin = col_bin_.data();
+  std::fill(col_key_.begin(), col_key_.end(), no_key);
+  std::fill(col_seen_.begin(), col_seen_.end(), std::uint16_t{0});
+  std::copy(col_first_bin_.begin(), col_first_bin_.end(), col_bin_.begin());
+  const auto flush = [&](std::size_t u) {
+    const std::size_t bin = col_bin[u];
+    if (col_seen[u] != 0) kernel.mark_seen(bin);
+    if (col_key[u] < no_key) {
+      const std::size_t v = std::bit_cast<std::uint32_t>(col_key[u]) & row_mask;
+      const float z_o = static_cast<float>(depth.data[v * stride + u]) * scale;
+      const float x = z_o * ray_x_row_[v], y = z_o * ray_y[u];
+      kernel.merge(bin, x * x + y * y, x, y);
+    }
+    col_key[u] = no_key;
+    col_seen[u] = 0;
+  };
+  for (std::size_t v = first_row_; v < h; ++v) {
     const float ray_x = ray_x_row_[v], ray_z = ray_z_row_[v];
     if (!(ray_x > 1e-6F)) continue;  // the whole row looks backwards: no pixel reaches ahead
+    for (std::uint32_t i = change_offsets_[v]; i < change_offsets_[v + 1]; ++i) {
+      flush(change_col_[i]);
+      col_bin[change_col_[i]] = change_bin_[i];
+    }
     const std::uint16_t* row = depth.data + v * stride;
-    const std::uint16_t* row_bin = pixel_bin_.data() + v * w;
-    std::uint32_t in_range = 0, below_ground = 0, valid = 0, obstacles = 0;
-    for (std::size_t u = 0; u < w; ++u) {  // pass 1, vectorized; writes only the key
+    const auto row_index = static_cast<std::uint32_t>(v);
+    std::uint32_t in_range = 0, below_ground = 0, obstacles = 0;
+    for (std::size_t u = 0; u < w; ++u) {  // vectorized
       const std::uint16_t d = row[u];
       const float z_o = static_cast<float>(d) * scale;  // step 2: to the camera-ground frame
       // Step 1: d = 0 is no return.
-      key[u] = kernel.key(d != 0, z_o * ray_x, z_o * ray_y[u], kernel.camera_z_m + z_o * ray_z,
-                          in_range, below_ground, obstacles);
-      valid += d != 0 ? 1U : 0U;
+      const float key =
+          kernel.key(d != 0, z_o * ray_x, z_o * ray_y[u], kernel.camera_z_m + z_o * ray_z, in_range,
+                     below_ground, obstacles);
+      const float packed = std::bit_cast<float>(
+          (std::bit_cast<std::uint32_t>(std::min(key, kNoObstacleKey)) & ~row_mask) | row_index);
+      col_key[u] = std::min(col_key[u], packed);
+      col_seen[u] = static_cast<std::uint16_t>(col_seen[u] | (d != 0 ? 1U : 0U));
     }
     kernel.valid += in_range;
-    // Pass 2. Observed bins: a row without invalid pixels covers its whole bin range (an
-    // interval, added to a difference array); otherwise pixel by pixel.
-    if (valid == w && rows_cover_bins_) {
-      const std::uint16_t a = row_bin[0], b = row_bin[w - 1];
-      ++seen_rows_diff_[std::min(a, b)];
-      --seen_rows_diff_[std::size_t{std::max(a, b)} + 1];
-    } else if (valid > 0) {
-      for (std::size_t u = 0; u < w; ++u) {
-        if (row[u] != 0) kernel.mark_seen(row_bin[u]);
-      }
-    }
-    if (obstacles > 0) {  // the point itself is recomputed only when it is the nearest so far
-      for (std::size_t u = 0; u < w; ++u) {
-        BinAccumulator& b = kernel.bins[row_bin[u]];
-        if (key[u] < b.nearest_range2_m2) {
-          const float z_o = static_cast<float>(row[u]) * scale;
-          b.nearest_range2_m2 = key[u];
-          b.nearest_x_rel_m = z_o * ray_x;
-          b.nearest_y_rel_m = z_o * ray_y[u];
-        }
-      }
-    }
-    if (below_ground > 0) {
+    if (below_ground > 0) {  // rare: a drop or stairs down in view (step 4)
       for (std::size_t u = 0; u < w; ++u) {
         if (row[u] == 0) continue;
         const float z_o = static_cast<float>(row[u]) * scale;
-        kernel.add_drop(row_bin[u], z_o * ray_x, z_o * ray_y[u], kernel.camera_z_m + z_o * ray_z);
+        kernel.add_drop(col_bin[u], z_o * ray_x, z_o * ray_y[u], kernel.camera_z_m + z_o * ray_z);
       }
     }
   }
+  for (std::size_t u = 0; u < w; ++u) flush(u);
   scan_.valid_points = kernel.valid;
   finish_frame();
   return scan_;
@@ -457,11 +486,9 @@ void Perception::finish_frame() {
   const double front_x = 0.5 * robot_.length_m;
   bool in_negative = false;
 
-  int rows_seeing = 0;  // prefix sum of the difference array: full rows covering bin k
   for (std::size_t k = 0; k < bin_count_; ++k) {
     const BinAccumulator& b = bins_[k];
-    rows_seeing += seen_rows_diff_[k];
-    scan_.free_space.observed[k] = bin_seen_[k] != 0U || rows_seeing > 0;
+    scan_.free_space.observed[k] = bin_seen_[k] != 0U;
     const bool has_obstacle = b.nearest_range2_m2 < kInf;
     const bool has_drop = b.drop_returns >= min_drop;
     // Negative obstacles: runs of consecutive bins where the floor stops being seen.

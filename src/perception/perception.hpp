@@ -90,20 +90,25 @@ class Perception {
 
   // Depth path look-up tables. Without roll, the camera-ground ray of pixel (u, v) for
   // z_optical = 1 is (ray_x_row_[v], ray_y_col_[u], ray_z_row_[v]); its bearing does not depend
-  // on the depth, so every pixel's bin is precomputed.
+  // on the depth. Bins per column: col_first_bin_ at first_row_, then per row v the columns
+  // change_col_[i] whose bin becomes change_bin_[i], i in [change_offsets_[v], [v + 1]).
   std::vector<float> ray_y_col_;
   std::vector<float> ray_x_row_;
   std::vector<float> ray_z_row_;
-  std::vector<std::uint16_t> pixel_bin_;
+  std::size_t first_row_ = 0;
+  std::vector<std::uint16_t> col_first_bin_;
+  std::vector<std::uint32_t> change_offsets_;
+  std::vector<std::uint16_t> change_col_, change_bin_;
+  int row_bits_ = 1;
+  // Per-frame column accumulators (see update(DepthImageView)).
+  std::vector<float> col_key_;
+  std::vector<std::uint16_t> col_seen_, col_bin_;
 
   std::vector<BinAccumulator> bins_;
-  // Observed bins: any valid return in the bin (a store, not a count: no dependency chain), or
-  // covered by a row without invalid pixels (difference array over bins, size bin_count_ + 1).
+  // Observed bins: any valid return in the bin (a store, not a count: no dependency chain).
   std::vector<std::uint8_t> bin_seen_;
-  std::vector<int> seen_rows_diff_;
-  bool rows_cover_bins_ = false;
   // Pass-1 results of one image row or cloud chunk (see FrameKernel).
-  std::vector<float> scratch_key_, scratch_x_, scratch_y_, scratch_z_;
+  std::vector<float> scratch_x_, scratch_y_, scratch_z_;
   std::vector<float> scratch_bin_;  // bearing bin as a float, -1 = outside the view
   Scan scan_;
 };
