@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <new>
 #include <string>
 #include <vector>
@@ -94,16 +95,25 @@ struct CorridorFrame {
   PointCloudView cloud_view;
 };
 
+CorridorFrame make_corridor_frame(bool with_box) {
+  CorridorFrame f;
+  SyntheticScene scene = SyntheticScene::corridor(1.0, 30.0, 2.5);
+  if (with_box) scene.boxes.push_back({Vec3(2.0, -0.6, 0.0), Vec3(2.3, -0.2, 0.5)});
+  render_depth(scene, f.camera, f.depth, 0.01, 11);  // 1 % depth noise
+  f.depth_view = depth_view(f.depth, f.camera);
+  f.cloud_view = depth_to_cloud(f.depth_view, f.xyz);
+  return f;
+}
+
+/// The corridor with a box on the right, 2 m ahead.
 const CorridorFrame& corridor_frame() {
-  static const CorridorFrame frame = [] {
-    CorridorFrame f;
-    SyntheticScene scene = SyntheticScene::corridor(1.0, 30.0, 2.5);
-    scene.boxes.push_back({Vec3(2.0, -0.6, 0.0), Vec3(2.3, -0.2, 0.5)});
-    render_depth(scene, f.camera, f.depth, 0.01, 11);  // 1 % depth noise
-    f.depth_view = depth_view(f.depth, f.camera);
-    f.cloud_view = depth_to_cloud(f.depth_view, f.xyz);
-    return f;
-  }();
+  static const CorridorFrame frame = make_corridor_frame(true);
+  return frame;
+}
+
+/// The plain corridor: the same view from anywhere along it (for steps with a moving robot).
+const CorridorFrame& plain_corridor_frame() {
+  static const CorridorFrame frame = make_corridor_frame(false);
   return frame;
 }
 
@@ -111,8 +121,9 @@ const CorridorFrame& corridor_frame() {
 class AllocationCount {
  public:
   AllocationCount() : start_(g_allocations.load()) {}
-  void report(benchmark::State& state) const {
-    const double n = static_cast<double>(g_allocations.load() - start_);
+  /// `excluded`: allocations of set-up work done inside the loop with the timing paused.
+  void report(benchmark::State& state, std::int64_t excluded = 0) const {
+    const double n = static_cast<double>(g_allocations.load() - start_ - excluded);
     state.counters["allocs_per_frame"] =
         state.iterations() > 0 ? n / static_cast<double>(state.iterations()) : 0.0;
   }
@@ -180,21 +191,38 @@ void PerceptionCloud(benchmark::State& state) {
   state.counters["valid_points"] = static_cast<double>(perception.scan().valid_points);
 }
 
+// One Explorer::update() per iteration while the robot advances 5 cm per step down the plain
+// corridor (which looks the same from anywhere along it), so that every step plans; every 200
+// steps the explorer restarts (outside the timing and the allocation count).
 void ExplorerPlanningStep(benchmark::State& state) {
-  const CorridorFrame& f = corridor_frame();
+  const CorridorFrame& f = plain_corridor_frame();
   Config config;
   config.camera = f.camera;
-  Explorer explorer(config);
+  auto explorer = std::make_unique<Explorer>(config);
   double time_s = 0.0;
-  const Pose2 pose_map{0.0, 0.0, 0.0};
-  explorer.update(f.depth_view, pose_map, time_s);
+  Pose2 pose_map{0.0, 0.0, 0.0};
+  explorer->update(f.depth_view, pose_map, time_s);
+  std::int64_t excluded = 0;
+  std::int64_t steps = 0, new_phis = 0;
   const AllocationCount allocations;
   for (auto _ : state) {
+    if (++steps % 200 == 0) {
+      state.PauseTiming();
+      const std::int64_t before = g_allocations.load();
+      explorer = std::make_unique<Explorer>(config);
+      pose_map = Pose2{0.0, 0.0, 0.0};
+      explorer->update(f.depth_view, pose_map, time_s += 0.2);
+      excluded += g_allocations.load() - before;
+      state.ResumeTiming();
+    }
+    pose_map.x_m += 0.05;
     time_s += 0.2;
-    benchmark::DoNotOptimize(&explorer.update(f.depth_view, pose_map, time_s));
+    new_phis += explorer->update(f.depth_view, pose_map, time_s).new_phi ? 1 : 0;
   }
-  allocations.report(state);
-  state.counters["new_phi"] = explorer.output().new_phi ? 1.0 : 0.0;
+  allocations.report(state, excluded);
+  state.counters["new_phi_fraction"] =
+      static_cast<double>(new_phis) / static_cast<double>(std::max<std::int64_t>(1, steps));
+  state.SetLabel(std::string("last state: ") + to_string(explorer->output().state));
 }
 
 #ifdef RB5_HAVE_PCL
@@ -210,19 +238,21 @@ void PclVoxelCluster(benchmark::State& state) {
 #endif
 
 // ---- ratios ------------------------------------------------------------------------------------
-// Prints the usual console table and keeps each benchmark's real time per iteration [ns].
+// Prints the usual console table and keeps each benchmark's real and CPU time per iteration
+// [ns] (of the last repetition).
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
       if (run.run_type != Run::RT_Iteration) continue;
-      time_ns_[run.benchmark_name()] =
-          run.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(run.time_unit) * 1e9;
+      const double to_ns = 1e9 / benchmark::GetTimeUnitMultiplier(run.time_unit);
+      real_ns_[run.benchmark_name()] = run.GetAdjustedRealTime() * to_ns;
+      cpu_ns_[run.benchmark_name()] = run.GetAdjustedCPUTime() * to_ns;
     }
     ConsoleReporter::ReportRuns(runs);
   }
   void print_ratios() const {
-    std::printf("\nRatios (real time per frame):\n");
+    std::printf("\nRatios per frame, real time [CPU time]:\n");
     ratio("Perception/Depth", "ReadPass/Depth", "target <= 5");
     ratio("Perception/Cloud", "ReadPass/Cloud", "target <= 5");
     ratio("Perception/Depth", "ReadPass/Cloud", "vs reading the xyz cloud once");
@@ -233,12 +263,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
  private:
   void ratio(const std::string& a, const std::string& b, const char* note) const {
-    const auto ia = time_ns_.find(a), ib = time_ns_.find(b);
-    if (ia == time_ns_.end() || ib == time_ns_.end()) return;
-    std::printf("  %-40s / %-18s = %8.2f  (%s)\n", a.c_str(), b.c_str(), ia->second / ib->second,
-                note);
+    const auto ia = real_ns_.find(a), ib = real_ns_.find(b);
+    if (ia == real_ns_.end() || ib == real_ns_.end()) return;
+    std::printf("  %-40s / %-18s = %8.2f [%8.2f]  (%s)\n", a.c_str(), b.c_str(),
+                ia->second / ib->second, cpu_ns_.at(a) / cpu_ns_.at(b), note);
   }
-  std::map<std::string, double> time_ns_;
+  std::map<std::string, double> real_ns_, cpu_ns_;
 };
 
 }  // namespace
