@@ -46,26 +46,49 @@ inline float fast_atan2_pos_x(float y, float x) {
   return std::copysign(offset + sign * a, y);
 }
 
-// Pass 1 of the cloud path for one chunk of m points: step 2 and the bearing bin, pure
-// arithmetic (invalid points give garbage that pass 2 masks out). A plain function with restrict
-// pointers and a compile-time stride for the common layouts (xyz, and xyz + pad as PCL's
-// PointXYZ), so that the compiler vectorizes it, the division of the atan included.
+// Pass 1 of the cloud path for one chunk of m points: steps 1 and 2 and the bearing bin
+// (-1 = invalid or outside the view). A plain function with restrict pointers and a compile-time
+// stride for the common layouts (xyz, and xyz + pad as PCL's PointXYZ), so that the compiler
+// vectorizes it, the division of the atan included. Finiteness is tested on the bits: a float
+// comparison with a NaN here stops the vectorizer.
 struct CloudPass {
   float r1, r2, r3, r7, r8;  // optical -> camera-ground rotation entries (no roll)
-  float bearing_min_rad, inv_resolution, camera_z_m;
+  float bearing_min_rad, inv_resolution, bins, camera_z_m;
 
+  // `soa` is scratch for 3 * m floats: the points are first de-interleaved, so that the main
+  // loop runs on full-width vectors.
   template <std::size_t kStride>
-  void run(const float* __restrict p, std::size_t stride, std::size_t m, float* __restrict xs,
-           float* __restrict ys, float* __restrict zs, float* __restrict bin) const {
+  void run(const float* __restrict p, std::size_t stride, std::size_t m, float* __restrict soa,
+           float* __restrict xs, float* __restrict ys, float* __restrict zs,
+           float* __restrict bin) const {
     if constexpr (kStride != 0) stride = kStride;
+    float* __restrict px = soa;
+    float* __restrict py = soa + m;
+    float* __restrict pz = soa + 2 * m;
     for (std::size_t j = 0; j < m; ++j) {
-      const float xo = p[j * stride], yo = p[j * stride + 1], zo = p[j * stride + 2];
-      const float x = r1 * yo + r2 * zo;
+      px[j] = p[j * stride];
+      py[j] = p[j * stride + 1];
+      pz[j] = p[j * stride + 2];
+    }
+    constexpr std::uint32_t kExponent = 0x7f800000U;
+    for (std::size_t j = 0; j < m; ++j) {
+      const float xo = px[j], yo = py[j], zo = pz[j];
+      // Step 1: NaN/inf (all exponent bits set) or all-zero (librealsense's "no return").
+      const auto bx = std::bit_cast<std::uint32_t>(xo), by = std::bit_cast<std::uint32_t>(yo),
+                 bz = std::bit_cast<std::uint32_t>(zo);
+      const bool finite = ((bx & kExponent) != kExponent) & ((by & kExponent) != kExponent) &
+                          ((bz & kExponent) != kExponent);
+      const bool nonzero = ((bx | by | bz) & 0x7fffffffU) != 0U;
+      const float x = r1 * yo + r2 * zo;  // step 2
       const float y = r3 * xo;
       xs[j] = x;
       ys[j] = y;
       zs[j] = camera_z_m + r7 * yo + r8 * zo;
-      bin[j] = (fast_atan2_pos_x(y, x) - bearing_min_rad) * inv_resolution;
+      // Behind the camera (x <= 0) or outside the bins: outside the field of view. The bin stays
+      // a float here (a float-to-int conversion would stop the vectorizer).
+      const float k = (fast_atan2_pos_x(y, x) - bearing_min_rad) * inv_resolution;
+      const bool in_view = finite & nonzero & (x > 1e-6F) & (k >= 0.0F) & (k < bins);
+      bin[j] = in_view ? k : -1.0F;
     }
   }
 };
@@ -186,6 +209,7 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
   scratch_y_.resize(scratch);
   scratch_z_.resize(scratch);
   scratch_bin_.resize(kCloudChunk);
+  scratch_soa_.resize(3 * kCloudChunk);
   scan_.points.reserve(bin_count_);
   scan_.obstacles.reserve(bin_count_);
   scan_.negative_obstacles.reserve(bin_count_);
@@ -433,27 +457,22 @@ const Scan& Perception::update(const PointCloudView& cloud) {
   float* ys = scratch_y_.data();
   float* zs = scratch_z_.data();
   float* bins = scratch_bin_.data();
-  const CloudPass pass{r1, r2, r3, r7, r8, bmin, inv_res, kernel.camera_z_m};
+  float* soa = scratch_soa_.data();
+  const CloudPass pass{r1, r2, r3, r7, r8, bmin, inv_res, nbins, kernel.camera_z_m};
   const std::size_t stride = cloud.stride_floats;
   for (std::size_t start = 0; start < cloud.point_count; start += kCloudChunk) {
     const std::size_t m = std::min(kCloudChunk, cloud.point_count - start);
     const float* p = cloud.data + start * stride;
     if (stride == 3) {
-      pass.run<3>(p, stride, m, xs, ys, zs, bins);
+      pass.run<3>(p, stride, m, soa, xs, ys, zs, bins);
     } else if (stride == 4) {
-      pass.run<4>(p, stride, m, xs, ys, zs, bins);
+      pass.run<4>(p, stride, m, soa, xs, ys, zs, bins);
     } else {
-      pass.run<0>(p, stride, m, xs, ys, zs, bins);
+      pass.run<0>(p, stride, m, soa, xs, ys, zs, bins);
     }
     std::uint32_t in_range = 0, below_ground = 0, obstacles = 0;
-    for (std::size_t j = 0; j < m; ++j, p += stride) {  // pass 2
-      // Step 1: NaN/inf fail the comparison; all-zero is librealsense's "no return".
-      if (!(std::fabs(p[0]) <= 1e30F && std::fabs(p[1]) <= 1e30F && std::fabs(p[2]) <= 1e30F)) {
-        continue;
-      }
-      if (p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F) continue;
-      // Behind the camera (x <= 0) or outside the bins: outside the field of view.
-      if (!(xs[j] > 1e-6F && bins[j] >= 0.0F && bins[j] < nbins)) continue;
+    for (std::size_t j = 0; j < m; ++j) {  // pass 2
+      if (!(bins[j] >= 0.0F)) continue;
       const auto bin = static_cast<std::size_t>(bins[j]);
       const float k = kernel.key(true, xs[j], ys[j], zs[j], in_range, below_ground, obstacles);
       kernel.mark_seen(bin);
