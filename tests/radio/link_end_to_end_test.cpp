@@ -47,6 +47,7 @@ class LinkOverEmulators : public ::testing::Test {
     robot.robot_id = kRobot;
     robot.teleop.link_timeout_s = link_timeout_s;
     robot.telemetry_interval_s = telemetry_interval_s;
+    robot.lora = LoraAirtime{fast_lora(), TxPolicy{}};
     robot_ = std::make_unique<RobotSide>(*drivers_[0], test_key(), robot, epoch_);
     robot_->start();
     // The robot's first telemetry goes out at once; let it finish before frames are injected
@@ -57,6 +58,7 @@ class LinkOverEmulators : public ::testing::Test {
     base.robot_id = kRobot;
     base.timing = lora_link_timing(fast_lora(), TxPolicy{});
     base.command_lifetime_s = std::min(2.5, 0.8 * link_timeout_s);
+    base.lora = LoraAirtime{fast_lora(), TxPolicy{}};
     base_ = std::make_unique<BaseLink>(test_key(), base);
   }
   void TearDown() override {
