@@ -9,3 +9,10 @@ rb5_add_test(NAME rb5_radio_tests LABEL radio
 # The `rb5 radio` commands, through the real program.
 add_test(NAME radio_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/radio_cli_test.sh $<TARGET_FILE:rb5>)
 set_tests_properties(radio_cli PROPERTIES LABELS radio TIMEOUT 60)
+
+# The emulator program, started as a process.
+rb5_add_test(NAME rb5_radio_emulator_program_test LABEL radio
+  SOURCES emulator_program_test.cpp LIBS rb5::radio)
+target_compile_definitions(rb5_radio_emulator_program_test PRIVATE
+  RB5_RADIO_EMULATOR="$<TARGET_FILE:rb5-radio-emulator>")
+add_dependencies(rb5_radio_emulator_program_test rb5-radio-emulator)
