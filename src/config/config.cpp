@@ -104,6 +104,7 @@ std::vector<Entry> registry(Config& c) {
       {"explorer.recovery_turn_rad", &e.recovery_turn_rad},
       {"explorer.recovery_backoff_m", &e.recovery_backoff_m},
       {"explorer.recovery_backoff_speed_mps", &e.recovery_backoff_speed_mps},
+      {"explorer.turn_in_place_margin_m", &e.turn_in_place_margin_m},
       {"explorer.exhausted_window_s", &e.exhausted_window_s},
       {"explorer.exhausted_min_gain_m2", &e.exhausted_min_gain_m2},
       {"explorer.frontier_min_cells", &e.frontier_min_cells},
@@ -269,6 +270,8 @@ void validate(const Config& c, const std::string& source) {
           "must be in [0, 10]");
   require(in(e.recovery_backoff_speed_mps, 1e-3, 5), "explorer.recovery_backoff_speed_mps",
           e.recovery_backoff_speed_mps, "must be in (0, 5]");
+  require(in(e.turn_in_place_margin_m, 0.0, 2.0), "explorer.turn_in_place_margin_m",
+          e.turn_in_place_margin_m, "must be in [0, 2]");
   require(in(e.exhausted_window_s, 0.1, 3600), "explorer.exhausted_window_s", e.exhausted_window_s,
           "must be in [0.1, 3600]");
   require(in(e.exhausted_min_gain_m2, 0.0, 1e6), "explorer.exhausted_min_gain_m2",

@@ -766,6 +766,9 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
       }
       p.yaw_rad = yaw;
       for (const Vec2& o : m.nearby_map) {
+        // A point inside the footprint now cannot be an obstacle where the robot stands (a stale
+        // cell of P shifted by pose drift): it would disable the check, so it is left out.
+        if (footprint_distance(pose_map.to_child(o), half_length, half_width) < 1e-3) continue;
         worst = std::min(worst, footprint_distance(p.to_child(o), half_length, half_width));
       }
     }
@@ -775,7 +778,12 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
     const double now = min_clearance(WheelCommand{});
     const auto safe = [&](const WheelCommand& c) {
       const double d = min_clearance(c);
-      return d >= cc.footprint_margin_m || d >= now - 1e-4;
+      // Turning in place sweeps the corners beside the robot, mostly outside the camera's view:
+      // keep more room for it.
+      const double margin = (c.linear_mps == 0.0 && c.angular_radps != 0.0)
+                                ? std::max(cc.footprint_margin_m, e.turn_in_place_margin_m)
+                                : cc.footprint_margin_m;
+      return d >= margin || d >= now - 1e-4;
     };
     if (!safe(cmd)) {
       out.safety_stop = true;

@@ -27,6 +27,9 @@ struct ExplorerConfig {
   double recovery_turn_rad = 6.2832;
   double recovery_backoff_m = 0.4;
   double recovery_backoff_speed_mps = 0.15;
+  /// Turning in place is allowed only while the swept footprint keeps this clearance from every
+  /// known obstacle point (its corners sweep the ground beside the robot, outside the view) [m].
+  double turn_in_place_margin_m = 0.15;
   /// Local view exhausted: less than `exhausted_min_gain_m2` of new area seen over the last
   /// `exhausted_window_s` -> head for the nearest remembered frontier.
   double exhausted_window_s = 6.0;
