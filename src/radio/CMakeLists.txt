@@ -7,6 +7,7 @@ add_library(rb5_radio
   frame.cpp
   frame_counter.cpp
   key_file.cpp
+  link_counters.cpp
   messages.cpp
   reliable_sender.cpp
   rn2903_driver.cpp

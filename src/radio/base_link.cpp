@@ -93,4 +93,9 @@ std::vector<HelpRequest> BaseLink::take_help_requests() {
   return out;
 }
 
+void BaseLink::restore_counters(const LinkCounters& saved) {
+  sealer_.advance_counter_to(saved.tx_next);
+  opener_.restore_window(saved.rx);
+}
+
 }  // namespace rb5::radio

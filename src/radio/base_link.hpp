@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "radio/frame.hpp"
+#include "radio/link_counters.hpp"
 #include "radio/reliable_sender.hpp"
 #include "radio/tx_scheduler.hpp"
 
@@ -49,6 +50,10 @@ class BaseLink {
   const std::optional<Telemetry>& telemetry() const { return telemetry_; }
   bool commands_pending() const { return !commands_.idle(); }
   int drive_frames_sent() const { return drive_frames_sent_; }
+  /// Counter state to persist (link_counters.hpp) so that a restart neither reuses counters nor
+  /// loses the receive window.
+  LinkCounters counters() const { return {sealer_.next_counter(), opener_.window()}; }
+  void restore_counters(const LinkCounters& saved);
 
  private:
   BaseLinkConfig config_;

@@ -103,6 +103,10 @@ class FrameSealer {
   std::optional<std::vector<std::uint8_t>> seal(const Message& message,
                                                 std::uint32_t* counter_used = nullptr);
   std::uint32_t next_counter() const { return counter_.next; }
+  /// After a restart: continue from a saved counter (never moves backwards).
+  void advance_counter_to(std::uint32_t next) {
+    if (next > counter_.next) counter_.next = next;
+  }
 
  private:
   Key128 key_;

@@ -98,4 +98,9 @@ std::vector<DeliveryReport> RobotLink::take_help_reports() {
   return out;
 }
 
+void RobotLink::restore_counters(const LinkCounters& saved) {
+  sealer_.advance_counter_to(saved.tx_next);
+  opener_.restore_window(saved.rx);
+}
+
 }  // namespace rb5::radio

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "radio/frame.hpp"
+#include "radio/link_counters.hpp"
 #include "radio/reliable_sender.hpp"
 #include "radio/teleop_state_machine.hpp"
 #include "radio/tx_scheduler.hpp"
@@ -54,6 +55,10 @@ class RobotLink {
   const TeleopOutput& output() const { return teleop_.output(); }
   TeleopStateMachine& teleop() { return teleop_; }
   const RobotLinkStats& stats() const { return stats_; }
+  /// Counter state to persist (link_counters.hpp) so that a restart neither reuses counters nor
+  /// loses the receive window.
+  LinkCounters counters() const { return {sealer_.next_counter(), opener_.window()}; }
+  void restore_counters(const LinkCounters& saved);
   std::vector<DeliveryReport> take_help_reports();
 
  private:
