@@ -11,6 +11,9 @@ resolution_m: 0.05
 wall_height_m: 2.5
 start: {x_m: 1.2, y_m: 1.1, yaw_deg: 0}
 goal: {x_m: 46.0, y_m: 50.9, radius_m: 1.0}
+# Q's boundary V: the hallway and the tunnel (outer wall faces), 1 m past the open end.
+boundary: [[-0.1, -0.1], [27.3, -0.1], [27.3, 25.8], [27.1, 25.8], [27.1, 49.9], [48.0, 49.9],
+           [48.0, 51.9], [25.1, 51.9], [25.1, 25.8], [24.9, 25.8], [24.9, 2.3], [-0.1, 2.3]]
 walls:
   # hallway: first stretch along +x, then north
   - polyline: [[0, 2.2], [0, 0], [27.2, 0], [27.2, 25.0]]

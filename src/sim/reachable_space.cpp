@@ -13,7 +13,7 @@ bool centre_ok(const CollisionMap& collision, int ix, int iy) {
 
 template <typename Visit>
 void flood(const CollisionMap& collision, int sx, int sy, std::vector<std::uint8_t>& seen,
-           Visit&& visit) {
+           const std::vector<std::uint8_t>* allowed, Visit&& visit) {
   const HeightGrid& g = collision.grid();
   std::deque<GridIndex> queue;
   queue.push_back({sx, sy});
@@ -27,6 +27,7 @@ void flood(const CollisionMap& collision, int sx, int sy, std::vector<std::uint8
         const int nx = c.ix + dx, ny = c.iy + dy;
         if ((dx == 0 && dy == 0) || !centre_ok(collision, nx, ny)) continue;
         const std::size_t i = g.index(nx, ny);
+        if (allowed != nullptr && !(*allowed)[i]) continue;
         if (seen[i]) continue;
         seen[i] = 1;
         queue.push_back({nx, ny});
@@ -37,7 +38,24 @@ void flood(const CollisionMap& collision, int sx, int sy, std::vector<std::uint8
 
 }  // namespace
 
-ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2& start_map) {
+namespace {
+
+bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
+        p.x() < (poly[j].x() - poly[i].x()) * (p.y() - poly[i].y()) / (poly[j].y() - poly[i].y()) +
+                    poly[i].x()) {
+      in = !in;
+    }
+  }
+  return in;
+}
+
+}  // namespace
+
+ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2& start_map,
+                                       const std::vector<Vec2>& boundary_map) {
   const HeightGrid& g = collision.grid();
   ReachableSpace out;
   out.centre.assign(g.size(), 0);
@@ -48,14 +66,22 @@ ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2
   // and its fitting neighbours.
   out.centre[g.index(s.ix, s.iy)] = 1;
   std::vector<std::uint8_t> seen(g.size(), 0);
-  flood(collision, s.ix, s.iy, seen,
+  std::vector<std::uint8_t> in_v(g.size(), 1);
+  if (boundary_map.size() >= 3) {
+    for (int iy = 0; iy < g.height; ++iy) {
+      for (int ix = 0; ix < g.width; ++ix) {
+        in_v[g.index(ix, iy)] = inside_polygon(boundary_map, g.centre_of(ix, iy)) ? 1 : 0;
+      }
+    }
+  }
+  flood(collision, s.ix, s.iy, seen, &in_v,
         [&](const GridIndex& c) { out.centre[g.index(c.ix, c.iy)] = 1; });
   std::vector<float> to_centre = distance_to_mask_m(out.centre, g.width, g.height, g.resolution_m);
   const double reach = collision.robot().half_width_m() + 0.5 * g.resolution_m;
   for (std::size_t i = 0; i < g.size(); ++i) {
     if (out.centre[i]) ++out.centre_cells;
     const bool blocking = static_cast<double>(g.height_m[i]) >= collision.robot().clearance_m;
-    if (!blocking && g.unknown[i] == 0 && static_cast<double>(to_centre[i]) <= reach) {
+    if (!blocking && g.unknown[i] == 0 && static_cast<double>(to_centre[i]) <= reach && in_v[i]) {
       out.free[i] = 1;
       ++out.free_cells;
     }
@@ -73,7 +99,8 @@ std::vector<int> label_centre_components(const CollisionMap& collision, int& com
       if (label[g.index(ix, iy)] != 0 || !centre_ok(collision, ix, iy)) continue;
       ++component_count;
       const int id = component_count;
-      flood(collision, ix, iy, seen, [&](const GridIndex& c) { label[g.index(c.ix, c.iy)] = id; });
+      flood(collision, ix, iy, seen, nullptr,
+            [&](const GridIndex& c) { label[g.index(c.ix, c.iy)] = id; });
     }
   }
   return label;

@@ -2,7 +2,8 @@
 // footprint from the start. Centre positions where the footprint fits (clearance >= half width,
 // so the robot fits lengthwise in any passage at least as wide as it is) are flood-filled
 // (8-connected) from the start; the reachable free space is every non-blocking cell within half
-// the width of a reachable centre (the reachable centres dilated by the footprint).
+// the width of a reachable centre (the reachable centres dilated by the footprint), inside the
+// world's boundary V when it has one.
 #pragma once
 
 #include <cstddef>
@@ -21,7 +22,10 @@ struct ReachableSpace {
   std::size_t free_cells = 0;
 };
 
-ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2& start_map);
+/// With a boundary polygon (the world's V; empty = none), only cells whose centres are inside it
+/// count.
+ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2& start_map,
+                                       const std::vector<Vec2>& boundary_map = {});
 
 /// Cells with clearance >= half width, labelled by 8-connected component (0 = not a centre).
 std::vector<int> label_centre_components(const CollisionMap& collision, int& component_count);

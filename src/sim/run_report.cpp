@@ -58,6 +58,14 @@ nlohmann::json metrics_json(const Simulation& sim) {
                              {"driven_m", iv.driven_m},
                              {"gave_up", iv.gave_up}});
   }
+  nlohmann::json collisions = nlohmann::json::array();
+  for (const CollisionEvent& c : sim.collision_log()) {
+    collisions.push_back({{"time_s", c.time_s},
+                          {"true_map", pose_json(c.true_map)},
+                          {"command", {c.command.linear_mps, c.command.angular_radps}},
+                          {"state", to_string(c.state)},
+                          {"manual", c.manual}});
+  }
   return {{"world", m.world},
           {"end_reason", m.end_reason},
           {"coverage", m.coverage},
@@ -65,6 +73,7 @@ nlohmann::json metrics_json(const Simulation& sim) {
           {"collisions", m.collisions},
           {"interventions", m.interventions},
           {"intervention_log", interventions},
+          {"collision_log", collisions},
           {"stuck_events", m.stuck_events},
           {"recoveries", m.recoveries},
           {"loop_closures", m.loop_closures},

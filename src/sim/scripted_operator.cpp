@@ -39,7 +39,7 @@ bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_
     const int ix = i % g.width, iy = i / g.width;
     const auto ui = static_cast<std::size_t>(i);
     if (!seen[ui] && reachable_.free[ui] && reachable_.centre[ui] &&
-        static_cast<double>(d) >= config_.min_target_m &&
+        (g.centre_of(ix, iy) - true_map.position()).norm() >= config_.min_target_m &&
         collision_.clearance_m(ix, iy) >= config_.target_clearance_m) {
       const Vec2 to = g.centre_of(ix, iy) - true_map.position();
       const double bearing = std::abs(wrap_angle(std::atan2(to.y(), to.x()) - true_map.yaw_rad));
@@ -59,7 +59,10 @@ bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_
         // The start cell may be tight (the robot is stuck in a tight spot): let it leave.
         if (collision_.clearance_m(nx, ny) < need && d > 0.5f) continue;
         const int j = static_cast<int>(g.index(nx, ny));
-        const float nd = d + res * ((dx != 0 && dy != 0) ? 1.41421356f : 1.0f);
+        // Prefer the middle of passages (as a person does): steps near walls cost more.
+        const double room = std::max(0.0, 0.8 - collision_.clearance_m(nx, ny)) / 0.8;
+        const float nd = d + res * ((dx != 0 && dy != 0) ? 1.41421356f : 1.0f) *
+                                 static_cast<float>(1.0 + 3.0 * room);
         if (nd < dist[static_cast<std::size_t>(j)]) {
           dist[static_cast<std::size_t>(j)] = nd;
           parent[static_cast<std::size_t>(j)] = i;
@@ -88,15 +91,17 @@ bool ScriptedOperator::begin(const Pose2& true_map, const std::vector<std::uint8
   started_s_ = time_s;
   next_command_s_ = time_s;
   current_ = {};
+  backing_until_s_ = -1.0;
   done_ = !plan(true_map, seen);
   return !done_;
 }
 
 bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& command) const {
-  // A careful person looks a little ahead: the pose after 0.4 s of this command, in steps.
+  // A careful person looks ahead: the poses over 0.8 s of this command (the body also coasts
+  // under its acceleration limit after a change).
   const WheelCommand w = to_wheel_command(command, collision_.robot());
   Pose2 p = true_map;
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 8; ++k) {
     p.x_m += 0.1 * w.linear_mps * std::cos(p.yaw_rad);
     p.y_m += 0.1 * w.linear_mps * std::sin(p.yaw_rad);
     p.yaw_rad = wrap_angle(p.yaw_rad + 0.1 * w.angular_radps);
@@ -133,10 +138,17 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
     current_ = {};
     return current_;
   }
-  std::size_t look = progress_;
-  while (look + 1 < path_map_.size() && (path_map_[look] - p).norm() < config_.lookahead_m) ++look;
-  const Vec2 to = path_map_[look] - p;
-  const double error = wrap_angle(std::atan2(to.y(), to.x()) - true_map.yaw_rad);
+  if (time_s < backing_until_s_) return current_;  // still backing off
+  // Stanley-like steering: the path's direction a little ahead, corrected by the cross-track
+  // error (positive = the robot is left of the path).
+  const std::size_t ahead = std::min(path_map_.size() - 1, progress_ + 6);
+  const std::size_t from = progress_ == ahead && progress_ > 0 ? progress_ - 1 : progress_;
+  const Vec2 tangent = (path_map_[ahead] - path_map_[from]).normalized();
+  const Vec2 off = p - path_map_[from];
+  const double cross = tangent.x() * off.y() - tangent.y() * off.x();
+  const double desired =
+      std::atan2(tangent.y(), tangent.x()) - std::atan(config_.cross_track_gain_per_m * cross);
+  const double error = wrap_angle(desired - true_map.yaw_rad);
   JoystickCommand want;
   if (std::abs(error) > config_.turn_in_place_above_rad) {
     want = {error > 0 ? config_.turn_in_place : -config_.turn_in_place, 0};
@@ -147,13 +159,19 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
   }
   // Check before sending; fall back to gentler commands, else stop.
   const JoystickCommand options[] = {
-      want, {want.turn, want.forward / 2}, {want.turn, 0}, {0, want.forward / 2}, {0, -15}};
+      want, {want.turn, want.forward / 2}, {want.turn, 0}, {0, want.forward / 2}};
   current_ = {};
   for (const JoystickCommand& c : options) {
     if ((c.turn != 0 || c.forward != 0) && safe(true_map, c)) {
       current_ = c;
-      break;
+      return current_;
     }
+  }
+  // Blocked: back off straight for a second and approach again (the steering then has room).
+  const JoystickCommand back{0, -20};
+  if (safe(true_map, back)) {
+    current_ = back;
+    backing_until_s_ = time_s + 1.0;
   }
   return current_;
 }

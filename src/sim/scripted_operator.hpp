@@ -33,12 +33,13 @@ struct OperatorConfig {
   int cruise_forward = 35;                ///< careful: 35 % of top speed
   int turn_in_place = 45;                 ///< percent of the top turn rate when turning in place
   double turn_in_place_above_rad = 0.45;  ///< heading error above which it turns in place
-  double lookahead_m = 0.35;
+  double cross_track_gain_per_m = 3.0;    ///< steering toward the path: atan(gain * offset)
   double goal_tolerance_m = 0.2;
   double command_period_s = 0.2;       ///< joystick updates over LoRa (5 Hz)
   double max_time_s = 180.0;           ///< give up after this long
   double ahead_half_angle_rad = 1.05;  ///< prefer targets within this of the heading (60 deg)
-  double min_target_m = 3.0;  ///< drive at least this far (path length) to get past the hard spot
+  double min_target_m =
+      3.0;  ///< targets at least this far away (straight line) get past the hard spot
   /// The target must be roomy (clearance from blocking cells, so the planner can work there) [m].
   double target_clearance_m = 0.65;
 };
@@ -70,6 +71,7 @@ class ScriptedOperator {
   std::size_t progress_ = 0;
   JoystickCommand current_;
   double next_command_s_ = 0.0;
+  double backing_until_s_ = -1.0;
   double started_s_ = 0.0;
   bool done_ = true;
   bool gave_up_ = false;

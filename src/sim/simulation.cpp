@@ -25,7 +25,8 @@ Simulation::Simulation(const World& world, const SimulationConfig& config)
     : world_(world),
       config_(config),
       collision_(world.grid, config.core.robot),
-      reachable_(compute_reachable_space(collision_, world.start_map.position())),
+      reachable_(
+          compute_reachable_space(collision_, world.start_map.position(), world.boundary_map)),
       coverage_(world, reachable_, config.core.perception.range_limit_m),
       camera_(config.core.camera, config.depth, config.seed * 7919 + 1),
       robot_(collision_, config.core.robot, config.slip, world.start_map, config.seed * 104729 + 2),
@@ -108,21 +109,26 @@ void Simulation::apply_plan() {
   }
   pending_detections_.clear();
 
-  if (out.state == ExplorerState::kRecovering && last_state_ != ExplorerState::kRecovering) {
+  check_state();
+}
+
+void Simulation::check_state() {
+  const ExplorerState state = explorer_->state();
+  if (state == ExplorerState::kRecovering && last_state_ != ExplorerState::kRecovering) {
     ++metrics_.recoveries;
   }
-  if (out.state == ExplorerState::kStuck && last_state_ != ExplorerState::kStuck && !manual_) {
+  if (state == ExplorerState::kStuck && last_state_ != ExplorerState::kStuck && !manual_) {
     ++metrics_.stuck_events;
     // The person at the base station takes over.
     if (human_.begin(robot_.pose_map(), coverage_.seen(), time_s_)) {
-      explorer_->take_manual();
-      manual_ = true;
-      ++metrics_.interventions;
       Intervention iv;
       iv.start_s = time_s_;
       iv.start_true_map = robot_.pose_map();
-      iv.reason = to_string(out.stuck_reason);
+      iv.reason = to_string(explorer_->stuck_reason());
       interventions_.push_back(iv);
+      explorer_->take_manual();
+      manual_ = true;
+      ++metrics_.interventions;
     } else {
       finish("nothing_left");
     }
@@ -147,6 +153,8 @@ void Simulation::control_tick() {
     }
   } else {
     command = explorer_->control(pose_.estimate_map(), time_s_);
+    check_state();
+    if (manual_ || finished_) command = {};
   }
   const double dt_control = 1.0 / config_.control_rate_hz;
   const int substeps =
@@ -155,6 +163,9 @@ void Simulation::control_tick() {
   for (int k = 0; k < substeps; ++k) {
     const SkidSteerRobot::StepResult r = robot_.step(command, dt);
     metrics_.distance_m += r.distance_m;
+    if (r.new_collision) {
+      collision_log_.push_back({time_s_, robot_.pose_map(), command, explorer_->state(), manual_});
+    }
     pose_.update(robot_.pose_map());
     if (pose_.jumped() && !manual_) explorer_->notify_pose_jump();
   }

@@ -76,6 +76,15 @@ struct Intervention {
   bool gave_up = false;
 };
 
+/// A collision of the true footprint (the body stopped).
+struct CollisionEvent {
+  double time_s = 0.0;
+  Pose2 true_map;
+  WheelCommand command;  ///< what was commanded
+  ExplorerState state = ExplorerState::kExploring;
+  bool manual = false;
+};
+
 struct RunMetrics {
   std::string world;
   std::string end_reason;  ///< done, goal_reached, max_time, nothing_left, operator_gave_up
@@ -122,6 +131,7 @@ class Simulation {
   const std::vector<TrajectorySample>& trajectory() const { return trajectory_; }
   const std::vector<ObstacleSnapshot>& snapshots() const { return snapshots_; }
   const std::vector<Intervention>& interventions() const { return interventions_; }
+  const std::vector<CollisionEvent>& collision_log() const { return collision_log_; }
   const Explorer& explorer() const { return *explorer_; }
   const World& world() const { return world_; }
   const ReachableSpace& reachable() const { return reachable_; }
@@ -135,6 +145,7 @@ class Simulation {
   void planning_tick();
   void apply_plan();
   void control_tick();
+  void check_state();  ///< stuck -> the operator takes over; done -> the run ends
   void finish(const std::string& reason);
   void record_sample();
 
@@ -166,6 +177,7 @@ class Simulation {
   std::vector<TrajectorySample> trajectory_;
   std::vector<ObstacleSnapshot> snapshots_;
   std::vector<Intervention> interventions_;
+  std::vector<CollisionEvent> collision_log_;
 };
 
 }  // namespace rb5::sim

@@ -9,4 +9,5 @@ rb5_add_test(NAME rb5_sim_tests LABEL sim
     pose_source_test.cpp
     compute_model_test.cpp
     scripted_operator_test.cpp
-  LIBS rb5::sim rb5::perception rb5::planning PNG::PNG)
+    simulation_test.cpp
+  LIBS rb5::sim rb5::perception rb5::planning PNG::PNG nlohmann_json::nlohmann_json)
