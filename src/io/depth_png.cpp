@@ -60,8 +60,10 @@ bool read_png(png_structp png, png_infop info, PngReadState& state, DepthImage& 
                   "not a depth image: %d-bit %s, expected 16-bit greyscale", bit_depth, type);
     return false;
   }
-  if (width == 0 || height == 0 || width > 16384 || height > 16384) {
-    std::snprintf(state.error, sizeof state.error, "image size %u x %u is not in [1, 16384]",
+  // 4096 x 4096 (32 MB) is far above any depth camera and keeps a lying header from making us
+  // allocate gigabytes.
+  if (width == 0 || height == 0 || width > 4096 || height > 4096) {
+    std::snprintf(state.error, sizeof state.error, "image size %u x %u is not in [1, 4096]",
                   static_cast<unsigned>(width), static_cast<unsigned>(height));
     return false;
   }

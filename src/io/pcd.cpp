@@ -134,6 +134,8 @@ Header parse_header(std::span<const std::uint8_t> bytes, const PcdError& error) 
     }
   }
   if (h.fields.empty()) error("header has no FIELDS");
+  if (h.fields.size() > 256)
+    error("header has " + std::to_string(h.fields.size()) + " FIELDS (at most 256)");
   if (sizes.size() != h.fields.size()) {
     error("header SIZE has " + std::to_string(sizes.size()) + " entries for " +
           std::to_string(h.fields.size()) + " FIELDS");
@@ -206,10 +208,16 @@ PointCloudXyz parse_pcd(std::span<const std::uint8_t> bytes, const std::string& 
   cloud.width = *h.width;
   cloud.height = *h.height;
   cloud.viewpoint_is_identity = h.viewpoint_is_identity;
-  cloud.xyz.assign(3 * n, 0.0F);
   const std::span<const std::uint8_t> data = bytes.subspan(h.data_offset);
 
   if (h.data == "ascii") {
+    // Each value takes at least two characters: a file this short cannot hold n points (and a
+    // lying header must not make us allocate for them).
+    if ((data.size() + 1) / 2 < n * words_per_point) {
+      error("ascii data is " + std::to_string(data.size()) + " bytes, too short for " +
+            std::to_string(n) + " points of " + std::to_string(words_per_point) + " values");
+    }
+    cloud.xyz.assign(3 * n, 0.0F);
     const auto* p = reinterpret_cast<const char*>(data.data());
     const char* end = p + data.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -244,6 +252,7 @@ PointCloudXyz parse_pcd(std::span<const std::uint8_t> bytes, const std::string& 
             std::to_string(n * record_bytes) + " (" + std::to_string(n) + " points of " +
             std::to_string(record_bytes) + " bytes): truncated");
     }
+    cloud.xyz.assign(3 * n, 0.0F);
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t axis = 0; axis < 3; ++axis) {
         std::memcpy(&cloud.xyz[3 * i + axis], data.data() + i * record_bytes + record_offset[axis],
@@ -263,7 +272,13 @@ PointCloudXyz parse_pcd(std::span<const std::uint8_t> bytes, const std::string& 
       error("binary_compressed data says " + std::to_string(uncompressed) +
             " uncompressed bytes, expected " + std::to_string(n * record_bytes));
     }
+    // LZF expands at most about 100-fold: a larger claim is a corrupt (or hostile) header.
+    if (uncompressed > std::size_t{compressed} * 100 + 1024) {
+      error("binary_compressed data says " + std::to_string(uncompressed) +
+            " uncompressed bytes from " + std::to_string(compressed) + ": not plausible for LZF");
+    }
     std::vector<std::uint8_t> raw(uncompressed);
+    cloud.xyz.assign(3 * n, 0.0F);
     if (uncompressed > 0) {
       const unsigned got = lzf_decompress(data.data() + 8, compressed, raw.data(), uncompressed);
       if (got != uncompressed) {

@@ -95,6 +95,10 @@ TEST(DepthPng, RejectsCorruptData) {
   std::vector<std::uint8_t> flipped = png;
   flipped[flipped.size() / 2] ^= 0x5a;
   expect_error([&] { decode_depth_png(flipped, "flip.png"); }, "flip.png: ");
+  const std::vector<std::uint16_t> wide(5000, 1000);
+  expect_error(
+      [&] { decode_depth_png(encode_png(PNG_FORMAT_LINEAR_Y, 5000, 1, wide.data()), "w.png"); },
+      "w.png: image size 5000 x 1 is not in [1, 4096]");
   expect_error([&] { load_depth_png("/nonexistent/depth.png"); },
                "/nonexistent/depth.png: cannot open");
 }
@@ -247,6 +251,14 @@ TEST(Pcd, ReadsAsciiBinaryAndCompressed) {
   std::uint32_t fewer = n - 3;
   std::memcpy(&short_stream[short_stream.size() - n - 8], &fewer, 4);
   expect_error([&] { parse_pcd(short_stream, "s.pcd"); }, "is corrupt (LZF");
+  // A header claiming a huge cloud over a few compressed bytes is refused before allocating.
+  std::vector<std::uint8_t> huge =
+      bytes_of(pcd_header(fields, size, type, 10000, 1000, "binary_compressed"));
+  const std::uint32_t huge_sizes[2] = {4, 10000U * 1000U * 16U};
+  const auto* hs = reinterpret_cast<const std::uint8_t*>(huge_sizes);
+  huge.insert(huge.end(), hs, hs + 8);
+  huge.insert(huge.end(), {0, 0, 0, 0});
+  expect_error([&] { parse_pcd(huge, "huge.pcd"); }, "not plausible for LZF");
 }
 
 TEST(Pcd, RejectsBadHeadersAndTruncatedData) {
@@ -276,9 +288,17 @@ TEST(Pcd, RejectsBadHeadersAndTruncatedData) {
       "field z must be one float32");
   err("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 999999999\nHEIGHT 999999999\nDATA binary\n",
       "WIDTH x HEIGHT is more than");
-  err("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nDATA ascii\n1 2 3\n4 5 6\n",
+  // The shortest possible ascii data (one character per value, no final newline) is accepted.
+  EXPECT_EQ(parse_pcd(bytes_of("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nDATA ascii\n"
+                               "1 2 3\n4 5 6\n7 8 9"),
+                      "ok.pcd")
+                .size(),
+            3U);
+  err("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nDATA ascii\n1.5 2.5 3.5\n4.5 5.5 6.5\n",
       "ascii data ends at point 2 of 3");
-  err("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2\n",
+  err("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nDATA ascii\n1 2 3\n",
+      "too short for 100000000 points");
+  err("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n10 20\n",
       "ascii point 0 has 2 values, expected 3");
   err("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 x3\n",
       "\"x3\" is not a number");

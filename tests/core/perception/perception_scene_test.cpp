@@ -209,6 +209,8 @@ TEST(PerceptionScene, RandomBoxFieldsAreWellFormed) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> ux(1.0, 2.8), uy(-1.5, 1.5), us(0.1, 0.5), uh(0.2, 1.0);
   SceneRun r;
+  // Half resolution (320 x 240, the same field of view): 4x fewer rays to render per trial.
+  r.camera.intrinsics = {320, 240, 336.9 / 2, 432.9 / 2, 159.5, 119.5};
   Perception p(r.config, r.camera, r.robot);
   for (int trial = 0; trial < 10; ++trial) {
     SyntheticScene scene;
