@@ -107,6 +107,7 @@ std::vector<Entry> registry(Config& c) {
       {"explorer.turn_in_place_margin_m", &e.turn_in_place_margin_m},
       {"explorer.exhausted_window_s", &e.exhausted_window_s},
       {"explorer.exhausted_min_gain_m2", &e.exhausted_min_gain_m2},
+      {"explorer.help_after_s", &e.help_after_s},
       {"explorer.frontier_min_cells", &e.frontier_min_cells},
       {"explorer.travel_waypoint_tolerance_m", &e.travel_waypoint_tolerance_m},
       {"explorer.travel_timeout_s", &e.travel_timeout_s},
@@ -276,6 +277,8 @@ void validate(const Config& c, const std::string& source) {
           "must be in [0.1, 3600]");
   require(in(e.exhausted_min_gain_m2, 0.0, 1e6), "explorer.exhausted_min_gain_m2",
           e.exhausted_min_gain_m2, "must be in [0, 1e6]");
+  require(in(e.help_after_s, 1.0, 1e6), "explorer.help_after_s", e.help_after_s,
+          "must be in [1, 1e6]");
   require(e.frontier_min_cells >= 1 && e.frontier_min_cells <= 25, "explorer.frontier_min_cells",
           e.frontier_min_cells, "must be in [1, 25] (counted in a 5 x 5 window)");
   require(in(e.travel_waypoint_tolerance_m, 0.01, 10), "explorer.travel_waypoint_tolerance_m",

@@ -128,6 +128,8 @@ struct Explorer::Impl {
   double exploring_since_s = 0.0;  // start of the current exhaustion window (reset on hand back)
   bool approaching = false;        // Travelling towards an unreachable frontier, then Stuck
   int blind_frames = 0;
+  double help_area_m2 = 0.0;  // explored area when the livelock watchdog last saw progress
+  double help_since_s = -1.0;
 
   // Travelling.
   std::size_t waypoint = 0;
@@ -213,6 +215,7 @@ void Explorer::hand_back() {
   impl_->gains.clear();
   impl_->blind_frames = 0;
   impl_->exploring_since_s = impl_->last_time_s;
+  impl_->help_since_s = -1.0;
   travel_path_.clear();
 }
 
@@ -334,6 +337,19 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
     }
   }
   const PlanResult& plan = m.planner.update(scan, pose_map, m.memory_base);  // Lines 5-8
+
+  // Livelock watchdog: no new area for help_after_s, whatever the state machine is trying (e.g.
+  // turning back and forth at a passage the planner rejects): ask for help.
+  if (out.explored_area_m2 > m.help_area_m2 + e.exhausted_min_gain_m2 || m.help_since_s < 0.0) {
+    m.help_area_m2 = out.explored_area_m2;
+    m.help_since_s = time_s;
+  } else if (time_s - m.help_since_s > e.help_after_s) {
+    out.state = ExplorerState::kStuck;
+    out.stuck_reason = StuckReason::kNoFeasiblePath;
+    m.hold = true;
+    travel_path_.clear();
+    return out;
+  }
   const auto adopt = [&](const PathFunction& phi) {
     m.controller.set_path(phi, pose_map.position(), pose_map.heading());
     out.phi = phi;

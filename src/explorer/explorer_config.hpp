@@ -34,6 +34,9 @@ struct ExplorerConfig {
   /// `exhausted_window_s` -> head for the nearest remembered frontier.
   double exhausted_window_s = 6.0;
   double exhausted_min_gain_m2 = 0.5;
+  /// Ask for help (Stuck) when the explored area has not grown by exhausted_min_gain_m2 for this
+  /// long, whatever recovery and frontier travel are trying [s].
+  double help_after_s = 90.0;
   /// Frontier clusters smaller than this are ignored (speckle at wall feet) [cells].
   int frontier_min_cells = 5;
   /// Travel to a remembered frontier: waypoint reached within this [m]; give up after [s].
