@@ -31,9 +31,9 @@ DepthStreamInfo parse_realsense_intrinsics(std::string_view json_text,
   DepthStreamInfo info;
   const double width = number_at(depth, "width", source_name);
   const double height = number_at(depth, "height", source_name);
-  if (width < 1 || width > 16384 || width != std::floor(width) || height < 1 || height > 16384 ||
+  if (width < 1 || width > 4096 || width != std::floor(width) || height < 1 || height > 4096 ||
       height != std::floor(height)) {
-    throw std::runtime_error(source_name + ": depth.width/height must be integers in [1, 16384]");
+    throw std::runtime_error(source_name + ": depth.width/height must be integers in [1, 4096]");
   }
   info.intrinsics.width_px = static_cast<int>(width);
   info.intrinsics.height_px = static_cast<int>(height);

@@ -150,18 +150,18 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
     ray_x_row_[v] = static_cast<float>(rot_[1] * yo + rot_[2]);
     ray_z_row_[v] = static_cast<float>(rot_[7] * yo + rot_[8]);
   }
-  std::vector<double> bearing(w * h, std::numeric_limits<double>::quiet_NaN());
+  // Bearing of pixel (u, v) = atan2(ray_y_col_[u], ray_x_row_[v]): monotonic along a row, so
+  // the extremes of the image are at its first and last columns.
+  const auto pixel_bearing = [&](std::size_t u, std::size_t v) {
+    return std::atan2(double{ray_y_col_[u]}, double{ray_x_row_[v]});
+  };
   double bmin = std::numeric_limits<double>::infinity(), bmax = -bmin;
   for (std::size_t v = 0; v < h; ++v) {
-    for (std::size_t u = 0; u < w; ++u) {
-      const double dx = double{ray_x_row_[v]};
-      const double dy = double{ray_y_col_[u]};
-      // A ray pointing backwards never reaches the ground ahead (the same test as update()).
-      if (!(ray_x_row_[v] > 1e-6F)) continue;
-      const double b = std::atan2(dy, dx);
-      bearing[v * w + u] = b;
-      bmin = std::min(bmin, b);
-      bmax = std::max(bmax, b);
+    // A ray pointing backwards never reaches the ground ahead (the same test as update()).
+    if (!(ray_x_row_[v] > 1e-6F)) continue;
+    for (const std::size_t u : {std::size_t{0}, w - 1}) {
+      bmin = std::min(bmin, pixel_bearing(u, v));
+      bmax = std::max(bmax, pixel_bearing(u, v));
     }
   }
   if (!(bmax > bmin)) fail("camera.intrinsics give no field of view ahead");
@@ -182,7 +182,7 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
     change_offsets_[v] = static_cast<std::uint32_t>(change_col_.size());
     if (!(ray_x_row_[v] > 1e-6F)) continue;
     for (std::size_t u = 0; u < w; ++u) {
-      const auto b = static_cast<std::uint16_t>(bin_of_relative_bearing(bearing[v * w + u]));
+      const auto b = static_cast<std::uint16_t>(bin_of_relative_bearing(pixel_bearing(u, v)));
       if (first_row_ == h) {
         col_first_bin_[u] = b;
       } else if (b != current[u]) {
@@ -231,9 +231,9 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
 
 void Perception::check_intrinsics(const CameraIntrinsics& in, const char* what) const {
   // Strings are built only on failure: this runs every frame and must not allocate.
-  if (in.width_px <= 0 || in.height_px <= 0 || in.width_px > 16384 || in.height_px > 16384) {
+  if (in.width_px <= 0 || in.height_px <= 0 || in.width_px > 4096 || in.height_px > 4096) {
     fail(std::string(what) + " size " + std::to_string(in.width_px) + " x " +
-         std::to_string(in.height_px) + " px is not in [1, 16384]");
+         std::to_string(in.height_px) + " px is not in [1, 4096]");
   }
   const double values[] = {in.fx_px, in.fy_px, in.cx_px, in.cy_px};
   const char* names[] = {".fx_px", ".fy_px", ".cx_px", ".cy_px"};
