@@ -115,7 +115,16 @@ void Rn2903Driver::start() {
       version_ = reply->text;
       break;
     }
+    if (reply->kind == ReplyKind::other && reply->text.rfind("RN", 0) == 0)
+      throw Rn2903Error("module on " + port_.options().device + " is '" + reply->text +
+                        "', not an RN2903 (US915)");
   }
+  // The module takes commands again: confirm with `sys get ver`.
+  const Rn2903Reply ver = command("sys get ver");
+  if (ver.kind != ReplyKind::version)
+    throw Rn2903Error("'sys get ver' answered " +
+                      (ver.kind == ReplyKind::malformed ? ver.error : "'" + ver.text + "'") +
+                      " after the reset");
   configure();
   ready_ = true;
   consecutive_failures_ = 0;

@@ -122,6 +122,22 @@ TEST(Rn2903Driver, SilentModuleFailsWithAClearMessageAndRecoversLater) {
   EXPECT_EQ(d.transmit(std::vector<std::uint8_t>{1}), TxStatus::sent);
 }
 
+TEST(Rn2903Driver, RefusesAModuleThatIsNotAnRn2903) {
+  Rn2903EmulatorConfig module;
+  module.version = "RN2483 1.0.5 Oct 31 2018 15:06:52";  // the EU868 sibling
+  Rn2903EmulatorHost host(1, ChannelConfig{}, module);
+  host.start();
+  SerialPort a;
+  a.open({host.slave_path(0), 57600});
+  Rn2903Driver d(a, fast_config());
+  try {
+    d.start();
+    FAIL() << "an RN2483 was accepted";
+  } catch (const Rn2903Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not an RN2903"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Rn2903Driver, RefusesBadSettingsAndOversizedFrames) {
   Rn2903DriverConfig c = fast_config();
   c.lora.spreading_factor = 6;
