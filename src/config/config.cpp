@@ -16,7 +16,10 @@ namespace rb5 {
 
 ConfigError::ConfigError(const std::string& source, const std::string& key,
                          const std::string& problem)
-    : std::invalid_argument(source + ": " + (key.empty() ? "" : key + ": ") + problem), key_(key) {}
+    : std::invalid_argument(source + ": " +
+                            (key.empty() || problem.rfind(key, 0) == 0 ? "" : key + ": ") +
+                            problem),
+      key_(key) {}
 
 namespace {
 
