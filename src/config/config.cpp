@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -16,9 +17,8 @@ namespace rb5 {
 
 ConfigError::ConfigError(const std::string& source, const std::string& key,
                          const std::string& problem)
-    : std::invalid_argument(source + ": " +
-                            (key.empty() || problem.rfind(key, 0) == 0 ? "" : key + ": ") +
-                            problem),
+    : std::invalid_argument(
+          source + ": " + (key.empty() || problem.rfind(key, 0) == 0 ? "" : key + ": ") + problem),
       key_(key) {}
 
 namespace {
@@ -360,6 +360,11 @@ std::string to_yaml(const Config& config) {
               list.push_back(xy);
             }
             put(list);
+          } else if constexpr (std::is_same_v<T, double>) {
+            // The shortest text that reads back exactly: 0.991, not 0.99099999999999999.
+            char text[32];
+            const auto end = std::to_chars(text, text + sizeof(text), *v).ptr;
+            put(YAML::Node(std::string(text, end)));
           } else {
             put(YAML::Node(*v));
           }
