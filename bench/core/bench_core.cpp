@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <new>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -239,15 +240,19 @@ void PclVoxelCluster(benchmark::State& state) {
 
 // ---- ratios ------------------------------------------------------------------------------------
 // Prints the usual console table and keeps each benchmark's real and CPU time per iteration
-// [ns] (of the last repetition).
+// [ns] (the median over repetitions, if any).
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
-      if (run.run_type != Run::RT_Iteration) continue;
+      // One repetition: its time; with --benchmark_repetitions: the median.
+      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+      if (run.run_type != Run::RT_Iteration && !median) continue;
+      if (!median && have_median_.count(run.run_name.str()) != 0) continue;
+      if (median) have_median_.insert(run.run_name.str());
       const double to_ns = 1e9 / benchmark::GetTimeUnitMultiplier(run.time_unit);
-      real_ns_[run.benchmark_name()] = run.GetAdjustedRealTime() * to_ns;
-      cpu_ns_[run.benchmark_name()] = run.GetAdjustedCPUTime() * to_ns;
+      real_ns_[run.run_name.str()] = run.GetAdjustedRealTime() * to_ns;
+      cpu_ns_[run.run_name.str()] = run.GetAdjustedCPUTime() * to_ns;
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -269,6 +274,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
                 ia->second / ib->second, cpu_ns_.at(a) / cpu_ns_.at(b), note);
   }
   std::map<std::string, double> real_ns_, cpu_ns_;
+  std::set<std::string> have_median_;
 };
 
 }  // namespace

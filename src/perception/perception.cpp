@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace rb5 {
 namespace {
@@ -396,6 +397,27 @@ const Scan& Perception::update(const DepthImageView& depth) {
     col_key[u] = no_key;
     col_seen[u] = 0;
   };
+  // Per row the height of a return is linear in its depth units d (cam_z + d * scale * ray_z),
+  // so the band and drop tests are integer ranges of d, and the squared horizontal range is
+  // d^2 * (scale^2 ray_x^2 + scale^2 ray_y^2) with the column part precomputed per frame.
+  float* range2_per_unit2_col = scratch_x_.data();
+  for (std::size_t u = 0; u < w; ++u) {
+    range2_per_unit2_col[u] = scale * scale * ray_y[u] * ray_y[u];
+  }
+  // Depth units [lo, hi] whose height lies in [lo_m, hi_m] on row v (empty: lo > hi).
+  const auto units_with_height = [&](float ray_z, double lo_m, double hi_m) {
+    const double k = double{scale} * double{ray_z}, c = double{kernel.camera_z_m};
+    std::pair<std::uint16_t, std::uint16_t> empty{65535, 0};
+    if (k == 0.0)
+      return (lo_m <= c && c <= hi_m) ? std::pair<std::uint16_t, std::uint16_t>{1, 65535} : empty;
+    double a = (lo_m - c) / k, b = (hi_m - c) / k;
+    if (k < 0.0) std::swap(a, b);
+    const double lo = std::max(1.0, std::ceil(a)), hi = std::min(65535.0, std::floor(b));
+    if (!(lo <= hi)) return empty;
+    return std::pair<std::uint16_t, std::uint16_t>{static_cast<std::uint16_t>(lo),
+                                                   static_cast<std::uint16_t>(hi)};
+  };
+  const float range_limit2 = kernel.range_limit2_m2;
   for (std::size_t v = first_row_; v < h; ++v) {
     const float ray_x = ray_x_row_[v], ray_z = ray_z_row_[v];
     if (!(ray_x > 1e-6F)) continue;  // the whole row looks backwards: no pixel reaches ahead
@@ -405,18 +427,25 @@ const Scan& Perception::update(const DepthImageView& depth) {
     }
     const std::uint16_t* row = depth.data + v * stride;
     const auto row_index = static_cast<std::uint32_t>(v);
-    std::uint32_t in_range = 0, below_ground = 0, obstacles = 0;
+    const auto [band_lo, band_hi] = units_with_height(ray_z, band_min_m_, band_max_m_);
+    // Step 4's cue: more than negative_obstacle_depth_m below the ground.
+    const auto [drop_lo, drop_hi] = units_with_height(ray_z, -1e30, double{kernel.drop_z_m} - 1e-9);
+    const float row_part = scale * scale * ray_x * ray_x;
+    std::uint32_t in_range = 0, below_ground = 0;
     for (std::size_t u = 0; u < w; ++u) {  // vectorized
       const std::uint16_t d = row[u];
-      const float z_o = static_cast<float>(d) * scale;  // step 2: to the camera-ground frame
-      // Step 1: d = 0 is no return.
-      const float key =
-          kernel.key(d != 0, z_o * ray_x, z_o * ray_y[u], kernel.camera_z_m + z_o * ray_z, in_range,
-                     below_ground, obstacles);
-      const float packed = std::bit_cast<float>(
-          (std::bit_cast<std::uint32_t>(std::min(key, kNoObstacleKey)) & ~row_mask) | row_index);
+      const bool valid = d != 0;  // step 1: d = 0 is no return
+      const float df = static_cast<float>(d);
+      const float range2 = df * df * (row_part + range2_per_unit2_col[u]);
+      const bool ok = valid & (range2 <= range_limit2);            // step 5: range
+      const bool obstacle = ok & (d >= band_lo) & (d <= band_hi);  // step 5: band
+      in_range += ok ? 1U : 0U;
+      below_ground += (valid & (d >= drop_lo) & (d <= drop_hi)) ? 1U : 0U;
+      const float key = obstacle ? range2 : kNoObstacleKey;
+      const float packed =
+          std::bit_cast<float>((std::bit_cast<std::uint32_t>(key) & ~row_mask) | row_index);
       col_key[u] = std::min(col_key[u], packed);
-      col_seen[u] = static_cast<std::uint16_t>(col_seen[u] | (d != 0 ? 1U : 0U));
+      col_seen[u] = static_cast<std::uint16_t>(col_seen[u] | (valid ? 1U : 0U));
     }
     kernel.valid += in_range;
     if (below_ground > 0) {  // rare: a drop or stairs down in view (step 4)
