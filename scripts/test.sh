@@ -37,6 +37,7 @@ if [ "${RB5_QUICK:-0}" != "1" ]; then
     -DRB5_BUILD_FIRMWARE=OFF >/dev/null
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" \
     ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 300
 fi
 
