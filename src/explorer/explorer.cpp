@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <queue>
 #include <stdexcept>
@@ -124,7 +123,7 @@ struct Explorer::Impl {
   Vec2 backoff_start = Vec2::Zero();
 
   // Exploration progress: (time, new area) over the exhaustion window.
-  std::deque<std::pair<double, double>> gains;
+  std::vector<std::pair<double, double>> gains;  // a few dozen entries; reused, no allocation
   double exploring_since_s = 0.0;  // start of the current exhaustion window (reset on hand back)
   bool approaching = false;        // Travelling towards an unreachable frontier, then Stuck
   int blind_frames = 0;
@@ -155,6 +154,7 @@ struct Explorer::Impl {
     obstacles_map.reserve(4096);
     nearby_map.reserve(4096);
     memory_base.reserve(8192);
+    gains.reserve(1024);
   }
 };
 
@@ -289,9 +289,10 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
     out.new_area_m2 = grid_.mark_scan(scan, pose_map);  // Line 10
     m.gains.emplace_back(time_s, grid_.last_gain_in_boundary_m2());
   }
-  while (!m.gains.empty() && m.gains.front().first < time_s - e.exhausted_window_s) {
-    m.gains.pop_front();
-  }
+  const auto stale = std::find_if(m.gains.begin(), m.gains.end(), [&](const auto& g) {
+    return g.first >= time_s - e.exhausted_window_s;
+  });
+  m.gains.erase(m.gains.begin(), stale);
   out.explored_area_m2 = grid_.explored_area_m2();
   out.coverage = grid_.boundary_coverage();
 

@@ -1,0 +1,59 @@
+// The per-frame (update) and per-tick (control) paths allocate nothing in steady state.
+// Own executable: it replaces the global operator new to count allocations.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "config/config.hpp"
+#include "explorer/explorer.hpp"
+#include "synthetic_scan.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace rb5 {
+namespace {
+
+TEST(ExplorerAllocation, SteadyStateUpdateAndControlAllocateNothing) {
+  const Config config;
+  Explorer explorer(config);
+  const std::vector<test::Segment> walls{{{-5, 1.2}, {200, 1.2}}, {{-5, -1.2}, {200, -1.2}}};
+  // Scans prepared up front (the test helper allocates); the robot drives along the corridor.
+  std::vector<Scan> scans;
+  std::vector<Pose2> poses;
+  for (int i = 0; i < 40; ++i) {
+    poses.push_back(Pose2{0.25 * i, 0.0, 0.0});
+    scans.push_back(test::make_scan(walls, poses.back()));
+  }
+  double t = 0.0;
+  long during = 0;
+  for (int i = 0; i < 40; ++i) {
+    const long before = g_allocations.load();
+    explorer.update(scans[static_cast<std::size_t>(i)], poses[static_cast<std::size_t>(i)], t);
+    for (int k = 0; k < 10; ++k) {
+      explorer.control(poses[static_cast<std::size_t>(i)], t + 0.05 * k);
+    }
+    if (i >= 5) during += g_allocations.load() - before;  // after warm-up
+    t += 0.5;
+  }
+  EXPECT_EQ(explorer.state(), ExplorerState::kExploring);
+  EXPECT_EQ(during, 0) << "allocations in 35 planning steps and 350 control ticks";
+}
+
+}  // namespace
+}  // namespace rb5
