@@ -22,17 +22,42 @@ double CollisionMap::clearance_m(const Vec2& p_map) const {
   return clearance_m(c.ix, c.iy);
 }
 
+bool CollisionMap::inside_margin(const Vec2& p_map, double margin_m) const {
+  return p_map.x() - margin_m >= grid_.origin_map.x() &&
+         p_map.y() - margin_m >= grid_.origin_map.y() &&
+         p_map.x() + margin_m <= grid_.origin_map.x() + grid_.width_m() &&
+         p_map.y() + margin_m <= grid_.origin_map.y() + grid_.height_extent_m();
+}
+
 bool CollisionMap::collides(const Pose2& pose_map) const {
   const double res = grid_.resolution_m;
   // Cells are squares: a blocking cell touches the rectangle when its centre lies within the
   // rectangle grown by half a cell (exact along the axes, slightly conservative at corners).
-  if (clearance_m(pose_map.position()) > circumradius_m_ + res) return false;
+  const GridIndex centre = grid_.cell_of(pose_map.position());
+  if (grid_.contains(centre.ix, centre.iy) &&
+      clearance_m(pose_map.position()) > circumradius_m_ + res &&
+      inside_margin(pose_map.position(), circumradius_m_ + res)) {
+    return false;
+  }
   const double half_l = 0.5 * robot_.length_m + 0.5 * res;
   const double half_w = 0.5 * robot_.width_m + 0.5 * res;
   const double reach = circumradius_m_ + res;
   const GridIndex lo = grid_.cell_of(pose_map.position() - Vec2(reach, reach));
   const GridIndex hi = grid_.cell_of(pose_map.position() + Vec2(reach, reach));
   const double c = std::cos(pose_map.yaw_rad), s = std::sin(pose_map.yaw_rad);
+  // The world ends at the grid's edge: a footprint reaching beyond it is a collision.
+  const Vec2 lo_map = grid_.origin_map,
+             hi_map = lo_map + Vec2(grid_.width_m(), grid_.height_extent_m());
+  for (const double sx : {-1.0, 1.0}) {
+    for (const double sy : {-1.0, 1.0}) {
+      const double ax = sx * 0.5 * robot_.length_m, ay = sy * 0.5 * robot_.width_m;
+      const Vec2 corner(pose_map.x_m + c * ax - s * ay, pose_map.y_m + s * ax + c * ay);
+      if (corner.x() < lo_map.x() || corner.y() < lo_map.y() || corner.x() > hi_map.x() ||
+          corner.y() > hi_map.y()) {
+        return true;
+      }
+    }
+  }
   for (int iy = std::max(lo.iy, 0); iy <= std::min(hi.iy, grid_.height - 1); ++iy) {
     for (int ix = std::max(lo.ix, 0); ix <= std::min(hi.ix, grid_.width - 1); ++ix) {
       if (!blocking_[grid_.index(ix, iy)]) continue;

@@ -17,7 +17,7 @@ class CollisionMap {
   CollisionMap(const HeightGrid& grid, const RobotConfig& robot);
 
   /// True when the footprint (length x width rectangle centred on base_link) at `pose_map`
-  /// overlaps a blocking cell. Outside the grid is free.
+  /// overlaps a blocking cell or reaches beyond the grid (the world ends there).
   bool collides(const Pose2& pose_map) const;
   /// Distance [m] from a point to the nearest blocking cell centre (large when none).
   double clearance_m(const Vec2& p_map) const;
@@ -30,6 +30,8 @@ class CollisionMap {
   const std::vector<float>& clearance_grid_m() const { return clearance_m_; }
 
  private:
+  bool inside_margin(const Vec2& p_map, double margin_m) const;
+
   const HeightGrid& grid_;
   RobotConfig robot_;
   std::vector<std::uint8_t> blocking_;

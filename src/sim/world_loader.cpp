@@ -354,30 +354,50 @@ Pose2 automatic_start(const World& world, const RobotConfig& robot) {
   const CollisionMap collision(world.grid, robot);
   int count = 0;
   const std::vector<int> label = label_centre_components(collision, count);
-  if (count == 0) {
-    throw WorldError(world.source_path + ": the robot's footprint fits nowhere in the map");
-  }
-  std::vector<std::size_t> size(static_cast<std::size_t>(count) + 1, 0);
-  for (int l : label) ++size[static_cast<std::size_t>(l)];
-  size[0] = 0;
-  const int best = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
   const HeightGrid& g = world.grid;
-  std::size_t best_cell = 0;
-  double best_clearance = -1.0;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    if (label[i] == best && static_cast<double>(collision.clearance_grid_m()[i]) > best_clearance) {
-      best_clearance = static_cast<double>(collision.clearance_grid_m()[i]);
-      best_cell = i;
+  // Regions by size, largest first. In each, the roomy cells (the robot can turn there) nearest
+  // the region's centroid: maps often mark the outside of the building free too, and the
+  // centroid of a building's region lies inside it.
+  std::vector<std::size_t> size(static_cast<std::size_t>(count) + 1, 0);
+  std::vector<Vec2> sum(static_cast<std::size_t>(count) + 1, Vec2::Zero());
+  for (int iy = 0; iy < g.height; ++iy) {
+    for (int ix = 0; ix < g.width; ++ix) {
+      const auto l = static_cast<std::size_t>(label[g.index(ix, iy)]);
+      if (l == 0) continue;
+      ++size[l];
+      sum[l] += g.centre_of(ix, iy);
     }
   }
-  const int ix = static_cast<int>(best_cell % static_cast<std::size_t>(g.width));
-  const int iy = static_cast<int>(best_cell / static_cast<std::size_t>(g.width));
-  const Vec2 c = g.centre_of(ix, iy);
-  for (int k = 0; k < 8; ++k) {
-    const Pose2 pose{c.x(), c.y(), wrap_angle(k * std::numbers::pi / 4.0)};
-    if (!collision.collides(pose)) return pose;
+  std::vector<int> order;
+  for (int l = 1; l <= count; ++l) order.push_back(l);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return size[static_cast<std::size_t>(a)] > size[static_cast<std::size_t>(b)];
+  });
+  const double roomy = 0.5 * std::hypot(robot.length_m, robot.width_m) + 0.1;
+  for (int l : order) {
+    const Vec2 centroid =
+        sum[static_cast<std::size_t>(l)] / static_cast<double>(size[static_cast<std::size_t>(l)]);
+    double best_d = std::numeric_limits<double>::max();
+    Vec2 best = Vec2::Zero();
+    for (int iy = 0; iy < g.height; ++iy) {
+      for (int ix = 0; ix < g.width; ++ix) {
+        if (label[g.index(ix, iy)] != l || collision.clearance_m(ix, iy) < roomy) continue;
+        const double d = (g.centre_of(ix, iy) - centroid).squaredNorm();
+        if (d < best_d) {
+          best_d = d;
+          best = g.centre_of(ix, iy);
+        }
+      }
+    }
+    if (best_d == std::numeric_limits<double>::max()) continue;
+    for (int k = 0; k < 16; ++k) {
+      const Pose2 pose{best.x(), best.y(), wrap_angle(k * std::numbers::pi / 8.0)};
+      if (!collision.collides(pose)) return pose;
+    }
   }
-  throw WorldError(world.source_path + ": no collision-free start pose found");
+  throw WorldError(
+      world.source_path +
+      ": no start pose found: the robot's footprint has room to turn nowhere in the map");
 }
 
 World load_world(const std::string& yaml_path, const WorldLoadOptions& options) {
