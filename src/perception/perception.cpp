@@ -55,13 +55,15 @@ inline float fast_atan2_pos_x(float y, float x) {
 struct CloudPass {
   float r1, r2, r3, r7, r8;  // optical -> camera-ground rotation entries (no roll)
   float bearing_min_rad, inv_resolution, bins, camera_z_m;
+  float range_limit2_m2, band_min_m, band_max_m, drop_z_m;
 
   // `soa` is scratch for 3 * m floats: the points are first de-interleaved, so that the main
   // loop runs on full-width vectors.
   template <std::size_t kStride>
   void run(const float* __restrict p, std::size_t stride, std::size_t m, float* __restrict soa,
-           float* __restrict xs, float* __restrict ys, float* __restrict zs,
-           float* __restrict bin) const {
+           float* __restrict xs, float* __restrict ys, float* __restrict zs, float* __restrict bin,
+           float* __restrict key, std::uint32_t& in_range_out,
+           std::uint32_t& below_ground_out) const {
     if constexpr (kStride != 0) stride = kStride;
     float* __restrict px = soa;
     float* __restrict py = soa + m;
@@ -72,6 +74,7 @@ struct CloudPass {
       pz[j] = p[j * stride + 2];
     }
     constexpr std::uint32_t kExponent = 0x7f800000U;
+    std::uint32_t in_range = 0, below_ground = 0;
     for (std::size_t j = 0; j < m; ++j) {
       const float xo = px[j], yo = py[j], zo = pz[j];
       // Step 1: NaN/inf (all exponent bits set) or all-zero (librealsense's "no return").
@@ -84,13 +87,27 @@ struct CloudPass {
       const float y = r3 * xo;
       xs[j] = x;
       ys[j] = y;
-      zs[j] = camera_z_m + r7 * yo + r8 * zo;
+      const float z = camera_z_m + r7 * yo + r8 * zo;
+      zs[j] = z;
       // Behind the camera (x <= 0) or outside the bins: outside the field of view. The bin stays
       // a float here (a float-to-int conversion would stop the vectorizer).
       const float k = (fast_atan2_pos_x(y, x) - bearing_min_rad) * inv_resolution;
       const bool in_view = finite & nonzero & (x > 1e-6F) & (k >= 0.0F) & (k < bins);
       bin[j] = in_view ? k : -1.0F;
     }
+    // Steps 4 and 5 (as FrameKernel::key), in their own loop so that both vectorize.
+    for (std::size_t j = 0; j < m; ++j) {
+      const bool in_view = bin[j] >= 0.0F;
+      const float x = xs[j], y = ys[j], z = zs[j];
+      const float range2 = x * x + y * y;
+      const bool ok = in_view & (range2 <= range_limit2_m2);
+      const bool obstacle = ok & (z >= band_min_m) & (z <= band_max_m);
+      in_range += ok ? 1U : 0U;
+      below_ground += (in_view & (z < drop_z_m)) ? 1U : 0U;
+      key[j] = obstacle ? range2 : kInf;
+    }
+    in_range_out = in_range;
+    below_ground_out = below_ground;
   }
 };
 
@@ -210,6 +227,7 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
   scratch_y_.resize(scratch);
   scratch_z_.resize(scratch);
   scratch_bin_.resize(kCloudChunk);
+  scratch_key_.resize(kCloudChunk);
   scratch_soa_.resize(3 * kCloudChunk);
   scan_.points.reserve(bin_count_);
   scan_.obstacles.reserve(bin_count_);
@@ -487,26 +505,43 @@ const Scan& Perception::update(const PointCloudView& cloud) {
   float* zs = scratch_z_.data();
   float* bins = scratch_bin_.data();
   float* soa = scratch_soa_.data();
-  const CloudPass pass{r1, r2, r3, r7, r8, bmin, inv_res, nbins, kernel.camera_z_m};
+  const CloudPass pass{r1,
+                       r2,
+                       r3,
+                       r7,
+                       r8,
+                       bmin,
+                       inv_res,
+                       nbins,
+                       kernel.camera_z_m,
+                       kernel.range_limit2_m2,
+                       kernel.band_min_m,
+                       kernel.band_max_m,
+                       kernel.drop_z_m};
+  float* key = scratch_key_.data();
   const std::size_t stride = cloud.stride_floats;
   for (std::size_t start = 0; start < cloud.point_count; start += kCloudChunk) {
     const std::size_t m = std::min(kCloudChunk, cloud.point_count - start);
     const float* p = cloud.data + start * stride;
+    std::uint32_t in_range = 0, below_ground = 0;
     if (stride == 3) {
-      pass.run<3>(p, stride, m, soa, xs, ys, zs, bins);
+      pass.run<3>(p, stride, m, soa, xs, ys, zs, bins, key, in_range, below_ground);
     } else if (stride == 4) {
-      pass.run<4>(p, stride, m, soa, xs, ys, zs, bins);
+      pass.run<4>(p, stride, m, soa, xs, ys, zs, bins, key, in_range, below_ground);
     } else {
-      pass.run<0>(p, stride, m, soa, xs, ys, zs, bins);
+      pass.run<0>(p, stride, m, soa, xs, ys, zs, bins, key, in_range, below_ground);
     }
-    std::uint32_t in_range = 0, below_ground = 0, obstacles = 0;
     for (std::size_t j = 0; j < m; ++j) {  // pass 2
       if (!(bins[j] >= 0.0F)) continue;
       const auto bin = static_cast<std::size_t>(bins[j]);
-      const float k = kernel.key(true, xs[j], ys[j], zs[j], in_range, below_ground, obstacles);
       kernel.mark_seen(bin);
-      kernel.merge(bin, k, xs[j], ys[j]);
-      kernel.add_drop(bin, xs[j], ys[j], zs[j]);
+      if (key[j] < kInf) kernel.merge(bin, key[j], xs[j], ys[j]);
+    }
+    if (below_ground > 0) {  // rare: a drop or stairs down in view (step 4)
+      for (std::size_t j = 0; j < m; ++j) {
+        if (bins[j] >= 0.0F)
+          kernel.add_drop(static_cast<std::size_t>(bins[j]), xs[j], ys[j], zs[j]);
+      }
     }
     kernel.valid += in_range;
   }

@@ -110,6 +110,7 @@ class Perception {
   // Pass-1 results of one image row or cloud chunk (see FrameKernel).
   std::vector<float> scratch_x_, scratch_y_, scratch_z_;
   std::vector<float> scratch_bin_;  // bearing bin as a float, -1 = outside the view
+  std::vector<float> scratch_key_;  // squared range of an obstacle point, +inf otherwise
   std::vector<float> scratch_soa_;  // the chunk's x, y, z de-interleaved
   Scan scan_;
 };
