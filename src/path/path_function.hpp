@@ -29,10 +29,10 @@ struct CirclePath {
 /// tangent lines at its ends, so that phi stays defined (and C1) everywhere.
 struct CubicPath {
   Pose2 origin_map;
-  double a = 0.0;  ///< [1/m^2]
-  double b = 0.0;  ///< [1/m]
-  double c = 0.0;  ///< [-]
-  double d = 0.0;  ///< [m]
+  double a = 0.0;        ///< [1/m^2]
+  double b = 0.0;        ///< [1/m]
+  double c = 0.0;        ///< [-]
+  double d = 0.0;        ///< [m]
   double x_end_m = 1.0;  ///< the end point's x in the origin frame [m]
 };
 
