@@ -95,7 +95,7 @@ struct CloudPass {
       const bool in_view = finite & nonzero & (x > 1e-6F) & (k >= 0.0F) & (k < bins);
       bin[j] = in_view ? k : -1.0F;
     }
-    // Steps 4 and 5 (as FrameKernel::key), in their own loop so that both vectorize.
+    // Steps 4 and 5 in their own loop so that both loops vectorize.
     for (std::size_t j = 0; j < m; ++j) {
       const bool in_view = bin[j] >= 0.0F;
       const float x = xs[j], y = ys[j], z = zs[j];
@@ -279,10 +279,10 @@ void Perception::begin_frame(std::size_t input_points) {
   scan_.valid_points = 0;
 }
 
-// Steps 3-6 run in two passes over each row (depth) or chunk (cloud): a branch-free pass that the
-// compiler vectorizes (transform, range, band: the key is the squared range of an obstacle return,
-// +inf otherwise), then a scalar pass that merges the keys into the bearing bins. The kernel
-// holds the frame's constants as locals so that they stay in registers across the bin stores.
+// Steps 3-6 run in two stages per image row (depth) or chunk of points (cloud): branch-free loops
+// that the compiler vectorizes (transform, range, band: the key is the squared range of an
+// obstacle return), then the merge into the bearing bins below. The kernel holds the frame's
+// constants as locals so that they stay in registers across the bin stores.
 struct Perception::FrameKernel {
   BinAccumulator* bins;
   std::uint8_t* seen;
@@ -298,19 +298,6 @@ struct Perception::FrameKernel {
         band_min_m(static_cast<float>(p.band_min_m_)),
         band_max_m(static_cast<float>(p.band_max_m_)),
         drop_z_m(-static_cast<float>(p.config_.negative_obstacle_depth_m)) {}
-
-  // Pass 1 for one return at (x, y, z) in the camera-ground frame [m]: the merge key, and the
-  // counts of returns within range (Scan::valid_points) and below the ground (drop candidates).
-  float key(bool valid_return, float x, float y, float z, std::uint32_t& in_range,
-            std::uint32_t& below_ground, std::uint32_t& obstacles) const {
-    const float range2 = x * x + y * y;
-    const bool ok = valid_return & (range2 <= range_limit2_m2);        // step 5: range
-    const bool obstacle = ok & (z >= band_min_m) & (z <= band_max_m);  // step 5: band
-    in_range += ok ? 1U : 0U;
-    obstacles += obstacle ? 1U : 0U;
-    below_ground += (valid_return & (z < drop_z_m)) ? 1U : 0U;  // step 4
-    return obstacle ? range2 : kInf;
-  }
 
   // Pass 2: any valid return marks the bin looked at (step 3: blind is not free) ...
   void mark_seen(std::size_t bin) const { seen[bin] = 1U; }
