@@ -26,8 +26,8 @@ int main() {
       for (double side : {-1.0, 1.0}) {
         for (int k = 0; k < 40; ++k) {  // wall as 0.5 m blocks, placed in base_link
           const rb5::Vec2 c = pose_map.to_child({-2.0 + 0.5 * k, side * 1.25});
-          scene.boxes.push_back({rb5::Vec3(c.x() - 0.3, c.y() - 0.3, 0.0),
-                                 rb5::Vec3(c.x() + 0.3, c.y() + 0.3, 1.0)});
+          scene.boxes.push_back(
+              {rb5::Vec3(c.x() - 0.3, c.y() - 0.3, 0.0), rb5::Vec3(c.x() + 0.3, c.y() + 0.3, 1.0)});
         }
       }
       rb5::render_depth(scene, config.camera, depth);
