@@ -175,13 +175,16 @@ void Simulation::control_tick() {
 bool Simulation::step() {
   if (finished_) return false;
   const double dt_control = 1.0 / config_.control_rate_hz;
-  // Planning: at the rate, when the computer is free; the result applies after its latency.
+  // Planning: a finished step's result takes effect (after its latency); then, at the rate,
+  // a new step starts when the computer is free.
+  if (pending_plan_ && time_s_ + 1e-9 >= compute_.ready_at_s()) apply_plan();
+  if (finished_) return false;
   if (time_s_ + 1e-9 >= next_plan_s_) {
     planning_tick();
     next_plan_s_ += compute_.period_s();
+    if (pending_plan_ && time_s_ + 1e-9 >= compute_.ready_at_s()) apply_plan();  // no latency
+    if (finished_) return false;
   }
-  if (pending_plan_ && time_s_ + 1e-9 >= compute_.ready_at_s()) apply_plan();
-  if (finished_) return false;
   control_tick();
   ++tick_;
   time_s_ = static_cast<double>(tick_) * dt_control;
