@@ -14,9 +14,22 @@ WheelCommand to_wheel_command(const JoystickCommand& command, const RobotConfig&
   return {forward * robot.max_speed_mps, turn * robot.max_turn_rate_radps};
 }
 
+namespace {
+
+RobotConfig with_margin(RobotConfig robot, double margin_m) {
+  robot.length_m += 2.0 * margin_m;
+  robot.width_m += 2.0 * margin_m;
+  return robot;
+}
+
+}  // namespace
+
 ScriptedOperator::ScriptedOperator(const CollisionMap& collision, const ReachableSpace& reachable,
                                    const OperatorConfig& config)
-    : collision_(collision), reachable_(reachable), config_(config) {}
+    : collision_(collision),
+      careful_(collision.grid(), with_margin(collision.robot(), config.safety_margin_m)),
+      reachable_(reachable),
+      config_(config) {}
 
 bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_t>& seen) {
   const HeightGrid& g = collision_.grid();
@@ -31,6 +44,7 @@ bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_
   dist[static_cast<std::size_t>(start)] = 0.0f;
   open.push({0.0f, start});
   int best_ahead = -1, best_any = -1;
+  float any_cost = 0.0f;
   const float res = static_cast<float>(g.resolution_m);
   while (!open.empty()) {
     const auto [d, i] = open.top();
@@ -43,14 +57,19 @@ bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_
         collision_.clearance_m(ix, iy) >= config_.target_clearance_m) {
       const Vec2 to = g.centre_of(ix, iy) - true_map.position();
       const double bearing = std::abs(wrap_angle(std::atan2(to.y(), to.x()) - true_map.yaw_rad));
-      if (best_any < 0) best_any = i;
+      if (best_any < 0) {
+        best_any = i;
+        any_cost = d;
+      }
       if (bearing <= config_.ahead_half_angle_rad) {
         best_ahead = i;
         break;
       }
-      // Do not settle for a target behind once one ahead is far costlier: explore up to 30 m.
-      if (d > 30.0f) break;
     }
+    // A place ahead (through the hard spot) is preferred, but not at more than 3 m extra: the
+    // person helps locally.
+    if (best_any >= 0 && d > any_cost + 3.0f) break;
+
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0) continue;
@@ -78,6 +97,15 @@ bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_
     reversed.push_back(g.centre_of(i % g.width, i / g.width));
   }
   path_map_.assign(reversed.rbegin(), reversed.rend());
+  // A person helps locally: at most max_drive_m of the way, then hands back.
+  double length = 0.0;
+  for (std::size_t k = 1; k < path_map_.size(); ++k) {
+    length += (path_map_[k] - path_map_[k - 1]).norm();
+    if (length > config_.max_drive_m) {
+      path_map_.resize(k + 1);
+      break;
+    }
+  }
   return path_map_.size() >= 2;
 }
 
@@ -105,7 +133,7 @@ bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& comman
     p.x_m += 0.1 * w.linear_mps * std::cos(p.yaw_rad);
     p.y_m += 0.1 * w.linear_mps * std::sin(p.yaw_rad);
     p.yaw_rad = wrap_angle(p.yaw_rad + 0.1 * w.angular_radps);
-    if (collision_.collides(p)) return false;
+    if (careful_.collides(p)) return false;
   }
   return true;
 }

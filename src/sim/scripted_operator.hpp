@@ -29,14 +29,16 @@ struct JoystickCommand {
 WheelCommand to_wheel_command(const JoystickCommand& command, const RobotConfig& robot);
 
 struct OperatorConfig {
-  double clearance_margin_m = 0.03;       ///< the path keeps half width + this from blocking cells
-  int cruise_forward = 35;                ///< careful: 35 % of top speed
-  int turn_in_place = 45;                 ///< percent of the top turn rate when turning in place
+  double clearance_margin_m = 0.03;  ///< the path keeps half width + this from blocking cells
+  double safety_margin_m = 0.02;     ///< commands are checked with the footprint grown by this [m]
+  int cruise_forward = 35;           ///< careful: 35 % of top speed
+  int turn_in_place = 45;            ///< percent of the top turn rate when turning in place
   double turn_in_place_above_rad = 0.45;  ///< heading error above which it turns in place
   double cross_track_gain_per_m = 3.0;    ///< steering toward the path: atan(gain * offset)
   double goal_tolerance_m = 0.2;
-  double command_period_s = 0.2;       ///< joystick updates over LoRa (5 Hz)
-  double max_time_s = 180.0;           ///< give up after this long
+  double command_period_s = 0.2;  ///< joystick updates over LoRa (5 Hz)
+  double max_drive_m = 8.0;       ///< drive at most this far along the path, then hand back [m]
+  double max_time_s = 180.0;      ///< give up after this long
   double ahead_half_angle_rad = 1.05;  ///< prefer targets within this of the heading (60 deg)
   double min_target_m =
       3.0;  ///< targets at least this far away (straight line) get past the hard spot
@@ -65,6 +67,7 @@ class ScriptedOperator {
   bool safe(const Pose2& true_map, const JoystickCommand& command) const;
 
   const CollisionMap& collision_;
+  CollisionMap careful_;  ///< the footprint grown by safety_margin_m, for checking commands
   const ReachableSpace& reachable_;
   OperatorConfig config_;
   std::vector<Vec2> path_map_;

@@ -138,6 +138,7 @@ class Simulation {
   const CoverageTracker& coverage_tracker() const { return coverage_; }
   const SkidSteerRobot& robot() const { return robot_; }
   const PoseSource& pose_source() const { return pose_; }
+  const ScriptedOperator& human() const { return human_; }
   const RobotConfig& robot_config() const { return config_.core.robot; }
   double explorer_config_clearance() const { return config_.core.robot.clearance_m; }
 
