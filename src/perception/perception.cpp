@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -47,15 +48,49 @@ inline float fast_atan2_pos_x(float y, float x) {
   return std::copysign(offset + sign * a, y);
 }
 
-// Pass 1 of the cloud path for one chunk of m points: steps 1 and 2 and the bearing bin
-// (-1 = invalid or outside the view). A plain function with restrict pointers and a compile-time
-// stride for the common layouts (xyz, and xyz + pad as PCL's PointXYZ), so that the compiler
-// vectorizes it, the division of the atan included. Finiteness is tested on the bits: a float
-// comparison with a NaN here stops the vectorizer.
+// De-interleaves packed xyz points four at a time with vector shuffles (GCC vector extensions,
+// any target; other compilers take the plain loop): for stride 3 the compiler's own version moves
+// one float at a time and took about a seventh of the cloud path. Returns how many points it did.
+#if defined(__GNUC__) && !defined(__clang__)
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+#endif
+inline std::size_t deinterleave_xyz(const float* __restrict p, std::size_t m, float* __restrict px,
+                                    float* __restrict py, float* __restrict pz) {
+#if defined(__GNUC__) && !defined(__clang__)
+  const std::size_t n = m / 4 * 4;
+  for (std::size_t j = 0; j < n; j += 4) {
+    Float4 a, b, c;  // x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3
+    std::memcpy(&a, p + 3 * j, sizeof a);
+    std::memcpy(&b, p + 3 * j + 4, sizeof b);
+    std::memcpy(&c, p + 3 * j + 8, sizeof c);
+    // Each shuffle takes two lanes from each operand (one SSE shufps, or two NEON ops).
+    const Float4 u = __builtin_shuffle(b, c, Int4{2, 3, 5, 6});  // x2 y2 x3 y3
+    const Float4 v = __builtin_shuffle(a, b, Int4{1, 2, 4, 5});  // y0 z0 y1 z1
+    const Float4 x = __builtin_shuffle(a, u, Int4{0, 3, 4, 6});
+    const Float4 y = __builtin_shuffle(v, u, Int4{0, 2, 5, 7});
+    const Float4 z = __builtin_shuffle(v, c, Int4{1, 3, 4, 7});
+    std::memcpy(px + j, &x, sizeof x);
+    std::memcpy(py + j, &y, sizeof y);
+    std::memcpy(pz + j, &z, sizeof z);
+  }
+  return n;
+#else
+  (void)p, (void)m, (void)px, (void)py, (void)pz;
+  return 0;
+#endif
+}
+
+// Pass 1 of the cloud path for one chunk of m points: steps 1 and 2 and the bearing bin (left in
+// `bin` as the bits of an int32 index, no_bin = invalid or outside the view). A plain function with
+// restrict pointers and a compile-time stride for the common layouts (xyz, and xyz + pad as PCL's
+// PointXYZ), so that the compiler vectorizes it, the division of the atan included. Finiteness is
+// tested on the bits: a float comparison with a NaN here stops the vectorizer.
 struct CloudPass {
   float r1, r2, r3, r7, r8;  // optical -> camera-ground rotation entries (no roll)
   float bearing_min_rad, inv_resolution, bins, camera_z_m;
   float range_limit2_m2, band_min_m, band_max_m, drop_z_m;
+  std::int32_t no_bin;  // the bin count: a spare "seen" slot that nothing reads
 
   // `soa` is scratch for 3 * m floats: the points are first de-interleaved, so that the main
   // loop runs on full-width vectors.
@@ -68,7 +103,9 @@ struct CloudPass {
     float* __restrict px = soa;
     float* __restrict py = soa + m;
     float* __restrict pz = soa + 2 * m;
-    for (std::size_t j = 0; j < m; ++j) {
+    std::size_t j0 = 0;
+    if constexpr (kStride == 3) j0 = deinterleave_xyz(p, m, px, py, pz);
+    for (std::size_t j = j0; j < m; ++j) {
       px[j] = p[j * stride];
       py[j] = p[j * stride + 1];
       pz[j] = p[j * stride + 2];
@@ -105,6 +142,10 @@ struct CloudPass {
       in_range += ok ? 1U : 0U;
       below_ground += (in_view & (z < drop_z_m)) ? 1U : 0U;
       key[j] = obstacle ? range2 : kInf;
+      // From here on the slot holds the bin index (no_bin outside the view): pass 2 then needs
+      // neither a conversion nor a branch to mark the bin seen.
+      const auto index = static_cast<std::int32_t>(bin[j]);
+      bin[j] = std::bit_cast<float>(in_view ? index : no_bin);
     }
     in_range_out = in_range;
     below_ground_out = below_ground;
@@ -221,7 +262,7 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
   col_bin_.assign(w, 0);
 
   bins_.resize(bin_count_);
-  bin_seen_.assign(bin_count_, 0);
+  bin_seen_.assign(bin_count_ + 1, 0);  // + the cloud path's spare slot (see CloudPass)
   const std::size_t scratch = std::max(w, kCloudChunk);
   scratch_x_.resize(scratch);
   scratch_y_.resize(scratch);
@@ -504,7 +545,8 @@ const Scan& Perception::update(const PointCloudView& cloud) {
                        kernel.range_limit2_m2,
                        kernel.band_min_m,
                        kernel.band_max_m,
-                       kernel.drop_z_m};
+                       kernel.drop_z_m,
+                       static_cast<std::int32_t>(bin_count_)};
   float* key = scratch_key_.data();
   const std::size_t stride = cloud.stride_floats;
   for (std::size_t start = 0; start < cloud.point_count; start += kCloudChunk) {
@@ -519,15 +561,14 @@ const Scan& Perception::update(const PointCloudView& cloud) {
       pass.run<0>(p, stride, m, soa, xs, ys, zs, bins, key, in_range, below_ground);
     }
     for (std::size_t j = 0; j < m; ++j) {  // pass 2
-      if (!(bins[j] >= 0.0F)) continue;
-      const auto bin = static_cast<std::size_t>(bins[j]);
-      kernel.mark_seen(bin);
-      if (key[j] < kInf) kernel.merge(bin, key[j], xs[j], ys[j]);
+      const std::size_t bin = std::bit_cast<std::uint32_t>(bins[j]);
+      kernel.mark_seen(bin);  // the spare slot outside the view
+      if (key[j] < kInf) kernel.merge(bin, key[j], xs[j], ys[j]);  // only in view
     }
     if (below_ground > 0) {  // rare: a drop or stairs down in view (step 4)
       for (std::size_t j = 0; j < m; ++j) {
-        if (bins[j] >= 0.0F)
-          kernel.add_drop(static_cast<std::size_t>(bins[j]), xs[j], ys[j], zs[j]);
+        const std::size_t bin = std::bit_cast<std::uint32_t>(bins[j]);
+        if (bin < bin_count_) kernel.add_drop(bin, xs[j], ys[j], zs[j]);
       }
     }
     kernel.valid += in_range;

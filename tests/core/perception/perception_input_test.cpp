@@ -156,6 +156,26 @@ TEST_F(PerceptionInput, PaddedRowsAndStridedCloudsAreRead) {
   EXPECT_EQ(c.obstacles.size(), d.obstacles.size());
 }
 
+// The packed xyz layout has its own de-interleave (four points at a time); strides 4 and 5 take
+// the plain loop. All must give the same Scan, also for point counts that leave a tail and for
+// data that does not start on a 16-byte boundary.
+TEST_F(PerceptionInput, CloudLayoutsGiveTheSameScan) {
+  std::vector<float> xyz;
+  depth_to_cloud(view(scene_depth_), xyz);
+  const std::vector<float> xyz4 = testing::with_stride(xyz, 4);
+  const std::vector<float> xyz5 = testing::with_stride(xyz, 5);
+  const std::size_t n = xyz.size() / 3;
+  for (const std::size_t count : {n, n - 1, n - 3, n / 2 + 1, std::size_t{513}, std::size_t{7}}) {
+    SCOPED_TRACE(count);
+    const Scan a = perception_.update(PointCloudView{xyz.data(), count, 3});
+    testing::expect_same_scan(a, perception_.update(PointCloudView{xyz4.data(), count, 4}));
+    testing::expect_same_scan(a, perception_.update(PointCloudView{xyz5.data(), count, 5}));
+  }
+  // Starting one point in: the stride-3 loads are no longer 16-byte aligned.
+  const Scan a = perception_.update(PointCloudView{xyz.data() + 3, n - 1, 3});
+  testing::expect_same_scan(a, perception_.update(PointCloudView{xyz4.data() + 4, n - 1, 4}));
+}
+
 TEST(DepthToCloud, RejectsMalformedViews) {
   std::vector<float> xyz;
   DepthImageView v;

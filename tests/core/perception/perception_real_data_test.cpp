@@ -134,6 +134,32 @@ TEST(PerceptionRealData, OpenNiGrabberFramesOnCarpet) {
   EXPECT_EQ(frames, 3);
 }
 
+// The same real frame as packed xyz (its own de-interleave) and as xyz + pad (the plain loop):
+// the same Scan.
+TEST(PerceptionRealData, CloudLayoutsGiveTheSameScan) {
+  const fs::path dir = kClouds / "pcl_openni_grabber_frames";
+  RB5_REQUIRE_FILE(dir);
+  CameraConfig camera;
+  camera.intrinsics = {640, 480, 525.0, 525.0, 320.0, 240.0};
+  camera.extrinsics.z_m = 0.65;
+  camera.extrinsics.pitch_down_rad = deg_to_rad(36.0);
+  Perception perception(PerceptionConfig{}, camera, RobotConfig{});
+  int frames = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".pcd") continue;
+    SCOPED_TRACE(entry.path().filename().string());
+    const io::PointCloudXyz cloud = io::load_pcd(entry.path());
+    const PointCloudView packed = cloud.view();
+    ASSERT_EQ(packed.stride_floats, 3U);
+    const Scan a = perception.update(packed);
+    EXPECT_FALSE(a.points.empty());
+    const std::vector<float> xyz4 = testing::with_stride(cloud.xyz, 4);
+    testing::expect_same_scan(a, perception.update(PointCloudView{xyz4.data(), cloud.size(), 4}));
+    ++frames;
+  }
+  EXPECT_EQ(frames, 3);
+}
+
 // PCL's office1.pcd (binary_compressed): an office seen by a Kinect-class camera, mostly 2-5 m
 // away. Assumed pose: level (walls are vertical in the cloud), 1.4 m high: the lowest points,
 // the floor far ahead, are 1.41 m below the optical centre (99th percentile of y). With a

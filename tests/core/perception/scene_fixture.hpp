@@ -97,4 +97,40 @@ inline std::size_t bins_off_reference(const FreeSpaceProfile& fs, const std::vec
   return off;
 }
 
+/// Exact equality of two scans (every field, bitwise on the doubles): for code paths that must
+/// give the same result, such as the cloud layouts.
+inline void expect_same_scan(const Scan& a, const Scan& b) {
+  EXPECT_EQ(a.valid_points, b.valid_points);
+  EXPECT_EQ(a.nearest_ahead_m, b.nearest_ahead_m);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(a.points[i].point_base, b.points[i].point_base) << "point " << i;
+    EXPECT_EQ(a.points[i].bearing_rad, b.points[i].bearing_rad) << "point " << i;
+    EXPECT_EQ(a.points[i].range_m, b.points[i].range_m) << "point " << i;
+    EXPECT_EQ(a.points[i].from_negative_obstacle, b.points[i].from_negative_obstacle);
+  }
+  ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+  for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
+    EXPECT_EQ(a.obstacles[i].first_index, b.obstacles[i].first_index);
+    EXPECT_EQ(a.obstacles[i].last_index, b.obstacles[i].last_index);
+    EXPECT_EQ(a.obstacles[i].nearest_vertex_base, b.obstacles[i].nearest_vertex_base);
+  }
+  ASSERT_EQ(a.negative_obstacles.size(), b.negative_obstacles.size());
+  for (std::size_t i = 0; i < a.negative_obstacles.size(); ++i) {
+    EXPECT_EQ(a.negative_obstacles[i].range_m, b.negative_obstacles[i].range_m);
+    EXPECT_EQ(a.negative_obstacles[i].bearing_min_rad, b.negative_obstacles[i].bearing_min_rad);
+  }
+  EXPECT_EQ(a.free_space.range_m, b.free_space.range_m);
+  EXPECT_EQ(a.free_space.observed, b.free_space.observed);
+}
+
+/// `xyz` (stride 3) copied to stride `stride` (the extra floats are garbage the reader skips).
+inline std::vector<float> with_stride(const std::vector<float>& xyz, std::size_t stride) {
+  std::vector<float> out(xyz.size() / 3 * stride, -7.0F);
+  for (std::size_t i = 0; i < xyz.size() / 3; ++i) {
+    for (std::size_t c = 0; c < 3; ++c) out[stride * i + c] = xyz[3 * i + c];
+  }
+  return out;
+}
+
 }  // namespace rb5::testing
