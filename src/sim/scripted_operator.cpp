@@ -124,7 +124,8 @@ bool ScriptedOperator::begin(const Pose2& true_map, const std::vector<std::uint8
   return !done_;
 }
 
-bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& command) const {
+bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& command,
+                            const CollisionMap& map) const {
   // A careful person looks ahead: the poses over 0.8 s of this command (the body also coasts
   // under its acceleration limit after a change).
   const WheelCommand w = to_wheel_command(command, collision_.robot());
@@ -133,7 +134,7 @@ bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& comman
     p.x_m += 0.1 * w.linear_mps * std::cos(p.yaw_rad);
     p.y_m += 0.1 * w.linear_mps * std::sin(p.yaw_rad);
     p.yaw_rad = wrap_angle(p.yaw_rad + 0.1 * w.angular_radps);
-    if (careful_.collides(p)) return false;
+    if (map.collides(p)) return false;
   }
   return true;
 }
@@ -189,17 +190,26 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
   const JoystickCommand options[] = {
       want, {want.turn, want.forward / 2}, {want.turn, 0}, {0, want.forward / 2}};
   current_ = {};
-  for (const JoystickCommand& c : options) {
-    if ((c.turn != 0 || c.forward != 0) && safe(true_map, c)) {
-      current_ = c;
-      return current_;
+  // With the margin first; when the robot is already that close (it touched something), without
+  // it, so that it can still be moved away.
+  for (const CollisionMap* map : {static_cast<const CollisionMap*>(&careful_), &collision_}) {
+    for (const JoystickCommand& c : options) {
+      if ((c.turn != 0 || c.forward != 0) && safe(true_map, c, *map)) {
+        current_ = c;
+        return current_;
+      }
     }
-  }
-  // Blocked: back off straight for a second and approach again (the steering then has room).
-  const JoystickCommand back{0, -20};
-  if (safe(true_map, back)) {
-    current_ = back;
-    backing_until_s_ = time_s + 1.0;
+    // Blocked: back off (or, wedged from behind, pull forward) for a second and approach again
+    // (the steering then has room).
+    for (const JoystickCommand back :
+         {JoystickCommand{0, -20}, JoystickCommand{20, -20}, JoystickCommand{-20, -20},
+          JoystickCommand{0, 20}, JoystickCommand{20, 20}, JoystickCommand{-20, 20}}) {
+      if (safe(true_map, back, *map)) {
+        current_ = back;
+        backing_until_s_ = time_s + 1.0;
+        return current_;
+      }
+    }
   }
   return current_;
 }

@@ -64,7 +64,7 @@ class ScriptedOperator {
 
  private:
   bool plan(const Pose2& true_map, const std::vector<std::uint8_t>& seen);
-  bool safe(const Pose2& true_map, const JoystickCommand& command) const;
+  bool safe(const Pose2& true_map, const JoystickCommand& command, const CollisionMap& map) const;
 
   const CollisionMap& collision_;
   CollisionMap careful_;  ///< the footprint grown by safety_margin_m, for checking commands
