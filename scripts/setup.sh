@@ -8,7 +8,7 @@ PACKAGES=(
   cmake g++ make pkg-config clang libclang-rt-14-dev
   # libraries
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
-  libboost-dev libssl-dev libpng-dev liblzf-dev
+  libboost-dev libssl-dev libpng-dev libcairo2-dev liblzf-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev socat
   # Teensy 4.0 (Cortex-M7) cross build of the firmware core
