@@ -6,20 +6,9 @@
 #include <limits>
 #include <stdexcept>
 
-namespace rb5 {
+#include "common/polygon.hpp"
 
-bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
-  bool inside = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      inside = !inside;
-    }
-  }
-  return inside;
-}
+namespace rb5 {
 
 ExploredGrid::ExploredGrid(const Vec2& centre_map, double size_m, double cell_m) {
   if (!(cell_m > 0.0) || !(size_m >= cell_m) || !centre_map.allFinite() || !std::isfinite(size_m)) {

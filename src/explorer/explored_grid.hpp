@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/geometry.hpp"
+#include "common/polygon.hpp"
 #include "perception/scan.hpp"
 
 namespace rb5 {
@@ -88,8 +89,5 @@ class ExploredGrid {
   GridIndex touched_min_{1, 1};
   GridIndex touched_max_{0, 0};
 };
-
-/// True when `p` is inside the polygon (even-odd rule).
-bool point_in_polygon(const std::vector<Vec2>& polygon, const Vec2& p);
 
 }  // namespace rb5

@@ -4,23 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include "common/polygon.hpp"
+
 namespace rb5::sim {
-
-namespace {
-
-bool inside(const std::vector<Vec2>& poly, const Vec2& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
-        p.x() < (poly[j].x() - poly[i].x()) * (p.y() - poly[i].y()) / (poly[j].y() - poly[i].y()) +
-                    poly[i].x()) {
-      in = !in;
-    }
-  }
-  return in;
-}
-
-}  // namespace
 
 CoverageTracker::CoverageTracker(const World& world, const ReachableSpace& reachable,
                                  double range_limit_m)
@@ -45,7 +31,7 @@ CoverageTracker::CoverageTracker(const World& world, const ReachableSpace& reach
     for (int iy = std::max(0, a.iy); iy <= std::min(g.height - 1, b.iy); ++iy) {
       for (int ix = std::max(0, a.ix); ix <= std::min(g.width - 1, b.ix); ++ix) {
         const Vec2 c = g.centre_of(ix, iy);
-        if (g.height_m[g.index(ix, iy)] > 0.0f && inside(outline, c)) {
+        if (g.height_m[g.index(ix, iy)] > 0.0f && point_in_polygon(outline, c)) {
           obstacle_id_[g.index(ix, iy)] = static_cast<std::int16_t>(k);
         }
       }

@@ -2,6 +2,8 @@
 
 #include <deque>
 
+#include "common/polygon.hpp"
+
 namespace rb5::sim {
 
 namespace {
@@ -38,22 +40,6 @@ void flood(const CollisionMap& collision, int sx, int sy, std::vector<std::uint8
 
 }  // namespace
 
-namespace {
-
-bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
-        p.x() < (poly[j].x() - poly[i].x()) * (p.y() - poly[i].y()) / (poly[j].y() - poly[i].y()) +
-                    poly[i].x()) {
-      in = !in;
-    }
-  }
-  return in;
-}
-
-}  // namespace
-
 ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2& start_map,
                                        const std::vector<Vec2>& boundary_map) {
   const HeightGrid& g = collision.grid();
@@ -70,7 +56,7 @@ ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2
   if (boundary_map.size() >= 3) {
     for (int iy = 0; iy < g.height; ++iy) {
       for (int ix = 0; ix < g.width; ++ix) {
-        in_v[g.index(ix, iy)] = inside_polygon(boundary_map, g.centre_of(ix, iy)) ? 1 : 0;
+        in_v[g.index(ix, iy)] = point_in_polygon(boundary_map, g.centre_of(ix, iy)) ? 1 : 0;
       }
     }
   }

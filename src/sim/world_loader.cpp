@@ -11,6 +11,7 @@
 #include <sstream>
 #include <variant>
 
+#include "common/polygon.hpp"
 #include "sim/collision_map.hpp"
 #include "sim/reachable_space.hpp"
 
@@ -155,19 +156,6 @@ Solid read_solid(const Reader& r, const YAML::Node& node, const std::string& whe
   return solid;
 }
 
-bool inside_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
-  bool inside = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      inside = !inside;
-    }
-  }
-  return inside;
-}
-
 double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
   const double len2 = ab.squaredNorm();
@@ -198,7 +186,7 @@ void rasterise(HeightGrid& grid, const Solid& solid) {
       const Vec2 c = grid.centre_of(ix, iy);
       bool in = false;
       if (const auto* poly = std::get_if<PolygonShape>(&solid.shape)) {
-        in = inside_polygon(poly->points, c);
+        in = point_in_polygon(poly->points, c);
       } else {
         const auto& cap = std::get<CapsuleShape>(solid.shape);
         if (cap.points.size() == 1) {
