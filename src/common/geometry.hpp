@@ -20,8 +20,12 @@ inline double wrap_angle(double angle_rad) {
   return a;
 }
 
-inline constexpr double deg_to_rad(double deg) { return deg * std::numbers::pi / 180.0; }
-inline constexpr double rad_to_deg(double rad) { return rad * 180.0 / std::numbers::pi; }
+inline constexpr double deg_to_rad(double deg) {
+  return deg * std::numbers::pi / 180.0;
+}
+inline constexpr double rad_to_deg(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
 
 /// A planar pose of a child frame in a parent frame: position [m] and heading [rad, CCW from the
 /// parent's x axis]. `pose_map` is base_link in map.
@@ -32,7 +36,9 @@ struct Pose2 {
 
   Vec2 position() const { return {x_m, y_m}; }
   Vec2 heading() const { return {std::cos(yaw_rad), std::sin(yaw_rad)}; }
-  bool is_finite() const { return std::isfinite(x_m) && std::isfinite(y_m) && std::isfinite(yaw_rad); }
+  bool is_finite() const {
+    return std::isfinite(x_m) && std::isfinite(y_m) && std::isfinite(yaw_rad);
+  }
 
   /// A point given in this pose's (child) frame, expressed in the parent frame.
   Vec2 to_parent(const Vec2& point_child) const {

@@ -5,8 +5,8 @@
 namespace rb5 {
 
 struct WheelCommand {
-  double linear_mps = 0.0;    ///< forward speed along base_link x [m/s]
-  double angular_radps = 0.0; ///< yaw rate about base_link z [rad/s], positive = left turn
+  double linear_mps = 0.0;     ///< forward speed along base_link x [m/s]
+  double angular_radps = 0.0;  ///< yaw rate about base_link z [rad/s], positive = left turn
   bool operator==(const WheelCommand&) const = default;
 };
 

@@ -17,7 +17,7 @@ constexpr uint8_t kDriverIn[6][2] = {
     {18, 19},  // right rear
 };
 constexpr uint32_t kPwmFrequencyHz = 20000;  // above hearing; DRV8871 takes up to 200 kHz
-constexpr uint8_t kPwmResolutionBits = 12;    // matches rb5::motor::Limits::pwm_max = 4095
+constexpr uint8_t kPwmResolutionBits = 12;   // matches rb5::motor::Limits::pwm_max = 4095
 
 // Quadrature encoders, one per side (middle wheels), interrupt on every edge.
 constexpr uint8_t kEncoderLeftA = 14;
