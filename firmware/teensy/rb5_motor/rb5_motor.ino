@@ -53,8 +53,8 @@ void setup() {
       analogWrite(pin, 0);  // both inputs low: coast
     }
   }
-  for (uint8_t pin : {rb5_pins::kEncoderLeftA, rb5_pins::kEncoderLeftB,
-                      rb5_pins::kEncoderRightA, rb5_pins::kEncoderRightB}) {
+  for (uint8_t pin : {rb5_pins::kEncoderLeftA, rb5_pins::kEncoderLeftB, rb5_pins::kEncoderRightA,
+                      rb5_pins::kEncoderRightB}) {
     pinMode(pin, INPUT_PULLUP);
   }
   attachInterrupt(digitalPinToInterrupt(rb5_pins::kEncoderLeftA), on_encoder_left, CHANGE);
