@@ -3,7 +3,7 @@
 # pass over the same data, one full explorer planning step and, when PCL is installed (optional,
 # not in scripts/setup.sh: about 1.1 GB), PCL's VoxelGrid + EuclideanClusterExtraction.
 add_executable(rb5_bench_core bench_core.cpp)
-target_link_libraries(rb5_bench_core PRIVATE rb5::perception rb5::explorer rb5::config
+target_link_libraries(rb5_bench_core PRIVATE rb5::allocation_counter rb5::perception rb5::explorer rb5::config
   benchmark::benchmark rb5::options)
 find_package(PCL 1.13 QUIET COMPONENTS common filters search kdtree segmentation)
 if(PCL_FOUND)

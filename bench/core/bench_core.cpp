@@ -10,7 +10,6 @@
 // pass, >= 50x faster than the PCL pipeline, 0 allocations per frame).
 #include <benchmark/benchmark.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -28,61 +27,9 @@
 #include "perception/perception.hpp"
 #include "perception/synthetic_scene.hpp"
 #ifdef RB5_HAVE_PCL
+#include "common/allocation_counter.hpp"
 #include "pcl_reference.hpp"
 #endif
-
-// ---- allocation counter ------------------------------------------------------------------------
-namespace {
-std::atomic<std::int64_t> g_allocations{0};
-void* counted_alloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* counted_aligned_alloc(std::size_t size, std::size_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t rounded = (size + align - 1) / align * align;
-  if (void* p = std::aligned_alloc(align, rounded == 0 ? align : rounded)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-
-void* operator new(std::size_t size) {
-  return counted_alloc(size);
-}
-void* operator new[](std::size_t size) {
-  return counted_alloc(size);
-}
-void* operator new(std::size_t size, std::align_val_t a) {
-  return counted_aligned_alloc(size, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return counted_aligned_alloc(size, static_cast<std::size_t>(a));
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
 
 namespace rb5 {
 namespace {
@@ -121,10 +68,10 @@ const CorridorFrame& plain_corridor_frame() {
 // Counts allocations over the timed loop and reports them per frame.
 class AllocationCount {
  public:
-  AllocationCount() : start_(g_allocations.load()) {}
+  AllocationCount() : start_(rb5::allocation_count()) {}
   /// `excluded`: allocations of set-up work done inside the loop with the timing paused.
   void report(benchmark::State& state, std::int64_t excluded = 0) const {
-    const double n = static_cast<double>(g_allocations.load() - start_ - excluded);
+    const double n = static_cast<double>(rb5::allocation_count() - start_ - excluded);
     state.counters["allocs_per_frame"] =
         state.iterations() > 0 ? n / static_cast<double>(state.iterations()) : 0.0;
   }
@@ -209,11 +156,11 @@ void ExplorerPlanningStep(benchmark::State& state) {
   for (auto _ : state) {
     if (++steps % 200 == 0) {
       state.PauseTiming();
-      const std::int64_t before = g_allocations.load();
+      const std::int64_t before = rb5::allocation_count();
       explorer = std::make_unique<Explorer>(config);
       pose_map = Pose2{0.0, 0.0, 0.0};
       explorer->update(f.depth_view, pose_map, time_s += 0.2);
-      excluded += g_allocations.load() - before;
+      excluded += rb5::allocation_count() - before;
       state.ResumeTiming();
     }
     pose_map.x_m += 0.05;

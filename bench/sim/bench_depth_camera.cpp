@@ -2,43 +2,12 @@
 // allocations per frame in steady state (target 0), in the hallway-loop world.
 #include <benchmark/benchmark.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "common/allocation_counter.hpp"
 #include "sim/depth_camera.hpp"
 #include "sim/world_loader.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-[[gnu::noinline]] void* counted_alloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void counted_free(void* p) noexcept {
-  std::free(p);
-}
-}  // namespace
-
-void* operator new(std::size_t size) {
-  return counted_alloc(size);
-}
-void* operator new[](std::size_t size) {
-  return counted_alloc(size);
-}
-void operator delete(void* p) noexcept {
-  counted_free(p);
-}
-void operator delete[](void* p) noexcept {
-  counted_free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  counted_free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  counted_free(p);
-}
 
 namespace {
 
@@ -62,12 +31,12 @@ void BM_DepthCameraFrame(benchmark::State& state) {
   rb5::sim::DepthCamera camera(rb5::CameraConfig{}, rb5::sim::DepthNoiseConfig{}, 1);
   camera.render(world.grid, pose_at(0));  // warm up
   long k = 0;
-  const long before = g_allocations.load();
+  const long before = rb5::allocation_count();
   for (auto _ : state) {
     const rb5::DepthImageView view = camera.render(world.grid, pose_at(k++));
     benchmark::DoNotOptimize(view.data);
   }
-  const long allocations = g_allocations.load() - before;
+  const long allocations = rb5::allocation_count() - before;
   state.counters["frames_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["allocs_per_frame"] =

@@ -7,4 +7,4 @@ rb5_add_test(NAME rb5_perception_tests LABEL core
 # Its own program: it replaces the global operator new to count allocations.
 rb5_add_test(NAME rb5_perception_alloc_tests LABEL core
   SOURCES perception_alloc_test.cpp
-  LIBS rb5::perception)
+  LIBS rb5::perception rb5::allocation_counter)

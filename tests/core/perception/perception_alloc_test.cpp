@@ -2,38 +2,13 @@
 // replacing the global operator new in this test program.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "common/allocation_counter.hpp"
 #include "perception/depth_to_cloud.hpp"
 #include "perception/perception.hpp"
 #include "perception/synthetic_scene.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace rb5 {
 namespace {
@@ -55,9 +30,9 @@ TEST(PerceptionAllocations, NoneAfterConstruction) {
   p.update(depth_view(a, camera));
   p.update(cloud);
   const auto count = [](auto&& f) {
-    const long before = g_allocations.load();
+    const long before = rb5::allocation_count();
     for (int i = 0; i < 5; ++i) f();
-    return g_allocations.load() - before;
+    return rb5::allocation_count() - before;
   };
   std::size_t seen = 0;
   EXPECT_EQ(count([&] { seen += p.update(depth_view(a, camera)).points.size(); }), 0)

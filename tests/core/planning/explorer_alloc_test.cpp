@@ -2,29 +2,13 @@
 // Own executable: it replaces the global operator new to count allocations.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "common/allocation_counter.hpp"
 #include "config/config.hpp"
 #include "explorer/explorer.hpp"
 #include "synthetic_scan.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace rb5 {
 namespace {
@@ -43,12 +27,12 @@ TEST(ExplorerAllocation, SteadyStateUpdateAndControlAllocateNothing) {
   double t = 0.0;
   long during = 0;
   for (int i = 0; i < 40; ++i) {
-    const long before = g_allocations.load();
+    const long before = rb5::allocation_count();
     explorer.update(scans[static_cast<std::size_t>(i)], poses[static_cast<std::size_t>(i)], t);
     for (int k = 0; k < 10; ++k) {
       explorer.control(poses[static_cast<std::size_t>(i)], t + 0.05 * k);
     }
-    if (i >= 5) during += g_allocations.load() - before;  // after warm-up
+    if (i >= 5) during += rb5::allocation_count() - before;  // after warm-up
     t += 0.5;
   }
   EXPECT_EQ(explorer.state(), ExplorerState::kExploring);
