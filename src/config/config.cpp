@@ -108,10 +108,14 @@ std::vector<Entry> registry(Config& c) {
       {"explorer.recovery_backoff_m", &e.recovery_backoff_m},
       {"explorer.recovery_backoff_speed_mps", &e.recovery_backoff_speed_mps},
       {"explorer.turn_in_place_margin_m", &e.turn_in_place_margin_m},
+      {"explorer.unknown_blocks_sweep", &e.unknown_blocks_sweep},
+      {"explorer.clear_from_m", &e.clear_from_m},
+      {"explorer.clear_short_m", &e.clear_short_m},
       {"explorer.exhausted_window_s", &e.exhausted_window_s},
       {"explorer.exhausted_min_gain_m2", &e.exhausted_min_gain_m2},
       {"explorer.help_after_s", &e.help_after_s},
       {"explorer.frontier_min_cells", &e.frontier_min_cells},
+      {"explorer.body_clearance_margin_m", &e.body_clearance_margin_m},
       {"explorer.travel_waypoint_tolerance_m", &e.travel_waypoint_tolerance_m},
       {"explorer.travel_timeout_s", &e.travel_timeout_s},
       {"explorer.pose_jump_m", &e.pose_jump_m},
@@ -276,12 +280,18 @@ void validate(const Config& c, const std::string& source) {
           e.recovery_backoff_speed_mps, "must be in (0, 5]");
   require(in(e.turn_in_place_margin_m, 0.0, 2.0), "explorer.turn_in_place_margin_m",
           e.turn_in_place_margin_m, "must be in [0, 2]");
+  require(in(e.clear_from_m, 0.0, 1000.0), "explorer.clear_from_m", e.clear_from_m,
+          "must be in [0, 1000]");
+  require(in(e.clear_short_m, 0.0, 10.0), "explorer.clear_short_m", e.clear_short_m,
+          "must be in [0, 10]");
   require(in(e.exhausted_window_s, 0.1, 3600), "explorer.exhausted_window_s", e.exhausted_window_s,
           "must be in [0.1, 3600]");
   require(in(e.exhausted_min_gain_m2, 0.0, 1e6), "explorer.exhausted_min_gain_m2",
           e.exhausted_min_gain_m2, "must be in [0, 1e6]");
   require(in(e.help_after_s, 1.0, 1e6), "explorer.help_after_s", e.help_after_s,
           "must be in [1, 1e6]");
+  require(in(e.body_clearance_margin_m, -0.3, 1.0), "explorer.body_clearance_margin_m",
+          e.body_clearance_margin_m, "must be in [-0.3, 1]");
   require(e.frontier_min_cells >= 1 && e.frontier_min_cells <= 25, "explorer.frontier_min_cells",
           e.frontier_min_cells, "must be in [1, 25] (counted in a 5 x 5 window)");
   require(in(e.travel_waypoint_tolerance_m, 0.01, 10), "explorer.travel_waypoint_tolerance_m",

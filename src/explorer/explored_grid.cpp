@@ -69,6 +69,42 @@ double ExploredGrid::set_free(const GridIndex& i) {
   return cell_m_ * cell_m_;
 }
 
+void ExploredGrid::clear_occupied(const GridIndex& i) {
+  CellState& c = cells_[flat(i)];
+  if (c != CellState::kOccupied) return;
+  c = CellState::kFree;
+  ++free_cells_;
+  if (!in_boundary_.empty() && in_boundary_[flat(i)]) {
+    --occupied_in_boundary_;
+    ++free_in_boundary_;
+  }
+}
+
+void ExploredGrid::set_clearing(double from_m, double short_m) {
+  if (!(from_m >= 0.0) || !(short_m >= 0.0) || !std::isfinite(short_m)) {
+    throw std::invalid_argument("ExploredGrid::set_clearing: distances must be >= 0");
+  }
+  clear_from_m_ = from_m;
+  clear_short_m_ = short_m;
+}
+
+void ExploredGrid::mark_footprint_free(const Pose2& pose_map, double half_length_m,
+                                       double half_width_m) {
+  if (empty()) return;
+  const double r = std::hypot(half_length_m, half_width_m);
+  const auto lo = index_of(pose_map.position() - Vec2::Constant(r));
+  const auto hi = index_of(pose_map.position() + Vec2::Constant(r));
+  if (!lo || !hi) return;  // near the grid's edge: nothing is marked
+  for (int iy = lo->iy; iy <= hi->iy; ++iy) {
+    for (int ix = lo->ix; ix <= hi->ix; ++ix) {
+      const GridIndex i{ix, iy};
+      const Vec2 q = pose_map.to_child(centre_of(i));
+      if (std::abs(q.x()) > half_length_m || std::abs(q.y()) > half_width_m) continue;
+      set_free(i);
+    }
+  }
+}
+
 double ExploredGrid::mark_scan(const Scan& scan, const Pose2& pose_map) {
   if (empty()) throw std::logic_error("ExploredGrid::mark_scan on an empty grid");
   const FreeSpaceProfile& profile = scan.free_space;
@@ -98,8 +134,12 @@ double ExploredGrid::mark_scan(const Scan& scan, const Pose2& pose_map) {
         profile.bearing_min_rad + 0.5 * static_cast<double>(k0 + k1) * profile.bearing_step_rad;
     const Vec2 dir(std::cos(pose_map.yaw_rad + bearing), std::sin(pose_map.yaw_rad + bearing));
     // Free up to half a cell short of the obstacle (its own cell is marked occupied below).
+    const double clear_to = range - clear_short_m_;
     for (double t = 0.0; t <= range - step; t += step) {
-      if (const auto i = index_of(origin_map + t * dir)) gained += set_free(*i);
+      if (const auto i = index_of(origin_map + t * dir)) {
+        if (t >= clear_from_m_ && t <= clear_to) clear_occupied(*i);
+        gained += set_free(*i);
+      }
     }
   }
   for (const ScanPoint& p : scan.points) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -44,6 +45,16 @@ class ExploredGrid {
   /// occupied. `pose_map` is base_link in map at the scan's time. Returns the newly seen area
   /// [m^2]. An occupied cell stays occupied.
   double mark_scan(const Scan& scan, const Pose2& pose_map);
+  /// Ray clearing in mark_scan(): an occupied cell that a free ray of the scan passes through at
+  /// a camera range of at least `from_m` and at least `short_m` short of the ray's end becomes
+  /// free again (a wall copy left by SLAM drift, a noise return). Cells nearer than `from_m` are
+  /// never cleared: there the camera's vertical view misses part of the height band (an
+  /// overhang seen from afar stays remembered). from_m = +inf disables clearing.
+  void set_clearing(double from_m, double short_m);
+  /// Marks the unknown cells whose centre lies under the robot's footprint (base_link at
+  /// `pose_map`, rectangle +-half_length x +-half_width) free: the robot stands there. Occupied
+  /// cells stay occupied (with pose drift the believed footprint can overlap a wall).
+  void mark_footprint_free(const Pose2& pose_map, double half_length_m, double half_width_m);
   /// Of the area the last mark_scan() newly saw, the part inside the boundary [m^2] (all of it
   /// without a boundary).
   double last_gain_in_boundary_m2() const { return last_gain_in_boundary_m2_; }
@@ -73,6 +84,7 @@ class ExploredGrid {
   }
   void touch(const GridIndex& i);
   double set_free(const GridIndex& i);
+  void clear_occupied(const GridIndex& i);
 
   int width_ = 0;
   int height_ = 0;
@@ -84,6 +96,8 @@ class ExploredGrid {
   std::size_t boundary_cells_ = 0;
   std::size_t free_cells_ = 0;
   double last_gain_in_boundary_m2_ = 0.0;
+  double clear_from_m_ = std::numeric_limits<double>::infinity();
+  double clear_short_m_ = 0.2;
   std::size_t free_in_boundary_ = 0;
   std::size_t occupied_in_boundary_ = 0;
   GridIndex touched_min_{1, 1};

@@ -102,6 +102,7 @@ struct Explorer::Impl {
   // Obstacles of the last scan in the map frame, and nearby map obstacles (reused buffers).
   std::vector<Vec2> obstacles_map;
   std::vector<Vec2> nearby_map;
+  std::vector<Vec2> unknown_map;  // never-seen cells of P around the robot (sweep check)
   std::vector<Vec2> memory_base;  // occupied cells of P near the robot, in base_link
   double blocked_since_s = -1.0;  // Exploring: since when the safety check holds the robot
 
@@ -126,6 +127,7 @@ struct Explorer::Impl {
   std::vector<std::pair<double, double>> gains;  // a few dozen entries; reused, no allocation
   double exploring_since_s = 0.0;  // start of the current exhaustion window (reset on hand back)
   bool approaching = false;        // Travelling towards an unreachable frontier, then Stuck
+  Vec2 approach_frontier_map = Vec2::Zero();  // that frontier: faced before asking for help
   int blind_frames = 0;
   double help_area_m2 = 0.0;  // explored area when the livelock watchdog last saw progress
   double help_since_s = -1.0;
@@ -144,6 +146,7 @@ struct Explorer::Impl {
   std::vector<int> parent;
   std::vector<float> cost;
   std::vector<int> queue;
+  std::vector<int> reached;  // cells reachable with the planning clearance (approach search)
 
   explicit Impl(const Config& c)
       : config(c),
@@ -153,6 +156,7 @@ struct Explorer::Impl {
         clearance_m(c.robot.half_width_m() + c.planning.safety_margin_m) {
     obstacles_map.reserve(4096);
     nearby_map.reserve(4096);
+    unknown_map.reserve(1024);
     memory_base.reserve(8192);
     gains.reserve(1024);
   }
@@ -187,6 +191,7 @@ void Explorer::set_boundary(const std::vector<Vec2>& polygon_map) {
     }
     const double size = std::max(e.grid_size_m, (hi - lo).maxCoeff() + 10.0);
     grid_ = ExploredGrid(0.5 * (lo + hi), size, e.grid_cell_m);
+    grid_.set_clearing(e.clear_from_m, e.clear_short_m);
   }
   grid_.set_boundary(polygon_map);
 }
@@ -261,7 +266,10 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
     // is dropped (this step plans afresh).
     reanchor(pose_map.compose(m.last_pose.inverse()), m.obstacles_map, travel_path_);
   }
-  if (grid_.empty()) grid_ = ExploredGrid(pose_map.position(), e.grid_size_m, e.grid_cell_m);
+  if (grid_.empty()) {
+    grid_ = ExploredGrid(pose_map.position(), e.grid_size_m, e.grid_cell_m);
+    grid_.set_clearing(e.clear_from_m, e.clear_short_m);
+  }
   if (!m.have_update) m.exploring_since_s = time_s;
   m.have_update = true;
   m.last_update_s = time_s;
@@ -407,16 +415,29 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
       if (m.facing_target && !seen) m.blacklist.push_back(out.target_map);
       const bool arrived =
           m.facing_target || travel_path_.empty() || m.waypoint >= travel_path_.size();
-      if (m.approaching && arrived && !timed_out &&
+      if (m.approaching && m.facing_target && !timed_out &&
           (out.target_map - pose_map.position()).norm() < 1.0) {
-        // As near as the planner's clearance allows to the frontier it cannot reach: ask for help.
+        // As near as the planner's clearance allows to the frontier it cannot reach, and looking
+        // at it: if it is still unseen, ask for help; if this view saw it, carry on.
+        const auto f = grid_.index_of(m.approach_frontier_map);
         travel_path_.clear();
-        out.state = ExplorerState::kStuck;
-        out.stuck_reason = StuckReason::kNoFeasiblePath;
-        m.hold = true;
+        if (f && grid_.is_frontier(*f)) {
+          out.state = ExplorerState::kStuck;
+          out.stuck_reason = StuckReason::kNoFeasiblePath;
+          m.hold = true;
+        } else {
+          out.state = ExplorerState::kExploring;
+          m.exploring_since_s = time_s;
+          m.gains.clear();
+          if (!plan.stuck) adopt(plan.phi);
+        }
         break;
       }
       m.hold = false;  // keep following the (re-anchored) path after a pose jump
+      if (m.approaching && arrived && !timed_out &&
+          (out.target_map - pose_map.position()).norm() < 1.0) {
+        break;  // at the approach cell, still turning to look at the frontier (control())
+      }
       if (timed_out || (seen && !m.approaching) || arrived) {
         travel_path_.clear();
         out.state = ExplorerState::kExploring;
@@ -437,8 +458,8 @@ void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_rec
   ExplorerOutput& out = output_;
   const FrontierSearch found = find_frontier(pose_map);
   out.frontier_cells = found.reachable_frontier_cells;
-  m.approaching = !found.found && found.approach_found &&
-                  (found.approach_map - pose_map.position()).norm() > 1.0;
+  m.approaching = !found.found && found.approach_found;
+  m.approach_frontier_map = found.frontier_map;
   if (found.found || m.approaching) {
     out.state = ExplorerState::kTravelling;
     out.target_map = found.found ? found.target_map : found.approach_map;
@@ -526,12 +547,6 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
     }
     return neighbours >= e.frontier_min_cells;
   };
-  for (int iy = lo.iy; iy <= hi.iy && !result.real_frontier; ++iy) {
-    for (int ix = lo.ix; ix <= hi.ix && !result.real_frontier; ++ix) {
-      result.real_frontier = real_frontier(ix, iy);
-    }
-  }
-
   // Breadth-first search from the robot over free cells with the planning clearance (cells near
   // the start may have less: the robot has to be able to leave where it stands). A first pass
   // keeps a comfortable distance from walls (paths through the middle); the second allows the
@@ -545,7 +560,7 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
   int target = -1;
   // Dijkstra over free cells: step length times a penalty growing as the clearance falls under
   // 1 m, so that paths run down the middle of corridors rather than along a wall.
-  const auto search = [&](double min_clearance_m) {
+  const auto search = [&](double min_clearance_m, bool use_blacklist) {
     m.parent.assign(n, -1);
     m.cost.assign(n, std::numeric_limits<float>::infinity());
     std::priority_queue<std::pair<float, int>, std::vector<std::pair<float, int>>, std::greater<>>
@@ -564,7 +579,9 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
       const Vec2 c_map = grid_.centre_of(GridIndex{cx, cy});
       if ((c_map - start_map).norm() >= 1.0 && real_frontier(cx, cy)) {
         bool banned = false;
-        for (const Vec2& b : m.blacklist) banned = banned || (b - c_map).norm() < 1.0;
+        if (use_blacklist) {
+          for (const Vec2& b : m.blacklist) banned = banned || (b - c_map).norm() < 1.0;
+        }
         if (!banned) {
           ++result.reachable_frontier_cells;
           target = cur;
@@ -594,24 +611,27 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
       }
     }
   };
-  search(m.clearance_m + 0.25);
-  if (target < 0) search(m.clearance_m);
-  if (target < 0 && result.real_frontier) {
-    // The real frontier nearest to the robot, and the reached cell nearest to that frontier.
-    double best = std::numeric_limits<double>::infinity();
-    Vec2 frontier = Vec2::Zero();
-    for (int iy = lo.iy; iy <= hi.iy; ++iy) {
-      for (int ix = lo.ix; ix <= hi.ix; ++ix) {
-        if (!real_frontier(ix, iy)) continue;
-        const Vec2 c = grid_.centre_of(GridIndex{ix, iy});
-        const double d = (c - start_map).norm();
-        if (d < best) best = d, frontier = c;
-      }
-    }
+  search(m.clearance_m + 0.25, true);
+  if (target < 0) search(m.clearance_m, true);
+  result.real_frontier = target >= 0;
+  bool needs_help = false;
+  if (target < 0) {
+    // Nothing the planner's clearance reaches. Is anything left that the robot's body fits
+    // through (a person can drive it there: ask for help), or is every frontier left behind a
+    // wall or in a gap narrower than the robot (a SLAM-drift streak through a wall, the far side
+    // of a closed door): then exploration is done (Line 2)?
+    m.reached = m.queue;
+    search(half_width + e.body_clearance_margin_m, false);
+    result.real_frontier = needs_help = target >= 0;
+    result.reachable_frontier_cells = 0;
+  }
+  if (needs_help) {
+    const Vec2 frontier = grid_.centre_of(GridIndex{lo.ix + target % w, lo.iy + target / w});
+    target = -1;
     // Where the robot can stand with its front short of the stop distance from any obstacle.
     const double stand_m = 0.5 * m.config.robot.length_m + m.config.control.stop_distance_m;
-    best = std::numeric_limits<double>::infinity();
-    for (const int cell_local : m.queue) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const int cell_local : m.reached) {
       const Vec2 c = grid_.centre_of(GridIndex{lo.ix + cell_local % w, lo.iy + cell_local / w});
       if (static_cast<double>(m.clearance[static_cast<std::size_t>(cell_local)]) < stand_m)
         continue;
@@ -620,7 +640,14 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
     }
     if (target >= 0) {
       result.approach_found = true;
+      result.frontier_map = frontier;
       result.approach_map = grid_.centre_of(GridIndex{lo.ix + target % w, lo.iy + target / w});
+      // The path to the approach cell over the cells reached with the planning clearance.
+      search(m.clearance_m, true);  // reaches no frontier: settles every reachable cell
+      target = -1;
+      const GridIndex a = *grid_.index_of(result.approach_map);
+      const int al = static_cast<int>(local(a.ix, a.iy));
+      if (m.parent[static_cast<std::size_t>(al)] >= 0) target = al;
     }
   }
   if (target < 0) return result;
@@ -691,6 +718,25 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
     }
   }
   const double half_length = 0.5 * robot.length_m, half_width = robot.half_width_m();
+  // The robot stands here: its footprint is free (a trail of known free cells as it drives),
+  // shrunk by a cell so that pose drift does not mark free cells beyond a wall beside it.
+  grid_.mark_footprint_free(pose_map, half_length - grid_.cell_m(), half_width - grid_.cell_m());
+  // Never-seen cells the corners can sweep when turning in place or backing up.
+  m.unknown_map.clear();
+  if (e.unknown_blocks_sweep && !grid_.empty()) {
+    const double reach = std::hypot(half_length, half_width) + e.turn_in_place_margin_m + 0.1;
+    const int r = static_cast<int>(std::ceil(reach / grid_.cell_m()));
+    if (const auto c = grid_.index_of(pose_map.position())) {
+      for (int iy = c->iy - r; iy <= c->iy + r; ++iy) {
+        for (int ix = c->ix - r; ix <= c->ix + r; ++ix) {
+          const GridIndex i{ix, iy};
+          if (!grid_.inside_bounds(i) || grid_.at(i) != CellState::kUnknown) continue;
+          const Vec2 p = grid_.centre_of(i);
+          if ((p - pose_map.position()).norm() <= reach) m.unknown_map.push_back(p);
+        }
+      }
+    }
+  }
   out.obstacle_ahead_m = std::numeric_limits<double>::infinity();
   for (const Vec2& p : m.nearby_map) {
     const Vec2 q = pose_map.to_child(p);
@@ -722,7 +768,22 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
         travel_path_.clear();
         break;
       }
-      if (m.waypoint >= travel_path_.size()) break;
+      if (m.waypoint >= travel_path_.size()) {
+        if (m.approaching && !m.facing_target) {
+          // At the approach cell: look at the frontier before asking for help (a turn the
+          // safety check refuses for a second ends the look).
+          const Vec2 d = m.approach_frontier_map - p;
+          const double error = wrap_angle(std::atan2(d.y(), d.x()) - pose_map.yaw_rad);
+          const bool refused =
+              m.safety_stopped_since_s >= 0.0 && time_s - m.safety_stopped_since_s > 1.0;
+          if (std::abs(error) > 0.3 && !refused) {
+            cmd = {0.0, std::copysign(e.recovery_turn_rate_radps, error)};
+          } else {
+            m.facing_target = true;
+          }
+        }
+        break;
+      }
       if (!m.approaching && (output_.target_map - p).norm() < 1.5) {
         // Near enough to see the frontier: face it (the next planning step marks it seen; if it
         // is still a frontier then, it cannot be seen from here and is given up).
@@ -766,7 +827,7 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
 
   // Safety: predict the footprint under the command; never get closer than the margin to a seen
   // obstacle (unless the command moves away from it).
-  const auto min_clearance = [&](const WheelCommand& c) {
+  const auto min_clearance = [&](const WheelCommand& c, const std::vector<Vec2>& points) {
     double worst = std::numeric_limits<double>::infinity();
     constexpr int kSteps = 6;
     for (int k = 0; k <= kSteps; ++k) {
@@ -782,7 +843,7 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
         p.y_m -= r * (std::cos(yaw) - std::cos(pose_map.yaw_rad));
       }
       p.yaw_rad = yaw;
-      for (const Vec2& o : m.nearby_map) {
+      for (const Vec2& o : points) {
         // A point inside the footprint now cannot be an obstacle where the robot stands (a stale
         // cell of P shifted by pose drift): it would disable the check, so it is left out.
         if (footprint_distance(pose_map.to_child(o), half_length, half_width) < 1e-3) continue;
@@ -792,15 +853,23 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
     return worst;
   };
   if (cmd.linear_mps != 0.0 || cmd.angular_radps != 0.0) {
-    const double now = min_clearance(WheelCommand{});
+    const double now = min_clearance(WheelCommand{}, m.nearby_map);
+    const double now_unknown =
+        m.unknown_map.empty() ? 0.0 : min_clearance(WheelCommand{}, m.unknown_map);
     const auto safe = [&](const WheelCommand& c) {
-      const double d = min_clearance(c);
+      const double d = min_clearance(c, m.nearby_map);
       // Turning in place sweeps the corners beside the robot, mostly outside the camera's view:
       // keep more room for it.
-      const double margin = (c.linear_mps == 0.0 && c.angular_radps != 0.0)
+      const bool turn_in_place = c.linear_mps == 0.0 && c.angular_radps != 0.0;
+      const double margin = turn_in_place
                                 ? std::max(cc.footprint_margin_m, e.turn_in_place_margin_m)
                                 : cc.footprint_margin_m;
-      return d >= margin || d >= now - 1e-4;
+      if (!(d >= margin || d >= now - 1e-4)) return false;
+      // Turning in place and backing up sweep ground the camera does not see now: a never-seen
+      // cell there may be a wall (an inner corner passed beside the robot).
+      if (c.linear_mps > 0.0 || m.unknown_map.empty()) return true;
+      const double du = min_clearance(c, m.unknown_map);
+      return du >= margin || du >= now_unknown - 1e-4;
     };
     if (!safe(cmd)) {
       out.safety_stop = true;

@@ -22,8 +22,9 @@
 //    (Line 6; the radio/base station reads `state()` and `stuck_reason()`).
 //  - Manual: a person drives (after `take_manual()`); control() returns zero, update() still marks
 //    what the camera sees. `hand_back()` resumes exploring from the new pose.
-//  - Done: the bounded space Q (polygon V) is covered, or, without V, no reachable frontier is
-//    left (Line 2).
+//  - Done: the bounded space Q (polygon V) is covered, or no frontier is left that the robot's
+//    body can reach over seen free cells (Line 2; frontiers behind walls or in gaps narrower than
+//    the robot do not count).
 //
 // SLAM loop closures: a pose change between consecutive calls larger than the robot can drive
 // (ExplorerConfig::pose_jump_*) — or `notify_pose_jump()` — re-anchors the kept obstacle points,
@@ -137,14 +138,17 @@ class Explorer {
 
  private:
   struct FrontierSearch {
-    bool found = false;          ///< a reachable frontier: target_map and travel_path_ are set
-    bool real_frontier = false;  ///< any frontier the robot's body fits at (reachable or not)
+    bool found = false;  ///< a reachable frontier: target_map and travel_path_ are set
+    /// A frontier the robot's body reaches over seen free cells (with the planner's clearance or
+    /// only with half width + body_clearance_margin_m); false = nothing left: Done.
+    bool real_frontier = false;
     Vec2 target_map = Vec2::Zero();
     std::size_t reachable_frontier_cells = 0;
     /// No reachable frontier but a real one exists: the reachable cell nearest to it (the robot
     /// goes there before asking for help, e.g. right at a too-narrow tunnel entrance).
     bool approach_found = false;
     Vec2 approach_map = Vec2::Zero();
+    Vec2 frontier_map = Vec2::Zero();  ///< the frontier the approach is for
   };
   void start_travel(const Pose2& pose_map, double time_s, bool after_recovery);
   FrontierSearch find_frontier(const Pose2& pose_map);

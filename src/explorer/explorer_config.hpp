@@ -30,6 +30,18 @@ struct ExplorerConfig {
   /// Turning in place is allowed only while the swept footprint keeps this clearance from every
   /// known obstacle point (its corners sweep the ground beside the robot, outside the view) [m].
   double turn_in_place_margin_m = 0.15;
+  /// Turning in place and backing up sweep ground beside and behind the robot that the camera
+  /// does not see now: cells of P never seen (unknown) within the swept footprint count as
+  /// obstacles for these motions (an unseen inner corner), except under the footprint itself.
+  bool unknown_blocks_sweep = true;
+  /// Ray clearing of P (see ExploredGrid::set_clearing): occupied cells seen through at a camera
+  /// range of at least `clear_from_m`, `clear_short_m` short of the ray's end, become free (wall
+  /// copies left by SLAM drift, noise returns). Under clear_from_m nothing is cleared: the
+  /// default mount's view reaches 0.45 + 1.0 tan(16 deg) = 0.74 m high there, so an overhang
+  /// higher than that seen from afar stays remembered only until a ray passes under it at
+  /// 1.0-3 m; set clear_from_m beyond the range limit to never clear [m].
+  double clear_from_m = 1.0;
+  double clear_short_m = 0.25;
   /// Local view exhausted: less than `exhausted_min_gain_m2` of new area seen over the last
   /// `exhausted_window_s` -> head for the nearest remembered frontier.
   double exhausted_window_s = 6.0;
@@ -37,6 +49,13 @@ struct ExplorerConfig {
   /// Ask for help (Stuck) when the explored area has not grown by exhausted_min_gain_m2 for this
   /// long, whatever recovery and frontier travel are trying [s].
   double help_after_s = 90.0;
+  /// Frontiers that the robot's body (half width + this) cannot reach over seen free cells are
+  /// not counted (behind a wall, in a gap narrower than the robot): with none left that it can
+  /// reach this way, exploration is done; with some that only this clearance reaches (not the
+  /// planner's), the robot goes as near as it can and asks for help. Negative by default: the
+  /// distance between cell centres underestimates a gap by up to about a cell, and a person may
+  /// squeeze the robot through what looks a little too narrow on the grid [m].
+  double body_clearance_margin_m = -0.06;
   /// Frontier clusters smaller than this are ignored (speckle at wall feet) [cells].
   int frontier_min_cells = 5;
   /// Travel to a remembered frontier: waypoint reached within this [m]; give up after [s].

@@ -263,6 +263,28 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
 
   bins_.resize(bin_count_);
   bin_seen_.assign(bin_count_ + 1, 0);  // + the cloud path's spare slot (see CloudPass)
+  // Per bin, the farthest ground range the image shows (up to the range limit). At the image's
+  // bottom corners the pitched camera sees the floor at wider bearings than anything farther
+  // away: those bins are observed (floor near the robot) yet can never see a wall, so "nothing
+  // seen" there means free only as far as the floor was in view, not up to the range limit.
+  // A bin whose floor is in view only beyond the range limit (a level camera mounted high) has
+  // no free range at all.
+  bin_floor_range_m_.assign(bin_count_, 0.0);
+  std::vector<double> nearest(bin_count_, std::numeric_limits<double>::infinity());
+  for (std::size_t v = 0; v < h; ++v) {
+    if (!(ray_x_row_[v] > 1e-6F) || !(ray_z_row_[v] < -1e-6F)) continue;  // not at the floor
+    const double t = camera_height_m_ / -double{ray_z_row_[v]};
+    for (std::size_t u = 0; u < w; ++u) {
+      const double range = t * std::hypot(double{ray_x_row_[v]}, double{ray_y_col_[u]});
+      const std::size_t k = bin_of_relative_bearing(pixel_bearing(u, v));
+      bin_floor_range_m_[k] = std::max(bin_floor_range_m_[k], range);
+      nearest[k] = std::min(nearest[k], range);
+    }
+  }
+  for (std::size_t k = 0; k < bin_count_; ++k) {
+    double& r = bin_floor_range_m_[k];
+    r = nearest[k] <= config_.range_limit_m ? std::min(r, config_.range_limit_m) : 0.0;
+  }
   const std::size_t scratch = std::max(w, kCloudChunk);
   scratch_x_.resize(scratch);
   scratch_y_.resize(scratch);
@@ -617,7 +639,7 @@ void Perception::finish_frame() {
 
     const float obstacle_range = has_obstacle ? std::sqrt(b.nearest_range2_m2) : kInf;
     if (!has_obstacle && !has_drop) {
-      scan_.free_space.range_m[k] = config_.range_limit_m;
+      scan_.free_space.range_m[k] = bin_floor_range_m_[k];
       continue;
     }
     const bool use_drop = has_drop && b.drop_range_m < obstacle_range;

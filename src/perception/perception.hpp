@@ -107,6 +107,7 @@ class Perception {
   std::vector<BinAccumulator> bins_;
   // Observed bins: any valid return in the bin (a store, not a count: no dependency chain).
   std::vector<std::uint8_t> bin_seen_;
+  std::vector<double> bin_floor_range_m_;  // farthest ground range in view per bin [m]
   // Pass-1 results of one image row or cloud chunk (see FrameKernel).
   std::vector<float> scratch_x_, scratch_y_, scratch_z_;
   std::vector<float> scratch_bin_;  // bearing bin as a float, -1 = outside the view

@@ -185,7 +185,10 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
     }
     if (hit == std::numeric_limits<float>::max() && r_floor <= cast_range_m_[b]) hit = r_floor;
     std::uint16_t out = 0;
-    if (hit < std::numeric_limits<float>::max()) {
+    // Beyond the sensor's reach there is no stereo match: invalid, whatever the noise would say
+    // (a 24 m wall with sigma = 0.0075 z^2 = 4.3 m would otherwise, now and then, come back as a
+    // phantom return a few decimetres in front of the camera).
+    if (hit < std::numeric_limits<float>::max() && hit * pixel_depth_per_m_[i] <= max_range) {
       float z = hit * pixel_depth_per_m_[i];
       if (noisy) {
         const std::uint64_t r = next_random(rng_state_);

@@ -63,7 +63,7 @@ TEST(PerceptionRealData, RealSenseD435OfficeWall) {
     std::vector<float> xyz;
     depth_to_cloud(view, xyz);
     const std::vector<double> ref =
-        reference_profile(xyz, camera.extrinsics, s.free_space, perception.band_min_height_m(),
+        reference_profile(xyz, camera, s.free_space, perception.band_min_height_m(),
                           perception.band_max_height_m(), config.range_limit_m);
     EXPECT_LE(bins_off_reference(s.free_space, ref, 0.05), s.free_space.size() / 100);
 
@@ -126,9 +126,9 @@ TEST(PerceptionRealData, OpenNiGrabberFramesOnCarpet) {
     expect_well_formed(s, config.cluster_epsilon_m);
     EXPECT_GT(s.valid_points, s.input_points / 2);
     EXPECT_TRUE(s.negative_obstacles.empty()) << "the carpet is seen where it should be";
-    const std::vector<double> ref = reference_profile(
-        cloud.xyz, camera.extrinsics, s.free_space, perception.band_min_height_m(),
-        perception.band_max_height_m(), config.range_limit_m);
+    const std::vector<double> ref =
+        reference_profile(cloud.xyz, camera, s.free_space, perception.band_min_height_m(),
+                          perception.band_max_height_m(), config.range_limit_m);
     EXPECT_LE(bins_off_reference(s.free_space, ref, 0.05), s.free_space.size() / 100);
   }
   EXPECT_EQ(frames, 3);
@@ -181,7 +181,7 @@ TEST(PerceptionRealData, PclOffice1) {
   EXPECT_TRUE(s.negative_obstacles.empty());
   EXPECT_FALSE(s.obstacles.empty());
   const std::vector<double> ref =
-      reference_profile(cloud.xyz, camera.extrinsics, s.free_space, perception.band_min_height_m(),
+      reference_profile(cloud.xyz, camera, s.free_space, perception.band_min_height_m(),
                         perception.band_max_height_m(), config.range_limit_m);
   EXPECT_LE(bins_off_reference(s.free_space, ref, 0.05), s.free_space.size() / 100);
 }
@@ -209,7 +209,7 @@ TEST(PerceptionRealData, TumDepthPng) {
   std::vector<float> xyz;
   depth_to_cloud(view, xyz);
   const std::vector<double> ref =
-      reference_profile(xyz, camera.extrinsics, s.free_space, perception.band_min_height_m(),
+      reference_profile(xyz, camera, s.free_space, perception.band_min_height_m(),
                         perception.band_max_height_m(), config.range_limit_m);
   EXPECT_LE(bins_off_reference(s.free_space, ref, 0.05), s.free_space.size() / 100);
 }

@@ -35,10 +35,23 @@ TEST(PerceptionScene, FlatFloorIsFreeAndObserved) {
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_TRUE(s.negative_obstacles.empty());
   EXPECT_GT(s.valid_points, s.input_points / 4);
+  // Free up to the range limit wherever the image shows the floor that far; in the bins at the
+  // image's bottom corners (bearings wider than the horizontal FOV) only as far as the floor is
+  // in view there, never to the limit: a wall beyond could not have been seen in those bins.
+  const std::vector<double> floor = testing::reference_floor_range(r.camera, s.free_space, 3.0);
+  std::size_t corner_bins = 0;
   for (std::size_t k = 0; k < s.free_space.size(); ++k) {
     EXPECT_TRUE(s.free_space.observed[k]) << "bin " << k;
-    EXPECT_DOUBLE_EQ(s.free_space.range_m[k], 3.0);
+    EXPECT_NEAR(s.free_space.range_m[k], floor[k], 0.1) << "bin " << k;
+    if (std::abs(s.free_space.bearing_of(k)) < deg_to_rad(40.0)) {
+      EXPECT_DOUBLE_EQ(s.free_space.range_m[k], 3.0) << "bin " << k;
+    }
+    if (std::abs(s.free_space.bearing_of(k)) > deg_to_rad(46.0)) {
+      ++corner_bins;
+      EXPECT_LT(s.free_space.range_m[k], 1.5) << "bin " << k;
+    }
   }
+  EXPECT_GT(corner_bins, 4u);
   EXPECT_TRUE(std::isinf(s.nearest_ahead_m));
 }
 

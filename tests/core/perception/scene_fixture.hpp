@@ -59,20 +59,48 @@ inline void expect_well_formed(const Scan& s, double eps) {
   EXPECT_EQ(next, s.points.size());
   for (std::size_t k = 0; k < s.free_space.size(); ++k) {
     EXPECT_LE(s.free_space.range_m[k], s.range_limit_m + 1e-9);
-    if (!s.free_space.observed[k]) {
-      EXPECT_DOUBLE_EQ(s.free_space.range_m[k], s.range_limit_m);
+    EXPECT_GE(s.free_space.range_m[k], 0.0);
+  }
+}
+
+/// Per bin of `fs`, the farthest ground range (up to the limit) that projects into the image,
+/// found by forward projection of ground points (the opposite direction of Perception's own
+/// pixel-ray computation): 5 bearings across each bin, ranges in 1 cm steps.
+inline std::vector<double> reference_floor_range(const CameraConfig& camera,
+                                                 const FreeSpaceProfile& fs, double range_limit_m) {
+  const CameraExtrinsics& e = camera.extrinsics;
+  const CameraIntrinsics& in = camera.intrinsics;
+  const double c = std::cos(e.pitch_down_rad), s = std::sin(e.pitch_down_rad);
+  std::vector<double> out(fs.size(), 0.0);
+  for (std::size_t k = 0; k < fs.size(); ++k) {
+    for (int j = 0; j < 5; ++j) {
+      const double b = fs.bearing_min_rad +
+                       (static_cast<double>(k) + (j + 0.5) / 5.0) * fs.bearing_step_rad - e.yaw_rad;
+      for (double r = range_limit_m; r > out[k]; r -= 0.01) {
+        const double xg = r * std::cos(b), yg = r * std::sin(b);
+        const double xo = -yg, yo = c * e.z_m - s * xg, zo = s * e.z_m + c * xg;
+        if (zo <= 0.0) continue;
+        const double u = in.fx_px * xo / zo + in.cx_px, v = in.fy_px * yo / zo + in.cy_px;
+        if (u >= -0.5 && u <= in.width_px - 0.5 && v >= -0.5 && v <= in.height_px - 0.5) {
+          out[k] = r;
+          break;
+        }
+      }
     }
   }
+  return out;
 }
 
 /// Brute-force reference for the free-space profile: per bin of `fs`, the smallest horizontal
 /// range of a point of `xyz_optical` (3 floats per point) in the band and range limit, computed
-/// in double precision with std::atan2, independently of Perception's look-up tables.
+/// in double precision with std::atan2, independently of Perception's look-up tables; a bin
+/// without such a point gets its reference_floor_range().
 inline std::vector<double> reference_profile(const std::vector<float>& xyz_optical,
-                                             const CameraExtrinsics& e, const FreeSpaceProfile& fs,
+                                             const CameraConfig& camera, const FreeSpaceProfile& fs,
                                              double band_min_m, double band_max_m,
                                              double range_limit_m) {
-  std::vector<double> ref(fs.size(), range_limit_m);
+  const CameraExtrinsics& e = camera.extrinsics;
+  std::vector<double> ref(fs.size(), std::numeric_limits<double>::infinity());
   const double c = std::cos(e.pitch_down_rad), s = std::sin(e.pitch_down_rad);
   for (std::size_t i = 0; i + 2 < xyz_optical.size(); i += 3) {
     const double xo = xyz_optical[i], yo = xyz_optical[i + 1], zo = xyz_optical[i + 2];
@@ -85,6 +113,10 @@ inline std::vector<double> reference_profile(const std::vector<float>& xyz_optic
     if (k < 0 || k >= static_cast<double>(fs.size())) continue;
     double& r = ref[static_cast<std::size_t>(k)];
     r = std::min(r, range);
+  }
+  const std::vector<double> floor = reference_floor_range(camera, fs, range_limit_m);
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    if (std::isinf(ref[k])) ref[k] = floor[k];
   }
   return ref;
 }

@@ -189,7 +189,19 @@ TEST(Explorer, BlindFramesAreNotFreeAndLeadToStuck) {
   }
   EXPECT_EQ(explorer.state(), ExplorerState::kStuck);
   EXPECT_EQ(explorer.stuck_reason(), StuckReason::kBlind);
-  EXPECT_EQ(explorer.explored().free_cells(), 0u);
+  // Free: only the cells under the robot (it stands there), none of the blind view.
+  const ExploredGrid& grid = explorer.explored();
+  std::size_t free_outside_footprint = 0;
+  for (int iy = grid.touched_min().iy; iy <= grid.touched_max().iy; ++iy) {
+    for (int ix = grid.touched_min().ix; ix <= grid.touched_max().ix; ++ix) {
+      const Vec2 c = grid.centre_of(GridIndex{ix, iy});
+      const bool under = std::abs(c.x()) <= 0.5 * config.robot.length_m &&
+                         std::abs(c.y()) <= config.robot.half_width_m();
+      if (grid.at(GridIndex{ix, iy}) == CellState::kFree && !under) ++free_outside_footprint;
+    }
+  }
+  EXPECT_GT(grid.free_cells(), 0u);
+  EXPECT_EQ(free_outside_footprint, 0u);
   // The camera sees again: exploring resumes.
   explorer.update(test::make_scan({}, Pose2{}), Pose2{}, 2.0);
   EXPECT_EQ(explorer.state(), ExplorerState::kExploring);
