@@ -116,6 +116,7 @@ std::vector<Entry> registry(Config& c) {
       {"explorer.help_after_s", &e.help_after_s},
       {"explorer.frontier_min_cells", &e.frontier_min_cells},
       {"explorer.body_clearance_margin_m", &e.body_clearance_margin_m},
+      {"explorer.help_frontier_min_m", &e.help_frontier_min_m},
       {"explorer.travel_waypoint_tolerance_m", &e.travel_waypoint_tolerance_m},
       {"explorer.travel_timeout_s", &e.travel_timeout_s},
       {"explorer.pose_jump_m", &e.pose_jump_m},
@@ -292,6 +293,8 @@ void validate(const Config& c, const std::string& source) {
           "must be in [1, 1e6]");
   require(in(e.body_clearance_margin_m, -0.3, 1.0), "explorer.body_clearance_margin_m",
           e.body_clearance_margin_m, "must be in [-0.3, 1]");
+  require(in(e.help_frontier_min_m, 0.0, 100.0), "explorer.help_frontier_min_m",
+          e.help_frontier_min_m, "must be in [0, 100]");
   require(e.frontier_min_cells >= 1 && e.frontier_min_cells <= 25, "explorer.frontier_min_cells",
           e.frontier_min_cells, "must be in [1, 25] (counted in a 5 x 5 window)");
   require(in(e.travel_waypoint_tolerance_m, 0.01, 10), "explorer.travel_waypoint_tolerance_m",

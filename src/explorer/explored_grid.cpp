@@ -19,6 +19,7 @@ ExploredGrid::ExploredGrid(const Vec2& centre_map, double size_m, double cell_m)
   origin_map_ = centre_map - Vec2::Constant(0.5 * width_ * cell_m);
   cells_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_),
                 CellState::kUnknown);
+  cell_epoch_.assign(cells_.size(), 0);
 }
 
 std::optional<GridIndex> ExploredGrid::index_of(const Vec2& p_map) const {
@@ -55,6 +56,7 @@ void ExploredGrid::touch(const GridIndex& i) {
 }
 
 double ExploredGrid::set_free(const GridIndex& i) {
+  cell_epoch_[flat(i)] = epoch_;
   CellState& c = cells_[flat(i)];
   if (c != CellState::kUnknown) return 0.0;
   c = CellState::kFree;
@@ -100,7 +102,7 @@ void ExploredGrid::mark_footprint_free(const Pose2& pose_map, double half_length
       const GridIndex i{ix, iy};
       const Vec2 q = pose_map.to_child(centre_of(i));
       if (std::abs(q.x()) > half_length_m || std::abs(q.y()) > half_width_m) continue;
-      set_free(i);
+      set_free(i);  // also refreshes an occupied cell's epoch: the robot stands there
     }
   }
 }
@@ -133,8 +135,25 @@ double ExploredGrid::mark_scan(const Scan& scan, const Pose2& pose_map) {
     const double bearing =
         profile.bearing_min_rad + 0.5 * static_cast<double>(k0 + k1) * profile.bearing_step_rad;
     const Vec2 dir(std::cos(pose_map.yaw_rad + bearing), std::sin(pose_map.yaw_rad + bearing));
+    // Clearing needs the whole cell seen through, not a ray grazing an obstacle's edge in it
+    // (a wall corner): the nearest range over the bins within a cell's width of the ray, at the
+    // nearest clearing distance, and no blind bin among them.
+    double clear_to = -1.0;
+    if (std::isfinite(clear_from_m_)) {
+      const auto window = static_cast<std::size_t>(
+          std::ceil(std::atan2(0.75 * cell_m_, std::max(clear_from_m_, cell_m_)) /
+                    std::max(1e-9, profile.bearing_step_rad)));
+      const std::size_t j0 = k0 > window ? k0 - window : 0;
+      const std::size_t j1 = std::min(profile.size(), k1 + window);
+      double nearest = range;
+      bool all_observed = true;
+      for (std::size_t j = j0; j < j1; ++j) {
+        nearest = std::min(nearest, profile.range_m[j]);
+        all_observed = all_observed && profile.observed[j];
+      }
+      if (all_observed) clear_to = nearest - clear_short_m_;
+    }
     // Free up to half a cell short of the obstacle (its own cell is marked occupied below).
-    const double clear_to = range - clear_short_m_;
     for (double t = 0.0; t <= range - step; t += step) {
       if (const auto i = index_of(origin_map + t * dir)) {
         if (t >= clear_from_m_ && t <= clear_to) clear_occupied(*i);
@@ -144,6 +163,7 @@ double ExploredGrid::mark_scan(const Scan& scan, const Pose2& pose_map) {
   }
   for (const ScanPoint& p : scan.points) {
     if (const auto i = index_of(pose_map.to_parent(p.point_base))) {
+      cell_epoch_[flat(*i)] = epoch_;
       CellState& c = cells_[flat(*i)];
       if (c == CellState::kOccupied) continue;
       if (c == CellState::kFree) {

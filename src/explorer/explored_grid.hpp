@@ -74,6 +74,11 @@ class ExploredGrid {
   GridIndex touched_min() const { return touched_min_; }
   GridIndex touched_max() const { return touched_max_; }
 
+  /// Observation epochs: a SLAM correction (loop closure) starts a new one. A cell last seen
+  /// in an earlier epoch was placed with the pose error the correction removed: stale.
+  void new_epoch() { ++epoch_; }
+  bool is_current(const GridIndex& index) const { return cell_epoch_[flat(index)] == epoch_; }
+
   /// A free cell with an unknown 4-neighbour (inside the boundary when there is one).
   bool is_frontier(const GridIndex& index) const;
 
@@ -91,6 +96,8 @@ class ExploredGrid {
   double cell_m_ = 0.1;
   Vec2 origin_map_ = Vec2::Zero();
   std::vector<CellState> cells_;
+  std::vector<std::uint8_t> cell_epoch_;   ///< epoch of the last observation (wraps at 256)
+  std::uint8_t epoch_ = 1;                 ///< cells never seen hold 0 until the first wrap
   std::vector<std::uint8_t> in_boundary_;  ///< per cell, 1 inside V (empty without boundary)
   std::vector<Vec2> boundary_;
   std::size_t boundary_cells_ = 0;

@@ -81,11 +81,12 @@ PathFunction transformed(const PathFunction& phi, const Pose2& t) {
   return std::visit(V{t}, phi);
 }
 
-// Distance from a point (base_link) to the footprint rectangle (0 inside).
+// Signed distance from a point (base_link) to the footprint rectangle: negative inside, by how
+// deep the point is (a cell of P that pose drift has put under the robot).
 double footprint_distance(const Vec2& q, double half_length, double half_width) {
-  const double dx = std::max(std::abs(q.x()) - half_length, 0.0);
-  const double dy = std::max(std::abs(q.y()) - half_width, 0.0);
-  return std::hypot(dx, dy);
+  const double ex = std::abs(q.x()) - half_length, ey = std::abs(q.y()) - half_width;
+  if (ex <= 0.0 && ey <= 0.0) return std::max(ex, ey);
+  return std::hypot(std::max(ex, 0.0), std::max(ey, 0.0));
 }
 
 }  // namespace
@@ -147,6 +148,7 @@ struct Explorer::Impl {
   std::vector<float> cost;
   std::vector<int> queue;
   std::vector<int> reached;  // cells reachable with the planning clearance (approach search)
+  std::vector<int> cluster;  // frontier cluster size test
 
   explicit Impl(const Config& c)
       : config(c),
@@ -226,6 +228,7 @@ void Explorer::hand_back() {
 
 void Explorer::notify_pose_jump() {
   impl_->hold = true;
+  grid_.new_epoch();  // what P holds was placed with the error SLAM just removed
 }
 
 namespace {
@@ -265,6 +268,7 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
     // Loop closure: the kept obstacles follow the correction, the phi anchored to the stale pose
     // is dropped (this step plans afresh).
     reanchor(pose_map.compose(m.last_pose.inverse()), m.obstacles_map, travel_path_);
+    grid_.new_epoch();
   }
   if (grid_.empty()) {
     grid_ = ExploredGrid(pose_map.position(), e.grid_size_m, e.grid_cell_m);
@@ -534,7 +538,7 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
   // A real frontier: a frontier cell the robot's body fits at (the margin aside), in a cluster.
   const auto real_frontier = [&](int ix, int iy) {
     if (!grid_.is_frontier(GridIndex{ix, iy}) ||
-        static_cast<double>(m.clearance[local(ix, iy)]) <= half_width) {
+        static_cast<double>(m.clearance[local(ix, iy)]) <= half_width + e.body_clearance_margin_m) {
       return false;
     }
     int neighbours = 0;
@@ -560,7 +564,29 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
   int target = -1;
   // Dijkstra over free cells: step length times a penalty growing as the clearance falls under
   // 1 m, so that paths run down the middle of corridors rather than along a wall.
-  const auto search = [&](double min_clearance_m, bool use_blacklist) {
+  // Frontier cells 8-connected to (ix, iy), counted up to `cap` (cluster size test).
+  const auto cluster_at_least = [&](int ix, int iy, int cap) {
+    m.cluster.clear();
+    m.cluster.push_back(static_cast<int>(local(ix, iy)));
+    for (std::size_t q = 0;
+         q < m.cluster.size() && m.cluster.size() < static_cast<std::size_t>(cap); ++q) {
+      const int cx = lo.ix + m.cluster[q] % w, cy = lo.iy + m.cluster[q] / w;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int jx = cx + dx, jy = cy + dy;
+          if (jx < lo.ix || jy < lo.iy || jx > hi.ix || jy > hi.iy) continue;
+          if (!grid_.is_frontier(GridIndex{jx, jy})) continue;
+          const int jl = static_cast<int>(local(jx, jy));
+          if (std::find(m.cluster.begin(), m.cluster.end(), jl) == m.cluster.end()) {
+            m.cluster.push_back(jl);
+          }
+        }
+      }
+    }
+    return m.cluster.size() >= static_cast<std::size_t>(cap);
+  };
+  const int help_cells = std::max(1, static_cast<int>(std::ceil(e.help_frontier_min_m / cell)));
+  const auto search = [&](double min_clearance_m, bool use_blacklist, int min_cluster_cells) {
     m.parent.assign(n, -1);
     m.cost.assign(n, std::numeric_limits<float>::infinity());
     std::priority_queue<std::pair<float, int>, std::vector<std::pair<float, int>>, std::greater<>>
@@ -577,7 +603,8 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
       m.queue.push_back(cur);  // settled cells, in order
       const int cx = lo.ix + cur % w, cy = lo.iy + cur / w;
       const Vec2 c_map = grid_.centre_of(GridIndex{cx, cy});
-      if ((c_map - start_map).norm() >= 1.0 && real_frontier(cx, cy)) {
+      if ((c_map - start_map).norm() >= 1.0 && real_frontier(cx, cy) &&
+          (min_cluster_cells <= 1 || cluster_at_least(cx, cy, min_cluster_cells))) {
         bool banned = false;
         if (use_blacklist) {
           for (const Vec2& b : m.blacklist) banned = banned || (b - c_map).norm() < 1.0;
@@ -611,17 +638,33 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
       }
     }
   };
-  search(m.clearance_m + 0.25, true);
-  if (target < 0) search(m.clearance_m, true);
+  search(m.clearance_m + 0.25, true, 1);
+  if (target < 0) search(m.clearance_m, true, 1);
   result.real_frontier = target >= 0;
   bool needs_help = false;
   if (target < 0) {
-    // Nothing the planner's clearance reaches. Is anything left that the robot's body fits
-    // through (a person can drive it there: ask for help), or is every frontier left behind a
-    // wall or in a gap narrower than the robot (a SLAM-drift streak through a wall, the far side
-    // of a closed door): then exploration is done (Line 2)?
+    // Nothing the planner's clearance reaches: is a frontier worth a person's help left (a
+    // cluster at least help_frontier_min_m long)? The nearest the robot's body reaches over
+    // free cells first (through a gap narrower than the planner's clearance: the tunnel
+    // entrance); the robot goes as near as it can and asks for help. Without one: done (Line 2).
     m.reached = m.queue;
-    search(half_width + e.body_clearance_margin_m, false);
+    search(half_width + e.body_clearance_margin_m, false, help_cells);
+    if (target < 0) {
+      // None even so: P may show a passage narrower than it is (drift doubles walls), so any
+      // frontier worth a person's help still counts, the nearest in a straight line. Only
+      // leftovers too small for that remain: done.
+      double best = std::numeric_limits<double>::infinity();
+      for (int iy = lo.iy; iy <= hi.iy; ++iy) {
+        for (int ix = lo.ix; ix <= hi.ix; ++ix) {
+          const double d = (grid_.centre_of(GridIndex{ix, iy}) - start_map).norm();
+          if (d >= best || !real_frontier(ix, iy) || !cluster_at_least(ix, iy, help_cells)) {
+            continue;
+          }
+          best = d;
+          target = static_cast<int>(local(ix, iy));
+        }
+      }
+    }
     result.real_frontier = needs_help = target >= 0;
     result.reachable_frontier_cells = 0;
   }
@@ -643,7 +686,7 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
       result.frontier_map = frontier;
       result.approach_map = grid_.centre_of(GridIndex{lo.ix + target % w, lo.iy + target / w});
       // The path to the approach cell over the cells reached with the planning clearance.
-      search(m.clearance_m, true);  // reaches no frontier: settles every reachable cell
+      search(m.clearance_m, true, 1);  // reaches no frontier: settles every reachable cell
       target = -1;
       const GridIndex a = *grid_.index_of(result.approach_map);
       const int al = static_cast<int>(local(a.ix, a.iy));
@@ -686,6 +729,7 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
     out.pose_jump = true;
     const Pose2 correction = pose_map.compose(m.last_pose.inverse());
     reanchor(correction, m.obstacles_map, travel_path_);
+    grid_.new_epoch();
     if (m.controller.has_path()) {
       m.controller.set_path(transformed(m.controller.path(), correction),
                             m.controller.direction_sign(), m.controller.k_e());
@@ -730,9 +774,18 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
       for (int iy = c->iy - r; iy <= c->iy + r; ++iy) {
         for (int ix = c->ix - r; ix <= c->ix + r; ++ix) {
           const GridIndex i{ix, iy};
-          if (!grid_.inside_bounds(i) || grid_.at(i) != CellState::kUnknown) continue;
+          // Never seen, or seen free before the last SLAM correction (P is not corrected: that
+          // free cell may be where a wall is now).
+          if (!grid_.inside_bounds(i) || grid_.at(i) == CellState::kOccupied) continue;
+          if (grid_.at(i) == CellState::kFree && grid_.is_current(i)) continue;
           const Vec2 p = grid_.centre_of(i);
-          if ((p - pose_map.position()).norm() <= reach) m.unknown_map.push_back(p);
+          // Under the footprint the robot stands: not an obstacle, whatever P says. Ahead of
+          // the front the camera looks (and the planner decides).
+          const Vec2 q = pose_map.to_child(p);
+          if ((p - pose_map.position()).norm() <= reach && q.x() <= half_length &&
+              footprint_distance(q, half_length, half_width) >= 0.0) {
+            m.unknown_map.push_back(p);
+          }
         }
       }
     }
@@ -843,10 +896,10 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
         p.y_m -= r * (std::cos(yaw) - std::cos(pose_map.yaw_rad));
       }
       p.yaw_rad = yaw;
+      // A point under the footprint now (a cell of P shifted there by pose drift, or the wall
+      // the robot really touches) counts by its depth: a command may make it shallower, never
+      // deeper (see safe() below).
       for (const Vec2& o : points) {
-        // A point inside the footprint now cannot be an obstacle where the robot stands (a stale
-        // cell of P shifted by pose drift): it would disable the check, so it is left out.
-        if (footprint_distance(pose_map.to_child(o), half_length, half_width) < 1e-3) continue;
         worst = std::min(worst, footprint_distance(p.to_child(o), half_length, half_width));
       }
     }
@@ -865,16 +918,35 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
                                 ? std::max(cc.footprint_margin_m, e.turn_in_place_margin_m)
                                 : cc.footprint_margin_m;
       if (!(d >= margin || d >= now - 1e-4)) return false;
-      // Turning in place and backing up sweep ground the camera does not see now: a never-seen
-      // cell there may be a wall (an inner corner passed beside the robot).
-      if (c.linear_mps > 0.0 || m.unknown_map.empty()) return true;
+      // Turning (the corner on the outside of the turn swings out) and backing up sweep ground
+      // beside and behind the robot that the camera does not see now: a never-seen cell there
+      // may be a wall (an inner corner passed beside the robot). Driving straight on does not.
+      if (m.unknown_map.empty() || (c.linear_mps > 0.0 && c.angular_radps == 0.0)) return true;
       const double du = min_clearance(c, m.unknown_map);
       return du >= margin || du >= now_unknown - 1e-4;
     };
     if (!safe(cmd)) {
       out.safety_stop = true;
-      const WheelCommand turn_only{0.0, cmd.angular_radps};
-      cmd = (cmd.angular_radps != 0.0 && safe(turn_only)) ? turn_only : WheelCommand{};
+      if (output_.state == ExplorerState::kRecovering) {
+        cmd = WheelCommand{};
+      } else {
+        // The nearest safe command: less turning first (a forward arc swings the rear corner on
+        // the outside of the turn towards a wall beside the robot), then slower, then turning in
+        // place; standing still when none is safe.
+        const WheelCommand wanted = cmd;
+        cmd = WheelCommand{};
+        constexpr double kTurnScale[] = {0.5, 0.25, 0.0};
+        constexpr double kSpeedScale[] = {1.0, 0.5};
+        bool found = false;
+        for (const double sv : kSpeedScale) {
+          for (const double sw : kTurnScale) {
+            const WheelCommand c{sv * wanted.linear_mps, sw * wanted.angular_radps};
+            if (!found && c.linear_mps > 0.0 && safe(c)) cmd = c, found = true;
+          }
+        }
+        const WheelCommand turn_only{0.0, wanted.angular_radps};
+        if (!found && wanted.angular_radps != 0.0 && safe(turn_only)) cmd = turn_only;
+      }
       if (output_.state == ExplorerState::kRecovering) {
         // Cannot turn here safely: back off first; cannot back off either: recovery is over.
         if (m.phase == Impl::RecoveryPhase::kTurn && !m.backed_off) {

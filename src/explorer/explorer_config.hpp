@@ -49,13 +49,17 @@ struct ExplorerConfig {
   /// Ask for help (Stuck) when the explored area has not grown by exhausted_min_gain_m2 for this
   /// long, whatever recovery and frontier travel are trying [s].
   double help_after_s = 90.0;
-  /// Frontiers that the robot's body (half width + this) cannot reach over seen free cells are
-  /// not counted (behind a wall, in a gap narrower than the robot): with none left that it can
-  /// reach this way, exploration is done; with some that only this clearance reaches (not the
-  /// planner's), the robot goes as near as it can and asks for help. Negative by default: the
-  /// distance between cell centres underestimates a gap by up to about a cell, and a person may
-  /// squeeze the robot through what looks a little too narrow on the grid [m].
-  double body_clearance_margin_m = -0.06;
+  /// With no frontier the planner's clearance reaches, the robot asks for help at the nearest
+  /// frontier its body (half width + this) reaches over seen free cells (a gap narrower than the
+  /// planner accepts), else at the nearest one in a straight line. Negative by default: P shows
+  /// a gap narrower than it is (a cell is occupied by any point in it, and SLAM drift doubles
+  /// walls: the 0.90 m tunnel entrance shows as 0.6-0.7 m). Frontier cells themselves need this
+  /// clearance too [m].
+  double body_clearance_margin_m = -0.12;
+  /// A person is asked for help only for a frontier cluster at least this long (about the
+  /// robot's width: a way on that the robot fits through has a frontier that long); smaller
+  /// leftovers in corners are not worth it, and with only those left exploration is done [m].
+  double help_frontier_min_m = 0.7;
   /// Frontier clusters smaller than this are ignored (speckle at wall feet) [cells].
   int frontier_min_cells = 5;
   /// Travel to a remembered frontier: waypoint reached within this [m]; give up after [s].

@@ -263,17 +263,19 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
 
   bins_.resize(bin_count_);
   bin_seen_.assign(bin_count_ + 1, 0);  // + the cloud path's spare slot (see CloudPass)
-  // Per bin, the farthest ground range the image shows (up to the range limit). At the image's
-  // bottom corners the pitched camera sees the floor at wider bearings than anything farther
-  // away: those bins are observed (floor near the robot) yet can never see a wall, so "nothing
-  // seen" there means free only as far as the floor was in view, not up to the range limit.
-  // A bin whose floor is in view only beyond the range limit (a level camera mounted high) has
-  // no free range at all.
+  // Per bin, how far "nothing seen" means free: the farthest range at which the image shows the
+  // bottom of the height band (an obstacle just taller than the clearance would have been seen
+  // there), up to the range limit. At the image's bottom corners the pitched camera sees the
+  // floor at wider bearings than anything higher: those bins are observed, yet a wall there is
+  // out of the image a little above its foot, so they are free only as near as the band's
+  // bottom is in view. A bin that shows the band's bottom only beyond the range limit (a level
+  // camera mounted high) has no free range at all.
   bin_floor_range_m_.assign(bin_count_, 0.0);
   std::vector<double> nearest(bin_count_, std::numeric_limits<double>::infinity());
-  for (std::size_t v = 0; v < h; ++v) {
-    if (!(ray_x_row_[v] > 1e-6F) || !(ray_z_row_[v] < -1e-6F)) continue;  // not at the floor
-    const double t = camera_height_m_ / -double{ray_z_row_[v]};
+  const double drop_m = camera_height_m_ - band_min_m_;  // from the optical centre down to it
+  for (std::size_t v = 0; v < h && drop_m > 0.0; ++v) {
+    if (!(ray_x_row_[v] > 1e-6F) || !(ray_z_row_[v] < -1e-6F)) continue;  // not looking down
+    const double t = drop_m / -double{ray_z_row_[v]};
     for (std::size_t u = 0; u < w; ++u) {
       const double range = t * std::hypot(double{ray_x_row_[v]}, double{ray_y_col_[u]});
       const std::size_t k = bin_of_relative_bearing(pixel_bearing(u, v));

@@ -42,9 +42,10 @@ struct NegativeObstacle {
 
 /// Free range over bearing, seen from `origin_base` (the camera's ground position): for bin k,
 /// bearing = bearing_min_rad + (k + 0.5) * bearing_step_rad, and range_m[k] is the distance to
-/// the nearest obstacle point in that bin, or, when nothing was seen, the farthest ground range
-/// the image shows in that bin (the range limit, except in the bins at the image's bottom
-/// corners, whose view of the floor ends near the robot). A bin with no valid depth at all has
+/// the nearest obstacle point in that bin, or, when nothing was seen, the farthest range at
+/// which the image shows the bottom of the height band in that bin (where an obstacle just
+/// taller than the clearance would have been seen: the range limit, except in the bins at the
+/// image's bottom corners, whose view ends near the robot). A bin with no valid depth at all has
 /// observed[k] == false (blind: not known free).
 struct FreeSpaceProfile {
   Vec2 origin_base = Vec2::Zero();

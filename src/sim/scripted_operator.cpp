@@ -200,10 +200,12 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
       }
     }
     // Blocked: back off (or, wedged from behind, pull forward) for a second and approach again
-    // (the steering then has room).
+    // (the steering then has room). Backing up while turning towards the wanted heading first:
+    // the three-point turn a person makes where there is no room to turn in place.
+    const int toward = error > 0.0 ? 20 : -20;
     for (const JoystickCommand back :
-         {JoystickCommand{0, -20}, JoystickCommand{20, -20}, JoystickCommand{-20, -20},
-          JoystickCommand{0, 20}, JoystickCommand{20, 20}, JoystickCommand{-20, 20}}) {
+         {JoystickCommand{toward, -20}, JoystickCommand{0, -20}, JoystickCommand{-toward, -20},
+          JoystickCommand{0, 20}, JoystickCommand{toward, 20}, JoystickCommand{-toward, 20}}) {
       if (safe(true_map, back, *map)) {
         current_ = back;
         backing_until_s_ = time_s + 1.0;

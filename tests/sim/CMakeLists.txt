@@ -11,3 +11,8 @@ rb5_add_test(NAME rb5_sim_tests LABEL sim
     scripted_operator_test.cpp
     simulation_test.cpp
   LIBS rb5::sim rb5::perception rb5::planning PNG::PNG nlohmann_json::nlohmann_json)
+
+# The issue's acceptance runs (whole explorations of the shipped worlds).
+rb5_add_test(NAME rb5_acceptance_tests LABEL sim
+  SOURCES acceptance_test.cpp
+  LIBS rb5::sim rb5::perception rb5::planning)

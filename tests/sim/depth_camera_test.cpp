@@ -154,6 +154,26 @@ TEST(DepthCamera, CloserThanTheMinimumRangeIsInvalid) {
   for (int v = 0; v < 480; v += 10) EXPECT_EQ(view.data[v * 640 + 320], 0) << "row " << v;
 }
 
+// A wall beyond the sensor's reach gives no stereo match: invalid in every frame, however the
+// distance-squared noise falls (at 15 m its sigma would be 1.7 m: a -8 sigma draw would come back
+// as a phantom return in front of the camera).
+TEST(DepthCamera, BeyondTheMaximumRangeIsInvalidEvenWithNoise) {
+  HeightGrid g = empty_grid(-1.0, -6.0, 20.0, 6.0);
+  add_box(g, 15.0, -6.0, 15.5, 6.0, 2.5);
+  const DepthNoiseConfig noise;
+  ASSERT_LT(noise.max_range_m, 14.0);
+  DepthCamera camera(CameraConfig{}, noise, 5);
+  for (int frame = 0; frame < 20; ++frame) {
+    const DepthImageView view = camera.render(g, Pose2{0.0, 0.0, 0.0});
+    // Rows above the horizon see only the far wall.
+    for (int v = 0; v < 130; ++v) {
+      for (int u = 0; u < 640; ++u) {
+        ASSERT_EQ(view.data[v * 640 + u], 0) << "pixel (" << u << ", " << v << ")";
+      }
+    }
+  }
+}
+
 TEST(DepthCamera, ObstacleHeightsDecideWhatIsSeen) {
   const CameraConfig cam;
   HeightGrid flat = empty_grid(-1.0, -6.0, 8.0, 6.0);

@@ -35,10 +35,11 @@ TEST(PerceptionScene, FlatFloorIsFreeAndObserved) {
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_TRUE(s.negative_obstacles.empty());
   EXPECT_GT(s.valid_points, s.input_points / 4);
-  // Free up to the range limit wherever the image shows the floor that far; in the bins at the
-  // image's bottom corners (bearings wider than the horizontal FOV) only as far as the floor is
-  // in view there, never to the limit: a wall beyond could not have been seen in those bins.
-  const std::vector<double> floor = testing::reference_floor_range(r.camera, s.free_space, 3.0);
+  // Free up to the range limit wherever the image shows the bottom of the height band that far;
+  // in the bins at the image's bottom corners (bearings wider than the horizontal FOV) only as
+  // far as it is in view there, never to the limit: a wall beyond could not be seen there.
+  const std::vector<double> floor =
+      testing::reference_floor_range(r.camera, s.free_space, 3.0, p.band_min_height_m());
   std::size_t corner_bins = 0;
   for (std::size_t k = 0; k < s.free_space.size(); ++k) {
     EXPECT_TRUE(s.free_space.observed[k]) << "bin " << k;

@@ -63,11 +63,13 @@ inline void expect_well_formed(const Scan& s, double eps) {
   }
 }
 
-/// Per bin of `fs`, the farthest ground range (up to the limit) that projects into the image,
-/// found by forward projection of ground points (the opposite direction of Perception's own
-/// pixel-ray computation): 5 bearings across each bin, ranges in 1 cm steps.
+/// Per bin of `fs`, the farthest range (up to the limit) at which a point `height_m` above the
+/// ground (the bottom of the height band) projects into the image, found by forward projection
+/// (the opposite direction of Perception's own pixel-ray computation): 5 bearings across each
+/// bin, ranges in 1 cm steps.
 inline std::vector<double> reference_floor_range(const CameraConfig& camera,
-                                                 const FreeSpaceProfile& fs, double range_limit_m) {
+                                                 const FreeSpaceProfile& fs, double range_limit_m,
+                                                 double height_m) {
   const CameraExtrinsics& e = camera.extrinsics;
   const CameraIntrinsics& in = camera.intrinsics;
   const double c = std::cos(e.pitch_down_rad), s = std::sin(e.pitch_down_rad);
@@ -78,7 +80,8 @@ inline std::vector<double> reference_floor_range(const CameraConfig& camera,
                        (static_cast<double>(k) + (j + 0.5) / 5.0) * fs.bearing_step_rad - e.yaw_rad;
       for (double r = range_limit_m; r > out[k]; r -= 0.01) {
         const double xg = r * std::cos(b), yg = r * std::sin(b);
-        const double xo = -yg, yo = c * e.z_m - s * xg, zo = s * e.z_m + c * xg;
+        const double dz = e.z_m - height_m;  // from the optical centre down to the point
+        const double xo = -yg, yo = c * dz - s * xg, zo = s * dz + c * xg;
         if (zo <= 0.0) continue;
         const double u = in.fx_px * xo / zo + in.cx_px, v = in.fy_px * yo / zo + in.cy_px;
         if (u >= -0.5 && u <= in.width_px - 0.5 && v >= -0.5 && v <= in.height_px - 0.5) {
@@ -114,7 +117,7 @@ inline std::vector<double> reference_profile(const std::vector<float>& xyz_optic
     double& r = ref[static_cast<std::size_t>(k)];
     r = std::min(r, range);
   }
-  const std::vector<double> floor = reference_floor_range(camera, fs, range_limit_m);
+  const std::vector<double> floor = reference_floor_range(camera, fs, range_limit_m, band_min_m);
   for (std::size_t k = 0; k < ref.size(); ++k) {
     if (std::isinf(ref[k])) ref[k] = floor[k];
   }
