@@ -148,6 +148,32 @@ TEST(Explorer, DeadEndIsStuckAfterRecoveryAndResumesAfterHandBack) {
   EXPECT_EQ(world.collisions, 0);
 }
 
+// Facing a wall with nothing seen beside or behind it (just placed there): turning in place
+// would sweep the corners over ground never seen, so it does not turn; when told to ignore
+// unseen ground (explorer.unknown_blocks_sweep: false), its recovery turns in place.
+TEST(Explorer, DoesNotTurnInPlaceOverGroundItHasNotSeen) {
+  const auto in_place_turns = [](bool unknown_blocks_sweep) {
+    Config config;
+    config.explorer.unknown_blocks_sweep = unknown_blocks_sweep;
+    Explorer explorer(config);
+    World world;
+    world.walls = test::box(-1.5, -1.5, 1.3, 1.5);  // the wall ahead 0.8 m from the bumper
+    int turns = 0;
+    for (int tick = 0; tick < 400; ++tick) {  // 20 s at 20 Hz, planning at 2 Hz
+      const double t = 0.05 * tick;
+      if (tick % 10 == 0) explorer.update(test::make_scan(world.walls, world.pose), world.pose, t);
+      const WheelCommand c = explorer.control(world.pose, t);
+      if (c.linear_mps == 0.0 && c.angular_radps != 0.0) ++turns;
+      world.pose.yaw_rad = wrap_angle(world.pose.yaw_rad + c.angular_radps * 0.05);
+      world.pose.x_m += c.linear_mps * std::cos(world.pose.yaw_rad) * 0.05;
+      world.pose.y_m += c.linear_mps * std::sin(world.pose.yaw_rad) * 0.05;
+    }
+    return turns;
+  };
+  EXPECT_EQ(in_place_turns(true), 0);
+  EXPECT_GT(in_place_turns(false), 20);
+}
+
 TEST(Explorer, ClosedRoomEndsDone) {
   Config config;
   Explorer explorer(config);
