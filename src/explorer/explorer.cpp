@@ -357,6 +357,14 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
     m.help_area_m2 = out.explored_area_m2;
     m.help_since_s = time_s;
   } else if (time_s - m.help_since_s > e.help_after_s) {
+    if (out.state == ExplorerState::kTravelling && !m.approaching) {
+      // A long trip to a remembered frontier that has not paid off: give that frontier up and
+      // choose again (another one, done, or help) rather than ask for help straight away.
+      m.blacklist.push_back(out.target_map);
+      m.help_since_s = time_s;
+      start_travel(pose_map, time_s, true);
+      return out;
+    }
     out.state = ExplorerState::kStuck;
     out.stuck_reason = StuckReason::kNoFeasiblePath;
     m.hold = true;
@@ -837,9 +845,10 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
         }
         break;
       }
-      if (!m.approaching && (output_.target_map - p).norm() < 1.5) {
+      if (!m.approaching && (output_.target_map - p).norm() < 2.0) {
         // Near enough to see the frontier: face it (the next planning step marks it seen; if it
-        // is still a frontier then, it cannot be seen from here and is given up).
+        // is still a frontier then, it cannot be seen from here and is given up). Not nearer:
+        // the camera sees the floor only from about 0.5 m ahead of it.
         const Vec2 d = output_.target_map - p;
         const double error = wrap_angle(std::atan2(d.y(), d.x()) - pose_map.yaw_rad);
         if (std::abs(error) > 0.3) {
