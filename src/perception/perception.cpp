@@ -263,6 +263,26 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
 
   bins_.resize(bin_count_);
   bin_seen_.assign(bin_count_ + 1, 0);  // + the cloud path's spare slot (see CloudPass)
+  const std::size_t scratch = std::max(w, kCloudChunk);
+  {
+    // Region i starts 64-byte aligned at i * (its 4 KiB-rounded size + 576 B): distinct offsets
+    // modulo 4 KiB, so that loads and stores of the arrays never alias in the L1 cache.
+    constexpr std::size_t kLine = 16;   // floats per 64-byte cache line
+    constexpr std::size_t kSkew = 144;  // 576 bytes
+    const std::size_t region = (std::max(scratch, 3 * kCloudChunk) + 1023) / 1024 * 1024 + kSkew;
+    scratch_arena_.assign(6 * region + kLine, 0.0F);
+    const auto base = reinterpret_cast<std::uintptr_t>(scratch_arena_.data());
+    float* p = scratch_arena_.data() + ((64 - base % 64) % 64) / sizeof(float);
+    scratch_x_ = p;
+    scratch_y_ = p + region;
+    scratch_z_ = p + 2 * region;
+    scratch_bin_ = p + 3 * region;
+    scratch_key_ = p + 4 * region;
+    scratch_soa_ = p + 5 * region;
+  }
+  scan_.points.reserve(bin_count_);
+  scan_.obstacles.reserve(bin_count_);
+  scan_.negative_obstacles.reserve(bin_count_);
   // Per bin, how far "nothing seen" means free: the farthest range at which the image shows the
   // bottom of the height band (an obstacle just taller than the clearance would have been seen
   // there), up to the range limit. At the image's bottom corners the pitched camera sees the
@@ -287,16 +307,6 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
     double& r = bin_floor_range_m_[k];
     r = nearest[k] <= config_.range_limit_m ? std::min(r, config_.range_limit_m) : 0.0;
   }
-  const std::size_t scratch = std::max(w, kCloudChunk);
-  scratch_x_.resize(scratch);
-  scratch_y_.resize(scratch);
-  scratch_z_.resize(scratch);
-  scratch_bin_.resize(kCloudChunk);
-  scratch_key_.resize(kCloudChunk);
-  scratch_soa_.resize(3 * kCloudChunk);
-  scan_.points.reserve(bin_count_);
-  scan_.obstacles.reserve(bin_count_);
-  scan_.negative_obstacles.reserve(bin_count_);
   scan_.free_space.range_m.assign(bin_count_, config_.range_limit_m);
   scan_.free_space.observed.assign(bin_count_, false);
   scan_.free_space.origin_base = Vec2(e.x_m, e.y_m);
@@ -470,7 +480,7 @@ const Scan& Perception::update(const DepthImageView& depth) {
   // Per row the height of a return is linear in its depth units d (cam_z + d * scale * ray_z),
   // so the band and drop tests are integer ranges of d, and the squared horizontal range is
   // d^2 * (scale^2 ray_x^2 + scale^2 ray_y^2) with the column part precomputed per frame.
-  float* range2_per_unit2_col = scratch_x_.data();
+  float* range2_per_unit2_col = scratch_x_;
   for (std::size_t u = 0; u < w; ++u) {
     range2_per_unit2_col[u] = scale * scale * ray_y[u] * ray_y[u];
   }
@@ -552,11 +562,11 @@ const Scan& Perception::update(const PointCloudView& cloud) {
   const auto r3 = static_cast<float>(rot_[3]);
   const auto r7 = static_cast<float>(rot_[7]), r8 = static_cast<float>(rot_[8]);
   FrameKernel kernel(*this);
-  float* xs = scratch_x_.data();
-  float* ys = scratch_y_.data();
-  float* zs = scratch_z_.data();
-  float* bins = scratch_bin_.data();
-  float* soa = scratch_soa_.data();
+  float* xs = scratch_x_;
+  float* ys = scratch_y_;
+  float* zs = scratch_z_;
+  float* bins = scratch_bin_;
+  float* soa = scratch_soa_;
   const CloudPass pass{r1,
                        r2,
                        r3,
@@ -571,7 +581,7 @@ const Scan& Perception::update(const PointCloudView& cloud) {
                        kernel.band_max_m,
                        kernel.drop_z_m,
                        static_cast<std::int32_t>(bin_count_)};
-  float* key = scratch_key_.data();
+  float* key = scratch_key_;
   const std::size_t stride = cloud.stride_floats;
   for (std::size_t start = 0; start < cloud.point_count; start += kCloudChunk) {
     const std::size_t m = std::min(kCloudChunk, cloud.point_count - start);

@@ -43,6 +43,11 @@ class Perception {
   /// Validates all three (std::invalid_argument naming the bad value) and sizes every buffer.
   /// Depth images passed to update() must have exactly `camera.intrinsics`.
   Perception(const PerceptionConfig& config, const CameraConfig& camera, const RobotConfig& robot);
+  // The scratch pointers point into this object's own arena: moves keep it, copies would not.
+  Perception(const Perception&) = delete;
+  Perception& operator=(const Perception&) = delete;
+  Perception(Perception&&) noexcept = default;
+  Perception& operator=(Perception&&) noexcept = default;
 
   /// One D435-style depth frame. Its intrinsics must equal the configured camera's.
   const Scan& update(const DepthImageView& depth);
@@ -107,13 +112,19 @@ class Perception {
   std::vector<BinAccumulator> bins_;
   // Observed bins: any valid return in the bin (a store, not a count: no dependency chain).
   std::vector<std::uint8_t> bin_seen_;
-  std::vector<double> bin_floor_range_m_;  // farthest ground range in view per bin [m]
   // Pass-1 results of one image row or cloud chunk (see FrameKernel).
-  std::vector<float> scratch_x_, scratch_y_, scratch_z_;
-  std::vector<float> scratch_bin_;  // bearing bin as a float, -1 = outside the view
-  std::vector<float> scratch_key_;  // squared range of an obstacle point, +inf otherwise
-  std::vector<float> scratch_soa_;  // the chunk's x, y, z de-interleaved
+  // One arena, each array 64-byte aligned and at its own offset modulo 4 KiB (see the
+  // constructor): the hot loops' speed then does not depend on where the heap put them.
+  std::vector<float> scratch_arena_;
+  float* scratch_x_ = nullptr;
+  float* scratch_y_ = nullptr;
+  float* scratch_z_ = nullptr;
+  float* scratch_bin_ = nullptr;  // bearing bin as a float, -1 = outside the view
+  float* scratch_key_ = nullptr;  // squared range of an obstacle point, +inf otherwise
+  float* scratch_soa_ = nullptr;  // the chunk's x, y, z de-interleaved
   Scan scan_;
+  // Per bin, the free range when nothing was seen there (see FreeSpaceProfile) [m].
+  std::vector<double> bin_floor_range_m_;
 };
 
 }  // namespace rb5
