@@ -29,8 +29,8 @@ struct ExploreOptions {
   std::string config_path;
   std::string pose = "slam";
   std::vector<double> start;  // x_m, y_m, yaw_deg
-  double latency_s = 0.05;
-  double busy_probability = 0.05;
+  double latency_s = sim::ComputeModelConfig{}.latency_mean_s;
+  double busy_probability = sim::ComputeModelConfig{}.busy_probability;
   double map_wall_height_m = 2.5;
   bool quiet = false;
 };

@@ -81,6 +81,13 @@ PathFunction transformed(const PathFunction& phi, const Pose2& t) {
   return std::visit(V{t}, phi);
 }
 
+// The explored region P with the configured ray clearing.
+ExploredGrid make_grid(const Vec2& centre_map, double size_m, const ExplorerConfig& e) {
+  ExploredGrid grid(centre_map, size_m, e.grid_cell_m);
+  grid.set_clearing(e.clear_from_m, e.clear_short_m);
+  return grid;
+}
+
 // Signed distance from a point (base_link) to the footprint rectangle: negative inside, by how
 // deep the point is (a cell of P that pose drift has put under the robot).
 double footprint_distance(const Vec2& q, double half_length, double half_width) {
@@ -192,8 +199,7 @@ void Explorer::set_boundary(const std::vector<Vec2>& polygon_map) {
       hi = hi.cwiseMax(v);
     }
     const double size = std::max(e.grid_size_m, (hi - lo).maxCoeff() + 10.0);
-    grid_ = ExploredGrid(0.5 * (lo + hi), size, e.grid_cell_m);
-    grid_.set_clearing(e.clear_from_m, e.clear_short_m);
+    grid_ = make_grid(0.5 * (lo + hi), size, e);
   }
   grid_.set_boundary(polygon_map);
 }
@@ -270,10 +276,7 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
     reanchor(pose_map.compose(m.last_pose.inverse()), m.obstacles_map, travel_path_);
     grid_.new_epoch();
   }
-  if (grid_.empty()) {
-    grid_ = ExploredGrid(pose_map.position(), e.grid_size_m, e.grid_cell_m);
-    grid_.set_clearing(e.clear_from_m, e.clear_short_m);
-  }
+  if (grid_.empty()) grid_ = make_grid(pose_map.position(), e.grid_size_m, e);
   if (!m.have_update) m.exploring_since_s = time_s;
   m.have_update = true;
   m.last_update_s = time_s;

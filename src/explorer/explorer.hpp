@@ -139,8 +139,8 @@ class Explorer {
  private:
   struct FrontierSearch {
     bool found = false;  ///< a reachable frontier: target_map and travel_path_ are set
-    /// A frontier the robot's body reaches over seen free cells (with the planner's clearance or
-    /// only with half width + body_clearance_margin_m); false = nothing left: Done.
+    /// A frontier is left: one the planner's clearance reaches, or (to ask for help) a cluster
+    /// at least help_frontier_min_m long; false = nothing left: Done.
     bool real_frontier = false;
     Vec2 target_map = Vec2::Zero();
     std::size_t reachable_frontier_cells = 0;

@@ -20,12 +20,10 @@ RunMetrics explore(const std::string& world_name, double rate_hz, double max_tim
   WorldLoadOptions load;
   load.robot = core.robot;
   const World world = load_world(path, load);
-  SimulationConfig config;  // the same set-up as `rb5 explore` (src/cli/explore_command.cpp)
+  // As `rb5 explore` runs it: the default latency and busy model, seed 1, the SLAM-like pose.
+  SimulationConfig config;
   config.core = core;
   config.compute.planning_rate_hz = rate_hz;
-  config.compute.latency_mean_s = 0.05;
-  config.compute.latency_jitter_s = 0.03;
-  config.compute.busy_probability = 0.05;
   config.seed = 1;
   config.max_time_s = max_time_s;
   config.pose_mode = PoseMode::kSlam;
