@@ -21,13 +21,13 @@
 #include <string>
 #include <vector>
 
+#include "common/allocation_counter.hpp"
 #include "config/config.hpp"
 #include "explorer/explorer.hpp"
 #include "perception/depth_to_cloud.hpp"
 #include "perception/perception.hpp"
 #include "perception/synthetic_scene.hpp"
 #ifdef RB5_HAVE_PCL
-#include "common/allocation_counter.hpp"
 #include "pcl_reference.hpp"
 #endif
 
