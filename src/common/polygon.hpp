@@ -1,6 +1,7 @@
 // Polygons on the ground plane (the exploration boundary V, world outlines).
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "common/geometry.hpp"
@@ -21,6 +22,14 @@ inline bool point_in_polygon(const std::vector<Vec2>& polygon, const Vec2& p) {
     }
   }
   return inside;
+}
+
+/// Squared distance from `p` to the segment a-b (same frame).
+inline double squared_distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).squaredNorm();
 }
 
 }  // namespace rb5

@@ -100,6 +100,7 @@ std::vector<Entry> registry(Config& c) {
       {"explorer.grid_cell_m", &e.grid_cell_m},
       {"explorer.grid_size_m", &e.grid_size_m},
       {"explorer.boundary_map", &e.boundary_map},
+      {"explorer.boundary_tolerance_m", &e.boundary_tolerance_m},
       {"explorer.done_coverage_fraction", &e.done_coverage_fraction},
       {"explorer.min_observed_fraction", &e.min_observed_fraction},
       {"explorer.blind_frames_to_stuck", &e.blind_frames_to_stuck},
@@ -265,6 +266,8 @@ void validate(const Config& c, const std::string& source) {
       require(v.allFinite(), "explorer.boundary_map", v.x() + v.y(), "vertices must be finite");
     }
   }
+  require(in(e.boundary_tolerance_m, 0.0, 10.0), "explorer.boundary_tolerance_m",
+          e.boundary_tolerance_m, "must be in [0, 10]");
   require(in(e.done_coverage_fraction, 0.0, 1.0), "explorer.done_coverage_fraction",
           e.done_coverage_fraction, "must be in [0, 1]");
   require(in(e.min_observed_fraction, 0.0, 1.0), "explorer.min_observed_fraction",

@@ -43,7 +43,11 @@ bool ExploredGrid::inside_bounds(const GridIndex& i) const {
 }
 
 bool ExploredGrid::inside_boundary(const GridIndex& i) const {
-  return in_boundary_.empty() || in_boundary_[flat(i)] != 0;
+  return in_boundary_.empty() || in_boundary_[flat(i)] == kInsideV;
+}
+
+bool ExploredGrid::inside_frontier_zone(const GridIndex& i) const {
+  return in_boundary_.empty() || in_boundary_[flat(i)] != kOutside;
 }
 
 void ExploredGrid::touch(const GridIndex& i) {
@@ -63,7 +67,7 @@ double ExploredGrid::set_free(const GridIndex& i) {
   ++free_cells_;
   if (in_boundary_.empty()) {
     last_gain_in_boundary_m2_ += cell_m_ * cell_m_;
-  } else if (in_boundary_[flat(i)]) {
+  } else if (in_boundary_[flat(i)] == kInsideV) {
     ++free_in_boundary_;
     last_gain_in_boundary_m2_ += cell_m_ * cell_m_;
   }
@@ -76,7 +80,7 @@ void ExploredGrid::clear_occupied(const GridIndex& i) {
   if (c != CellState::kOccupied) return;
   c = CellState::kFree;
   ++free_cells_;
-  if (!in_boundary_.empty() && in_boundary_[flat(i)]) {
+  if (!in_boundary_.empty() && in_boundary_[flat(i)] == kInsideV) {
     --occupied_in_boundary_;
     ++free_in_boundary_;
   }
@@ -168,17 +172,21 @@ double ExploredGrid::mark_scan(const Scan& scan, const Pose2& pose_map) {
       if (c == CellState::kOccupied) continue;
       if (c == CellState::kFree) {
         --free_cells_;
-        if (!in_boundary_.empty() && in_boundary_[flat(*i)]) --free_in_boundary_;
+        if (!in_boundary_.empty() && in_boundary_[flat(*i)] == kInsideV) --free_in_boundary_;
       }
       c = CellState::kOccupied;
-      if (!in_boundary_.empty() && in_boundary_[flat(*i)]) ++occupied_in_boundary_;
+      if (!in_boundary_.empty() && in_boundary_[flat(*i)] == kInsideV) ++occupied_in_boundary_;
       touch(*i);
     }
   }
   return gained;
 }
 
-void ExploredGrid::set_boundary(const std::vector<Vec2>& polygon_map) {
+void ExploredGrid::set_boundary(const std::vector<Vec2>& polygon_map, double frontier_tolerance_m) {
+  if (!(frontier_tolerance_m >= 0.0) || !std::isfinite(frontier_tolerance_m)) {
+    throw std::invalid_argument(
+        "explorer boundary: the frontier tolerance must be finite and >= 0");
+  }
   boundary_ = polygon_map;
   in_boundary_.clear();
   boundary_cells_ = free_in_boundary_ = occupied_in_boundary_ = 0;
@@ -189,15 +197,30 @@ void ExploredGrid::set_boundary(const std::vector<Vec2>& polygon_map) {
   for (const Vec2& v : polygon_map) {
     if (!v.allFinite()) throw std::invalid_argument("explorer boundary: non-finite vertex");
   }
-  in_boundary_.assign(cells_.size(), 0);
+  in_boundary_.assign(cells_.size(), kOutside);
+  const double tolerance2 = frontier_tolerance_m * frontier_tolerance_m;
+  Vec2 lo = polygon_map.front(), hi = polygon_map.front();
+  for (const Vec2& v : polygon_map) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  lo.array() -= frontier_tolerance_m;
+  hi.array() += frontier_tolerance_m;
   for (int iy = 0; iy < height_; ++iy) {
     for (int ix = 0; ix < width_; ++ix) {
       const GridIndex i{ix, iy};
-      if (!point_in_polygon(polygon_map, centre_of(i))) continue;
-      in_boundary_[flat(i)] = 1;
-      ++boundary_cells_;
-      if (cells_[flat(i)] == CellState::kFree) ++free_in_boundary_;
-      if (cells_[flat(i)] == CellState::kOccupied) ++occupied_in_boundary_;
+      const Vec2 c = centre_of(i);
+      if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
+      if (point_in_polygon(polygon_map, c)) {
+        in_boundary_[flat(i)] = kInsideV;
+        ++boundary_cells_;
+        if (cells_[flat(i)] == CellState::kFree) ++free_in_boundary_;
+        if (cells_[flat(i)] == CellState::kOccupied) ++occupied_in_boundary_;
+      } else if (tolerance2 > 0.0) {
+        for (std::size_t k = 0, j = polygon_map.size() - 1; k < polygon_map.size(); j = k++) {
+          if (squared_distance_to_segment(c, polygon_map[j], polygon_map[k]) <= tolerance2) {
+            in_boundary_[flat(i)] = kToleranceBand;
+            break;
+          }
+        }
+      }
     }
   }
 }
@@ -214,11 +237,11 @@ double ExploredGrid::boundary_coverage() const {
 }
 
 bool ExploredGrid::is_frontier(const GridIndex& i) const {
-  if (!inside_bounds(i) || at(i) != CellState::kFree || !inside_boundary(i)) return false;
+  if (!inside_bounds(i) || at(i) != CellState::kFree || !inside_frontier_zone(i)) return false;
   constexpr int kDx[4] = {1, -1, 0, 0}, kDy[4] = {0, 0, 1, -1};
   for (int n = 0; n < 4; ++n) {
     const GridIndex j{i.ix + kDx[n], i.iy + kDy[n]};
-    if (inside_bounds(j) && at(j) == CellState::kUnknown && inside_boundary(j)) return true;
+    if (inside_bounds(j) && at(j) == CellState::kUnknown && inside_frontier_zone(j)) return true;
   }
   return false;
 }

@@ -59,10 +59,15 @@ class ExploredGrid {
   /// without a boundary).
   double last_gain_in_boundary_m2() const { return last_gain_in_boundary_m2_; }
 
-  /// Restricts frontiers and coverage to the polygon V (map frame); empty = no boundary.
-  void set_boundary(const std::vector<Vec2>& polygon_map);
+  /// Restricts coverage to the polygon V (map frame) and frontiers to V widened by
+  /// `frontier_tolerance_m`: V is fixed in the map frame while the SLAM map drifts until a loop
+  /// closure, so ground seen just outside V may be inside it in truth (a drifted tunnel).
+  /// Empty = no boundary.
+  void set_boundary(const std::vector<Vec2>& polygon_map, double frontier_tolerance_m = 0.0);
   const std::vector<Vec2>& boundary() const { return boundary_; }
   bool inside_boundary(const GridIndex& index) const;
+  /// Inside V or within the frontier tolerance of it (everywhere without a boundary).
+  bool inside_frontier_zone(const GridIndex& index) const;
 
   std::size_t free_cells() const { return free_cells_; }
   /// Free area seen [m^2].
@@ -79,7 +84,7 @@ class ExploredGrid {
   void new_epoch() { ++epoch_; }
   bool is_current(const GridIndex& index) const { return cell_epoch_[flat(index)] == epoch_; }
 
-  /// A free cell with an unknown 4-neighbour (inside the boundary when there is one).
+  /// A free cell with an unknown 4-neighbour (both in the frontier zone when there is a boundary).
   bool is_frontier(const GridIndex& index) const;
 
  private:
@@ -96,9 +101,10 @@ class ExploredGrid {
   double cell_m_ = 0.1;
   Vec2 origin_map_ = Vec2::Zero();
   std::vector<CellState> cells_;
-  std::vector<std::uint8_t> cell_epoch_;   ///< epoch of the last observation (wraps at 256)
-  std::uint8_t epoch_ = 1;                 ///< cells never seen hold 0 until the first wrap
-  std::vector<std::uint8_t> in_boundary_;  ///< per cell, 1 inside V (empty without boundary)
+  std::vector<std::uint8_t> cell_epoch_;  ///< epoch of the last observation (wraps at 256)
+  std::uint8_t epoch_ = 1;                ///< cells never seen hold 0 until the first wrap
+  static constexpr std::uint8_t kOutside = 0, kToleranceBand = 1, kInsideV = 2;
+  std::vector<std::uint8_t> in_boundary_;  ///< per cell, one of the above (empty without V)
   std::vector<Vec2> boundary_;
   std::size_t boundary_cells_ = 0;
   std::size_t free_cells_ = 0;

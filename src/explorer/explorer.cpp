@@ -201,7 +201,7 @@ void Explorer::set_boundary(const std::vector<Vec2>& polygon_map) {
     const double size = std::max(e.grid_size_m, (hi - lo).maxCoeff() + 10.0);
     grid_ = make_grid(0.5 * (lo + hi), size, e);
   }
-  grid_.set_boundary(polygon_map);
+  grid_.set_boundary(polygon_map, e.boundary_tolerance_m);
 }
 
 const ExplorerOutput& Explorer::update(const DepthImageView& depth, const Pose2& pose_map,

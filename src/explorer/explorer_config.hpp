@@ -15,6 +15,11 @@ struct ExplorerConfig {
   /// The bounded space Q as a polygon V in the map frame (paper Problem 1), counter-clockwise or
   /// clockwise; empty = unbounded (exploration ends when no reachable frontier is left).
   std::vector<Vec2> boundary_map;
+  /// Frontiers count up to this distance outside V [m]: V is fixed in the map frame while the
+  /// SLAM map drifts until a loop closure, so ground seen just outside V may be inside it in
+  /// truth (a drifted tunnel). Coverage is of V itself. Larger values let drift-shifted floor
+  /// beyond an outer wall count as frontier (more help requests).
+  double boundary_tolerance_m = 0.5;
   /// With a boundary: done when this fraction of its known-reachable area is explored [-].
   double done_coverage_fraction = 0.98;
   /// A frame is blind when fewer than this fraction of the profile's bins are observed; it never

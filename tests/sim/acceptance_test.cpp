@@ -5,6 +5,7 @@
 // `acceptance`.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
 
 #include "sim/simulation.hpp"
@@ -14,7 +15,7 @@ namespace rb5::sim {
 namespace {
 
 RunMetrics explore(const std::string& world_name, double rate_hz, double max_time_s,
-                   std::vector<Intervention>* interventions = nullptr) {
+                   std::vector<Intervention>* interventions = nullptr, std::uint64_t seed = 1) {
   const std::string path = std::string(RB5_SOURCE_DIR) + "/worlds/" + world_name + ".yaml";
   const Config core;
   WorldLoadOptions load;
@@ -24,7 +25,7 @@ RunMetrics explore(const std::string& world_name, double rate_hz, double max_tim
   SimulationConfig config;
   config.core = core;
   config.compute.planning_rate_hz = rate_hz;
-  config.seed = 1;
+  config.seed = seed;
   config.max_time_s = max_time_s;
   config.pose_mode = PoseMode::kSlam;
   Simulation sim(world, config);
@@ -57,6 +58,17 @@ TEST(Acceptance, HallwayTunnelReachesTheFarEndWithHelpAtTheEntrance) {
     at_entrance = at_entrance || (iv.start_true_map.position() - Vec2(26.1, 24.6)).norm() < 3.0;
   }
   EXPECT_TRUE(at_entrance) << interventions.size() << " interventions, none at the entrance";
+}
+
+// Seed 11 drifts the SLAM pose by up to 1.6 m: P holds the tunnel's first metres west of where V
+// (fixed in the map frame) has it. Frontiers count within explorer.boundary_tolerance_m of V, so
+// the explorer asks for help at the entrance instead of ending "done" at 58 % (as it did).
+TEST(Acceptance, HallwayTunnelWithStrongDriftStillReachesTheFarEnd) {
+  const RunMetrics m = explore("hallway-tunnel", 2.0, 1200.0, nullptr, 11);
+  EXPECT_GT(m.max_pose_error_m, 1.0) << "seed 11 no longer drifts strongly: pick another seed";
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_NE(m.end_reason, "done");
+  EXPECT_TRUE(m.goal_reached) << "end: " << m.end_reason << ", coverage " << m.coverage;
 }
 
 }  // namespace

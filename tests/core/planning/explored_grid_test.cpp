@@ -1,6 +1,6 @@
 // The explored region P: ray clearing of stale occupied cells (SLAM drift copies, noise), its
 // limits (never near the camera, never a cell an obstacle edge shares with a grazing ray), the
-// footprint marking and the observation epochs.
+// footprint marking, the observation epochs and the boundary's frontier tolerance.
 #include "explorer/explored_grid.hpp"
 
 #include <gtest/gtest.h>
@@ -84,6 +84,40 @@ TEST(ExploredGrid, CellsSeenBeforeANewEpochAreStale) {
   EXPECT_FALSE(grid.is_current(seen));
   grid.mark_scan(test::make_scan(kFarWall, Pose2{}), Pose2{});
   EXPECT_TRUE(grid.is_current(seen));
+}
+
+TEST(ExploredGrid, FrontiersCountWithinTheToleranceOutsideTheBoundaryCoverageDoesNot) {
+  // V: x in [0, 2]. The robot at the origin facing +x sees free floor up to the far wall at
+  // x = 3.15 m, so P's free region runs past V's edge at x = 2.
+  const std::vector<Vec2> v = {{0.0, -5.0}, {2.0, -5.0}, {2.0, 5.0}, {0.0, 5.0}};
+  const auto make = [&](double tolerance_m) {
+    ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+    grid.set_boundary(v, tolerance_m);
+    grid.mark_scan(test::make_scan(kFarWall, Pose2{}), Pose2{});
+    return grid;
+  };
+  const ExploredGrid strict = make(0.0), tolerant = make(0.5);
+  // The edge of the seen wedge 0.3 m outside V (free, unknown beside it) is a frontier only with
+  // the tolerance; 0.8 m outside is beyond it.
+  const auto wedge_edge = [](const ExploredGrid& g, double x) {
+    for (int iy = g.height() - 1; iy >= 0; --iy) {
+      const GridIndex i = *g.index_of(Vec2(x, 0.0));
+      const GridIndex j{i.ix, iy};
+      if (g.at(j) == CellState::kFree) return j;  // the wedge's left-most free cell in column x
+    }
+    return GridIndex{-1, -1};
+  };
+  const GridIndex near = wedge_edge(strict, 2.3), far = wedge_edge(strict, 2.8);
+  ASSERT_GE(near.ix, 0);
+  ASSERT_GE(far.ix, 0);
+  EXPECT_FALSE(strict.is_frontier(near));
+  EXPECT_TRUE(tolerant.is_frontier(near));
+  EXPECT_FALSE(tolerant.is_frontier(far));
+  EXPECT_FALSE(tolerant.inside_boundary(near));
+  EXPECT_TRUE(tolerant.inside_frontier_zone(near));
+  // Coverage is of V alone, whatever the tolerance.
+  EXPECT_DOUBLE_EQ(strict.boundary_coverage(), tolerant.boundary_coverage());
+  EXPECT_THROW(ExploredGrid(Vec2::Zero(), 20.0, 0.1).set_boundary(v, -1.0), std::invalid_argument);
 }
 
 }  // namespace
