@@ -183,7 +183,7 @@ double ExploredGrid::mark_scan(const Scan& scan, const Pose2& pose_map) {
 }
 
 void ExploredGrid::set_boundary(const std::vector<Vec2>& polygon_map, double frontier_tolerance_m) {
-  if (!(frontier_tolerance_m >= 0.0) || !std::isfinite(frontier_tolerance_m)) {
+  if (!std::isfinite(frontier_tolerance_m) || frontier_tolerance_m < 0.0) {
     throw std::invalid_argument(
         "explorer boundary: the frontier tolerance must be finite and >= 0");
   }

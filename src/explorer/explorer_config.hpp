@@ -17,8 +17,8 @@ struct ExplorerConfig {
   std::vector<Vec2> boundary_map;
   /// Frontiers count up to this distance outside V [m]: V is fixed in the map frame while the
   /// SLAM map drifts until a loop closure, so ground seen just outside V may be inside it in
-  /// truth (a drifted tunnel). Coverage is of V itself. Larger values let drift-shifted floor
-  /// beyond an outer wall count as frontier (more help requests).
+  /// truth (a drifted tunnel). Coverage is of V itself. 0.5 m from seed sweeps of the shipped
+  /// worlds (docs/core.md); 0.75-1 m cost an extra help request there.
   double boundary_tolerance_m = 0.5;
   /// With a boundary: done when this fraction of its known-reachable area is explored [-].
   double done_coverage_fraction = 0.98;

@@ -99,11 +99,11 @@ TEST(ExploredGrid, FrontiersCountWithinTheToleranceOutsideTheBoundaryCoverageDoe
   const ExploredGrid strict = make(0.0), tolerant = make(0.5);
   // The edge of the seen wedge 0.3 m outside V (free, unknown beside it) is a frontier only with
   // the tolerance; 0.8 m outside is beyond it.
+  // The wedge's edge on the robot's left (+y): the highest free cell in the column at x.
   const auto wedge_edge = [](const ExploredGrid& g, double x) {
+    const int ix = g.index_of(Vec2(x, 0.0))->ix;
     for (int iy = g.height() - 1; iy >= 0; --iy) {
-      const GridIndex i = *g.index_of(Vec2(x, 0.0));
-      const GridIndex j{i.ix, iy};
-      if (g.at(j) == CellState::kFree) return j;  // the wedge's left-most free cell in column x
+      if (g.at(GridIndex{ix, iy}) == CellState::kFree) return GridIndex{ix, iy};
     }
     return GridIndex{-1, -1};
   };
