@@ -13,13 +13,20 @@ if(RB5_SANITIZE)
   target_link_options(rb5_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# rb5_add_test(NAME name LABEL label SOURCES a.cpp ... LIBS lib ...)
-# One GoogleTest executable whose tests are registered with CTest under the given label.
+# rb5_add_test(NAME name LABEL label [label ...] SOURCES a.cpp ... LIBS lib ...)
+# One GoogleTest executable whose tests are registered with CTest under the given labels (an
+# area such as `radio`, plus `safety` for the fault-injection suites).
 function(rb5_add_test)
-  cmake_parse_arguments(T "" "NAME;LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME" "LABEL;SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock rb5::options)
   target_compile_definitions(${T_NAME} PRIVATE RB5_SHARED_DATA_DIR="${RB5_SHARED_DATA_DIR}"
                                                RB5_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(${T_NAME} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60)
+  # gtest_discover_tests flattens a list-valued LABELS; set them after discovery instead.
+  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}_labels.cmake)
+  file(WRITE ${labels_file} "foreach(test IN LISTS ${T_NAME}_TESTS)\n"
+                            "  set_tests_properties(\"\${test}\" PROPERTIES LABELS \"${T_LABEL}\")\n"
+                            "endforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endfunction()
