@@ -34,7 +34,15 @@ int main(int argc, char** argv) {
   app.add_option("--shadowing-db", channel.shadowing_sigma_db, "log-normal shadowing sigma");
   app.add_option("--seed", channel.seed, "random seed of loss and shadowing");
   app.add_option("--mac-pause-ms", module.mac_pause_ms, "what `mac pause` answers");
+  std::string firmware = "1.0.5";
+  app.add_option("--firmware", firmware,
+                 "RN2903 firmware to emulate: 1.0.5, or 1.0.3 (no radio rxstop / get rssi)")
+      ->check(CLI::IsMember({"1.0.3", "1.0.5"}));
+  app.add_option("--reset-ms", module.reset_ms, "reboot time of `sys reset` (bytes are lost)")
+      ->check(CLI::Range(0.0, 2000.0));
   CLI11_PARSE(app, argc, argv);
+  module.version =
+      firmware == "1.0.3" ? rb5::radio::kRn2903Firmware103 : rb5::radio::kRn2903Firmware105;
 
   try {
     rb5::radio::Rn2903EmulatorHost host(2, channel, module);

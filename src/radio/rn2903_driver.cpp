@@ -1,5 +1,6 @@
 #include "radio/rn2903_driver.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -27,9 +28,48 @@ const char* to_string(TxStatus status) {
   return "unknown";
 }
 
+namespace {
+
+/// Empty when the settings are valid, else what is wrong.
+std::string validate(const Rn2903DriverConfig& c) {
+  if (auto error = c.lora.validate(); !error.empty()) return error;
+  if (c.lora.tx_power_dbm == 18 || c.lora.tx_power_dbm == 19)
+    return "power " + std::to_string(c.lora.tx_power_dbm) +
+           " dBm: the RN2903 takes 2..17 or 20 dBm ('radio set pwr' answers invalid_param)";
+  const double longest_ms = airtime_ms(c.lora, kMaxRadioPayload);
+  if (c.watchdog_ms != 0 && c.watchdog_ms < longest_ms)
+    return "watchdog_ms " + std::to_string(c.watchdog_ms) + " is shorter than a " +
+           std::to_string(kMaxRadioPayload) + "-byte frame's time on air (" +
+           std::to_string(static_cast<int>(std::ceil(longest_ms))) +
+           " ms): the watchdog would cut transmissions";
+  if (c.legacy_rx_watchdog_ms < 50 || c.legacy_rx_watchdog_ms > 60000)
+    return "legacy_rx_watchdog_ms " + std::to_string(c.legacy_rx_watchdog_ms) +
+           " is outside 50..60000";
+  if (c.wake_quiet < std::chrono::milliseconds(5) || c.wake_quiet > std::chrono::seconds(1))
+    return "wake_quiet " + std::to_string(c.wake_quiet.count()) + " ms is outside 5..1000";
+  return {};
+}
+
+std::string printable(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7F) {
+      out.push_back(c);
+    } else {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02X", u);
+      out += hex;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 Rn2903Driver::Rn2903Driver(SerialPort& port, Rn2903DriverConfig config)
     : port_(port), config_(std::move(config)) {
-  if (auto error = config_.lora.validate(); !error.empty()) throw Rn2903Error(error);
+  if (auto error = validate(config_); !error.empty()) throw Rn2903Error(error);
 }
 
 void Rn2903Driver::send_line(const std::string& line) {
@@ -53,28 +93,68 @@ std::optional<std::string> Rn2903Driver::next_line(Clock::time_point deadline) {
   return line;
 }
 
+bool Rn2903Driver::take_async(const Rn2903Reply& reply) {
+  switch (reply.kind) {
+    case ReplyKind::radio_rx:
+      // A frame, even one that comes late: kept for receive().
+      listening_ = false;
+      ++stats_.frames_received;
+      pending_.push_back(ReceivedFrame{reply.data, std::nullopt, std::nullopt});
+      return true;
+    case ReplyKind::radio_err:
+      if (transmitting_) {
+        transmitting_ = false;
+        tx_result_ = TxStatus::radio_err;
+      } else if (listening_) {
+        listening_ = false;  // the watchdog, or a frame with a bad CRC
+      } else {
+        ++stats_.stray_async_lines;
+      }
+      return true;
+    case ReplyKind::radio_tx_ok:
+      if (transmitting_) {
+        transmitting_ = false;
+        tx_result_ = TxStatus::sent;
+      } else {
+        ++stats_.stray_async_lines;  // e.g. after a transmission we gave up waiting for
+      }
+      return true;
+    default:
+      return false;
+  }
+}
+
+void Rn2903Driver::drain() {
+  std::array<std::uint8_t, 600> buffer{};
+  for (;;) {
+    const std::size_t n = port_.read_some(buffer, std::chrono::milliseconds(0));
+    if (n == 0) break;
+    for (auto& line :
+         assembler_.feed(std::string_view(reinterpret_cast<const char*>(buffer.data()), n)))
+      lines_.push_back(std::move(line));
+  }
+  while (!lines_.empty()) {
+    const std::string line = std::move(lines_.front());
+    lines_.pop_front();
+    if (line.empty()) continue;
+    // A reply to a command we stopped waiting for would be taken for the next one's.
+    if (!take_async(parse_rn2903_reply(line))) ++stats_.unexpected_lines;
+  }
+}
+
 std::optional<Rn2903Reply> Rn2903Driver::next_reply(Clock::time_point deadline) {
   for (;;) {
     const auto line = next_line(deadline);
     if (!line) return std::nullopt;
     if (line->empty()) continue;
     Rn2903Reply reply = parse_rn2903_reply(*line);
-    if (listening_ && reply.kind == ReplyKind::radio_rx) {
-      // A frame that arrived while we were about to send something else.
-      listening_ = false;
-      ++stats_.frames_received;
-      pending_.push_back(ReceivedFrame{std::move(reply.data), std::nullopt, std::nullopt});
-      continue;
-    }
-    if (listening_ && reply.kind == ReplyKind::radio_err) {
-      listening_ = false;  // the receive window or watchdog ran out
-      continue;
-    }
+    if (take_async(reply)) continue;
     return reply;
   }
 }
 
 Rn2903Reply Rn2903Driver::command(const std::string& line) {
+  drain();
   send_line(line);
   const auto reply = next_reply(Clock::now() + config_.reply_timeout);
   if (!reply) {
@@ -93,41 +173,103 @@ void Rn2903Driver::expect_ok(const std::string& line) {
   if (reply.kind != ReplyKind::ok)
     throw Rn2903Error("'" + line + "' answered " +
                       (reply.kind == ReplyKind::malformed ? reply.error : to_string(reply.kind)) +
-                      (reply.text.empty() ? "" : " '" + reply.text + "'"));
+                      (reply.text.empty() ? "" : " '" + reply.text + "'") + " (firmware " +
+                      (version_.empty() ? "unknown" : version_) + ")");
+}
+
+bool Rn2903Driver::wake_and_reset(std::string& what_happened) {
+  // As the field libraries do (TheThingsNetwork arduino-device-lib autoBaud(), jpmeijers
+  // rn2xx3::autobaud()): 0x00 (a break if the module is at another rate: it then takes 0x55 for
+  // auto-baud), 0x55, and "\r\n" to end whatever junk sits in its command buffer; its answer
+  // (invalid_param) is read and dropped until the line is quiet.
+  static constexpr std::uint8_t kWake[] = {0x00, 0x55, '\r', '\n'};
+  port_.write(kWake);
+  std::array<std::uint8_t, 600> buffer{};
+  std::size_t dropped = 0;
+  const auto drain_end = Clock::now() + 20 * config_.wake_quiet;
+  while (Clock::now() < drain_end) {
+    const std::size_t n = port_.read_some(buffer, config_.wake_quiet);
+    if (n == 0) break;
+    dropped += n;
+  }
+  lines_.clear();
+  assembler_.clear();
+  send_line("sys reset");
+  // The module reboots (about 0.2-0.3 s, bytes sent meanwhile are lost) and prints its banner.
+  const auto deadline = Clock::now() + config_.reset_timeout;
+  std::string seen;
+  for (;;) {
+    const auto line = next_line(deadline);
+    if (!line) break;
+    if (line->empty()) continue;
+    const Rn2903Reply reply = parse_rn2903_reply(*line);
+    if (reply.kind == ReplyKind::version) {
+      version_ = reply.text;
+      return true;
+    }
+    if (reply.kind == ReplyKind::other && reply.text.rfind("RN", 0) == 0)
+      throw Rn2903Error("module on " + port_.options().device + " is '" + reply.text +
+                        "', not an RN2903 (US915)");
+    if (seen.size() < 120) seen += (seen.empty() ? "" : " | ") + printable(*line);
+  }
+  what_happened = "no banner within " + std::to_string(config_.reset_timeout.count()) +
+                  " ms after 'sys reset' (wake-up answered " + std::to_string(dropped) +
+                  " bytes; then " + (seen.empty() ? "nothing" : "'" + seen + "'") + ")";
+  return false;
+}
+
+void Rn2903Driver::reset_module() {
+  std::string first, second;
+  if (wake_and_reset(first)) return;
+  ++stats_.wake_retries;
+  if (wake_and_reset(second)) return;
+  throw Rn2903Error("RN2903 on " + port_.options().device + " did not come back after 'sys reset'" +
+                    ", tried twice (is an RN2903 at 57600 baud there?): 1st: " + first +
+                    "; 2nd: " + second);
+}
+
+void Rn2903Driver::read_firmware() {
+  // The module takes commands again: `sys get ver` confirms it and names the firmware.
+  const Rn2903Reply ver = command("sys get ver");
+  if (ver.kind != ReplyKind::version)
+    throw Rn2903Error("'sys get ver' on " + port_.options().device + " answered " +
+                      (ver.kind == ReplyKind::malformed ? ver.error : "'" + ver.text + "'") +
+                      " after the reset");
+  version_ = ver.text;
+  const auto firmware = parse_rn2903_version(version_);
+  if (!firmware)
+    throw Rn2903Error("cannot read the firmware version in '" + version_ + "' from " +
+                      port_.options().device);
+  if (firmware->band == "AS923")
+    throw Rn2903Error("module on " + port_.options().device + " runs '" + version_ +
+                      "', the AS923 band plan; the settings here are US915 (" +
+                      std::to_string(config_.lora.frequency_hz) +
+                      " Hz): use an RN2903 with the US915 (RN2903NA) firmware");
+  firmware_ = *firmware;
 }
 
 void Rn2903Driver::start() {
   ready_ = false;
   listening_ = false;
+  transmitting_ = false;
   paused_ = false;
-  lines_.clear();
-  assembler_.clear();
-  send_line("sys reset");
-  // The module prints its version once it is back; anything before it is noise from before.
-  const auto deadline = Clock::now() + config_.reset_timeout;
-  for (;;) {
-    const auto reply = next_reply(deadline);
-    if (!reply)
-      throw Rn2903Error("no version line within " + std::to_string(config_.reset_timeout.count()) +
-                        " ms after 'sys reset' on " + port_.options().device +
-                        " (is an RN2903 at 57600 baud there?)");
-    if (reply->kind == ReplyKind::version) {
-      version_ = reply->text;
-      break;
-    }
-    if (reply->kind == ReplyKind::other && reply->text.rfind("RN", 0) == 0)
-      throw Rn2903Error("module on " + port_.options().device + " is '" + reply->text +
-                        "', not an RN2903 (US915)");
-  }
-  // The module takes commands again: confirm with `sys get ver`.
-  const Rn2903Reply ver = command("sys get ver");
-  if (ver.kind != ReplyKind::version)
-    throw Rn2903Error("'sys get ver' answered " +
-                      (ver.kind == ReplyKind::malformed ? ver.error : "'" + ver.text + "'") +
-                      " after the reset");
+  if (port_.options().baud != kRn2903Baud)
+    throw Rn2903Error(port_.options().device + " is open at " +
+                      std::to_string(port_.options().baud) + " baud; the RN2903 talks " +
+                      std::to_string(kRn2903Baud) + " 8N1 only");
+  reset_module();
+  read_firmware();
   configure();
   ready_ = true;
   consecutive_failures_ = 0;
+}
+
+std::uint32_t Rn2903Driver::effective_watchdog_ms() const {
+  if (has_rxstop()) return config_.watchdog_ms;
+  // It must outlast the longest transmission, which it would cut.
+  const auto longest = static_cast<std::uint32_t>(
+      std::ceil(airtime_ms(config_.lora, kMaxRadioPayload)) + config_.tx_margin.count());
+  return std::max(config_.legacy_rx_watchdog_ms, longest);
 }
 
 void Rn2903Driver::configure() {
@@ -144,27 +286,19 @@ void Rn2903Driver::configure() {
   expect_ok(std::string("radio set sync ") + sync);
   expect_ok("radio set prlen " + std::to_string(p.preamble_symbols));
   expect_ok(std::string("radio set crc ") + (p.crc_on ? "on" : "off"));
-  expect_ok("radio set wdt " + std::to_string(config_.watchdog_ms));
+  expect_ok("radio set wdt " + std::to_string(effective_watchdog_ms()));
 }
 
 bool Rn2903Driver::ensure_paused() {
-  if (paused_ && Clock::now() < pause_renew_at_) return true;
+  // A flag in the firmware (LORAWAN_Pause): it holds until `mac resume` or a reset, so one
+  // `mac pause` after each reset is enough, whatever number it answers.
+  if (paused_) return true;
   if (!stop_listening()) return false;
-  const auto issued = Clock::now();
   const Rn2903Reply reply = command("mac pause");
   ++stats_.mac_pauses;
   // The reply is the pause in ms; 0 means the LoRaWAN stack could not be paused.
-  if (reply.kind != ReplyKind::number || reply.number <= 0) {
-    paused_ = false;
-    return false;
-  }
-  paused_ = true;
-  const double renew_ms = static_cast<double>(reply.number) * config_.pause_renew_fraction;
-  // Cap so that a near-infinite pause does not overflow the clock.
-  const auto renew = std::chrono::milliseconds(
-      static_cast<std::int64_t>(std::min(renew_ms, 24.0 * 3600.0 * 1000.0)));
-  pause_renew_at_ = issued + renew;
-  return true;
+  paused_ = reply.kind == ReplyKind::number && reply.number > 0;
+  return paused_;
 }
 
 bool Rn2903Driver::start_listening() {
@@ -177,9 +311,24 @@ bool Rn2903Driver::start_listening() {
 
 bool Rn2903Driver::stop_listening() {
   if (!listening_) return true;
-  const Rn2903Reply reply = command("radio rxstop");
-  listening_ = false;
-  return reply.kind == ReplyKind::ok;
+  if (has_rxstop()) {
+    const Rn2903Reply reply = command("radio rxstop");
+    listening_ = false;
+    return reply.kind == ReplyKind::ok;
+  }
+  // Below 1.0.5: wait for the watchdog's radio_err (or a frame) that ends the receive.
+  const auto deadline =
+      Clock::now() + std::chrono::milliseconds(effective_watchdog_ms()) + config_.reply_timeout;
+  while (listening_) {
+    const auto line = next_line(deadline);
+    if (!line) {
+      ++stats_.timeouts;
+      listening_ = false;  // unknown: the failure count decides about a reset
+      return false;
+    }
+    if (!line->empty() && !take_async(parse_rn2903_reply(*line))) ++stats_.unexpected_lines;
+  }
+  return true;
 }
 
 void Rn2903Driver::note_failure() {
@@ -223,16 +372,22 @@ TxStatus Rn2903Driver::transmit(std::span<const std::uint8_t> payload) {
       ++stats_.unexpected_lines;
       return fail(TxStatus::radio_err);
   }
+  transmitting_ = true;
+  tx_result_.reset();
   const double airtime = airtime_ms(config_.lora, payload.size());
   const auto deadline = Clock::now() +
                         std::chrono::milliseconds(static_cast<int>(std::ceil(airtime))) +
                         config_.tx_margin;
-  const auto second = next_reply(deadline);
-  if (!second) {
-    ++stats_.timeouts;
-    return fail(TxStatus::timeout);
+  while (transmitting_) {
+    const auto line = next_line(deadline);
+    if (!line) {
+      transmitting_ = false;  // a radio_tx_ok after this is a stray line
+      ++stats_.timeouts;
+      return fail(TxStatus::timeout);
+    }
+    if (!line->empty() && !take_async(parse_rn2903_reply(*line))) ++stats_.unexpected_lines;
   }
-  if (second->kind != ReplyKind::radio_tx_ok) return fail(TxStatus::radio_err);
+  if (tx_result_ != TxStatus::sent) return fail(TxStatus::radio_err);
   ++stats_.frames_sent;
   consecutive_failures_ = 0;
   return TxStatus::sent;
@@ -242,8 +397,9 @@ void Rn2903Driver::fill_signal(ReceivedFrame& frame) {
   if (frame.snr_db && frame.rssi_dbm) return;
   const Rn2903Reply snr = command("radio get snr");
   if (snr.kind == ReplyKind::number) frame.snr_db = static_cast<int>(snr.number);
+  if (!has_rxstop()) return;  // no `radio get rssi` before 1.0.5
   const Rn2903Reply rssi = command("radio get rssi");
-  if (rssi.kind == ReplyKind::number) frame.rssi_dbm = static_cast<int>(rssi.number);
+  if (rssi.kind == ReplyKind::number) frame.rssi_dbm = unwrap_rn2903_rssi(rssi.number);
 }
 
 std::optional<ReceivedFrame> Rn2903Driver::receive(std::chrono::milliseconds timeout) {
@@ -257,13 +413,9 @@ std::optional<ReceivedFrame> Rn2903Driver::receive(std::chrono::milliseconds tim
     const auto line = next_line(deadline);
     if (!line) return std::nullopt;
     if (line->empty()) continue;
-    Rn2903Reply reply = parse_rn2903_reply(*line);
-    if (reply.kind == ReplyKind::radio_rx) {
-      listening_ = false;
-      ++stats_.frames_received;
-      pending_.push_back(ReceivedFrame{std::move(reply.data), std::nullopt, std::nullopt});
-    } else if (reply.kind == ReplyKind::radio_err) {
-      listening_ = false;  // watchdog: listen again
+    const Rn2903Reply reply = parse_rn2903_reply(*line);
+    if (take_async(reply)) {
+      // A frame (kept), or the watchdog / a CRC error: listen again.
     } else {
       // A garbled radio_rx, or a line nobody asked for: the module is not listening any more
       // for sure only after rxstop, so stop and re-arm.

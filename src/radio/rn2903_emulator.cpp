@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "radio/airtime.hpp"
 #include "radio/frame.hpp"
@@ -30,6 +31,12 @@ std::string_view next_word(std::string_view& rest) {
 }  // namespace
 
 Rn2903Emulator::Rn2903Emulator(Rn2903EmulatorConfig config) : config_(std::move(config)) {
+  if (!(config_.reset_ms >= 0.0 && config_.reset_ms <= 2000.0))
+    throw std::invalid_argument("Rn2903EmulatorConfig::reset_ms " +
+                                std::to_string(config_.reset_ms) + " is outside 0..2000");
+  const auto firmware = parse_rn2903_version(config_.version);
+  // `radio rxstop` and `radio get rssi` are in parser_commands.c from 1.0.5 on only.
+  has_rxstop_ = !firmware || firmware->at_least(1, 0, 5);
   reset_to_defaults();
 }
 
@@ -44,6 +51,7 @@ void Rn2903Emulator::reset_to_defaults() {
   params_.sync_word = 0x34;
   params_.preamble_symbols = 8;
   params_.crc_on = true;
+  active_ = params_;
   fsk_ = false;
   watchdog_ms_ = 15000;
   state_ = State::idle;
@@ -84,8 +92,9 @@ std::string Rn2903Emulator::radio_set(std::string_view name, std::string_view va
     return "ok";
   }
   if (name == "pwr") {
+    // Parser_RadioSetOutputPwr: "The valid values for US915 are 2 to 17, and 20".
     const auto p = parse_number<int>(value);
-    if (!p || *p < 2 || *p > 20) return "invalid_param";
+    if (!p || *p < 2 || *p > 20 || *p == 18 || *p == 19) return "invalid_param";
     params_.tx_power_dbm = *p;
     return "ok";
   }
@@ -121,7 +130,11 @@ std::string Rn2903Emulator::radio_set(std::string_view name, std::string_view va
 
 std::string Rn2903Emulator::radio_get(std::string_view name) const {
   if (name == "snr") return std::to_string(last_snr_db_);
-  if (name == "rssi") return std::to_string(last_rssi_dbm_);
+  if (name == "rssi") {
+    if (!has_rxstop_) return "invalid_param";  // added in 1.0.5
+    // An int8 (RADIO_GetPacketRSSI): below -128 dBm it wraps.
+    return std::to_string(static_cast<int>(static_cast<std::int8_t>(last_rssi_dbm_)));
+  }
   if (name == "mod") return fsk_ ? "fsk" : "lora";
   if (name == "freq") return std::to_string(params_.frequency_hz);
   if (name == "sf") return "sf" + std::to_string(params_.spreading_factor);
@@ -138,11 +151,38 @@ std::string Rn2903Emulator::radio_get(std::string_view name) const {
   return "invalid_param";
 }
 
+Rn2903Emulator::Output Rn2903Emulator::on_bytes(std::string_view bytes, double now_ms) {
+  Output out;
+  if (mute_) return out;
+  out.lines = update(now_ms);
+  for (char c : bytes) {
+    if (state_ == State::rebooting) {
+      ++stats_.dropped_bytes;
+    } else if (c == '\0') {
+      input_.clear();  // a break: the command so far is dropped, the next byte is auto-baud
+      autobaud_byte_next_ = true;
+    } else if (autobaud_byte_next_) {
+      autobaud_byte_next_ = false;
+    } else {
+      for (const auto& line : input_.feed(std::string_view(&c, 1))) {
+        Output one = on_command(line, now_ms);
+        out.lines.insert(out.lines.end(), one.lines.begin(), one.lines.end());
+        if (one.transmit) out.transmit = std::move(one.transmit);
+      }
+    }
+  }
+  return out;
+}
+
 Rn2903Emulator::Output Rn2903Emulator::on_command(std::string_view line, double now_ms) {
   Output out;
   if (mute_) return out;
   // Time first: a transmission that has ended reports before the new command is handled.
   out.lines = update(now_ms);
+  if (state_ == State::rebooting) {
+    stats_.dropped_bytes += static_cast<int>(line.size()) + 2;
+    return out;
+  }
   auto reply = [&](std::string text) {
     if (text == "busy") ++stats_.busy_replies;
     if (text == "invalid_param") ++stats_.invalid_param_replies;
@@ -153,9 +193,13 @@ Rn2903Emulator::Output Rn2903Emulator::on_command(std::string_view line, double 
   const std::string_view verb = next_word(rest);
   if (group == "sys") {
     if (verb == "reset") {
+      // RESET() in Parser_SystemReboot: the banner comes from main() once the module is up.
       reset_to_defaults();
       ++stats_.resets;
-      reply(config_.version);
+      input_.clear();
+      state_ = State::rebooting;
+      state_end_ms_ = now_ms + config_.reset_ms;
+      for (auto& banner : update(now_ms)) out.lines.push_back(std::move(banner));  // reset_ms 0
     } else if (verb == "get" && next_word(rest) == "ver") {
       reply(config_.version);
     } else {
@@ -166,8 +210,7 @@ Rn2903Emulator::Output Rn2903Emulator::on_command(std::string_view line, double 
   if (group == "mac") {
     if (verb == "pause") {
       ++stats_.mac_pause_commands;
-      paused_ = true;
-      pause_end_ms_ = now_ms + static_cast<double>(config_.mac_pause_ms);
+      paused_ = config_.mac_pause_ms > 0;
       reply(std::to_string(config_.mac_pause_ms));
     } else if (verb == "resume") {
       paused_ = false;
@@ -196,6 +239,10 @@ Rn2903Emulator::Output Rn2903Emulator::on_command(std::string_view line, double 
     return out;
   }
   if (verb == "rxstop") {
+    if (!has_rxstop_) {
+      reply("invalid_param");  // not in 1.0.3's command table
+      return out;
+    }
     if (state_ == State::receiving) state_ = State::idle;
     reply("ok");
     return out;
@@ -207,26 +254,12 @@ Rn2903Emulator::Output Rn2903Emulator::on_command(std::string_view line, double 
       reply("invalid_param");
       return out;
     }
-    if (!mac_paused(now_ms) || state_ != State::idle) {
+    if (!paused_ || state_ != State::idle) {
       reply("busy");
       return out;
     }
     reply("ok");
-    AirFrame frame;
-    frame.payload = *bytes;
-    frame.params = params_;
-    frame.start_ms = now_ms;
-    frame.airtime_ms = airtime_ms(params_, bytes->size());
-    frame.crc_on = params_.crc_on;
-    state_ = State::transmitting;
-    state_end_ms_ = now_ms + frame.airtime_ms;
-    tx_fails_ = failing_tx_ > 0;
-    if (failing_tx_ > 0) {
-      --failing_tx_;
-    } else {
-      out.transmit = std::move(frame);
-      ++stats_.frames_sent;
-    }
+    start_transmit(*bytes, now_ms, out);
     return out;
   }
   if (verb == "rx") {
@@ -235,16 +268,17 @@ Rn2903Emulator::Output Rn2903Emulator::on_command(std::string_view line, double 
       reply("invalid_param");
       return out;
     }
-    if (!mac_paused(now_ms) || state_ != State::idle) {
+    if (!paused_ || state_ != State::idle) {
       reply("busy");
       return out;
     }
     reply("ok");
+    active_ = params_;
     state_ = State::receiving;
     rx_since_ms_ = now_ms;
     // rx 0 listens until a frame arrives or the watchdog (if set) runs out; rx N for N symbols.
     if (*window > 0)
-      state_end_ms_ = now_ms + *window * symbol_time_ms(params_);
+      state_end_ms_ = now_ms + *window * symbol_time_ms(active_);
     else
       state_end_ms_ =
           watchdog_ms_ > 0 ? now_ms + watchdog_ms_ : std::numeric_limits<double>::infinity();
@@ -254,10 +288,42 @@ Rn2903Emulator::Output Rn2903Emulator::on_command(std::string_view line, double 
   return out;
 }
 
+void Rn2903Emulator::start_transmit(std::vector<std::uint8_t> payload, double now_ms, Output& out) {
+  active_ = params_;
+  AirFrame frame;
+  frame.airtime_ms = airtime_ms(active_, payload.size());
+  frame.payload = std::move(payload);
+  frame.params = active_;
+  frame.start_ms = now_ms;
+  frame.crc_on = active_.crc_on;
+  state_ = State::transmitting;
+  state_end_ms_ = now_ms + frame.airtime_ms;
+  tx_fails_ = failing_tx_ > 0;
+  // The radio watchdog runs during a transmission too (RADIO_Transmit): shorter than the time
+  // on air, it cuts the frame and the module answers radio_err.
+  if (watchdog_ms_ > 0 && watchdog_ms_ < frame.airtime_ms) {
+    tx_fails_ = true;
+    state_end_ms_ = now_ms + watchdog_ms_;
+  }
+  if (failing_tx_ > 0) {
+    --failing_tx_;
+  } else {
+    out.transmit = std::move(frame);
+    ++stats_.frames_sent;
+  }
+}
+
 std::vector<std::string> Rn2903Emulator::update(double now_ms) {
   std::vector<std::string> lines;
   if (mute_) return lines;
-  if (state_ == State::transmitting && now_ms >= state_end_ms_) {
+  lines.swap(injected_);
+  if (state_ == State::rebooting && now_ms >= state_end_ms_) {
+    state_ = State::idle;
+    if (dropped_banners_ > 0)
+      --dropped_banners_;
+    else
+      lines.push_back(config_.banner_noise + config_.version);
+  } else if (state_ == State::transmitting && now_ms >= state_end_ms_) {
     state_ = State::idle;
     lines.push_back(tx_fails_ ? "radio_err" : "radio_tx_ok");
   } else if (state_ == State::receiving && now_ms >= state_end_ms_) {
@@ -271,7 +337,7 @@ std::vector<std::string> Rn2903Emulator::on_air_frame(const AirFrame& frame, dou
                                                       double snr_db, double now_ms) {
   std::vector<std::string> lines = update(now_ms);
   if (mute_) return lines;
-  const LoraParams& p = params_;
+  const LoraParams& p = active_;  // as they were when `radio rx` started
   const bool same_settings = !fsk_ && frame.params.frequency_hz == p.frequency_hz &&
                              frame.params.spreading_factor == p.spreading_factor &&
                              frame.params.bandwidth_khz == p.bandwidth_khz &&
@@ -281,6 +347,12 @@ std::vector<std::string> Rn2903Emulator::on_air_frame(const AirFrame& frame, dou
     return lines;
   }
   state_ = State::idle;  // rx 0 ends with the first frame received
+  // RADIO_RxDone: with `crc on`, a frame whose header says it has no CRC is an error.
+  if (p.crc_on && !frame.crc_on) {
+    ++stats_.crc_errors;
+    lines.push_back("radio_err");
+    return lines;
+  }
   last_rssi_dbm_ = static_cast<int>(std::lround(rssi_dbm));
   last_snr_db_ = static_cast<int>(std::lround(snr_db));
   ++stats_.frames_received;

@@ -75,13 +75,10 @@ void Rn2903EmulatorHost::run() {
       Node& node = *nodes_[i];
       if (fds[i].revents & POLLIN) {
         const std::size_t n = node.pty->read_master(buffer, std::chrono::milliseconds(0));
-        const auto lines =
-            node.lines.feed(std::string_view(reinterpret_cast<const char*>(buffer.data()), n));
-        for (const auto& line : lines) {
-          auto out = node.module.on_command(line, now_ms());
-          write_lines(node, out.lines);
-          if (out.transmit) channel_.transmit(static_cast<int>(i), *out.transmit);
-        }
+        auto out = node.module.on_bytes(
+            std::string_view(reinterpret_cast<const char*>(buffer.data()), n), now_ms());
+        write_lines(node, out.lines);
+        if (out.transmit) channel_.transmit(static_cast<int>(i), *out.transmit);
       }
       write_lines(node, node.module.update(now_ms()));
     }

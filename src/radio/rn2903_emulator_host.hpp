@@ -41,7 +41,6 @@ class Rn2903EmulatorHost {
   struct Node {
     std::unique_ptr<PseudoTerminal> pty;
     Rn2903Emulator module;
-    LineAssembler lines;
   };
   void run();
   void write_lines(Node& node, const std::vector<std::string>& lines);

@@ -1,5 +1,6 @@
 #include "radio/rn2903_reply.hpp"
 
+#include <algorithm>
 #include <charconv>
 
 namespace rb5::radio {
@@ -28,6 +29,8 @@ Rn2903Reply simple(ReplyKind kind) {
 }  // namespace
 
 Rn2903Reply parse_rn2903_reply(std::string_view line) {
+  if (const auto model = line.find("RN2"); model != std::string_view::npos && model > 0)
+    line.remove_prefix(model);
   if (line.empty()) return malformed("empty line");
   for (char c : line) {
     const auto u = static_cast<unsigned char>(c);
@@ -92,6 +95,51 @@ Rn2903Reply parse_rn2903_reply(std::string_view line) {
   r.kind = ReplyKind::other;
   r.text = std::string(line);
   return r;
+}
+
+std::string Rn2903Version::number_text() const {
+  return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(patch);
+}
+
+std::optional<Rn2903Version> parse_rn2903_version(std::string_view banner) {
+  auto word = [&banner]() {
+    while (!banner.empty() && banner.front() == ' ') banner.remove_prefix(1);
+    const std::size_t end = std::min(banner.find(' '), banner.size());
+    const std::string_view w = banner.substr(0, end);
+    banner.remove_prefix(end);
+    return w;
+  };
+  Rn2903Version v;
+  v.model = std::string(word());
+  if (v.model.rfind("RN", 0) != 0) return std::nullopt;
+  // Up to one band word ("AS923"), then the version, maybe with a letter prefix ("SA1.0.3").
+  for (int words = 0; words < 2; ++words) {
+    std::string_view w = word();
+    std::size_t letters = 0;
+    while (letters < w.size() &&
+           ((w[letters] >= 'A' && w[letters] <= 'Z') || (w[letters] >= 'a' && w[letters] <= 'z')))
+      ++letters;
+    const std::string_view number = w.substr(letters);
+    int parts[3] = {0, 0, 0};
+    const char* p = number.data();
+    const char* end = number.data() + number.size();
+    bool ok = !number.empty();
+    for (int i = 0; i < 3 && ok; ++i) {
+      const auto [next, ec] = std::from_chars(p, end, parts[i]);
+      ok = ec == std::errc() && (i < 2 ? next < end && *next == '.' : next == end);
+      if (ok && i < 2) p = next + 1;
+    }
+    if (ok) {
+      if (letters > 0) v.band = std::string(w.substr(0, letters));
+      v.major = parts[0];
+      v.minor = parts[1];
+      v.patch = parts[2];
+      return v;
+    }
+    if (words > 0 || w.empty()) return std::nullopt;
+    v.band = std::string(w);
+  }
+  return std::nullopt;
 }
 
 const char* to_string(ReplyKind kind) {

@@ -43,6 +43,50 @@ TEST(Rn2903Reply, GarbageIsMalformedWithAReason) {
   EXPECT_EQ(parse_rn2903_reply("99999999999999999999").kind, ReplyKind::malformed);
 }
 
+TEST(Rn2903Reply, BannerIsFoundAfterANonPrintableByte) {
+  // UART noise at power-up before the banner.
+  for (const std::string& prefix : {std::string("\xFF"), std::string(1, '\0'), std::string("U")}) {
+    const auto ver = parse_rn2903_reply(prefix + "RN2903 1.0.5 Nov 06 2018 10:45:27");
+    EXPECT_EQ(ver.kind, ReplyKind::version) << ver.error;
+    EXPECT_EQ(ver.text, "RN2903 1.0.5 Nov 06 2018 10:45:27");
+  }
+  const auto other = parse_rn2903_reply("\x80RN2483 1.0.5 Oct 31 2018 15:06:52");
+  EXPECT_EQ(other.kind, ReplyKind::other);
+  EXPECT_EQ(other.text, "RN2483 1.0.5 Oct 31 2018 15:06:52");
+}
+
+TEST(Rn2903Version, TakesTheBannersOfTheFirmwaresApart) {
+  const auto na = parse_rn2903_version("RN2903 1.0.5 Nov 06 2018 10:45:27");
+  ASSERT_TRUE(na);
+  EXPECT_EQ(na->model, "RN2903");
+  EXPECT_EQ(na->band, "");
+  EXPECT_EQ(na->number_text(), "1.0.5");
+  EXPECT_TRUE(na->at_least(1, 0, 5));
+  const auto old_fw = parse_rn2903_version("RN2903 1.0.3 Aug 10 2017 10:43:22");
+  ASSERT_TRUE(old_fw);
+  EXPECT_FALSE(old_fw->at_least(1, 0, 5));
+  EXPECT_TRUE(old_fw->at_least(1, 0, 3));
+  const auto as923 = parse_rn2903_version("RN2903 AS923 1.0.6 Jul 02 2019 14:29:44");
+  ASSERT_TRUE(as923);
+  EXPECT_EQ(as923->band, "AS923");
+  EXPECT_EQ(as923->number_text(), "1.0.6");
+  const auto sa = parse_rn2903_version("RN2903 SA1.0.3 Jan 17 2018 09:31:03");
+  ASSERT_TRUE(sa);
+  EXPECT_EQ(sa->band, "SA");
+  EXPECT_EQ(sa->number_text(), "1.0.3");
+  EXPECT_TRUE(parse_rn2903_version("RN2483 1.0.5 Oct 31 2018 15:06:52"));
+  for (const char* bad :
+       {"", "RN2903", "RN2903 x.y.z", "RN2903 1.0", "RN2903 AS923 EU 1.0.6", "ok", "RN2903 1.0.5x"})
+    EXPECT_FALSE(parse_rn2903_version(bad)) << bad;
+}
+
+TEST(Rn2903Reply, RssiRepliesAboveZeroAreWrappedInt8) {
+  EXPECT_EQ(unwrap_rn2903_rssi(-80), -80);
+  EXPECT_EQ(unwrap_rn2903_rssi(-128), -128);
+  EXPECT_EQ(unwrap_rn2903_rssi(121), -135);
+  EXPECT_EQ(unwrap_rn2903_rssi(67), -189);  // the firmware's lowest: 0 - 157 - 32
+}
+
 TEST(LineAssembler, SplitsOnCrLfAcrossChunks) {
   LineAssembler a;
   EXPECT_TRUE(a.feed("o").empty());
