@@ -1,4 +1,5 @@
-// libFuzzer: the RN2903 reply parser and line splitter on arbitrary bytes from the UART.
+// libFuzzer: the RN2903 reply parser, version parser and line splitter on arbitrary bytes from
+// the UART.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -18,8 +19,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (reply.kind == ReplyKind::malformed && reply.error.empty()) __builtin_trap();
       if (reply.kind == ReplyKind::radio_rx && (reply.data.empty() || reply.data.size() > 255))
         __builtin_trap();
+      if (reply.kind == ReplyKind::version && reply.text.rfind("RN2903 ", 0) != 0) __builtin_trap();
+      if (reply.kind == ReplyKind::number && reply.number >= -128 && reply.number <= 127 &&
+          unwrap_rn2903_rssi(reply.number) > 0)
+        __builtin_trap();
+      if (const auto version = parse_rn2903_version(line)) {
+        if (version->model.rfind("RN", 0) != 0 || version->major < 0) __builtin_trap();
+        (void)version->number_text();
+      }
     }
   }
   (void)parse_rn2903_reply(bytes);  // the whole input as one line, too
+  (void)parse_rn2903_version(bytes);
   return 0;
 }

@@ -120,20 +120,21 @@ std::optional<Rn2903Version> parse_rn2903_version(std::string_view banner) {
            ((w[letters] >= 'A' && w[letters] <= 'Z') || (w[letters] >= 'a' && w[letters] <= 'z')))
       ++letters;
     const std::string_view number = w.substr(letters);
-    int parts[3] = {0, 0, 0};
+    unsigned parts[3] = {0, 0, 0};
     const char* p = number.data();
     const char* end = number.data() + number.size();
     bool ok = !number.empty();
     for (int i = 0; i < 3 && ok; ++i) {
       const auto [next, ec] = std::from_chars(p, end, parts[i]);
-      ok = ec == std::errc() && (i < 2 ? next < end && *next == '.' : next == end);
+      ok = ec == std::errc() && parts[i] <= 999 &&
+           (i < 2 ? next < end && *next == '.' : next == end);
       if (ok && i < 2) p = next + 1;
     }
     if (ok) {
       if (letters > 0) v.band = std::string(w.substr(0, letters));
-      v.major = parts[0];
-      v.minor = parts[1];
-      v.patch = parts[2];
+      v.major = static_cast<int>(parts[0]);
+      v.minor = static_cast<int>(parts[1]);
+      v.patch = static_cast<int>(parts[2]);
       return v;
     }
     if (words > 0 || w.empty()) return std::nullopt;

@@ -75,8 +75,8 @@ TEST(Rn2903Version, TakesTheBannersOfTheFirmwaresApart) {
   EXPECT_EQ(sa->band, "SA");
   EXPECT_EQ(sa->number_text(), "1.0.3");
   EXPECT_TRUE(parse_rn2903_version("RN2483 1.0.5 Oct 31 2018 15:06:52"));
-  for (const char* bad :
-       {"", "RN2903", "RN2903 x.y.z", "RN2903 1.0", "RN2903 AS923 EU 1.0.6", "ok", "RN2903 1.0.5x"})
+  for (const char* bad : {"", "RN2903", "RN2903 x.y.z", "RN2903 1.0", "RN2903 AS923 EU 1.0.6", "ok",
+                          "RN2903 1.0.5x", "RN2903 -1.0.5", "RN2903 1.0.99999999999"})
     EXPECT_FALSE(parse_rn2903_version(bad)) << bad;
 }
 
