@@ -183,96 +183,78 @@ Rn2903Emulator::Output Rn2903Emulator::on_command(std::string_view line, double 
     stats_.dropped_bytes += static_cast<int>(line.size()) + 2;
     return out;
   }
-  auto reply = [&](std::string text) {
-    if (text == "busy") ++stats_.busy_replies;
-    if (text == "invalid_param") ++stats_.invalid_param_replies;
-    out.lines.push_back(std::move(text));
-  };
   std::string_view rest = line;
   const std::string_view group = next_word(rest);
   const std::string_view verb = next_word(rest);
-  if (group == "sys") {
-    if (verb == "reset") {
-      // RESET() in Parser_SystemReboot: the banner comes from main() once the module is up.
-      reset_to_defaults();
-      ++stats_.resets;
-      input_.clear();
-      state_ = State::rebooting;
-      state_end_ms_ = now_ms + config_.reset_ms;
-      for (auto& banner : update(now_ms)) out.lines.push_back(std::move(banner));  // reset_ms 0
-    } else if (verb == "get" && next_word(rest) == "ver") {
-      reply(config_.version);
-    } else {
-      reply("invalid_param");
-    }
-    return out;
+  std::optional<std::string> answer = "invalid_param";
+  if (group == "sys")
+    answer = sys_command(verb, rest, now_ms, out);
+  else if (group == "mac")
+    answer = mac_command(verb);
+  else if (group == "radio")
+    answer = radio_command(verb, rest, now_ms, out);
+  if (answer) {
+    if (*answer == "busy") ++stats_.busy_replies;
+    if (*answer == "invalid_param") ++stats_.invalid_param_replies;
+    out.lines.push_back(std::move(*answer));
   }
-  if (group == "mac") {
-    if (verb == "pause") {
-      ++stats_.mac_pause_commands;
-      paused_ = config_.mac_pause_ms > 0;
-      reply(std::to_string(config_.mac_pause_ms));
-    } else if (verb == "resume") {
-      paused_ = false;
-      reply("ok");
-    } else {
-      reply("invalid_param");
-    }
-    return out;
+  return out;
+}
+
+std::optional<std::string> Rn2903Emulator::sys_command(std::string_view verb, std::string_view rest,
+                                                       double now_ms, Output& out) {
+  if (verb == "reset") {
+    // RESET() in Parser_SystemReboot, no reply: the banner comes from main() once it is up.
+    reset_to_defaults();
+    ++stats_.resets;
+    input_.clear();
+    state_ = State::rebooting;
+    state_end_ms_ = now_ms + config_.reset_ms;
+    for (auto& banner : update(now_ms)) out.lines.push_back(std::move(banner));  // reset_ms 0
+    return std::nullopt;
   }
-  if (group != "radio") {
-    reply("invalid_param");
-    return out;
+  if (verb == "get" && next_word(rest) == "ver") return config_.version;
+  return "invalid_param";
+}
+
+std::string Rn2903Emulator::mac_command(std::string_view verb) {
+  if (verb == "pause") {
+    ++stats_.mac_pause_commands;
+    paused_ = config_.mac_pause_ms > 0;
+    return std::to_string(config_.mac_pause_ms);
   }
+  if (verb == "resume") {
+    paused_ = false;
+    return "ok";
+  }
+  return "invalid_param";
+}
+
+std::string Rn2903Emulator::radio_command(std::string_view verb, std::string_view rest,
+                                          double now_ms, Output& out) {
   if (verb == "set") {
     const std::string_view name = next_word(rest);
     const std::string_view value = next_word(rest);
-    if (!rest.empty()) {
-      reply("invalid_param");
-      return out;
-    }
-    reply(radio_set(name, value));
-    return out;
+    return rest.empty() ? radio_set(name, value) : "invalid_param";
   }
-  if (verb == "get") {
-    reply(radio_get(next_word(rest)));
-    return out;
-  }
+  if (verb == "get") return radio_get(next_word(rest));
   if (verb == "rxstop") {
-    if (!has_rxstop_) {
-      reply("invalid_param");  // not in 1.0.3's command table
-      return out;
-    }
+    if (!has_rxstop_) return "invalid_param";  // not in 1.0.3's command table
     if (state_ == State::receiving) state_ = State::idle;
-    reply("ok");
-    return out;
+    return "ok";
   }
   if (verb == "tx") {
     const std::string_view hex = next_word(rest);
     const auto bytes = from_hex(hex);
-    if (hex.empty() || !rest.empty() || !bytes || bytes->size() > 255) {
-      reply("invalid_param");
-      return out;
-    }
-    if (!paused_ || state_ != State::idle) {
-      reply("busy");
-      return out;
-    }
-    reply("ok");
+    if (hex.empty() || !rest.empty() || !bytes || bytes->size() > 255) return "invalid_param";
+    if (!paused_ || state_ != State::idle) return "busy";
     start_transmit(*bytes, now_ms, out);
-    return out;
+    return "ok";
   }
   if (verb == "rx") {
     const auto window = parse_number<std::uint16_t>(next_word(rest));
-    if (!window || !rest.empty()) {
-      reply("invalid_param");
-      return out;
-    }
-    if (!paused_ || state_ != State::idle) {
-      reply("busy");
-      return out;
-    }
-    reply("ok");
+    if (!window || !rest.empty()) return "invalid_param";
+    if (!paused_ || state_ != State::idle) return "busy";
     active_ = params_;
     state_ = State::receiving;
     rx_since_ms_ = now_ms;
@@ -282,10 +264,9 @@ Rn2903Emulator::Output Rn2903Emulator::on_command(std::string_view line, double 
     else
       state_end_ms_ =
           watchdog_ms_ > 0 ? now_ms + watchdog_ms_ : std::numeric_limits<double>::infinity();
-    return out;
+    return "ok";
   }
-  reply("invalid_param");
-  return out;
+  return "invalid_param";
 }
 
 void Rn2903Emulator::start_transmit(std::vector<std::uint8_t> payload, double now_ms, Output& out) {

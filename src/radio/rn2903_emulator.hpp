@@ -102,6 +102,12 @@ class Rn2903Emulator {
   void reset_to_defaults();
   std::string radio_set(std::string_view name, std::string_view value);
   std::string radio_get(std::string_view name) const;
+  /// The reply to a command of each group; nullopt: none (`sys reset`).
+  std::optional<std::string> sys_command(std::string_view verb, std::string_view rest,
+                                         double now_ms, Output& out);
+  std::string mac_command(std::string_view verb);
+  std::string radio_command(std::string_view verb, std::string_view rest, double now_ms,
+                            Output& out);
   void start_transmit(std::vector<std::uint8_t> payload, double now_ms, Output& out);
 
   Rn2903EmulatorConfig config_;
