@@ -1,10 +1,14 @@
 // libFuzzer target for the motor frame parser and the firmware core behind it. Checks, beyond
 // "no crash, no hang, no UB": every accepted frame re-encodes to a frame that decodes the same,
-// and the motors never move unless a valid drive frame with a non-zero command was accepted.
+// the motors never move unless a valid drive frame with a non-zero command was accepted, a
+// drive command never outlives the longest lifetime a CONFIG can give (1 s) without a fresh
+// drive frame (heartbeats do not count), and a direction (invert mask) never changes while the
+// outputs are non-zero.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 
 #include "core/frame_parser.hpp"
 #include "core/motor_controller.hpp"
@@ -44,6 +48,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FrameParser parser;
   MotorController core;
   bool drive_accepted = false;
+  std::optional<std::uint32_t> drive_frame_at;  // when the last drive frame was accepted
+  std::uint8_t invert_mask = core.config().invert_mask;
+  bool was_zero = true;
   std::uint32_t now_ms = 0;
   std::size_t i = 0;
   while (i < size) {
@@ -54,6 +61,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (parser.feed(data[k], m) == FrameParser::Result::kMessage) {
         check_round_trip(m);
         if (moves(m)) drive_accepted = true;
+        if (m.type == MessageType::kDriveSides || m.type == MessageType::kDriveVelocity) {
+          drive_frame_at = now_ms;
+        }
       }
     }
     core.receive(data + i, end - i, now_ms);
@@ -62,12 +72,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     in.now_ms = now_ms;
     core.step(in);
     const MotorOutputs& out = core.outputs();
+    const bool zero = out.duty.left == 0.0f && out.duty.right == 0.0f;
     if (!drive_accepted) {
-      if (out.duty.left != 0.0f || out.duty.right != 0.0f) std::abort();
+      if (!zero) std::abort();
       for (const PwmPair& p : out.pwm) {
-        if (p.in1 != 0 || p.in2 != 0) std::abort();
+        if (p.in1 != p.in2) std::abort();  // braking (both high) or coasting (both low) only
       }
     }
+    if (drive_frame_at) {
+      if (!zero && now_ms - *drive_frame_at > kMaxWatchdogMs + 10u) std::abort();
+    }
+    if (core.config().invert_mask != invert_mask && !was_zero) std::abort();
+    invert_mask = core.config().invert_mask;
+    was_zero = zero;
     std::uint8_t tx[256];
     while (core.read_tx(tx, sizeof tx) > 0) {
     }

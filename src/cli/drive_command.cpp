@@ -96,6 +96,9 @@ void run(const DriveArgs& a) {
   const bool forever = !drive && !sides && !a.stop && a.status;
   const auto end = Clock::now() + std::chrono::duration<double>(a.stop ? 0.3 : a.duration_s);
   while (!g_interrupted && (forever || Clock::now() < end)) {
+    // A drive command lives MotorLinkOptions::command_lifetime: this loop is the planner.
+    if (drive) link.set_command({a.velocity_mps.value_or(0.0), a.omega_radps.value_or(0.0)});
+    if (sides) link.set_sides(a.left.value_or(0.0), a.right.value_or(0.0));
     link.update(std::chrono::milliseconds(20));
   }
   if (drive || sides) {

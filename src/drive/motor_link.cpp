@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <array>
+#include <random>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "drive/wheel_command_conversion.hpp"
@@ -12,8 +15,42 @@ namespace rb5 {
 
 using std::chrono::milliseconds;
 
+namespace {
+
+void check_range(const char* name, milliseconds value, milliseconds low, milliseconds high) {
+  if (value < low || value > high) {
+    throw std::invalid_argument("MotorLinkOptions." + std::string(name) + " = " +
+                                std::to_string(value.count()) + " ms is not in [" +
+                                std::to_string(low.count()) + ", " + std::to_string(high.count()) +
+                                "] ms");
+  }
+}
+
+bool same_directions(const motor::Config& a, const motor::Config& b) {
+  return a.invert_mask == b.invert_mask && a.encoder_invert_mask == b.encoder_invert_mask;
+}
+
+std::uint16_t next_session(std::uint16_t s) {
+  ++s;
+  return s == 0 ? 1 : s;  // 0 means "boot defaults" in STATUS
+}
+
+}  // namespace
+
 MotorLink::MotorLink(MotorLinkOptions options) : options_(std::move(options)) {
-  config_dirty_ = options_.config.has_value();
+  check_range("command_period", options_.command_period, milliseconds(1), milliseconds(1000));
+  check_range("heartbeat_period", options_.heartbeat_period, milliseconds(1), milliseconds(1000));
+  check_range("command_lifetime", options_.command_lifetime, milliseconds(1), milliseconds(5000));
+  check_range("config_retry_period", options_.config_retry_period, milliseconds(10),
+              milliseconds(5000));
+  if (options_.config && !motor::is_valid(*options_.config)) {
+    throw std::invalid_argument("MotorLinkOptions.config is out of range (docs/motor-protocol.md)");
+  }
+  // A random first session: a host restarted against a board still holding the last host's
+  // session must not take that for its own.
+  std::random_device entropy;
+  session_ = next_session(static_cast<std::uint16_t>(entropy()));
+  config_dirty_ = true;
 }
 
 void MotorLink::set_command(const WheelCommand& command) {
@@ -28,6 +65,7 @@ void MotorLink::set_command(const WheelCommand& command) {
   }
   intent_ = Intent::kVelocity;
   velocity_ = *v;
+  command_set_at_ = Clock::now();
 }
 
 void MotorLink::set_sides(double left, double right) {
@@ -41,6 +79,7 @@ void MotorLink::set_sides(double left, double right) {
   }
   intent_ = Intent::kSides;
   sides_ = *s;
+  command_set_at_ = Clock::now();
 }
 
 void MotorLink::stop(bool immediate) {
@@ -50,7 +89,53 @@ void MotorLink::stop(bool immediate) {
 }
 
 void MotorLink::set_config(const motor::Config& config) {
+  if (!motor::is_valid(config)) {
+    throw std::invalid_argument("MotorLink::set_config: configuration out of range");
+  }
   options_.config = config;
+  session_ = next_session(session_);
+  config_confirmed_ = false;
+  config_dirty_ = true;
+}
+
+motor::Config MotorLink::wanted_config() const {
+  motor::Config c = options_.config.value_or(motor::Config{});
+  c.session = session_;
+  return c;
+}
+
+bool MotorLink::hold_drive() const {
+  // Unknown board state (just opened, or it reset) or a direction change pending: the board
+  // must have our configuration before it drives (it refuses directions while moving anyway).
+  if (config_confirmed_) return false;
+  return !board_config_ || !same_directions(*board_config_, wanted_config());
+}
+
+void MotorLink::check_session(const motor::Status& status) {
+  if (status.configs_rejected != last_configs_rejected_) {
+    last_configs_rejected_ = status.configs_rejected;
+    ++stats_.configs_rejected;
+    spdlog::warn("motor link: the board refused CONFIG ({}); holding drive until it is at rest",
+                 motor::to_string(status.config_reject));
+  }
+  if (status.config_session == session_) {
+    if (!config_confirmed_) {
+      config_confirmed_ = true;
+      board_config_ = wanted_config();
+      intent_dirty_ = intent_ != Intent::kNone;  // a held command goes out now
+    }
+    return;
+  }
+  if (!config_confirmed_) return;  // still waiting for our CONFIG to arrive
+  // It had our session and lost it: a reset (session 0, boot defaults) or another host.
+  ++stats_.board_resets;
+  spdlog::warn(
+      "motor link: the board reports session {} instead of {} ({}): re-sending CONFIG "
+      "before any drive",
+      status.config_session, session_,
+      status.config_session == 0 ? "it reset" : "configured by someone else");
+  config_confirmed_ = false;
+  board_config_.reset();
   config_dirty_ = true;
 }
 
@@ -72,8 +157,10 @@ void MotorLink::try_open(Clock::time_point now) {
   parser_.reset();
   last_status_seq_.reset();
   spdlog::info("motor link: opened {} at {} baud", options_.serial.device, options_.serial.baud);
-  // The board may have rebooted: repeat configuration and the command straight away.
-  config_dirty_ = options_.config.has_value();
+  // The board may have rebooted: configure it again before any drive command.
+  config_dirty_ = true;
+  config_confirmed_ = false;
+  board_config_.reset();
   intent_dirty_ = intent_ != Intent::kNone;
   // A leading delimiter ends any partial frame the board holds from before.
   const std::array<std::uint8_t, 1> flush{0};
@@ -106,39 +193,68 @@ void MotorLink::send(motor::Message message) {
   }
 }
 
+void MotorLink::send_config_due(Clock::time_point now) {
+  if (config_confirmed_) return;
+  if (!config_dirty_ && now - last_config_sent_ < options_.config_retry_period) return;
+  motor::Message m;
+  m.type = motor::MessageType::kConfig;
+  m.config = wanted_config();
+  send(m);
+  ++stats_.configs_sent;
+  config_dirty_ = false;
+  last_config_sent_ = now;
+}
+
+void MotorLink::expire_command(Clock::time_point now) {
+  const bool driving = intent_ == Intent::kVelocity || intent_ == Intent::kSides;
+  if (!driving || now - command_set_at_ <= options_.command_lifetime) return;
+  // The caller stopped refreshing its command (a hung planner): stop rather than drive on it.
+  spdlog::warn("motor link: drive command not refreshed for {} ms: stopping",
+               std::chrono::duration_cast<milliseconds>(now - command_set_at_).count());
+  ++stats_.commands_expired;
+  intent_ = Intent::kStop;
+  stop_immediate_ = false;
+  intent_dirty_ = true;
+}
+
+motor::Message MotorLink::command_message() const {
+  motor::Message m;
+  const bool driving = intent_ == Intent::kVelocity || intent_ == Intent::kSides;
+  if (driving && hold_drive()) {
+    m.type = motor::MessageType::kStop;  // held until the board has our configuration
+    m.stop.immediate = false;
+    return m;
+  }
+  switch (intent_) {
+    case Intent::kNone:
+      m.type = motor::MessageType::kHeartbeat;
+      m.heartbeat.command_seq = last_command_seq_;
+      break;
+    case Intent::kVelocity:
+      m.type = motor::MessageType::kDriveVelocity;
+      m.velocity = velocity_;
+      break;
+    case Intent::kSides:
+      m.type = motor::MessageType::kDriveSides;
+      m.sides = sides_;
+      break;
+    case Intent::kStop:
+      m.type = motor::MessageType::kStop;
+      m.stop.immediate = stop_immediate_;
+      break;
+  }
+  return m;
+}
+
 void MotorLink::send_due(Clock::time_point now) {
   if (!port_.is_open()) return;
   try {
-    if (config_dirty_ && options_.config) {
-      motor::Message m;
-      m.type = motor::MessageType::kConfig;
-      m.config = *options_.config;
-      send(m);
-      config_dirty_ = false;
-    }
+    send_config_due(now);
+    expire_command(now);
     const auto period =
         intent_ == Intent::kNone ? options_.heartbeat_period : options_.command_period;
     if (!intent_dirty_ && now - last_send_ < period) return;
-    motor::Message m;
-    switch (intent_) {
-      case Intent::kNone:
-        m.type = motor::MessageType::kHeartbeat;
-        m.heartbeat.command_seq = last_command_seq_;
-        break;
-      case Intent::kVelocity:
-        m.type = motor::MessageType::kDriveVelocity;
-        m.velocity = velocity_;
-        break;
-      case Intent::kSides:
-        m.type = motor::MessageType::kDriveSides;
-        m.sides = sides_;
-        break;
-      case Intent::kStop:
-        m.type = motor::MessageType::kStop;
-        m.stop.immediate = stop_immediate_;
-        break;
-    }
-    send(m);
+    send(command_message());
     intent_dirty_ = false;
     last_send_ = now;
   } catch (const SerialError& e) {
@@ -161,6 +277,7 @@ void MotorLink::receive(std::span<const std::uint8_t> bytes, Clock::time_point n
     ++stats_.status_received;
     latest_status_ = m.status;
     last_status_time_ = now;
+    check_session(m.status);
     if (status_callback_) status_callback_(m.status);
   }
   // The parser keeps its counters across re-opens: a running total for the session.
@@ -180,6 +297,10 @@ void MotorLink::update(milliseconds max_wait) {
     const auto period =
         intent_ == Intent::kNone ? options_.heartbeat_period : options_.command_period;
     auto wake = std::min(deadline, last_send_ + period);
+    if (intent_ == Intent::kVelocity || intent_ == Intent::kSides) {
+      wake = std::min(wake, command_set_at_ + options_.command_lifetime + milliseconds(1));
+    }
+    if (!config_confirmed_) wake = std::min(wake, last_config_sent_ + options_.config_retry_period);
     if (!port_.is_open()) wake = std::min(deadline, next_open_);
     const auto wait =
         std::max(milliseconds(0), std::chrono::duration_cast<milliseconds>(wake - now));

@@ -1,7 +1,8 @@
 // The Jetson's side of the motor-controller link: turns commands into frames over a serial
-// device, keeps the board's watchdog fed, parses STATUS, counts errors, and re-opens the device
-// when it disappears and comes back (USB unplugged, board reset). Single-threaded: call
-// update() from the control loop.
+// device, re-sends the command in force while the caller keeps it fresh, parses STATUS, counts
+// errors, re-opens the device when it disappears and comes back (USB unplugged), and notices a
+// board that reset behind an open port (UART) by the session its STATUS echoes. Single-threaded:
+// call update() from the control loop.
 #pragma once
 
 #include <chrono>
@@ -23,38 +24,55 @@ struct MotorLinkOptions {
   SerialOptions serial{
       .device = {}, .baud = 115200, .write_timeout = std::chrono::milliseconds(200)};
   /// The command in force is re-sent at this period: a lost frame is repaired by the next one,
-  /// and the board's 300 ms watchdog sees several frames per period.
+  /// and the board's 300 ms command lifetime sees several frames per period.
   std::chrono::milliseconds command_period{50};
+  /// A drive command (set_command / set_sides) is sent for this long after the caller last set
+  /// it, then replaced by STOP: a hung planner behind a live control loop stops the robot.
+  /// The caller refreshes it every cycle. Range 1 ms .. 5 s.
+  std::chrono::milliseconds command_lifetime{500};
+  /// CONFIG is re-sent at this period until a STATUS shows its session (10 ms .. 5 s).
+  std::chrono::milliseconds config_retry_period{200};
   /// Before any command: HEARTBEAT at this period (keeps the link visibly alive).
   std::chrono::milliseconds heartbeat_period{100};
   std::chrono::milliseconds reconnect_period{250};  ///< re-open attempts while the device is gone
   std::chrono::milliseconds status_timeout{300};    ///< no STATUS for this long: link_up() false
-  std::optional<motor::Config> config;              ///< sent after every (re)connect when set
+  /// Sent after every (re)connect and after a board reset; unset: the boot defaults (Config{})
+  /// are sent, so that a reset is still recognised. Its `session` is chosen by the link.
+  std::optional<motor::Config> config;
 };
 
 struct MotorLinkStats {
   std::uint64_t frames_sent = 0;
   std::uint64_t status_received = 0;
-  std::uint64_t status_lost = 0;  ///< gaps in the STATUS sequence numbers
-  std::uint64_t opens = 0;        ///< successful opens (the first one included)
-  std::uint64_t disconnects = 0;  ///< the device went away (read/write failed)
-  motor::RxCounters rx;           ///< frames from the board rejected, by cause
-  std::uint64_t unexpected = 0;   ///< valid frames of a host-to-board type
+  std::uint64_t status_lost = 0;       ///< gaps in the STATUS sequence numbers
+  std::uint64_t opens = 0;             ///< successful opens (the first one included)
+  std::uint64_t disconnects = 0;       ///< the device went away (read/write failed)
+  motor::RxCounters rx;                ///< frames from the board rejected, by cause
+  std::uint64_t unexpected = 0;        ///< valid frames of a host-to-board type
+  std::uint64_t commands_expired = 0;  ///< drive commands not refreshed within command_lifetime
+  std::uint64_t configs_sent = 0;
+  /// A configured board reported another session (0: it rebooted to its boot defaults).
+  std::uint64_t board_resets = 0;
+  std::uint64_t configs_rejected = 0;  ///< STATUS said the board refused our CONFIG
   std::string last_error;
 };
 
 class MotorLink {
  public:
   using Clock = std::chrono::steady_clock;
+  /// Throws std::invalid_argument naming an option out of its range.
   explicit MotorLink(MotorLinkOptions options);
 
-  /// Body velocity (the explorer's output). Non-finite values mean stop.
+  /// Body velocity (the explorer's output), valid for command_lifetime from this call: call it
+  /// every control cycle. Non-finite values mean stop.
   void set_command(const WheelCommand& command);
-  /// Per-side duty, -1..1. Non-finite values mean stop.
+  /// Per-side duty, -1..1, valid for command_lifetime like set_command. Non-finite: stop.
   void set_sides(double left, double right);
   /// STOP: ramp down (immediate = false) or zero the outputs at the next tick.
   void stop(bool immediate = false);
-  /// Sends CONFIG now (if connected) and after every reconnect.
+  /// Sends CONFIG now (if connected) and after every reconnect or board reset. A change of
+  /// direction (invert masks) is applied with the robot at rest: drive commands are held (STOP
+  /// is sent) until the board confirms it.
   void set_config(const motor::Config& config);
 
   /// One cycle: re-open if due, send what is due, read and parse for `max_wait` (sending on
@@ -64,6 +82,8 @@ class MotorLink {
   bool connected() const { return port_.is_open(); }
   /// A STATUS arrived within status_timeout.
   bool link_up() const;
+  /// The board reported the session of our current CONFIG (it has our configuration).
+  bool configured() const { return config_confirmed_; }
   const std::optional<motor::Status>& latest_status() const { return latest_status_; }
   const MotorLinkStats& stats() const { return stats_; }
   /// Called for each STATUS (from update()).
@@ -75,8 +95,14 @@ class MotorLink {
   enum class Intent { kNone, kVelocity, kSides, kStop };
   void try_open(Clock::time_point now);
   void send_due(Clock::time_point now);
+  void send_config_due(Clock::time_point now);
+  void expire_command(Clock::time_point now);
+  motor::Message command_message() const;
   void send(motor::Message message);
   void receive(std::span<const std::uint8_t> bytes, Clock::time_point now);
+  void check_session(const motor::Status& status);
+  bool hold_drive() const;
+  motor::Config wanted_config() const;
   void lost(const SerialError& e, Clock::time_point now);
 
   MotorLinkOptions options_;
@@ -89,7 +115,14 @@ class MotorLink {
   motor::DriveSides sides_;
   bool stop_immediate_ = false;
   bool intent_dirty_ = false;
+  Clock::time_point command_set_at_{};
   bool config_dirty_ = false;
+  bool config_confirmed_ = false;
+  std::uint16_t session_ = 1;  ///< of the CONFIG we want in force; never 0
+  /// What the board has, as far as we know (reset on open and on a detected board reset).
+  std::optional<motor::Config> board_config_;
+  Clock::time_point last_config_sent_{};
+  std::uint8_t last_configs_rejected_ = 0;
   std::uint16_t next_seq_ = 0;
   std::uint16_t last_command_seq_ = 0;
 

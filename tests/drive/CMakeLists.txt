@@ -1,11 +1,17 @@
-# Tests labelled 'drive': serial transport, motor protocol, firmware core, host link, emulator.
+# Tests labelled 'drive': serial transport, motor protocol, firmware core, host link, emulator;
+# the fault-injection suites (issue 9) also carry 'safety'.
 rb5_add_test(NAME rb5_serial_test LABEL drive SOURCES serial_port_test.cpp LIBS rb5::serial)
 rb5_add_test(NAME rb5_motor_core_test LABEL drive
   SOURCES protocol_test.cpp motor_controller_test.cpp LIBS rb5::motor_core)
+rb5_add_test(NAME rb5_motor_safety_test LABEL drive safety
+  SOURCES motor_safety_test.cpp LIBS rb5::motor_core)
 rb5_add_test(NAME rb5_motor_link_test LABEL drive
   SOURCES motor_link_test.cpp wheel_command_conversion_test.cpp
   LIBS rb5::drive rb5::serial nlohmann_json::nlohmann_json)
+rb5_add_test(NAME rb5_motor_link_safety_test LABEL drive safety
+  SOURCES motor_link_safety_test.cpp LIBS rb5::drive rb5::serial nlohmann_json::nlohmann_json)
 # The link tests run the real emulator binary over a pseudo-terminal.
-add_dependencies(rb5_motor_link_test rb5-motor-emulator)
-target_compile_definitions(rb5_motor_link_test PRIVATE
-  RB5_MOTOR_EMULATOR="$<TARGET_FILE:rb5-motor-emulator>")
+foreach(t rb5_motor_link_test rb5_motor_link_safety_test)
+  add_dependencies(${t} rb5-motor-emulator)
+  target_compile_definitions(${t} PRIVATE RB5_MOTOR_EMULATOR="$<TARGET_FILE:rb5-motor-emulator>")
+endforeach()

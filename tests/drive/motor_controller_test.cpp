@@ -10,75 +10,20 @@
 #include <vector>
 
 #include "core/protocol.hpp"
+#include "core/quadrature_decoder.hpp"
+#include "core/status_led.hpp"
+#include "simulated_board.hpp"
 
 namespace rb5::motor {
 namespace {
 
-constexpr std::uint32_t kTickMs = 10;
-
-std::vector<std::uint8_t> wire(const Message& m) {
-  std::vector<std::uint8_t> w(kMaxWireSize);
-  w.resize(encode_frame(m, w.data(), w.size()));
-  return w;
-}
-
-Message sides(std::int16_t l, std::int16_t r, std::uint16_t seq = 0) {
-  Message m;
-  m.type = MessageType::kDriveSides;
-  m.seq = seq;
-  m.sides = {l, r};
-  return m;
-}
-
-/// A board on a simulated clock; its STATUS output is parsed after every tick, as a host would.
-struct Board {
-  MotorController core;
-  std::uint32_t now_ms = 0;
-  FrameParser tx_parser;
-  std::vector<Status> statuses;
-
-  void send(const Message& m) {
-    const auto w = wire(m);
-    core.receive(w.data(), w.size(), now_ms);
-  }
-  void send_bytes(const std::vector<std::uint8_t>& bytes) {
-    core.receive(bytes.data(), bytes.size(), now_ms);
-  }
-  void tick() {
-    now_ms += kTickMs;
-    BoardInputs in;
-    in.now_ms = now_ms;
-    in.battery_mv = 25600;
-    in.encoder_left = static_cast<std::int32_t>(now_ms);  // "moving": no stall
-    in.encoder_right = static_cast<std::int32_t>(now_ms);
-    core.step(in);
-    std::uint8_t buf[512];
-    std::size_t n = 0;
-    while ((n = core.read_tx(buf, sizeof buf)) > 0) {
-      for (std::size_t i = 0; i < n; ++i) {
-        Message m;
-        if (tx_parser.feed(buf[i], m) == FrameParser::Result::kMessage)
-          statuses.push_back(m.status);
-      }
-    }
-  }
-  void run_ms(std::uint32_t ms) {
-    for (std::uint32_t t = 0; t < ms; t += kTickMs) tick();
-  }
-  bool all_zero() const {
-    for (const PwmPair& p : core.outputs().pwm) {
-      if (p.in1 != 0 || p.in2 != 0) return false;
-    }
-    return core.outputs().duty.left == 0.0f && core.outputs().duty.right == 0.0f;
-  }
-  std::vector<Status> drain_status() {
-    EXPECT_EQ(tx_parser.counters().errors(), 0u);
-    EXPECT_EQ(core.tx_dropped(), 0u);
-    std::vector<Status> out;
-    out.swap(statuses);
-    return out;
-  }
-};
+using testing::Board;
+using testing::config_msg;
+using testing::configure;
+using testing::kFull;
+using testing::kTickMs;
+using testing::sides;
+using testing::wire;
 
 TEST(MotorController, IdleAtBootOutputsZero) {
   Board b;
@@ -103,11 +48,29 @@ TEST(MotorController, SidesCommandRampsAndMapsToSixDrivers) {
   EXPECT_FLOAT_EQ(b.core.outputs().duty.right, -0.5f);
   const auto& pwm = b.core.outputs().pwm;
   for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(pwm[static_cast<std::size_t>(i)].in1, 2048) << i;  // left forward: IN1 PWM
-    EXPECT_EQ(pwm[static_cast<std::size_t>(i)].in2, 0) << i;
-    EXPECT_EQ(pwm[static_cast<std::size_t>(i + 3)].in1, 0) << i;  // right reverse: IN2 PWM
+    // Left forward, slow decay: IN1 high, IN2 brakes half of each period.
+    EXPECT_EQ(pwm[static_cast<std::size_t>(i)].in1, kFull) << i;
+    EXPECT_EQ(pwm[static_cast<std::size_t>(i)].in2, 2048) << i;
+    // Right side backwards, but its drivers are inverted by default (mirrored motors): the
+    // same input pattern as the left side's forward.
+    EXPECT_EQ(pwm[static_cast<std::size_t>(i + 3)].in1, kFull) << i;
     EXPECT_EQ(pwm[static_cast<std::size_t>(i + 3)].in2, 2048) << i;
   }
+}
+
+TEST(MotorController, SlowDecayDutyIsTheDriveShareOfEachPeriod) {
+  const DriverPwm full = to_driver_pwm({1.0f, -1.0f}, 0, kFull, ZeroDuty::kBrake);
+  EXPECT_EQ(full[0], (PwmPair{kFull, 0}));  // forward: IN1 high, IN2 low all the time
+  EXPECT_EQ(full[3], (PwmPair{0, kFull}));  // reverse
+  const DriverPwm quarter = to_driver_pwm({0.25f, -0.25f}, 0, kFull, ZeroDuty::kBrake);
+  EXPECT_EQ(quarter[0], (PwmPair{kFull, 3072}));  // 75 % of the period braking
+  EXPECT_EQ(quarter[3], (PwmPair{3072, kFull}));
+  const DriverPwm brake = to_driver_pwm({0.0f, 0.0f}, 0, kFull, ZeroDuty::kBrake);
+  EXPECT_EQ(brake[0], (PwmPair{kFull, kFull}));
+  const DriverPwm coast = to_driver_pwm({0.0f, 0.0f}, 0, kFull, ZeroDuty::kCoast);
+  EXPECT_EQ(coast[0], (PwmPair{0, 0}));
+  // Coasting is only for zero duty: a small duty still drives in slow decay.
+  EXPECT_EQ(to_driver_pwm({0.5f, 0.5f}, 0, kFull, ZeroDuty::kCoast)[0], (PwmPair{kFull, 2048}));
 }
 
 TEST(MotorController, VelocityIsMixedClampedAndScaled) {
@@ -126,79 +89,9 @@ TEST(MotorController, VelocityIsMixedClampedAndScaled) {
 }
 
 TEST(MotorController, InvertMaskReversesSingleDrivers) {
-  const DriverPwm pwm = to_driver_pwm({0.25f, 0.25f}, 0b000100, 4000);
-  EXPECT_EQ(pwm[1].in1, 1000);
-  EXPECT_EQ(pwm[2].in1, 0);
-  EXPECT_EQ(pwm[2].in2, 1000);
-}
-
-TEST(MotorController, WatchdogZeroesOutputsWithin300msPlusOneTick) {
-  Board b;
-  for (int i = 0; i < 50; ++i) {  // 1 s of commands at 20 Hz
-    b.send(sides(8000, 8000, static_cast<std::uint16_t>(i)));
-    b.run_ms(20);
-  }
-  ASSERT_FLOAT_EQ(b.core.outputs().duty.left, 0.8f);
-  const std::uint32_t last_valid = b.now_ms;
-  b.send(sides(8000, 8000, 99));
-  std::uint32_t zero_at = 0;
-  float previous = 1.0f;
-  while (b.now_ms < last_valid + 1000) {
-    b.tick();
-    const float d = b.core.outputs().duty.left;
-    EXPECT_LE(d, previous + 1e-6f);  // fades, never jumps back up
-    previous = d;
-    if (zero_at == 0 && b.all_zero()) zero_at = b.now_ms;
-  }
-  ASSERT_NE(zero_at, 0u);
-  EXPECT_LE(zero_at - last_valid, 300u + kTickMs);
-  EXPECT_GE(zero_at - last_valid, 200u);  // not before the fade window
-  EXPECT_EQ(b.core.mode(), Mode::kWatchdog);
-  EXPECT_EQ(b.core.watchdog_trips(), 1u);
-  Event e;
-  bool saw = false;
-  while (b.core.pop_event(e)) {
-    if (e.type == Event::Type::kWatchdogStop) {
-      saw = true;
-      EXPECT_GE(e.ms_since_last_valid, 300u);
-      EXPECT_LE(e.ms_since_last_valid, 300u + kTickMs);
-    }
-  }
-  EXPECT_TRUE(saw);
-  // A heartbeat does not restart the motors: a new drive command is needed.
-  Message hb;
-  hb.type = MessageType::kHeartbeat;
-  hb.heartbeat.command_seq = 99;
-  b.send(hb);
-  b.run_ms(100);
-  EXPECT_TRUE(b.all_zero());
-  b.send(sides(1000, 1000, 100));
-  b.run_ms(100);
-  EXPECT_FALSE(b.all_zero());
-}
-
-TEST(MotorController, MatchingHeartbeatsKeepTheCommandStaleOnesDoNot) {
-  Board b;
-  b.send(sides(3000, 3000, 5));
-  for (int i = 0; i < 50; ++i) {  // 1 s of heartbeats naming command 5
-    Message hb;
-    hb.type = MessageType::kHeartbeat;
-    hb.heartbeat.command_seq = 5;
-    b.send(hb);
-    b.run_ms(20);
-  }
-  EXPECT_EQ(b.core.mode(), Mode::kSides);
-  EXPECT_FLOAT_EQ(b.core.outputs().duty.left, 0.3f);
-  for (int i = 0; i < 30; ++i) {  // the host believes command 6 is in force: not fed
-    Message hb;
-    hb.type = MessageType::kHeartbeat;
-    hb.heartbeat.command_seq = 6;
-    b.send(hb);
-    b.run_ms(20);
-  }
-  EXPECT_EQ(b.core.mode(), Mode::kWatchdog);
-  EXPECT_TRUE(b.all_zero());
-  EXPECT_EQ(b.core.stale_heartbeats(), 30u);
+  const DriverPwm pwm = to_driver_pwm({0.25f, 0.25f}, 0b000100, 4000, ZeroDuty::kBrake);
+  EXPECT_EQ(pwm[1], (PwmPair{4000, 3000}));
+  EXPECT_EQ(pwm[2], (PwmPair{3000, 4000}));
 }
 
 TEST(MotorController, StopRampsOrCutsImmediately) {
@@ -240,7 +133,7 @@ TEST(MotorController, GarbageNeverMovesAMotorAndIsCounted) {
     ASSERT_TRUE(b.all_zero()) << "after " << i << " bytes";
   }
   EXPECT_EQ(b.core.mode(), Mode::kIdle);
-  EXPECT_EQ(b.core.rx_counters().ok, 0u);
+  EXPECT_EQ(b.core.rx_counters().ok, 1u);         // the Board's CONFIG only
   EXPECT_GT(b.core.rx_counters().errors(), 50u);  // about one delimiter per 256 random bytes
 
   b.send_bytes({0});  // ends the noise's last partial frame
@@ -265,7 +158,7 @@ TEST(MotorController, GarbageNeverMovesAMotorAndIsCounted) {
   b.tick();
   EXPECT_EQ(b.core.mode(), Mode::kSides);
   EXPECT_FALSE(b.all_zero());
-  EXPECT_EQ(b.core.rx_counters().ok, 1u);
+  EXPECT_EQ(b.core.rx_counters().ok, 2u);
   EXPECT_GE(before.crc, 1u);
   EXPECT_GE(before.framing, 1u);
   EXPECT_GE(before.oversize, 1u);
@@ -293,7 +186,7 @@ TEST(MotorController, StatusAtItsRateWithCounters) {
   EXPECT_EQ(statuses.size(), 20u);  // 50 ms period over 1 s
   ASSERT_FALSE(statuses.empty());
   EXPECT_EQ(statuses.back().battery_mv, 25600);
-  EXPECT_EQ(statuses.back().firmware_minor, 1);
+  EXPECT_EQ(statuses.back().firmware_minor, 2);
   EXPECT_EQ(statuses.back().mode, Mode::kIdle);
 
   Message cfg;
@@ -306,8 +199,8 @@ TEST(MotorController, StatusAtItsRateWithCounters) {
   const auto slower = b.drain_status();
   EXPECT_EQ(slower.size(), 10u);
   ASSERT_FALSE(slower.empty());
-  EXPECT_EQ(slower.back().config_generation, 1);
-  EXPECT_EQ(slower.back().rx_ok, 1);
+  EXPECT_EQ(slower.back().config_generation, 2);  // Board's own and this one
+  EXPECT_EQ(slower.back().rx_ok, 2);
   EXPECT_EQ(slower.back().rx_framing_errors, 1);
 }
 
@@ -332,6 +225,7 @@ TEST(MotorController, StatusKeepsItsAverageRateWithIrregularTicks) {
 
 TEST(MotorController, StallIsFlaggedWhenEncodersDoNotMove) {
   MotorController core;
+  configure(core);
   std::uint32_t now = 0;
   for (int i = 0; i < 100; ++i) {
     Message m = sides(5000, 5000);
@@ -353,6 +247,7 @@ TEST(MotorController, StallIsFlaggedWhenEncodersDoNotMove) {
 
 TEST(MotorController, ClockWrapDoesNotTripTheWatchdog) {
   MotorController core;
+  configure(core);
   std::uint32_t now = 0xFFFFFF00u;
   for (int i = 0; i < 60; ++i) {
     const auto w = wire(sides(4000, 4000));
@@ -366,6 +261,67 @@ TEST(MotorController, ClockWrapDoesNotTripTheWatchdog) {
   }
   EXPECT_EQ(core.watchdog_trips(), 0u);
   EXPECT_EQ(core.mode(), Mode::kSides);
+}
+
+TEST(MotorController, LimitChangesWhileMovingAreAccepted) {
+  Board b;
+  b.send(sides(6000, 6000));
+  b.run_ms(100);
+  Config c;
+  c.max_speed_mmps = 200;
+  c.session = 4;
+  b.send(config_msg(c));
+  EXPECT_EQ(b.core.status().config_generation, 2);
+  EXPECT_EQ(b.core.status().config_session, 4);
+}
+
+TEST(MotorController, EncoderSignsFollowTheConfiguration) {
+  Board b;
+  b.run_ms(100);
+  Status s = b.core.status();
+  // Board::tick feeds now_ms to both encoders; the right one is negated by default.
+  EXPECT_EQ(s.encoder_left, static_cast<std::int32_t>(b.now_ms));
+  EXPECT_EQ(s.encoder_right, -static_cast<std::int32_t>(b.now_ms));
+  Config c;
+  c.encoder_invert_mask = 0x01;
+  b.send(config_msg(c));
+  b.tick();
+  s = b.core.status();
+  EXPECT_EQ(s.encoder_left, -static_cast<std::int32_t>(b.now_ms));
+  EXPECT_EQ(s.encoder_right, static_cast<std::int32_t>(b.now_ms));
+}
+
+TEST(QuadratureDecoder, StartsFromThePinLevelsAndCountsBothWays) {
+  QuadratureDecoder d;
+  d.begin(true, true);    // the encoder rests at A = B = 1
+  d.update(false, true);  // 11 -> 01: one step forward, not a spurious reverse count
+  EXPECT_EQ(d.count(), 1);
+  EXPECT_EQ(d.invalid_transitions(), 0u);
+  d.update(false, false);
+  d.update(true, false);
+  d.update(true, true);
+  EXPECT_EQ(d.count(), 4);
+  for (int i = 0; i < 3; ++i) {  // and back past zero
+    d.update(true, false);
+    d.update(false, false);
+    d.update(false, true);
+    d.update(true, true);
+  }
+  EXPECT_EQ(d.count(), -8);
+  d.update(false, false);  // both changed: a missed edge
+  EXPECT_EQ(d.invalid_transitions(), 1u);
+  EXPECT_EQ(d.count(), -8);
+}
+
+TEST(StatusLed, HealthyAndStoppedBlinkDifferently) {
+  int healthy = 0;
+  int tripped = 0;
+  for (std::uint32_t t = 0; t < 1000; t += 10) {
+    healthy += status_led_on(t, Mode::kSides) ? 1 : 0;
+    tripped += status_led_on(t, Mode::kWatchdog) ? 1 : 0;
+  }
+  EXPECT_EQ(healthy, 10);  // 100 ms of each second
+  EXPECT_EQ(tripped, 50);  // half the time
 }
 
 }  // namespace

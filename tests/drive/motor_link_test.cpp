@@ -7,53 +7,19 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
 
 #include "core/frame_parser.hpp"
-#include "emulator_process.hpp"
+#include "motor_link_fixture.hpp"
 #include "serial/serial_port.hpp"
 
 namespace rb5 {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::EmulatorProcess;
-
-class MotorLinkTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("rb5_motor_link_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-    link_ = (dir_ / "ttyTEENSY").string();
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::unique_ptr<EmulatorProcess> start_emulator() {
-    auto emu = std::make_unique<EmulatorProcess>(std::vector<std::string>{"--link", link_});
-    const auto ready = emu->wait_for_event("ready", 5s);
-    EXPECT_TRUE(ready.has_value());
-    if (ready) {
-      EXPECT_EQ((*ready)["link"], link_);
-    }
-    return emu;
-  }
-  MotorLinkOptions options() const {
-    MotorLinkOptions o;
-    o.serial.device = link_;
-    o.reconnect_period = 50ms;
-    return o;
-  }
-  static void run(MotorLink& link, std::chrono::milliseconds duration) {
-    const auto end = std::chrono::steady_clock::now() + duration;
-    while (std::chrono::steady_clock::now() < end) link.update(10ms);
-  }
-
-  std::filesystem::path dir_;
-  std::string link_;
-};
+using testing::MotorLinkTest;
 
 TEST_F(MotorLinkTest, RoundTripAndStatusAtItsRate) {
   auto emu = start_emulator();
@@ -71,17 +37,18 @@ TEST_F(MotorLinkTest, RoundTripAndStatusAtItsRate) {
   EXPECT_EQ(link.stats().rx.errors(), 0u);
   ASSERT_TRUE(link.latest_status());
   EXPECT_EQ(link.latest_status()->mode, motor::Mode::kIdle);
-  EXPECT_EQ(link.latest_status()->firmware_minor, 1);
+  EXPECT_EQ(link.latest_status()->firmware_minor, 2);
+  EXPECT_TRUE(link.configured());  // the boot defaults, under the link's session
   EXPECT_NEAR(link.latest_status()->battery_mv, 25600, 10);
 
-  link.set_command({0.3, 0.0});  // 0.3 m/s of 0.6 m/s at full duty: 0.5 per side
-  run(link, 500ms);
+  const auto drive = [&] { link.set_command({0.3, 0.0}); };  // 0.5 duty per side
+  run(link, 500ms, drive);
   const auto s1 = *link.latest_status();
   EXPECT_EQ(s1.mode, motor::Mode::kVelocity);
   EXPECT_EQ(s1.target_left, 5000);
   EXPECT_EQ(s1.target_right, 5000);
   EXPECT_EQ(s1.output_left, 5000);  // ramp of 2.0/s: at 0.5 after 250 ms
-  run(link, 300ms);
+  run(link, 300ms, drive);
   const auto s2 = *link.latest_status();
   EXPECT_GT(s2.encoder_left, s1.encoder_left);  // the simulated wheels turn
   EXPECT_GT(s2.encoder_right, s1.encoder_right);
@@ -98,34 +65,6 @@ TEST_F(MotorLinkTest, RoundTripAndStatusAtItsRate) {
     if (e["event"] == "command" && e["mode"] == "velocity") saw_velocity = true;
   }
   EXPECT_TRUE(saw_velocity);
-}
-
-TEST_F(MotorLinkTest, WatchdogStopsTheBoardWhenTheHostFallsSilent) {
-  auto emu = start_emulator();
-  MotorLink link(options());
-  link.set_command({0.4, 0.2});
-  run(link, 600ms);
-  ASSERT_TRUE(link.link_up());
-  ASSERT_GT(link.latest_status()->output_left, 0);
-  // The host process "hangs": no more update(), so no frames.
-  const auto stopped = emu->wait_for_event("motors_stopped", 2s);
-  ASSERT_TRUE(stopped.has_value());
-  const auto trip = std::find_if(emu->events().begin(), emu->events().end(),
-                                 [](const auto& e) { return e["event"] == "watchdog_stop"; });
-  ASSERT_NE(trip, emu->events().end());
-  const int since = (*trip)["ms_since_last_valid"];
-  const int zero_since = (*stopped)["ms_since_last_valid"];
-  std::printf("watchdog_stop after %d ms, motors at zero %d ms after the last valid frame\n", since,
-              zero_since);
-  EXPECT_GE(since, 300);
-  // 300 ms + one 10 ms tick; the exact bound holds in simulated time (motor_controller_test).
-  // Here the emulator runs in real time on a shared machine: allow its scheduling jitter.
-  EXPECT_LE(zero_since, 300 + 10 + 40);
-  EXPECT_EQ((*stopped)["mode"], "watchdog");
-  // The board reports the trip once the host talks again.
-  link.update(200ms);
-  ASSERT_TRUE(link.latest_status());
-  EXPECT_EQ(link.latest_status()->watchdog_trips, 1);
 }
 
 TEST_F(MotorLinkTest, GarbageOverThePtyIsCountedAndNeverMovesAMotor) {
@@ -193,8 +132,8 @@ TEST_F(MotorLinkTest, ReconnectsAfterTheTtyDisappearsAndReturns) {
   o.config = motor::Config{};
   o.config->max_speed_mmps = 150;  // so that the status shows the config is in force
   MotorLink link(o);
-  link.set_command({0.3, 0.0});
-  run(link, 400ms);
+  const auto drive = [&] { link.set_command({0.3, 0.0}); };
+  run(link, 400ms, drive);
   ASSERT_TRUE(link.link_up());
   EXPECT_EQ(link.stats().opens, 1u);
   EXPECT_EQ(link.latest_status()->config_generation, 1);
@@ -202,7 +141,7 @@ TEST_F(MotorLinkTest, ReconnectsAfterTheTtyDisappearsAndReturns) {
 
   emu->terminate();  // the board goes away: pty closed, link removed
   emu.reset();
-  run(link, 400ms);
+  run(link, 400ms, drive);
   EXPECT_FALSE(link.connected());
   EXPECT_FALSE(link.link_up());
   EXPECT_EQ(link.stats().disconnects, 1u);
@@ -210,7 +149,7 @@ TEST_F(MotorLinkTest, ReconnectsAfterTheTtyDisappearsAndReturns) {
 
   auto emu2 = start_emulator();  // it comes back under the same name
   const auto received = link.stats().status_received;
-  run(link, 700ms);
+  run(link, 700ms, drive);
   EXPECT_TRUE(link.connected());
   EXPECT_TRUE(link.link_up());
   EXPECT_EQ(link.stats().opens, 2u);

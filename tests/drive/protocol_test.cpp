@@ -83,9 +83,9 @@ TEST(Protocol, DriveVelocityBytesAreAsDocumented) {
   m.type = MessageType::kDriveVelocity;
   m.seq = 7;
   m.velocity = {250, -500};
-  // Computed independently (Python, CRC-16/CCITT-FALSE = 0xBA97, then COBS).
-  const std::vector<std::uint8_t> expected{0x04, 0x01, 0x01, 0x07, 0x02, 0xFA,
-                                           0x05, 0x0C, 0xFE, 0x97, 0xBA, 0x00};
+  // Computed independently (Python, CRC-16/CCITT-FALSE = 0x72E2, then COBS), protocol v2.
+  const std::vector<std::uint8_t> expected{0x04, 0x02, 0x01, 0x07, 0x02, 0xFA,
+                                           0x05, 0x0C, 0xFE, 0xE2, 0x72, 0x00};
   EXPECT_EQ(encode(m), expected);
 }
 
@@ -110,6 +110,8 @@ TEST(Protocol, EveryMessageRoundTrips) {
   m.config.watchdog_ms = 250;
   m.config.watchdog_ramp_ms = 50;
   m.config.invert_mask = 0x2A;
+  m.config.encoder_invert_mask = 0x01;
+  m.config.session = 0xCAFE;
   messages.push_back(m);
   m.type = MessageType::kStatus;
   m.status.uptime_ms = 0xFFFFFFF0u;
@@ -122,7 +124,10 @@ TEST(Protocol, EveryMessageRoundTrips) {
   m.status.output_right = 4321;
   m.status.rx_crc_errors = 65535;
   m.status.config_generation = 9;
-  m.status.firmware_minor = 1;
+  m.status.firmware_minor = 2;
+  m.status.config_session = 0xCAFE;
+  m.status.configs_rejected = 3;
+  m.status.config_reject = ConfigReject::kDirectionWhileMoving;
   messages.push_back(m);
 
   for (const Message& in : messages) {
@@ -156,6 +161,8 @@ TEST(Protocol, EveryMessageRoundTrips) {
         EXPECT_EQ(out.config.watchdog_ramp_ms, 50);
         EXPECT_EQ(out.config.invert_mask, 0x2A);
         EXPECT_EQ(out.config.status_period_ms, in.config.status_period_ms);
+        EXPECT_EQ(out.config.encoder_invert_mask, 0x01);
+        EXPECT_EQ(out.config.session, 0xCAFE);
         break;
       case MessageType::kStatus:
         EXPECT_EQ(out.status.uptime_ms, in.status.uptime_ms);
@@ -168,7 +175,10 @@ TEST(Protocol, EveryMessageRoundTrips) {
         EXPECT_EQ(out.status.output_right, 4321);
         EXPECT_EQ(out.status.rx_crc_errors, 65535);
         EXPECT_EQ(out.status.config_generation, 9);
-        EXPECT_EQ(out.status.firmware_minor, 1);
+        EXPECT_EQ(out.status.firmware_minor, 2);
+        EXPECT_EQ(out.status.config_session, 0xCAFE);
+        EXPECT_EQ(out.status.configs_rejected, 3);
+        EXPECT_EQ(out.status.config_reject, ConfigReject::kDirectionWhileMoving);
         break;
     }
   }
@@ -189,12 +199,13 @@ TEST(Protocol, EachRejectionHasItsCause) {
   Message out;
   out.seq = 42;
   // Good CRC, wrong content.
-  EXPECT_EQ(decode(raw_frame({2, 0x04, 0, 0, 0, 0}), out), DecodeResult::kVersion);
-  EXPECT_EQ(decode(raw_frame({1, 0x7F, 0, 0}), out), DecodeResult::kUnknownType);
-  EXPECT_EQ(decode(raw_frame({1, 0x01, 0, 0, 1, 2}), out), DecodeResult::kLength);
+  // Version 1 (heartbeats that extend commands) is refused, not misread.
+  EXPECT_EQ(decode(raw_frame({1, 0x04, 0, 0, 0, 0}), out), DecodeResult::kVersion);
+  EXPECT_EQ(decode(raw_frame({2, 0x7F, 0, 0}), out), DecodeResult::kUnknownType);
+  EXPECT_EQ(decode(raw_frame({2, 0x01, 0, 0, 1, 2}), out), DecodeResult::kLength);
   // Sides beyond full duty (10001), stop flags with unknown bits, config with a 10 ms watchdog.
-  EXPECT_EQ(decode(raw_frame({1, 0x02, 0, 0, 0x11, 0x27, 0, 0}), out), DecodeResult::kValue);
-  EXPECT_EQ(decode(raw_frame({1, 0x03, 0, 0, 0x02}), out), DecodeResult::kValue);
+  EXPECT_EQ(decode(raw_frame({2, 0x02, 0, 0, 0x11, 0x27, 0, 0}), out), DecodeResult::kValue);
+  EXPECT_EQ(decode(raw_frame({2, 0x03, 0, 0, 0x02}), out), DecodeResult::kValue);
   Message cfg;
   cfg.type = MessageType::kConfig;
   cfg.config.watchdog_ms = 10;
@@ -244,6 +255,34 @@ TEST(Protocol, ConfigValidation) {
   c = Config{};
   c.ramp_milli_per_s = 0;
   EXPECT_FALSE(is_valid(c));
+  // A drive command lives at most 1 s (issue 9: a CONFIG raised it to 5 s before).
+  c = Config{};
+  c.watchdog_ms = 1000;
+  EXPECT_TRUE(is_valid(c));
+  c.watchdog_ms = 1001;
+  EXPECT_FALSE(is_valid(c));
+  c = Config{};
+  c.encoder_invert_mask = 0x04;  // a third encoder
+  EXPECT_FALSE(is_valid(c));
+}
+
+TEST(Protocol, BootDefaultsMatchTheWiringConvention) {
+  // pins.h: all six motors and both encoders wired alike; the right set is mounted mirrored.
+  const Config c;
+  EXPECT_EQ(c.invert_mask, 0x38);
+  EXPECT_EQ(c.encoder_invert_mask, 0x02);
+  EXPECT_EQ(c.session, 0);
+}
+
+TEST(Protocol, StatusFaultBitsOfTheMissingDriverFaultPinAreRefused) {
+  // Bits 4..7 are unused (the DRV8871 has no fault output): a STATUS claiming them is invalid.
+  Message m;
+  m.type = MessageType::kStatus;
+  m.status.fault_flags = 1u << 4;
+  Message out;
+  EXPECT_EQ(decode(encode(m), out), DecodeResult::kValue);
+  m.status.fault_flags = kFaultStallRight;
+  EXPECT_EQ(decode(encode(m), out), DecodeResult::kOk);
 }
 
 TEST(Protocol, EncodeRefusesSmallBuffer) {

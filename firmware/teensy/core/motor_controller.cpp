@@ -19,6 +19,11 @@ std::uint32_t ms_between(std::uint32_t earlier, std::uint32_t later) {
   return d > 0 ? static_cast<std::uint32_t>(d) : 0u;
 }
 
+/// Two's-complement negation without signed overflow (INT32_MIN stays INT32_MIN).
+std::int32_t negate(std::int32_t v) {
+  return static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(v));
+}
+
 float move_toward(float from, float to, float max_step) {
   return from + std::clamp(to - from, -max_step, max_step);
 }
@@ -45,68 +50,98 @@ void MotorController::receive(const std::uint8_t* bytes, std::size_t size, std::
 }
 
 void MotorController::handle(const Message& m, std::uint32_t now_ms) {
+  const bool drive = m.type == MessageType::kDriveVelocity || m.type == MessageType::kDriveSides;
+  if (drive && !configured_) {
+    // A board that reset runs its boot defaults, not the host's limits and signs: it drives
+    // only once a CONFIG has arrived since boot, so a reset the host has not yet noticed
+    // cannot move the robot.
+    ++drives_unconfigured_;
+    Event e;
+    e.type = Event::Type::kDriveUnconfigured;
+    e.time_ms = now_ms;
+    e.seq = m.seq;
+    push_event(e);
+    return;
+  }
   const Mode old_mode = mode_;
-  const SideDuty old_target = target();
+  const SideDuty old_target = target_;
   switch (m.type) {
     case MessageType::kDriveVelocity:
       mode_ = Mode::kVelocity;
-      velocity_ = m.velocity;
+      target_ = mix_velocity(m.velocity, config_);
       break;
     case MessageType::kDriveSides:
       mode_ = Mode::kSides;
-      sides_ = m.sides;
+      target_ = {duty_from_wire(m.sides.left), duty_from_wire(m.sides.right)};
       break;
     case MessageType::kStop:
       mode_ = Mode::kStopped;
+      target_ = {};
       stop_immediate_ = m.stop.immediate;
       break;
     case MessageType::kHeartbeat:
-      if (m.heartbeat.command_seq == last_command_seq_) {
-        last_valid_ms_ = now_ms;
-      } else {
-        ++stale_heartbeats_;
-      }
+      // Keep-alive only: a live link thread in front of a hung planner must not keep the
+      // motors running, so only a drive frame starts a command's lifetime.
+      ++heartbeats_;
       return;
-    case MessageType::kConfig: {
-      config_ = m.config;
-      ++config_generation_;
-      Event e;
-      e.type = Event::Type::kConfig;
-      e.time_ms = now_ms;
-      e.seq = m.seq;
-      push_event(e);
+    case MessageType::kConfig:
+      handle_config(m, now_ms);
       return;
-    }
     case MessageType::kStatus:
       return;  // our own kind of frame (a loopback): not a command
   }
   last_valid_ms_ = now_ms;
   last_command_seq_ = m.seq;
-  const SideDuty t = target();
+  command_lifetime_ms_ = config_.watchdog_ms;
+  command_fade_ms_ = config_.watchdog_ramp_ms;
   // Repeated identical commands are the keep-alive; only a change is an event.
-  if (mode_ != old_mode || t.left != old_target.left || t.right != old_target.right) {
+  if (mode_ != old_mode || target_.left != old_target.left || target_.right != old_target.right) {
     Event e;
     e.type = Event::Type::kCommand;
     e.time_ms = now_ms;
     e.mode = mode_;
     e.seq = m.seq;
-    e.target = t;
+    e.target = target_;
     push_event(e);
   }
 }
 
-SideDuty MotorController::target() const {
-  switch (mode_) {
-    case Mode::kVelocity:
-      return mix_velocity(velocity_, config_);
-    case Mode::kSides:
-      return {duty_from_wire(sides_.left), duty_from_wire(sides_.right)};
-    case Mode::kIdle:
-    case Mode::kStopped:
-    case Mode::kWatchdog:
-      break;
+void MotorController::handle_config(const Message& m, std::uint32_t now_ms) {
+  Event e;
+  e.time_ms = now_ms;
+  e.seq = m.seq;
+  const bool direction_change = m.config.invert_mask != config_.invert_mask ||
+                                m.config.encoder_invert_mask != config_.encoder_invert_mask;
+  if (direction_change && moving()) {
+    // Reversing a driver (or an encoder) under way would reverse a motor in one tick with no
+    // ramp, or flip the odometry mid-motion: refused whole, the host stops first.
+    ++configs_rejected_;
+    config_reject_ = ConfigReject::kDirectionWhileMoving;
+    e.type = Event::Type::kConfigRejected;
+    e.reject = config_reject_;
+    push_event(e);
+    return;
   }
-  return {};
+  config_ = m.config;
+  configured_ = true;
+  ++config_generation_;
+  config_reject_ = ConfigReject::kNone;
+  e.type = Event::Type::kConfig;
+  push_event(e);
+}
+
+bool MotorController::moving() const {
+  return is_driving(mode_) || outputs_.duty.left != 0.0f || outputs_.duty.right != 0.0f;
+}
+
+void MotorController::fade_before_expiry(std::uint32_t since_valid_ms, SideDuty& duty) const {
+  if (!is_driving(mode_) || command_fade_ms_ == 0) return;
+  // Fade so that the outputs reach zero exactly when the command expires.
+  const std::uint32_t remaining_ms = command_lifetime_ms_ - since_valid_ms;
+  if (remaining_ms >= command_fade_ms_) return;
+  const float envelope = static_cast<float>(remaining_ms) / static_cast<float>(command_fade_ms_);
+  duty.left = std::clamp(duty.left, -envelope, envelope);
+  duty.right = std::clamp(duty.right, -envelope, envelope);
 }
 
 void MotorController::step(const BoardInputs& in) {
@@ -115,8 +150,9 @@ void MotorController::step(const BoardInputs& in) {
   last_step_ms_ = now;
 
   const std::uint32_t since_valid = ms_between(last_valid_ms_, now);
-  if (is_driving(mode_) && since_valid >= config_.watchdog_ms) {
+  if (is_driving(mode_) && since_valid >= command_lifetime_ms_) {
     mode_ = Mode::kWatchdog;
+    target_ = {};
     ++watchdog_trips_;
     outputs_.duty = {};
     Event e;
@@ -126,27 +162,23 @@ void MotorController::step(const BoardInputs& in) {
     push_event(e);
   }
 
-  const SideDuty goal = target();
   const float max_step =
       static_cast<float>(config_.ramp_milli_per_s) * 1e-6f * static_cast<float>(dt_ms);
-  SideDuty duty{move_toward(outputs_.duty.left, goal.left, max_step),
-                move_toward(outputs_.duty.right, goal.right, max_step)};
+  SideDuty duty{move_toward(outputs_.duty.left, target_.left, max_step),
+                move_toward(outputs_.duty.right, target_.right, max_step)};
   if (mode_ == Mode::kWatchdog || (mode_ == Mode::kStopped && stop_immediate_)) duty = {};
-  if (is_driving(mode_) && config_.watchdog_ramp_ms > 0) {
-    // Fade so that the outputs reach zero exactly when the watchdog trips.
-    const std::uint32_t remaining_ms = config_.watchdog_ms - since_valid;
-    if (remaining_ms < config_.watchdog_ramp_ms) {
-      const float envelope =
-          static_cast<float>(remaining_ms) / static_cast<float>(config_.watchdog_ramp_ms);
-      duty.left = std::clamp(duty.left, -envelope, envelope);
-      duty.right = std::clamp(duty.right, -envelope, envelope);
-    }
-  }
+  fade_before_expiry(since_valid, duty);
   outputs_.duty = duty;
-  outputs_.pwm = to_driver_pwm(duty, config_.invert_mask, limits_.pwm_max);
+  // Brake whenever stopped (STOP, expiry) so that the robot does not roll on a slope; coast
+  // only while idle since boot.
+  outputs_.pwm = to_driver_pwm(duty, config_.invert_mask, limits_.pwm_full,
+                               mode_ == Mode::kIdle ? ZeroDuty::kCoast : ZeroDuty::kBrake);
 
-  update_faults(in);
+  // The encoder signs apply to what is reported (odometry), not to the stall check.
   last_inputs_ = in;
+  if (config_.encoder_invert_mask & 1u) last_inputs_.encoder_left = negate(in.encoder_left);
+  if (config_.encoder_invert_mask & 2u) last_inputs_.encoder_right = negate(in.encoder_right);
+  update_faults(in);
 
   const std::uint32_t since_status = ms_between(last_status_ms_, now);
   if (!have_step_ || since_status >= config_.status_period_ms) {
@@ -154,15 +186,19 @@ void MotorController::step(const BoardInputs& in) {
     last_status_ms_ = (!have_step_ || since_status >= 2u * config_.status_period_ms)
                           ? now
                           : last_status_ms_ + config_.status_period_ms;
-    Message m;
-    m.type = MessageType::kStatus;
-    m.seq = status_seq_++;
-    m.status = status();
-    std::uint8_t wire[kMaxWireSize];
-    const std::size_t n = encode_frame(m, wire, sizeof wire);
-    queue_tx(wire, n);
+    queue_status();
   }
   have_step_ = true;
+}
+
+void MotorController::queue_status() {
+  Message m;
+  m.type = MessageType::kStatus;
+  m.seq = status_seq_++;
+  m.status = status();
+  std::uint8_t wire[kMaxWireSize];
+  const std::size_t n = encode_frame(m, wire, sizeof wire);
+  queue_tx(wire, n);
 }
 
 void MotorController::update_faults(const BoardInputs& in) {
@@ -181,8 +217,6 @@ void MotorController::update_faults(const BoardInputs& in) {
   }
   if (in.battery_mv < limits_.battery_low_mv) flags |= kFaultBatteryLow;
   if (in.battery_mv > limits_.battery_high_mv) flags |= kFaultBatteryHigh;
-  if (in.driver_fault_mask & 0x07u) flags |= kFaultDriverLeft;
-  if (in.driver_fault_mask & 0x38u) flags |= kFaultDriverRight;
   fault_flags_ = flags;
 }
 
@@ -194,9 +228,8 @@ Status MotorController::status() const {
   s.battery_mv = last_inputs_.battery_mv;
   s.fault_flags = fault_flags_;
   s.mode = mode_;
-  const SideDuty t = target();
-  s.target_left = duty_to_wire(t.left);
-  s.target_right = duty_to_wire(t.right);
+  s.target_left = duty_to_wire(target_.left);
+  s.target_right = duty_to_wire(target_.right);
   s.output_left = duty_to_wire(outputs_.duty.left);
   s.output_right = duty_to_wire(outputs_.duty.right);
   s.last_command_seq = last_command_seq_;
@@ -211,6 +244,9 @@ Status MotorController::status() const {
   s.firmware_minor = kFirmwareMinor;
   s.firmware_patch = kFirmwarePatch;
   s.config_generation = config_generation_;
+  s.config_session = config_.session;
+  s.configs_rejected = configs_rejected_;
+  s.config_reject = config_reject_;
   return s;
 }
 

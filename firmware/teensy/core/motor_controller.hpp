@@ -14,7 +14,7 @@ namespace rb5::motor {
 
 /// Board thresholds that are not on the wire (firmware constants).
 struct Limits {
-  std::uint16_t pwm_max = 4095;           ///< analogWriteResolution(12)
+  std::uint16_t pwm_full = 4096;          ///< always high at analogWriteResolution(12) (1 << bits)
   std::uint16_t battery_low_mv = 22400;   ///< 8S LiFePO4 at 2.8 V/cell
   std::uint16_t battery_high_mv = 29400;  ///< 8S LiFePO4 at 3.675 V/cell (charger on)
   float stall_duty = 0.3f;                ///< a side driven at least this hard...
@@ -26,7 +26,6 @@ struct BoardInputs {
   std::int32_t encoder_left = 0;
   std::int32_t encoder_right = 0;
   std::uint16_t battery_mv = 0;
-  std::uint8_t driver_fault_mask = 0;  ///< bit i: driver i reports a fault (if wired)
 };
 
 struct MotorOutputs {
@@ -37,19 +36,22 @@ struct MotorOutputs {
 /// Something worth telling a person (the emulator prints these as JSON lines).
 struct Event {
   enum class Type : std::uint8_t {
-    kCommand,       ///< a new command is in force (mode, target)
-    kWatchdogStop,  ///< the watchdog zeroed the outputs
-    kRxError,       ///< a frame was rejected (error, count)
-    kConfig,        ///< a CONFIG was accepted
+    kCommand,            ///< a new command is in force (mode, target)
+    kWatchdogStop,       ///< the watchdog zeroed the outputs
+    kRxError,            ///< a frame was rejected (error, count)
+    kConfig,             ///< a CONFIG was accepted
+    kConfigRejected,     ///< a CONFIG was refused (reject)
+    kDriveUnconfigured,  ///< a drive frame before any CONFIG since boot was ignored (seq)
   };
   Type type = Type::kCommand;
   std::uint32_t time_ms = 0;
-  std::uint32_t ms_since_last_valid = 0;   ///< kWatchdogStop
-  Mode mode = Mode::kIdle;                 ///< kCommand
-  std::uint16_t seq = 0;                   ///< kCommand, kConfig
-  SideDuty target;                         ///< kCommand
-  DecodeResult error = DecodeResult::kOk;  ///< kRxError
-  std::uint32_t error_count = 0;           ///< kRxError: errors so far
+  std::uint32_t ms_since_last_valid = 0;      ///< kWatchdogStop
+  Mode mode = Mode::kIdle;                    ///< kCommand
+  std::uint16_t seq = 0;                      ///< kCommand, kConfig, kConfigRejected
+  ConfigReject reject = ConfigReject::kNone;  ///< kConfigRejected
+  SideDuty target;                            ///< kCommand
+  DecodeResult error = DecodeResult::kOk;     ///< kRxError
+  std::uint32_t error_count = 0;              ///< kRxError: errors so far
 };
 
 class MotorController {
@@ -58,7 +60,7 @@ class MotorController {
 
   /// Bytes from the serial port, as they come. `now_ms` stamps valid frames for the watchdog.
   void receive(const std::uint8_t* bytes, std::size_t size, std::uint32_t now_ms);
-  /// One control tick: watchdog, ramp, mixing, stall detection, STATUS when due.
+  /// One control tick: command lifetime, ramp, mixing, stall detection, STATUS when due.
   void step(const BoardInputs& inputs);
 
   const MotorOutputs& outputs() const { return outputs_; }
@@ -71,10 +73,16 @@ class MotorController {
   const Config& config() const { return config_; }
   const RxCounters& rx_counters() const { return parser_.counters(); }
   std::uint32_t watchdog_trips() const { return watchdog_trips_; }
-  /// Heartbeats naming another command than the one in force (they do not feed the watchdog).
-  std::uint32_t stale_heartbeats() const { return stale_heartbeats_; }
-  /// When the last valid drive, stop or heartbeat frame arrived.
+  /// A CONFIG was accepted since boot (drive frames are ignored before).
+  bool configured() const { return configured_; }
+  /// Drive frames ignored because no CONFIG had arrived since boot.
+  std::uint32_t drives_unconfigured() const { return drives_unconfigured_; }
+  /// Heartbeats received (link keep-alive; they never extend a command).
+  std::uint32_t heartbeats() const { return heartbeats_; }
+  /// When the command in force (a drive or stop frame) arrived.
   std::uint32_t last_valid_ms() const { return last_valid_ms_; }
+  /// A drive command is in force or the outputs have not yet reached zero.
+  bool moving() const;
   std::uint32_t tx_dropped() const { return tx_dropped_; }
   std::uint32_t events_dropped() const { return events_dropped_; }
   /// The STATUS that would be sent now.
@@ -82,7 +90,9 @@ class MotorController {
 
  private:
   void handle(const Message& m, std::uint32_t now_ms);
-  SideDuty target() const;
+  void handle_config(const Message& m, std::uint32_t now_ms);
+  void fade_before_expiry(std::uint32_t since_valid_ms, SideDuty& duty) const;
+  void queue_status();
   void push_event(const Event& e);
   void queue_tx(const std::uint8_t* bytes, std::size_t size);
   void update_faults(const BoardInputs& in);
@@ -92,9 +102,16 @@ class MotorController {
   FrameParser parser_;
 
   Mode mode_ = Mode::kIdle;
-  DriveVelocity velocity_;
-  DriveSides sides_;
+  // The command in force, fixed when it arrived: a later CONFIG changes neither its target
+  // (limits, mixing) nor its lifetime, only the commands after it.
+  SideDuty target_;
+  std::uint16_t command_lifetime_ms_ = 0;
+  std::uint16_t command_fade_ms_ = 0;
   bool stop_immediate_ = false;
+  std::uint8_t configs_rejected_ = 0;
+  bool configured_ = false;
+  std::uint32_t drives_unconfigured_ = 0;
+  ConfigReject config_reject_ = ConfigReject::kNone;
   std::uint16_t last_command_seq_ = 0;
   std::uint8_t config_generation_ = 0;
 
@@ -103,7 +120,7 @@ class MotorController {
   std::uint32_t last_step_ms_ = 0;
   std::uint32_t last_status_ms_ = 0;
   std::uint32_t watchdog_trips_ = 0;
-  std::uint32_t stale_heartbeats_ = 0;
+  std::uint32_t heartbeats_ = 0;
   std::uint16_t status_seq_ = 0;
 
   MotorOutputs outputs_;

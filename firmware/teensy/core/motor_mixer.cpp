@@ -28,19 +28,19 @@ std::int16_t duty_to_wire(float duty) {
   return static_cast<std::int16_t>(std::lround(scaled));
 }
 
-DriverPwm to_driver_pwm(const SideDuty& duty, std::uint8_t invert_mask, std::uint16_t pwm_max) {
+DriverPwm to_driver_pwm(const SideDuty& duty, std::uint8_t invert_mask, std::uint16_t pwm_full,
+                        ZeroDuty at_zero) {
   DriverPwm out{};
   for (int i = 0; i < kDriverCount; ++i) {
     float d = i < kDriversPerSide ? duty.left : duty.right;
     if (invert_mask & (1u << i)) d = -d;
     d = std::clamp(d, -1.0f, 1.0f);
-    const auto level = static_cast<std::uint16_t>(std::lround(std::fabs(d) * pwm_max));
     auto& pair = out[static_cast<std::size_t>(i)];
-    if (d > 0.0f) {
-      pair.in1 = level;
-    } else if (d < 0.0f) {
-      pair.in2 = level;
-    }
+    if (d == 0.0f && at_zero == ZeroDuty::kCoast) continue;  // both low
+    // The share of each period spent braking (both inputs high).
+    const auto brake = static_cast<std::uint16_t>(std::lround((1.0f - std::fabs(d)) * pwm_full));
+    pair.in1 = d < 0.0f ? brake : pwm_full;
+    pair.in2 = d < 0.0f ? pwm_full : brake;
   }
   return out;
 }

@@ -17,8 +17,12 @@ struct SideDuty {
   float right = 0.0f;
 };
 
-/// One DRV8871: IN1/IN2 PWM compare values, 0..pwm_max. Forward = IN1 PWM, IN2 low; reverse =
-/// IN1 low, IN2 PWM; zero = both low (coast: the gearbox holds the robot, no braking jolt).
+/// One DRV8871: IN1/IN2 levels, 0..pwm_full, pwm_full = always high, 0 = always low. Slow decay
+/// (drive/brake, TI SLVSCY9 7.3.1): forward holds IN1 high and PWMs IN2 with the brake time, so
+/// the off-time brakes instead of leaving the bridge Hi-Z and speed follows duty under load.
+///   forward d > 0: IN1 = full, IN2 = (1 - d) x full;   reverse: IN1 = (1 - |d|) x full, IN2 = full
+///   zero: brake (both high), or coast (both low) when asked (idle: the DRV8871 sleeps after
+///   about 1 ms of both-low).
 struct PwmPair {
   std::uint16_t in1 = 0;
   std::uint16_t in2 = 0;
@@ -38,7 +42,12 @@ inline float duty_from_wire(std::int16_t v) {
 /// Converts -1..1 to the wire (rounded, clamped).
 std::int16_t duty_to_wire(float duty);
 
-/// The six driver input pairs for the side duties.
-DriverPwm to_driver_pwm(const SideDuty& duty, std::uint8_t invert_mask, std::uint16_t pwm_max);
+/// What a driver does at zero duty.
+enum class ZeroDuty : std::uint8_t { kBrake, kCoast };
+
+/// The six driver input pairs for the side duties; `pwm_full` is the always-high level (4096 at
+/// 12-bit resolution in the Teensy core).
+DriverPwm to_driver_pwm(const SideDuty& duty, std::uint8_t invert_mask, std::uint16_t pwm_full,
+                        ZeroDuty at_zero);
 
 }  // namespace rb5::motor

@@ -10,8 +10,8 @@ constexpr int kVelocitySize = 4;
 constexpr int kSidesSize = 4;
 constexpr int kStopSize = 1;
 constexpr int kHeartbeatSize = 2;
-constexpr int kConfigSize = 18;
-constexpr int kStatusSize = 42;
+constexpr int kConfigSize = 20;
+constexpr int kStatusSize = 46;
 
 /// Little-endian writer into a fixed buffer (the caller sized it).
 class Writer {
@@ -87,7 +87,8 @@ void write_payload(const Message& m, Writer& w) {
       w.u16(c.ramp_milli_per_s);
       w.u16(c.status_period_ms);
       w.u8(c.invert_mask);
-      w.u8(0);  // reserved
+      w.u8(c.encoder_invert_mask);
+      w.u16(c.session);
       break;
     }
     case MessageType::kStatus: {
@@ -113,6 +114,9 @@ void write_payload(const Message& m, Writer& w) {
       w.u8(s.firmware_minor);
       w.u8(s.firmware_patch);
       w.u8(s.config_generation);
+      w.u16(s.config_session);
+      w.u8(s.configs_rejected);
+      w.u8(static_cast<std::uint8_t>(s.config_reject));
       break;
     }
   }
@@ -148,7 +152,9 @@ bool read_payload(Reader& r, Message& m) {
       c.ramp_milli_per_s = r.u16();
       c.status_period_ms = r.u16();
       c.invert_mask = r.u8();
-      return r.u8() == 0 && is_valid(c);
+      c.encoder_invert_mask = r.u8();
+      c.session = r.u16();
+      return is_valid(c);
     }
     case MessageType::kStatus: {
       Status& s = m.status;
@@ -174,8 +180,14 @@ bool read_payload(Reader& r, Message& m) {
       s.firmware_minor = r.u8();
       s.firmware_patch = r.u8();
       s.config_generation = r.u8();
-      return mode <= static_cast<std::uint8_t>(Mode::kWatchdog) && is_duty(s.target_left) &&
-             is_duty(s.target_right) && is_duty(s.output_left) && is_duty(s.output_right);
+      s.config_session = r.u16();
+      s.configs_rejected = r.u8();
+      const std::uint8_t reject = r.u8();
+      s.config_reject = static_cast<ConfigReject>(reject);
+      return reject <= static_cast<std::uint8_t>(ConfigReject::kDirectionWhileMoving) &&
+             (s.fault_flags & 0xF0u) == 0 && mode <= static_cast<std::uint8_t>(Mode::kWatchdog) &&
+             is_duty(s.target_left) && is_duty(s.target_right) && is_duty(s.output_left) &&
+             is_duty(s.output_right);
     }
   }
   return false;
@@ -241,6 +253,16 @@ const char* to_string(MessageType type) {
   return "?";
 }
 
+const char* to_string(ConfigReject reason) {
+  switch (reason) {
+    case ConfigReject::kNone:
+      return "none";
+    case ConfigReject::kDirectionWhileMoving:
+      return "direction_while_moving";
+  }
+  return "?";
+}
+
 int payload_size(MessageType type) {
   switch (type) {
     case MessageType::kDriveVelocity:
@@ -261,9 +283,10 @@ int payload_size(MessageType type) {
 
 bool is_valid(const Config& c) {
   return c.max_speed_mmps > 0 && c.max_turn_rate_mradps > 0 && c.track_width_mm > 0 &&
-         c.full_duty_speed_mmps > 0 && c.watchdog_ms >= 50 && c.watchdog_ms <= 5000 &&
+         c.full_duty_speed_mmps > 0 && c.watchdog_ms >= 50 && c.watchdog_ms <= kMaxWatchdogMs &&
          c.watchdog_ramp_ms <= c.watchdog_ms && c.ramp_milli_per_s > 0 &&
-         c.status_period_ms >= 10 && c.status_period_ms <= 1000 && (c.invert_mask & 0xC0u) == 0;
+         c.status_period_ms >= 10 && c.status_period_ms <= 1000 && (c.invert_mask & 0xC0u) == 0 &&
+         (c.encoder_invert_mask & 0xFCu) == 0;
 }
 
 std::size_t encode_frame(const Message& message, std::uint8_t* out, std::size_t capacity) {

@@ -11,7 +11,9 @@
 
 namespace rb5::motor {
 
-constexpr std::uint8_t kProtocolVersion = 1;
+/// 2: heartbeats no longer extend a drive command; CONFIG carries the encoder signs and a
+/// host-chosen session id that STATUS echoes (a board reset shows as session 0).
+constexpr std::uint8_t kProtocolVersion = 2;
 constexpr std::size_t kHeaderSize = 4;
 constexpr std::size_t kCrcSize = 2;
 constexpr std::size_t kMaxPayloadSize = 48;
@@ -43,8 +45,8 @@ struct DriveSides {
   std::int16_t right = 0;
 };
 
-/// Keeps the command in force alive, but only if it is the one the host believes in force: a
-/// heartbeat cannot prolong a command the host has replaced (with a frame that was lost).
+/// Link keep-alive only: it is counted (rx_ok) and never extends a drive command, whose lifetime
+/// is the watchdog_ms in force when it arrived.
 struct Heartbeat {
   std::uint16_t command_seq = 0;  ///< seq of the host's last DRIVE_* or STOP frame
 };
@@ -53,18 +55,28 @@ struct Stop {
   bool immediate = false;  ///< true: outputs to zero at the next tick; false: along the ramp
 };
 
+constexpr std::uint16_t kMaxWatchdogMs = 1000;  ///< bound on a drive command's lifetime
+constexpr std::uint8_t kDefaultInvertMask = 0x38;
+constexpr std::uint8_t kDefaultEncoderInvertMask = 0x02;
+
 /// Board configuration; the defaults are the firmware's boot values.
 struct Config {
   std::uint16_t max_speed_mmps = 500;        ///< DRIVE_VELOCITY linear clamp
   std::uint16_t max_turn_rate_mradps = 800;  ///< DRIVE_VELOCITY angular clamp
   std::uint16_t track_width_mm = 650;        ///< effective (skid-steer) track for mixing
   std::uint16_t full_duty_speed_mmps = 600;  ///< wheel ground speed at duty 1.0
-  std::uint16_t watchdog_ms = 300;           ///< outputs are zero this long after the last valid
-                                             ///< drive/heartbeat frame
+  std::uint16_t watchdog_ms = 300;           ///< lifetime of a drive command: outputs are zero
+                                             ///< this long after it arrived (50..1000)
   std::uint16_t watchdog_ramp_ms = 100;      ///< outputs start fading this long before
   std::uint16_t ramp_milli_per_s = 2000;     ///< acceleration limit, 1/1000 duty per second
   std::uint16_t status_period_ms = 50;       ///< STATUS rate (20 Hz)
-  std::uint8_t invert_mask = 0;              ///< bit i set: driver i runs reversed
+  /// Bit i set: driver i runs reversed. Boot default: the right set (drivers 3..5), because the
+  /// right motors are mounted mirrored and wired like the left ones (rb5_motor/pins.h).
+  std::uint8_t invert_mask = kDefaultInvertMask;
+  /// Bit 0: left encoder counts negated, bit 1: right. Boot default: right (mirrored, as above).
+  std::uint8_t encoder_invert_mask = kDefaultEncoderInvertMask;
+  /// Chosen by the host, echoed in STATUS; 0 is reserved for "boot defaults, never configured".
+  std::uint16_t session = 0;
 };
 
 /// What the board is doing (STATUS mode).
@@ -82,8 +94,13 @@ enum FaultFlag : std::uint8_t {
   kFaultStallRight = 1u << 1,
   kFaultBatteryLow = 1u << 2,   ///< below Limits::battery_low_mv
   kFaultBatteryHigh = 1u << 3,  ///< above Limits::battery_high_mv
-  kFaultDriverLeft = 1u << 4,   ///< a hardware fault input of a left driver
-  kFaultDriverRight = 1u << 5,
+  // Bits 4..7 are unused and always 0: the DRV8871 has no fault output to read.
+};
+
+/// Why the last CONFIG was refused (STATUS config_reject); the old configuration stays.
+enum class ConfigReject : std::uint8_t {
+  kNone = 0,
+  kDirectionWhileMoving = 1,  ///< invert_mask or encoder_invert_mask changed while moving
 };
 
 struct Status {
@@ -108,6 +125,9 @@ struct Status {
   std::uint8_t firmware_minor = 0;
   std::uint8_t firmware_patch = 0;
   std::uint8_t config_generation = 0;  ///< +1 per accepted CONFIG
+  std::uint16_t config_session = 0;    ///< session of the CONFIG in force; 0 = boot defaults
+  std::uint8_t configs_rejected = 0;   ///< refused CONFIG frames since boot (wraps)
+  ConfigReject config_reject = ConfigReject::kNone;  ///< reason of the last refusal
 };
 
 /// One decoded message: `type` says which member is meaningful (plain data, no union tricks).
@@ -137,12 +157,13 @@ enum class DecodeResult : std::uint8_t {
 const char* to_string(DecodeResult result);
 const char* to_string(Mode mode);
 const char* to_string(MessageType type);
+const char* to_string(ConfigReject reason);
 
 /// Payload size of a message type, or -1 for an unknown type.
 int payload_size(MessageType type);
 
-/// Checks a CONFIG's ranges (watchdog 50..5000 ms, ramp <= watchdog, status 10..1000 ms,
-/// non-zero speeds and ramp, invert_mask within six drivers).
+/// Checks a CONFIG's ranges (watchdog 50..1000 ms, ramp <= watchdog, status 10..1000 ms,
+/// non-zero speeds and ramp, invert_mask within six drivers, encoder_invert_mask two bits).
 bool is_valid(const Config& config);
 
 /// Serialises `message` as COBS + 0x00 delimiter into `out`. Returns the byte count, 0 if

@@ -33,8 +33,11 @@ class MotorPlant {
     load_ = std::fabs(static_cast<double>(duty.left)) + std::fabs(static_cast<double>(duty.right));
   }
 
+  /// Raw counts as the encoder pins give them. The right set is mounted mirrored and wired like
+  /// the left (rb5_motor/pins.h), so its encoder counts down when the robot drives forward; the
+  /// board's boot default encoder_invert_mask (right) turns that back into forward = positive.
   std::int32_t encoder_left() const { return counts(distance_left_m_); }
-  std::int32_t encoder_right() const { return counts(distance_right_m_); }
+  std::int32_t encoder_right() const { return -counts(distance_right_m_); }
   double speed_left_mps() const { return speed_left_mps_; }
   double speed_right_mps() const { return speed_right_mps_; }
   std::uint16_t battery_mv() const {
