@@ -6,6 +6,9 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <vector>
 
 #include "core/cobs.hpp"
@@ -290,6 +293,21 @@ TEST(Protocol, EncodeRefusesSmallBuffer) {
   m.type = MessageType::kStatus;
   std::array<std::uint8_t, 10> small{};
   EXPECT_EQ(encode_frame(m, small.data(), small.size()), 0u);
+}
+
+TEST(Protocol, FuzzSeedsAreCurrentFrames) {
+  // fuzz/seeds/motor_frame: one frame each, written for this protocol version.
+  for (const char* name :
+       {"config", "drive_sides", "drive_velocity", "heartbeat", "status", "stop"}) {
+    const std::string path = std::string(RB5_SOURCE_DIR) + "/fuzz/seeds/motor_frame/" + name;
+    std::ifstream in(path, std::ios::binary);
+    ASSERT_TRUE(in) << path;
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                          std::istreambuf_iterator<char>());
+    ASSERT_GE(bytes.size(), 2u) << path;
+    Message out;
+    EXPECT_EQ(decode(bytes, out), DecodeResult::kOk) << path;
+  }
 }
 
 }  // namespace
