@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <functional>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "core/frame_parser.hpp"
@@ -164,6 +165,29 @@ TEST_F(MotorLinkTest, ReconnectsAfterTheTtyDisappearsAndReturns) {
       [](const nlohmann::json& e) { return e["event"] == "command" && e["mode"] == "velocity"; },
       1s);
   EXPECT_TRUE(cmd.has_value());
+}
+
+TEST(MotorLinkOptions, OutOfRangeIsRefusedByName) {
+  MotorLinkOptions o;
+  o.serial.device = "/dev/null";
+  o.command_lifetime = 0ms;  // would expire every command at once
+  try {
+    MotorLink link(o);
+    FAIL() << "accepted command_lifetime 0";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("command_lifetime"), std::string::npos) << e.what();
+  }
+  o = MotorLinkOptions{};
+  o.command_lifetime = 10s;
+  EXPECT_THROW(MotorLink{o}, std::invalid_argument);
+  o = MotorLinkOptions{};
+  o.config = motor::Config{};
+  o.config->watchdog_ms = 5000;  // above the 1 s bound
+  EXPECT_THROW(MotorLink{o}, std::invalid_argument);
+  MotorLink ok(MotorLinkOptions{});
+  motor::Config c;
+  c.invert_mask = 0x80;
+  EXPECT_THROW(ok.set_config(c), std::invalid_argument);
 }
 
 }  // namespace

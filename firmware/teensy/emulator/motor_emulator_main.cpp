@@ -110,8 +110,10 @@ int main(int argc, char** argv) {
     const auto start = Clock::now();
     const auto tick = std::chrono::milliseconds(tick_ms);
     auto next_tick = start + tick;
-    auto boot = start;  // millis() restarts at a reset
+    auto boot = start;  // millis() restarts at a reset, and so do the encoder counts
     bool rebooted = false;
+    std::int32_t encoder_left_at_boot = 0;
+    std::int32_t encoder_right_at_boot = 0;
     const auto now_ms = [&] {
       return static_cast<std::uint32_t>(
           std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - boot).count());
@@ -134,6 +136,8 @@ int main(int argc, char** argv) {
         // Boot defaults, counters at zero, no command; the pty (the UART) stays open.
         rebooted = true;
         boot = Clock::now();
+        encoder_left_at_boot = plant.encoder_left();
+        encoder_right_at_boot = plant.encoder_right();
         core.emplace();
         emit({{"event", "reboot"}, {"t_ms", now_ms()}});
       }
@@ -141,8 +145,8 @@ int main(int argc, char** argv) {
       plant.update(core->outputs().duty, std::chrono::duration<double>(tick).count());
       rb5::motor::BoardInputs in;
       in.now_ms = now_ms();
-      in.encoder_left = plant.encoder_left();
-      in.encoder_right = plant.encoder_right();
+      in.encoder_left = plant.encoder_left() - encoder_left_at_boot;
+      in.encoder_right = plant.encoder_right() - encoder_right_at_boot;
       in.battery_mv = plant.battery_mv();
       core->step(in);
 
