@@ -112,8 +112,10 @@ bool MotorLink::hold_drive() const {
 }
 
 void MotorLink::check_session(const motor::Status& status) {
-  if (status.configs_rejected != last_configs_rejected_) {
-    last_configs_rejected_ = status.configs_rejected;
+  // The board's refusal counter (it restarts at a reset or with another board: re-based then).
+  const bool refused = last_configs_rejected_ && status.configs_rejected != *last_configs_rejected_;
+  last_configs_rejected_ = status.configs_rejected;
+  if (refused && status.config_reject != motor::ConfigReject::kNone) {
     ++stats_.configs_rejected;
     spdlog::warn("motor link: the board refused CONFIG ({}); holding drive until it is at rest",
                  motor::to_string(status.config_reject));
@@ -136,6 +138,7 @@ void MotorLink::check_session(const motor::Status& status) {
       status.config_session == 0 ? "it reset" : "configured by someone else");
   config_confirmed_ = false;
   board_config_.reset();
+  last_configs_rejected_.reset();
   config_dirty_ = true;
 }
 
@@ -161,6 +164,7 @@ void MotorLink::try_open(Clock::time_point now) {
   config_dirty_ = true;
   config_confirmed_ = false;
   board_config_.reset();
+  last_configs_rejected_.reset();
   intent_dirty_ = intent_ != Intent::kNone;
   // A leading delimiter ends any partial frame the board holds from before.
   const std::array<std::uint8_t, 1> flush{0};

@@ -122,7 +122,7 @@ class MotorLink {
   /// What the board has, as far as we know (reset on open and on a detected board reset).
   std::optional<motor::Config> board_config_;
   Clock::time_point last_config_sent_{};
-  std::uint8_t last_configs_rejected_ = 0;
+  std::optional<std::uint8_t> last_configs_rejected_;  ///< the board's count, last STATUS
   std::uint16_t next_seq_ = 0;
   std::uint16_t last_command_seq_ = 0;
 

@@ -124,6 +124,8 @@ TEST_F(MotorLinkTest, ADirectionChangeIsAppliedAtRest) {
   link.set_config(c);
   run(link, 1200ms, drive);
   EXPECT_TRUE(link.configured());
+  // Sent at once, the CONFIG met a moving board and was refused; the link stopped and retried.
+  EXPECT_GE(link.stats().configs_rejected, 1u);
   EXPECT_EQ(link.latest_status()->mode, motor::Mode::kVelocity);  // driving again
   emu->terminate();
   const auto& ev = emu->events();
@@ -134,6 +136,7 @@ TEST_F(MotorLinkTest, ADirectionChangeIsAppliedAtRest) {
   // The first config is the boot-default one at connect; find the second.
   ASSERT_TRUE(first_after(
       ev, config + 1, [](const auto& e) { return e["event"] == "config"; }, &k));
+  EXPECT_TRUE(first_after(ev, 0, [](const auto& e) { return e["event"] == "config_rejected"; }));
   // The link stopped first: the motors were at rest when the board took the new directions.
   EXPECT_TRUE(
       first_after(ev, config + 1, [](const auto& e) { return e["event"] == "motors_stopped"; }));
