@@ -6,6 +6,7 @@
 
 #include "core/motor_controller.hpp"
 #include "core/quadrature_decoder.hpp"
+#include "core/status_led.hpp"
 
 namespace {
 
@@ -16,6 +17,7 @@ volatile std::uint32_t g_millis;
 volatile std::uint16_t g_adc_battery;
 volatile std::uint8_t g_encoder_pins;
 volatile std::uint16_t g_pwm[2 * rb5::motor::kDriverCount];
+volatile bool g_led;
 
 rb5::motor::MotorController g_core;
 rb5::motor::QuadratureDecoder g_left;
@@ -25,6 +27,9 @@ rb5::motor::QuadratureDecoder g_right;
 
 int main() {
   std::uint32_t last_tick = 0;
+  const std::uint8_t start_pins = g_encoder_pins;
+  g_left.begin(start_pins & 1u, start_pins & 2u);
+  g_right.begin(start_pins & 4u, start_pins & 8u);
   for (;;) {
     const std::uint8_t pins = g_encoder_pins;
     g_left.update(pins & 1u, pins & 2u);
@@ -47,6 +52,7 @@ int main() {
         g_pwm[2 * i] = pwm[static_cast<unsigned>(i)].in1;
         g_pwm[2 * i + 1] = pwm[static_cast<unsigned>(i)].in2;
       }
+      g_led = rb5::motor::status_led_on(now, g_core.mode());
       std::uint8_t out[64];
       const std::size_t n = g_core.read_tx(out, sizeof out);
       for (std::size_t i = 0; i < n; ++i) g_uart_tx = out[i];
