@@ -10,7 +10,9 @@
 #include <variant>
 #include <vector>
 
+#include "common/depth_image_limits.hpp"
 #include "control/path_controller.hpp"
+#include "io/file_bytes.hpp"
 #include "planning/candidate_planner.hpp"
 
 namespace rb5 {
@@ -122,6 +124,9 @@ std::vector<Entry> registry(Config& c) {
       {"explorer.travel_timeout_s", &e.travel_timeout_s},
       {"explorer.pose_jump_m", &e.pose_jump_m},
       {"explorer.pose_jump_rad", &e.pose_jump_rad},
+      {"explorer.planning_period_s", &e.planning_period_s},
+      {"explorer.frame_age_margin_s", &e.frame_age_margin_s},
+      {"explorer.max_pose_age_s", &e.max_pose_age_s},
   };
 }
 
@@ -224,10 +229,12 @@ void validate(const Config& c, const std::string& source) {
   require(in(r.max_turn_accel_radps2, 1e-3, 100.0), "robot.max_turn_accel_radps2",
           r.max_turn_accel_radps2, "must be in (0, 100]");
   const CameraConfig& k = c.camera;
-  require(k.intrinsics.width_px >= 1 && k.intrinsics.width_px <= 10000,
-          "camera.intrinsics.width_px", k.intrinsics.width_px, "must be in [1, 10000]");
-  require(k.intrinsics.height_px >= 1 && k.intrinsics.height_px <= 10000,
-          "camera.intrinsics.height_px", k.intrinsics.height_px, "must be in [1, 10000]");
+  // The depth image limit of Perception, the depth PNG reader and the intrinsics reader, checked
+  // here before the simulator's camera or Perception allocate an image of this size.
+  require(k.intrinsics.width_px >= 1 && k.intrinsics.width_px <= kMaxDepthImageSidePx,
+          "camera.intrinsics.width_px", k.intrinsics.width_px, "must be in [1, 4096]");
+  require(k.intrinsics.height_px >= 1 && k.intrinsics.height_px <= kMaxDepthImageSidePx,
+          "camera.intrinsics.height_px", k.intrinsics.height_px, "must be in [1, 4096]");
   require(in(k.intrinsics.fx_px, 1e-3, 1e5), "camera.intrinsics.fx_px", k.intrinsics.fx_px,
           "must be in (0, 1e5]");
   require(in(k.intrinsics.fy_px, 1e-3, 1e5), "camera.intrinsics.fy_px", k.intrinsics.fy_px,
@@ -308,6 +315,12 @@ void validate(const Config& c, const std::string& source) {
           "must be in [0.01, 100]");
   require(in(e.pose_jump_rad, 0.01, 6.3), "explorer.pose_jump_rad", e.pose_jump_rad,
           "must be in [0.01, 6.3]");
+  require(in(e.planning_period_s, 0.01, 60), "explorer.planning_period_s", e.planning_period_s,
+          "must be in [0.01, 60]");
+  require(in(e.frame_age_margin_s, 0.05, 10), "explorer.frame_age_margin_s", e.frame_age_margin_s,
+          "must be in [0.05, 10]");
+  require(in(e.max_pose_age_s, 0.01, 10), "explorer.max_pose_age_s", e.max_pose_age_s,
+          "must be in [0.01, 10]");
   try {
     c.perception.validate();
     validate(c.planning);
@@ -333,11 +346,17 @@ Config load_config_yaml_string(const std::string& yaml, const std::string& sourc
 }
 
 Config load_config_yaml(const std::string& path) {
+  std::string text;
+  try {
+    text = io::read_file_text(path);  // regular files only: a FIFO would hang the reader
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    throw ConfigError(path, "",
+                      what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what);
+  }
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path, "", "cannot open the file");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(path, "", std::string("YAML syntax error: ") + e.what());
   }

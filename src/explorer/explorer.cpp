@@ -88,6 +88,15 @@ ExploredGrid make_grid(const Vec2& centre_map, double size_m, const ExplorerConf
   return grid;
 }
 
+// How much of the command information of this age may still drive: 1 up to `ramp_start_s`,
+// falling linearly to 0 at `limit_s`, 0 beyond. An age more than the limit in the future is as
+// bad (the clocks disagree).
+double freshness(double age_s, double ramp_start_s, double limit_s) {
+  if (age_s >= limit_s || age_s <= -limit_s) return 0.0;
+  if (age_s <= ramp_start_s) return 1.0;
+  return (limit_s - age_s) / (limit_s - ramp_start_s);
+}
+
 // Signed distance from a point (base_link) to the footprint rectangle: negative inside, by how
 // deep the point is (a cell of P that pose drift has put under the robot).
 double footprint_distance(const Vec2& q, double half_length, double half_width) {
@@ -723,8 +732,18 @@ Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
 }
 
 WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
+  return control(pose_map, time_s, time_s);
+}
+
+WheelCommand Explorer::control(const Pose2& pose_map, double pose_time_s, double time_s) {
   Impl& m = *impl_;
-  require_finite(pose_map, time_s, "Explorer::control");
+  if (!pose_map.is_finite() || !std::isfinite(pose_time_s) || !std::isfinite(time_s)) {
+    // A pose source that lost track: stand still, keep every state as it was.
+    control_output_ = ControlOutput{};
+    control_output_.invalid_input = true;
+    control_output_.freshness = 0.0;
+    return {};
+  }
   if (m.have_control && time_s < m.last_control_s) {
     throw std::invalid_argument("Explorer::control: time_s " + std::to_string(time_s) +
                                 " is before the previous tick's " +
@@ -970,9 +989,20 @@ WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
       }
     }
   }
-  if (output_.state == ExplorerState::kExploring && !m.hold) {
+  // Stale information: slow down to a stop as the frame or the pose ages past its limit.
+  out.frame_age_s = m.have_update ? time_s - m.last_update_s : 0.0;
+  out.pose_age_s = time_s - pose_time_s;
+  const double frame_limit_s = e.planning_period_s + e.frame_age_margin_s;
+  out.freshness =
+      std::min(m.have_update ? freshness(out.frame_age_s, e.planning_period_s, frame_limit_s) : 1.0,
+               freshness(out.pose_age_s, 0.5 * e.max_pose_age_s, e.max_pose_age_s));
+  cmd.linear_mps *= out.freshness;
+  cmd.angular_radps *= out.freshness;
+  if (!std::isfinite(cmd.linear_mps) || !std::isfinite(cmd.angular_radps)) cmd = WheelCommand{};
+  if (output_.state == ExplorerState::kExploring && !m.hold && out.freshness >= 1.0) {
     // Standing still while exploring (held by the safety check or by an obstacle under the stop
-    // distance): after a few seconds the next planning step starts a recovery.
+    // distance): after a few seconds the next planning step starts a recovery. Ticks slowed by
+    // stale information neither start nor end that wait (no recovery for a late frame).
     const bool stalled = std::abs(cmd.linear_mps) < 1e-3 && std::abs(cmd.angular_radps) < 0.05;
     if (!stalled) {
       m.blocked_since_s = -1.0;

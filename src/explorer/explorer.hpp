@@ -32,9 +32,13 @@
 // A blind frame (too few observed bins) is never free space: the robot stops and waits.
 //
 // Units SI, angles in radians, poses are base_link in map (REP-105). Not thread-safe: call
-// update() and control() from one thread (or guard them). Errors (non-finite pose or time, time
-// going backwards, bad configuration) throw std::invalid_argument with a message naming the
-// quantity.
+// update() and control() from one thread (or guard them). Errors (update() with a non-finite
+// pose or time, time going backwards, bad configuration) throw std::invalid_argument with a
+// message naming the quantity; control() answers a non-finite pose or time with a zero command.
+//
+// Stale information: control() scales its command down to zero as the last frame (update())
+// ages past ExplorerConfig::planning_period_s towards planning_period_s + frame_age_margin_s,
+// and as the pose ages towards max_pose_age_s; fresh information resumes it.
 #pragma once
 
 #include <cstddef>
@@ -93,6 +97,14 @@ struct ControlOutput {
   double obstacle_ahead_m = 0.0;  ///< free distance ahead of the front (last scan + P) [m]
   bool safety_stop = false;       ///< the safety check cut the tracking command
   bool pose_jump = false;         ///< a SLAM jump was detected at this tick
+  /// Stale information (ExplorerConfig::planning_period_s etc.): the age of the last update()'s
+  /// frame and of the pose at this tick [s] (frame age 0 before the first update), and the
+  /// factor the command's speeds were scaled by (1 fresh, 0 too old).
+  double frame_age_s = 0.0;
+  double pose_age_s = 0.0;
+  double freshness = 1.0;
+  /// The pose or a time was not finite: the command is zero and nothing else was updated.
+  bool invalid_input = false;
 };
 
 class Explorer {
@@ -109,8 +121,13 @@ class Explorer {
   const ExplorerOutput& update(const PointCloudView& cloud, const Pose2& pose_map, double time_s);
   const ExplorerOutput& update(const Scan& scan_base, const Pose2& pose_map, double time_s);
 
-  /// One control tick: the wheel command for now.
+  /// One control tick: the wheel command for now (`time_s`), from the map pose at `pose_time_s`
+  /// (the 2-argument form: a pose of now). Never drives on stale information: the command slows
+  /// to zero as the last frame or the pose ages past its limit (ExplorerConfig), and a
+  /// non-finite pose or time gives a zero command (no exception: a pose source can lose track).
+  /// The command is always finite.
   WheelCommand control(const Pose2& pose_map, double time_s);
+  WheelCommand control(const Pose2& pose_map, double pose_time_s, double time_s);
   const ControlOutput& last_control() const { return control_output_; }
 
   /// A person takes over (state Manual) / hands control back (state Exploring, re-plans at the

@@ -74,6 +74,17 @@ struct ExplorerConfig {
   /// jump (loop closure): re-anchor and re-plan [m, rad].
   double pose_jump_m = 0.3;
   double pose_jump_rad = 0.3;
+  /// Stale information: control() never drives on an old plan or an old pose. The plan's frame
+  /// (the last update()) is expected every `planning_period_s`; past that the command's speed
+  /// falls linearly to zero at planning_period_s + `frame_age_margin_s` and stays zero until the
+  /// next update(). A pose older than `max_pose_age_s` (control()'s pose_time_s) gives zero,
+  /// ramping down from half that age. Stopped by the limit, so after the last frame the robot
+  /// drives at most max_speed * (planning_period_s + frame_age_margin_s / 2) plus one control
+  /// tick at the last command (1/2 m at the defaults and 20 Hz). The simulator sets
+  /// planning_period_s from its planning rate [s; period 0.01-60, margin 0.05-10, pose 0.01-10].
+  double planning_period_s = 0.5;
+  double frame_age_margin_s = 0.5;
+  double max_pose_age_s = 0.25;
 };
 
 }  // namespace rb5

@@ -3,14 +3,19 @@
 #include <png.h>
 
 #include <bit>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
+#include "common/depth_image_limits.hpp"
 #include "io/file_bytes.hpp"
 
 namespace rb5::io {
 namespace {
+
+// Deflate's largest expansion (258-byte matches coded in 2 bits, RFC 1951): ~1032 to 1.
+constexpr std::uint64_t kMaxDeflateRatio = 1032;
 
 // libpng reports errors by longjmp. Everything that owns memory lives in the caller of
 // read_png(), so the jump skips no destructor.
@@ -60,11 +65,24 @@ bool read_png(png_structp png, png_infop info, PngReadState& state, DepthImage& 
                   "not a depth image: %d-bit %s, expected 16-bit greyscale", bit_depth, type);
     return false;
   }
-  // 4096 x 4096 (32 MB) is far above any depth camera and keeps a lying header from making us
-  // allocate gigabytes.
-  if (width == 0 || height == 0 || width > 4096 || height > 4096) {
-    std::snprintf(state.error, sizeof state.error, "image size %u x %u is not in [1, 4096]",
-                  static_cast<unsigned>(width), static_cast<unsigned>(height));
+  // 4096 x 4096 (32 MB, kMaxDepthImageSidePx) is far above any depth camera and keeps a lying
+  // header from making us allocate gigabytes.
+  const auto max_side = static_cast<png_uint_32>(kMaxDepthImageSidePx);
+  if (width == 0 || height == 0 || width > max_side || height > max_side) {
+    std::snprintf(state.error, sizeof state.error, "image size %u x %u is not in [1, %u]",
+                  static_cast<unsigned>(width), static_cast<unsigned>(height),
+                  static_cast<unsigned>(max_side));
+    return false;
+  }
+  // Deflate expands at most 1032-fold: a file too small for its claimed rows (a filter byte and
+  // 2 bytes a pixel each) is truncated or lying; say so before allocating for it.
+  const std::uint64_t raw_bytes = (std::uint64_t{width} * 2U + 1U) * height;
+  if (raw_bytes > kMaxDeflateRatio * state.bytes.size()) {
+    std::snprintf(state.error, sizeof state.error,
+                  "image size %u x %u needs %llu bytes of image data, more than a %zu-byte PNG "
+                  "can hold (truncated or corrupt header)",
+                  static_cast<unsigned>(width), static_cast<unsigned>(height),
+                  static_cast<unsigned long long>(raw_bytes), state.bytes.size());
     return false;
   }
   // PNG stores 16-bit samples big-endian; ask libpng for host order.

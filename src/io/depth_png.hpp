@@ -34,8 +34,8 @@ struct DepthImage {
 
 /// Decodes a 16-bit greyscale PNG (big-endian samples, per the PNG spec) held in memory.
 /// Throws std::runtime_error "<source_name>: <problem>" for a bad signature, truncated data,
-/// CRC errors, a size beyond 4096 x 4096, or any bit depth / colour type other than 16-bit
-/// greyscale.
+/// CRC errors, a size beyond 4096 x 4096 or more image data than the file can hold (deflate expands
+/// at most 1032-fold), or any bit depth / colour type other than 16-bit greyscale.
 DepthImage decode_depth_png(std::span<const std::uint8_t> bytes, const std::string& source_name);
 
 /// Reads and decodes a depth PNG file (errors name the file).

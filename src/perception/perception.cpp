@@ -12,6 +12,8 @@
 #include <string>
 #include <utility>
 
+#include "common/depth_image_limits.hpp"
+
 namespace rb5 {
 namespace {
 
@@ -325,7 +327,8 @@ Perception::Perception(const PerceptionConfig& config, const CameraConfig& camer
 
 void Perception::check_intrinsics(const CameraIntrinsics& in, const char* what) const {
   // Strings are built only on failure: this runs every frame and must not allocate.
-  if (in.width_px <= 0 || in.height_px <= 0 || in.width_px > 4096 || in.height_px > 4096) {
+  if (in.width_px <= 0 || in.height_px <= 0 || in.width_px > kMaxDepthImageSidePx ||
+      in.height_px > kMaxDepthImageSidePx) {
     fail(std::string(what) + " size " + std::to_string(in.width_px) + " x " +
          std::to_string(in.height_px) + " px is not in [1, 4096]");
   }

@@ -5,6 +5,9 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
+
+#include "common/depth_image_limits.hpp"
 
 namespace rb5::sim {
 
@@ -26,8 +29,15 @@ DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noi
                          std::uint64_t seed)
     : camera_(camera), noise_(noise), rng_state_(seed * 0x9E3779B97F4A7C15ull + 1ull) {
   const CameraIntrinsics& in = camera_.intrinsics;
-  if (in.width_px <= 0 || in.height_px <= 0 || !(in.fx_px > 0.0) || !(in.fy_px > 0.0)) {
-    throw std::invalid_argument("DepthCamera: bad intrinsics");
+  // Before anything is allocated: the pixel tables below take 24 bytes per pixel.
+  if (in.width_px <= 0 || in.height_px <= 0 || in.width_px > kMaxDepthImageSidePx ||
+      in.height_px > kMaxDepthImageSidePx) {
+    throw std::invalid_argument("DepthCamera: camera.intrinsics size " +
+                                std::to_string(in.width_px) + " x " + std::to_string(in.height_px) +
+                                " px is not in [1, " + std::to_string(kMaxDepthImageSidePx) + "]");
+  }
+  if (!(in.fx_px > 0.0) || !(in.fy_px > 0.0)) {
+    throw std::invalid_argument("DepthCamera: camera.intrinsics fx_px/fy_px must be > 0");
   }
   if (!(noise_.depth_rms_per_m2 >= 0.0) || !(noise_.dropout_probability >= 0.0) ||
       noise_.dropout_probability > 1.0 || !(noise_.max_range_m > camera_.min_range_m)) {

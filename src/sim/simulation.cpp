@@ -13,9 +13,12 @@ double wall_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-Config core_with_boundary(const Config& core, const World& world) {
+// The core as this simulation runs it: the world's boundary, and the planning period of the
+// simulated computer (the explorer's stale-frame limit counts from it).
+Config core_for(const Config& core, const World& world, const ComputeModelConfig& compute) {
   Config c = core;
   if (!world.boundary_map.empty()) c.explorer.boundary_map = world.boundary_map;
+  c.explorer.planning_period_s = 1.0 / compute.planning_rate_hz;
   return c;
 }
 
@@ -33,7 +36,7 @@ Simulation::Simulation(const World& world, const SimulationConfig& config)
       pose_(config.pose_mode, config.slam, world.start_map, config.seed * 1299709 + 3),
       compute_(config.compute, config.seed * 15485863 + 4),
       human_(collision_, reachable_, config.human),
-      explorer_(std::make_unique<Explorer>(core_with_boundary(config.core, world))) {
+      explorer_(std::make_unique<Explorer>(core_for(config.core, world, config.compute))) {
   if (!(config_.control_rate_hz >= 1.0 && config_.control_rate_hz <= 200.0)) {
     throw std::invalid_argument("control rate must be in [1, 200] Hz");
   }

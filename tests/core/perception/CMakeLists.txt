@@ -8,3 +8,7 @@ rb5_add_test(NAME rb5_perception_tests LABEL core
 rb5_add_test(NAME rb5_perception_alloc_tests LABEL core
   SOURCES perception_alloc_test.cpp
   LIBS rb5::perception rb5::allocation_counter)
+# Issue 9 fault injection: file readers and sizes bounded before they are trusted.
+find_package(ZLIB REQUIRED)
+rb5_add_test(NAME rb5_core_input_bounds_tests LABEL core safety
+  SOURCES input_bounds_test.cpp LIBS rb5::io rb5::config PNG::PNG ZLIB::ZLIB)

@@ -2,6 +2,7 @@
 // Own executable: it replaces the global operator new to count allocations.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
@@ -37,6 +38,13 @@ TEST(ExplorerAllocation, SteadyStateUpdateAndControlAllocateNothing) {
   }
   EXPECT_EQ(explorer.state(), ExplorerState::kExploring);
   EXPECT_EQ(during, 0) << "allocations in 35 planning steps and 350 control ticks";
+  // Frames stop (the stale-frame ramp and stop), the pose ages, the pose is not finite.
+  const long before_stale = rb5::allocation_count();
+  for (int k = 0; k < 40; ++k) explorer.control(poses.back(), t + 0.05 * k);
+  explorer.control(poses.back(), t - 5.0, t + 2.0);
+  explorer.control(Pose2{std::nan(""), 0.0, 0.0}, t + 2.05);
+  EXPECT_EQ(explorer.last_control().freshness, 0.0);
+  EXPECT_EQ(rb5::allocation_count() - before_stale, 0) << "allocations in stale control ticks";
 }
 
 }  // namespace

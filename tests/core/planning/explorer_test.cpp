@@ -273,8 +273,9 @@ TEST(Explorer, BadInputGivesClearErrors) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("pose_map"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(explorer.control(Pose2{0, 0, std::numeric_limits<double>::infinity()}, 0.0),
-               std::invalid_argument);
+  // control() stands still instead (explorer_stale_test.cpp).
+  EXPECT_EQ(explorer.control(Pose2{0, 0, std::numeric_limits<double>::infinity()}, 0.0),
+            WheelCommand{});
   explorer.update(scan, Pose2{}, 1.0);
   EXPECT_THROW(explorer.update(scan, Pose2{}, 0.5), std::invalid_argument);  // time backwards
   EXPECT_THROW(explorer.update(scan, Pose2{}, std::nan("")), std::invalid_argument);
