@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/option_checks.hpp"
 #include "config/config.hpp"
 #include "sim/run_report.hpp"
 #include "sim/simulation.hpp"
@@ -54,6 +55,8 @@ void print_progress(const sim::Simulation& s, bool final_line) {
 int run_explore(const ExploreOptions& o) {
   Config core;
   if (!o.config_path.empty()) core = load_config_yaml(o.config_path);
+  // Before the run, not after it: an --out that is a file or cannot be written into.
+  sim::prepare_output_folder(o.out_dir);
   const std::string world_path = sim::resolve_world_path(o.world);
   sim::WorldLoadOptions load;
   load.robot = core.robot;
@@ -120,12 +123,13 @@ void add_explore_command(CLI::App& app) {
                   "rb5 world or ROS map_server YAML, or a shipped world's name (worlds/)")
       ->capture_default_str();
   cmd->add_option("--rate", options->rate_hz, "planning rate [Hz], 0.5-10")
-      ->check(CLI::Range(0.5, 10.0))
+      ->check(finite_in(0.5, 10.0))
       ->capture_default_str();
   cmd->add_option("--seed", options->seed, "random seed (noise, slip, drift, busy periods)")
+      ->check(uint64_text())
       ->capture_default_str();
   cmd->add_option("--max-time", options->max_time_s, "simulated time limit [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_positive())
       ->capture_default_str();
   cmd->add_option("--out", options->out_dir, "output folder")->capture_default_str();
   cmd->add_option("--config", options->config_path, "exploration-core configuration YAML");
@@ -137,15 +141,15 @@ void add_explore_command(CLI::App& app) {
       ->delimiter(',')
       ->expected(3);
   cmd->add_option("--latency", options->latency_s, "mean frame-to-plan latency [s]")
-      ->check(CLI::Range(0.0, 5.0))
+      ->check(finite_in(0.0, 5.0))
       ->capture_default_str();
   cmd->add_option("--busy", options->busy_probability,
                   "chance per planning step that the computer turns busy for ~1 s")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_in(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--map-wall-height", options->map_wall_height_m,
                   "height of occupied map_server cells [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_positive(1000.0))
       ->capture_default_str();
   cmd->add_flag("--quiet", options->quiet, "no progress bar");
   cmd->callback([options] {

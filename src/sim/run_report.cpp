@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "sim/exploration_figure.hpp"
@@ -18,10 +19,18 @@ nlohmann::json pose_json(const Pose2& p) {
   return {p.x_m, p.y_m, p.yaw_rad};
 }
 
-std::ofstream open_out(const std::filesystem::path& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
-  return out;
+// Writes `text` to `path` and checks every step, the final flush and close included (a full
+// disk shows only there).
+void write_text_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error(path.string() + ": cannot open the file for writing");
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.flush();
+  const bool written = static_cast<bool>(out);
+  out.close();
+  if (!written || out.fail()) {
+    throw std::runtime_error(path.string() + ": could not write the file (disk full?)");
+  }
 }
 
 }  // namespace
@@ -102,21 +111,35 @@ nlohmann::json coverage_stack_json(const Simulation& sim) {
   return stack;
 }
 
-void write_run_report(const Simulation& sim, const std::string& out_dir) {
+void prepare_output_folder(const std::string& out_dir) {
   const std::filesystem::path dir(out_dir);
   std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) {
+    throw std::runtime_error(out_dir + ": the output folder exists and is not a folder");
+  }
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(out_dir + ": cannot create the output folder: " + ec.message());
+  // Writable? A probe file, removed again (a read-only folder fails here, not after the run).
+  const std::filesystem::path probe = dir / ".rb5-write-probe";
   {
-    auto out = open_out(dir / "metrics.json");
-    out << metrics_json(sim).dump(2) << "\n";
+    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
+    out << "probe\n";
+    out.close();
+    if (out.fail()) {
+      std::filesystem::remove(probe, ec);
+      throw std::runtime_error(out_dir + ": cannot write into the output folder");
+    }
   }
+  std::filesystem::remove(probe, ec);
+}
+
+void write_run_report(const Simulation& sim, const std::string& out_dir) {
+  prepare_output_folder(out_dir);
+  const std::filesystem::path dir(out_dir);
+  write_text_file(dir / "metrics.json", metrics_json(sim).dump(2) + "\n");
+  write_text_file(dir / "coverage_stack.json", coverage_stack_json(sim).dump(1) + "\n");
   {
-    auto out = open_out(dir / "coverage_stack.json");
-    out << coverage_stack_json(sim).dump(1) << "\n";
-  }
-  {
-    auto out = open_out(dir / "trajectory.csv");
+    std::ostringstream out;
     out << "time_s,true_x_m,true_y_m,true_yaw_rad,slam_x_m,slam_y_m,slam_yaw_rad,coverage,state,"
            "manual\n";
     for (const TrajectorySample& s : sim.trajectory()) {
@@ -124,6 +147,7 @@ void write_run_report(const Simulation& sim, const std::string& out_dir) {
           << ',' << s.slam_map.x_m << ',' << s.slam_map.y_m << ',' << s.slam_map.yaw_rad << ','
           << s.coverage << ',' << to_string(s.state) << ',' << (s.manual ? 1 : 0) << '\n';
     }
+    write_text_file(dir / "trajectory.csv", out.str());
   }
   write_exploration_figure(sim, (dir / "exploration.svg").string(),
                            (dir / "exploration.png").string());

@@ -18,8 +18,12 @@ nlohmann::json coverage_stack_json(const Simulation& sim);
 /// A path function as JSON: {"type": "line"|"circle"|"cubic", parameters in the map frame}.
 nlohmann::json path_json(const PathFunction& phi);
 
-/// Writes all files into `out_dir` (created if missing). Throws std::runtime_error naming the
-/// file that could not be written.
+/// Checks before a run that `out_dir` is a folder (created if missing) that can be written into.
+/// Throws std::runtime_error naming it (an existing file, no permission).
+void prepare_output_folder(const std::string& out_dir);
+
+/// Writes all files into `out_dir` (created if missing). Every write is checked, the last flush
+/// included: throws std::runtime_error naming the file that could not be written (a full disk).
 void write_run_report(const Simulation& sim, const std::string& out_dir);
 
 }  // namespace rb5::sim

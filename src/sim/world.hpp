@@ -2,6 +2,7 @@
 // exploration boundary V, named obstacles for the pictures, an optional goal). Frame: `map`.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -39,6 +40,9 @@ struct World {
   std::vector<Vec2> boundary_map;  ///< exploration boundary V (polygon); empty = none
   std::vector<NamedObstacle> obstacles;
   std::optional<GoalRegion> goal;
+  /// The geometric tests (a cell against a shape, a grid row against an edge) the loader made
+  /// rasterising the shapes: its work, bounded by the shapes' own areas (0 for map_server maps).
+  std::size_t rasterise_tests = 0;
 };
 
 }  // namespace rb5::sim

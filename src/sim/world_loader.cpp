@@ -1,5 +1,6 @@
 #include "sim/world_loader.hpp"
 
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <variant>
 
 #include "common/polygon.hpp"
+#include "io/file_bytes.hpp"
 #include "sim/collision_map.hpp"
 #include "sim/reachable_space.hpp"
 
@@ -176,33 +178,118 @@ void bounds_of(const Shape& shape, Vec2& lo, Vec2& hi) {
       shape);
 }
 
-void rasterise(HeightGrid& grid, const Solid& solid) {
-  Vec2 lo(std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
-  Vec2 hi = -lo;
-  bounds_of(solid.shape, lo, hi);
-  const GridIndex a = grid.cell_of(lo), b = grid.cell_of(hi);
-  for (int iy = std::max(0, a.iy); iy <= std::min(grid.height - 1, b.iy); ++iy) {
-    for (int ix = std::max(0, a.ix); ix <= std::min(grid.width - 1, b.ix); ++ix) {
-      const Vec2 c = grid.centre_of(ix, iy);
-      bool in = false;
-      if (const auto* poly = std::get_if<PolygonShape>(&solid.shape)) {
-        in = point_in_polygon(poly->points, c);
-      } else {
-        const auto& cap = std::get<CapsuleShape>(solid.shape);
-        if (cap.points.size() == 1) {
-          in = (c - cap.points[0]).norm() <= cap.radius_m;
-        } else {
-          for (std::size_t k = 0; k + 1 < cap.points.size() && !in; ++k) {
-            in = distance_to_segment(c, cap.points[k], cap.points[k + 1]) <= cap.radius_m;
-          }
-        }
-      }
-      if (in) {
-        float& h = grid.height_m[grid.index(ix, iy)];
-        h = std::max(h, static_cast<float>(solid.height_m));
+// Raises the cells of row `iy` whose centre x is in [x0, x1] (clipped to the grid) that
+// `inside` accepts to at least `height_m`. Returns the cells tested.
+template <typename Inside>
+std::size_t raise_row(HeightGrid& grid, int iy, double x0, double x1, float height_m,
+                      const Inside& inside) {
+  if (!(x0 <= x1)) return 0;
+  // One cell of slack each side: the exact test below decides.
+  const int ix0 = std::max(0, grid.cell_of({x0, 0.0}).ix - 1);
+  const int ix1 = std::min(grid.width - 1, grid.cell_of({x1, 0.0}).ix + 1);
+  std::size_t visited = 0;
+  for (int ix = ix0; ix <= ix1; ++ix, ++visited) {
+    if (!inside(grid.centre_of(ix, iy))) continue;
+    float& h = grid.height_m[grid.index(ix, iy)];
+    h = std::max(h, height_m);
+  }
+  return visited;
+}
+
+// The rows of the grid whose centres lie in [y0, y1].
+std::pair<int, int> rows_of(const HeightGrid& grid, double y0, double y1) {
+  return {std::max(0, grid.cell_of({0.0, y0}).iy),
+          std::min(grid.height - 1, grid.cell_of({0.0, y1}).iy)};
+}
+
+// A polygon by scanlines: per row, the crossings of the row's centre line with the edges (the
+// same arithmetic as point_in_polygon, so the same cells), filled between pairs. Work grows with
+// rows x edges plus the cells filled, not with the bounding box x edges.
+std::size_t rasterise_polygon(HeightGrid& grid, const std::vector<Vec2>& poly, float height_m,
+                              std::vector<double>& crossings) {
+  Vec2 lo = poly.front(), hi = poly.front();
+  for (const Vec2& p : poly) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const auto [iy0, iy1] = rows_of(grid, lo.y(), hi.y());
+  std::size_t visited = 0;
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    const double y = grid.centre_of(0, iy).y();
+    crossings.clear();
+    visited += poly.size();  // an edge test each
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+      const Vec2& a = poly[i];
+      const Vec2& b = poly[j];
+      if ((a.y() > y) != (b.y() > y)) {
+        crossings.push_back((b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x());
       }
     }
+    std::sort(crossings.begin(), crossings.end());
+    // Inside (even-odd) where an odd number of crossings lie strictly right of the centre.
+    for (std::size_t k = 0; k + 1 < crossings.size(); k += 2) {
+      const double x0 = crossings[k], x1 = crossings[k + 1];
+      visited += raise_row(grid, iy, x0, x1, height_m,
+                           [&](const Vec2& c) { return c.x() >= x0 && c.x() < x1; });
+    }
   }
+  return visited;
+}
+
+// A disc or a thick segment a-b (radius r) by rows: per row, the interval of x where the row's
+// centre line meets the capsule (the discs at both ends and the rectangle between them), then
+// the exact distance test per cell.
+std::size_t rasterise_capsule_segment(HeightGrid& grid, const Vec2& a, const Vec2& b, double r,
+                                      float height_m) {
+  const Vec2 d = b - a;
+  const double len = d.norm();
+  const Vec2 n = len > 0.0 ? Vec2(-d.y() / len, d.x() / len) : Vec2(0.0, 0.0);
+  const Vec2 corners[4] = {a + r * n, b + r * n, b - r * n, a - r * n};
+  const auto [iy0, iy1] = rows_of(grid, std::min(a.y(), b.y()) - r, std::max(a.y(), b.y()) + r);
+  std::size_t visited = 0;
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    const double y = grid.centre_of(0, iy).y();
+    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0;
+    visited += 6;  // two discs and four rectangle edges
+    for (const Vec2& c : {a, b}) {
+      const double dy = y - c.y();
+      if (std::abs(dy) <= r) {
+        const double half = std::sqrt(r * r - dy * dy);
+        x0 = std::min(x0, c.x() - half);
+        x1 = std::max(x1, c.x() + half);
+      }
+    }
+    if (len > 0.0) {
+      for (int k = 0; k < 4; ++k) {
+        const Vec2& p = corners[k];
+        const Vec2& q = corners[(k + 1) % 4];
+        if ((p.y() - y) * (q.y() - y) > 0.0 || p.y() == q.y()) continue;
+        const double x = p.x() + (q.x() - p.x()) * (y - p.y()) / (q.y() - p.y());
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+      }
+    }
+    visited += raise_row(grid, iy, x0, x1, height_m,
+                         [&](const Vec2& c) { return distance_to_segment(c, a, b) <= r; });
+  }
+  return visited;
+}
+
+// Each shape only over its own rows and, per row, its own extent (a polyline segment by
+// segment): a many-vertex polygon or many long diagonal walls cost their own area, not their
+// bounding box times their vertex count. Returns the geometric tests made (cells tested, edges
+// crossed with a row): the work.
+std::size_t rasterise(HeightGrid& grid, const Solid& solid, std::vector<double>& crossings) {
+  const auto h = static_cast<float>(solid.height_m);
+  if (const auto* poly = std::get_if<PolygonShape>(&solid.shape)) {
+    return rasterise_polygon(grid, poly->points, h, crossings);
+  }
+  const auto& cap = std::get<CapsuleShape>(solid.shape);
+  if (cap.points.size() == 1) {
+    return rasterise_capsule_segment(grid, cap.points[0], cap.points[0], cap.radius_m, h);
+  }
+  std::size_t visited = 0;
+  for (std::size_t k = 0; k + 1 < cap.points.size(); ++k) {
+    visited += rasterise_capsule_segment(grid, cap.points[k], cap.points[k + 1], cap.radius_m, h);
+  }
+  return visited;
 }
 
 std::vector<Vec2> outline_of(const Shape& shape) {
@@ -306,7 +393,9 @@ World load_rb5_world(const YAML::Node& doc, const std::string& file,
   world.grid.origin_map = lo;
   world.grid.resize(static_cast<int>(std::ceil((hi.x() - lo.x()) / res)),
                     static_cast<int>(std::ceil((hi.y() - lo.y()) / res)));
-  for (const Solid& s : solids) rasterise(world.grid, s);
+  std::vector<double> crossings;
+  world.rasterise_tests = 0;
+  for (const Solid& s : solids) world.rasterise_tests += rasterise(world.grid, s, crossings);
   check_start(world, options.robot, file);
   return world;
 }
@@ -389,11 +478,19 @@ Pose2 automatic_start(const World& world, const RobotConfig& robot) {
 }
 
 World load_world(const std::string& yaml_path, const WorldLoadOptions& options) {
+  if (!(std::isfinite(options.map_wall_height_m) && options.map_wall_height_m > 0.0)) {
+    fail(yaml_path,
+         "map wall height " + fmt(options.map_wall_height_m) + " m must be a finite number > 0");
+  }
+  std::string text;
+  try {
+    text = io::read_file_text(yaml_path);  // regular files only: a FIFO would hang the reader
+  } catch (const std::runtime_error& e) {
+    fail(yaml_path, std::string("cannot read the world file: ") + e.what());
+  }
   YAML::Node doc;
   try {
-    doc = YAML::LoadFile(yaml_path);
-  } catch (const YAML::BadFile&) {
-    fail(yaml_path, "cannot open the world file");
+    doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     fail(yaml_path, std::string("not valid YAML: ") + e.what());
   }
@@ -402,8 +499,13 @@ World load_world(const std::string& yaml_path, const WorldLoadOptions& options) 
     const MapServerMetadata meta = read_map_server_yaml(yaml_path);
     MapImage image;
     try {
+      // A FIFO or device as the image would hang the reader (a missing one it reports itself).
+      std::error_code ec;
+      if (std::filesystem::exists(meta.image_path, ec)) {
+        ::close(io::open_regular_file(meta.image_path));
+      }
       image = read_map_image(meta.image_path);
-    } catch (const WorldError& e) {
+    } catch (const std::exception& e) {  // WorldError, or not a regular file
       fail(yaml_path, std::string("image: ") + e.what());
     }
     World world = world_from_occupancy(

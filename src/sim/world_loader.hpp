@@ -13,7 +13,7 @@ namespace rb5::sim {
 
 struct WorldLoadOptions {
   RobotConfig robot;                ///< footprint for the start-pose check and the automatic start
-  double map_wall_height_m = 2.5;   ///< height of occupied map_server cells [m]
+  double map_wall_height_m = 2.5;   ///< height of occupied map_server cells [m], finite > 0
   bool map_unknown_is_wall = true;  ///< map_server "unknown" (-1) cells become walls too
 };
 

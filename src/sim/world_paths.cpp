@@ -25,7 +25,8 @@ std::vector<std::string> world_search_dirs() {
 
 std::string resolve_world_path(const std::string& world) {
   std::error_code ec;
-  if (std::filesystem::is_regular_file(world, ec)) return world;
+  // Something at that path: the loader reads it, or says why not (a FIFO, a folder).
+  if (std::filesystem::exists(world, ec)) return world;
   const bool bare = std::filesystem::path(world).parent_path().empty();
   std::string looked;
   if (bare) {

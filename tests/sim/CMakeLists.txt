@@ -16,3 +16,11 @@ rb5_add_test(NAME rb5_sim_tests LABEL sim
 rb5_add_test(NAME rb5_acceptance_tests LABEL sim
   SOURCES acceptance_test.cpp
   LIBS rb5::sim rb5::perception rb5::planning)
+
+# Issue 9 fault injection: world size and work bounds, FIFOs, camera size, checked writes.
+rb5_add_test(NAME rb5_sim_input_tests LABEL sim safety
+  SOURCES input_bounds_test.cpp LIBS rb5::sim rb5::perception)
+
+# `rb5 explore`'s argument and output checks, through the real program.
+add_test(NAME explore_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/explore_cli_test.sh $<TARGET_FILE:rb5>)
+set_tests_properties(explore_cli PROPERTIES LABELS "sim;safety" TIMEOUT 120)
