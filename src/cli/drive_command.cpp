@@ -14,6 +14,8 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "cli/option_checks.hpp"
+#include "config/config.hpp"
 #include "drive/motor_link.hpp"
 
 namespace rb5::cli {
@@ -59,9 +61,28 @@ struct DriveArgs {
   bool stop = false;
   bool status = false;
   double connect_timeout_s = 2.0;
+  std::string config_path;  ///< the robot's limits (robot.max_speed_mps, max_turn_rate_radps)
 };
 
+// Refuses a body velocity beyond the robot's limits before anything is sent: the board would
+// only saturate it, silently, at full speed.
+void check_limits(const DriveArgs& a, const RobotConfig& robot, const std::string& source) {
+  const auto check = [&](const std::optional<double>& v, double limit, const char* option,
+                         const char* key, const char* unit) {
+    if (v && !(std::abs(*v) <= limit)) {
+      char text[160];
+      std::snprintf(text, sizeof text, "%s %g %s is outside the robot's limit +-%g %s (%s in %s)",
+                    option, *v, unit, limit, unit, key, source.c_str());
+      throw std::runtime_error(text);
+    }
+  };
+  check(a.velocity_mps, robot.max_speed_mps, "--velocity", "robot.max_speed_mps", "m/s");
+  check(a.omega_radps, robot.max_turn_rate_radps, "--omega", "robot.max_turn_rate_radps", "rad/s");
+}
+
 void run(const DriveArgs& a) {
+  const Config config = a.config_path.empty() ? Config{} : load_config_yaml(a.config_path);
+  check_limits(a, config.robot, a.config_path.empty() ? "the defaults" : a.config_path);
   // stdout carries the JSON stream; the link's log lines go to stderr.
   spdlog::set_default_logger(spdlog::stderr_color_mt("drive"));
   MotorLinkOptions options;
@@ -124,15 +145,22 @@ void add_drive_command(CLI::App& app) {
   cmd->add_option("--port", args->port, "Serial device (/dev/ttyACM0, /dev/ttyTHS0, a pty)")
       ->required();
   cmd->add_option("--baud", args->baud, "Baud rate (8N1)");
-  cmd->add_option("--velocity", args->velocity_mps, "Forward speed [m/s]");
-  cmd->add_option("--omega", args->omega_radps, "Yaw rate [rad/s], positive = left");
-  cmd->add_option("--left", args->left, "Left side duty, -1..1")->check(CLI::Range(-1.0, 1.0));
-  cmd->add_option("--right", args->right, "Right side duty, -1..1")->check(CLI::Range(-1.0, 1.0));
+  cmd->add_option("--velocity", args->velocity_mps,
+                  "Forward speed [m/s], within +-robot.max_speed_mps")
+      ->check(finite_in(-1e12, 1e12));
+  cmd->add_option("--omega", args->omega_radps,
+                  "Yaw rate [rad/s], positive = left, within +-robot.max_turn_rate_radps")
+      ->check(finite_in(-1e12, 1e12));
+  cmd->add_option("--left", args->left, "Left side duty, -1..1")->check(finite_in(-1.0, 1.0));
+  cmd->add_option("--right", args->right, "Right side duty, -1..1")->check(finite_in(-1.0, 1.0));
   cmd->add_option("--duration", args->duration_s, "How long to drive or listen [s]")
-      ->check(CLI::Range(0.0, 3600.0));
+      ->check(finite_in(0.0, 3600.0));
+  cmd->add_option("--config", args->config_path,
+                  "exploration-core configuration YAML (the robot's speed limits)");
   cmd->add_flag("--stop", args->stop, "Send an immediate stop");
   cmd->add_flag("--status", args->status, "Print every STATUS as a JSON line");
-  cmd->add_option("--connect-timeout", args->connect_timeout_s, "Wait for the first STATUS [s]");
+  cmd->add_option("--connect-timeout", args->connect_timeout_s, "Wait for the first STATUS [s]")
+      ->check(finite_in(0.0, 3600.0));
   cmd->callback([args] { run(*args); });
 }
 

@@ -22,7 +22,7 @@ add_library(rb5_radio
 )
 add_library(rb5::radio ALIAS rb5_radio)
 target_link_libraries(rb5_radio PUBLIC rb5::common rb5::serial OpenSSL::Crypto
-                                       Threads::Threads PRIVATE rb5::options)
+                                       Threads::Threads PRIVATE rb5::options rb5::file_bytes)
 
 # Two emulated RN2903s behind pseudo-terminals, joined by a simulated channel.
 add_executable(rb5-radio-emulator rb5_radio_emulator_main.cpp)

@@ -8,6 +8,9 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
+
+#include "io/file_bytes.hpp"
 
 namespace rb5::radio {
 namespace {
@@ -63,8 +66,15 @@ std::string key_to_hex(const Key128& key) {
 }
 
 Key128 load_key_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // Non-blocking open and a regular-file check: a FIFO would hang the reader.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) throw KeyFileError("cannot open key file " + path + ": " + std::strerror(errno));
+  try {
+    io::require_regular_file(fd, path);
+  } catch (const std::runtime_error& e) {
+    ::close(fd);
+    throw KeyFileError(std::string("refusing key file ") + e.what());
+  }
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     const int err = errno;

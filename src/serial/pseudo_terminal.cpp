@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "serial/serial_port.hpp"
 
@@ -37,15 +38,41 @@ PseudoTerminal::~PseudoTerminal() {
   if (master_fd_ >= 0) ::close(master_fd_);
 }
 
+namespace {
+
+// A symlink into /dev/pts/: the link an earlier emulator left behind (killed before its
+// destructor ran). The only thing create_link() replaces.
+bool is_pty_link(const std::string& path) {
+  std::array<char, 256> target{};
+  const ssize_t n = ::readlink(path.c_str(), target.data(), target.size() - 1);
+  return n > 0 &&
+         std::string(target.data(), static_cast<std::size_t>(n)).rfind("/dev/pts/", 0) == 0;
+}
+
+}  // namespace
+
 void PseudoTerminal::create_link(const std::string& link_path) {
-  // symlink to a temporary name, then rename over the old link: clients never see a gap.
+  const auto fail = [&](const std::string& why) {
+    throw SerialError("pseudo-terminal: cannot create link " + link_path + ": " + why);
+  };
+  // A new name: symlink() never replaces anything (EEXIST if something appeared meanwhile).
+  if (::symlink(slave_path_.c_str(), link_path.c_str()) == 0) {
+    link_path_ = link_path;
+    return;
+  }
+  if (errno != EEXIST) fail(std::strerror(errno));
+  // Something is there: never remove what an emulator did not create (a user's file, folder or
+  // other link). An old pty link is replaced atomically (symlink to a temporary name, renamed
+  // over it), so clients never see a gap.
+  if (!is_pty_link(link_path)) {
+    fail("it exists and is not a pseudo-terminal link (refusing to replace it)");
+  }
   const std::string tmp = link_path + ".tmp" + std::to_string(::getpid());
-  ::unlink(tmp.c_str());
-  if (::symlink(slave_path_.c_str(), tmp.c_str()) != 0 ||
-      ::rename(tmp.c_str(), link_path.c_str()) != 0) {
+  if (::symlink(slave_path_.c_str(), tmp.c_str()) != 0) fail(std::strerror(errno));
+  if (::rename(tmp.c_str(), link_path.c_str()) != 0) {
     const std::string text = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw SerialError("pseudo-terminal: cannot create link " + link_path + ": " + text);
+    ::unlink(tmp.c_str());  // the link just made, nothing else
+    fail(text);
   }
   link_path_ = link_path;
 }

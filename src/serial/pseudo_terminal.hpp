@@ -25,8 +25,10 @@ class PseudoTerminal {
   /// e.g. /dev/pts/7
   const std::string& slave_path() const { return slave_path_; }
 
-  /// Creates (or atomically replaces) a symlink `link_path` -> slave_path(); removed again by
-  /// the destructor if it still points to this pair. Throws SerialError on failure.
+  /// Creates a symlink `link_path` -> slave_path(); removed again by the destructor if it still
+  /// points to this pair. Replaces (atomically) only an old link into /dev/pts/ (left by an
+  /// emulator that was killed); anything else at `link_path` (a file, a folder, another link)
+  /// is never removed: throws SerialError, as on any other failure.
   void create_link(const std::string& link_path);
   const std::string& link_path() const { return link_path_; }
   /// Removes the symlink now (the device "disappears" for clients that open by that name).

@@ -9,3 +9,10 @@ rb5_add_test(NAME rb5_motor_link_test LABEL drive
 add_dependencies(rb5_motor_link_test rb5-motor-emulator)
 target_compile_definitions(rb5_motor_link_test PRIVATE
   RB5_MOTOR_EMULATOR="$<TARGET_FILE:rb5-motor-emulator>")
+
+# Issue 9 fault injection: --link never removes what it did not create; drive limits.
+rb5_add_test(NAME rb5_pty_link_test LABEL drive safety
+  SOURCES pseudo_terminal_link_test.cpp LIBS rb5::serial)
+add_test(NAME drive_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/drive_cli_test.sh $<TARGET_FILE:rb5>
+  $<TARGET_FILE:rb5-motor-emulator>)
+set_tests_properties(drive_cli PROPERTIES LABELS "drive;safety" TIMEOUT 120)

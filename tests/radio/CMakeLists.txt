@@ -16,3 +16,7 @@ rb5_add_test(NAME rb5_radio_emulator_program_test LABEL radio
 target_compile_definitions(rb5_radio_emulator_program_test PRIVATE
   RB5_RADIO_EMULATOR="$<TARGET_FILE:rb5-radio-emulator>")
 add_dependencies(rb5_radio_emulator_program_test rb5-radio-emulator)
+
+# Issue 9 fault injection: a FIFO as the key file.
+rb5_add_test(NAME rb5_radio_key_input_test LABEL radio safety
+  SOURCES key_file_input_test.cpp LIBS rb5::radio)

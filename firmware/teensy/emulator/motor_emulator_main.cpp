@@ -63,7 +63,9 @@ int main(int argc, char** argv) {
   int tick_ms = 10;
   double exit_after_s = 0.0;
   rb5::motor::PlantConfig plant_config;
-  app.add_option("--link", link, "Create this symlink to the pty (replaced if it exists)");
+  app.add_option("--link", link,
+                 "Create this symlink to the pty (an old pty link there is replaced; a file or "
+                 "anything else is refused)");
   app.add_option("--tick-ms", tick_ms, "Control tick [ms]")->check(CLI::Range(1, 100));
   app.add_option("--exit-after-s", exit_after_s,
                  "Exit after this many seconds (0: run until "
