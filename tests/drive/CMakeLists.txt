@@ -14,5 +14,5 @@ target_compile_definitions(rb5_motor_link_test PRIVATE
 rb5_add_test(NAME rb5_pty_link_test LABEL drive safety
   SOURCES pseudo_terminal_link_test.cpp LIBS rb5::serial)
 add_test(NAME drive_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/drive_cli_test.sh $<TARGET_FILE:rb5>
-  $<TARGET_FILE:rb5-motor-emulator>)
+  $<TARGET_FILE:rb5-motor-emulator> $<TARGET_FILE:rb5-radio-emulator>)
 set_tests_properties(drive_cli PROPERTIES LABELS "drive;safety" TIMEOUT 120)

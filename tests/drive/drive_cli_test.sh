@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Issue 9, through the real programs: `rb5 drive` refuses a velocity beyond the robot's limits
 # before it opens the port, and `rb5-motor-emulator --link` never removes an existing file.
-# Usage: drive_cli_test.sh path/to/rb5 path/to/rb5-motor-emulator
+# The radio emulator's --link-robot/--link-base share the pseudo-terminal link code.
+# Usage: drive_cli_test.sh path/to/rb5 path/to/rb5-motor-emulator path/to/rb5-radio-emulator
 set -u
 rb5=$1
 emulator=$2
+radio_emulator=$3
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
@@ -38,4 +40,8 @@ echo "$err" | grep -q "refusing to replace" || fail "unclear --link message: $er
 # A fresh name works and is removed again at exit.
 timeout 20 "$emulator" --link "$dir/ttyRB5" --exit-after-s 0.2 >/dev/null || fail "fresh --link"
 [ -e "$dir/ttyRB5" ] || [ -L "$dir/ttyRB5" ] && fail "link left behind"
+err=$(timeout 20 "$radio_emulator" --link-base "$dir/notes.txt" 2>&1) \
+  && fail "--link-base over a regular file accepted: $err"
+[ "$(cat "$dir/notes.txt")" = precious ] || fail "the file at --link-base was removed or changed"
+echo "$err" | grep -q "refusing to replace" || fail "unclear --link-base message: $err"
 echo "drive_cli: all checks passed"
