@@ -388,7 +388,13 @@ World load_rb5_world(const YAML::Node& doc, const std::string& file,
   lo -= Vec2(1.0, 1.0);
   hi += Vec2(1.0, 1.0);
   const double cells = (hi.x() - lo.x()) / res * (hi.y() - lo.y()) / res;
-  if (cells > 1e8) r.fail_at("resolution_m", "the world would need " + fmt(cells) + " cells");
+  // The simulator keeps ~40 bytes per cell (heights, collision and reachability maps, coverage):
+  // 2e7 cells (e.g. 220 m x 220 m at 5 cm) is under 1 GB; 1e8 allowed ~4 GB.
+  constexpr double kMaxCells = 2e7;
+  if (cells > kMaxCells) {
+    r.fail_at("resolution_m", "the world would need " + fmt(cells) + " cells (at most " +
+                                  fmt(kMaxCells) + ": coarser resolution_m or smaller extent)");
+  }
   world.grid.resolution_m = res;
   world.grid.origin_map = lo;
   world.grid.resize(static_cast<int>(std::ceil((hi.x() - lo.x()) / res)),

@@ -85,6 +85,7 @@ TEST(InputBounds, ManyVertexPolygonCostsItsOwnArea) {
   EXPECT_GT(filled, 0.5 * bbox_cells);  // the star is mostly solid: the test is not vacuous
   // Each cell once plus each row against each edge: 640 000 + 800 x 300, not 640 000 x 300.
   EXPECT_LT(static_cast<double>(w.rasterise_tests), 1.2 * bbox_cells + 800 * 300 + 1000);
+  RecordProperty("rasterise_tests", std::to_string(w.rasterise_tests));
 }
 
 TEST(InputBounds, ScanlineRasterisationMatchesThePointTests) {
@@ -125,8 +126,17 @@ TEST(InputBounds, ManyAliasedDiagonalWallsCostTheirOwnArea) {
   // Per wall and row: 6 tests for the row's extent, then about 0.3 m / 5 cm + 3 cells of slack.
   const double rows = (35.4 + 0.2) / 0.05 + 2;
   EXPECT_LT(static_cast<double>(w.rasterise_tests), 200 * rows * 20);
+  RecordProperty("rasterise_tests", std::to_string(w.rasterise_tests));
   const GridIndex mid = w.grid.cell_of({20.0, 20.0});
   EXPECT_GT(w.grid.at(mid.ix, mid.iy), 0.0f);
+}
+
+TEST(InputBounds, WorldBeyondTheCellLimitIsRefusedBeforeAllocating) {
+  TempDir dir;
+  // 300 m x 300 m at 5 cm: 3.6e7 cells, which the old limit (1e8) let through (~1.5 GB of maps).
+  const std::string walls = "  - polyline: [[0, 0], [300, 300]]\n";
+  EXPECT_THAT(error_of([&] { load_world(dir.write("big.yaml", world_with(walls))); }),
+              HasSubstr("cells (at most 2e+07"));
 }
 
 TEST(InputBounds, FifoAsWorldIsRefused) {
