@@ -4,6 +4,7 @@ add_library(rb5_radio
   airtime.cpp
   base_link.cpp
   cmac.cpp
+  estop_latch_file.cpp
   frame.cpp
   frame_counter.cpp
   key_file.cpp

@@ -23,6 +23,9 @@ class FrameTransport {
   virtual bool send(std::span<const std::uint8_t> frame) = 0;
   /// Waits up to `timeout` for one frame.
   virtual std::optional<ReceivedFrame> receive(std::chrono::milliseconds timeout) = 0;
+  /// The link verified the frame receive() returned last: a transport with addresses (UDP)
+  /// answers its sender from now on. Radio broadcasts have nothing to do.
+  virtual void frame_authenticated() {}
 };
 
 }  // namespace rb5::radio

@@ -5,6 +5,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <bitset>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -26,6 +28,24 @@ std::string mode_text(mode_t mode) {
 }
 
 }  // namespace
+
+std::string key_weakness(const Key128& key) {
+  std::bitset<256> seen;
+  for (std::uint8_t b : key) seen.set(b);
+  if (seen.count() == 1)
+    return "every byte is " + std::to_string(key[0]) + " (an all-equal key is no secret)";
+  if (seen.count() < static_cast<std::size_t>(kMinDistinctKeyBytes))
+    return "only " + std::to_string(seen.count()) + " distinct byte values (a random key has " +
+           "about 15; at least " + std::to_string(kMinDistinctKeyBytes) + " are required)";
+  const std::uint8_t step = static_cast<std::uint8_t>(key[1] - key[0]);
+  bool progression = true;
+  for (std::size_t i = 2; i < key.size(); ++i)
+    progression = progression && static_cast<std::uint8_t>(key[i] - key[i - 1]) == step;
+  if (progression) return "the bytes count up in equal steps (a pattern, not a secret)";
+  if (std::equal(key.begin(), key.begin() + 8, key.begin() + 8))
+    return "the two halves are equal (a repeated pattern, not a secret)";
+  return {};
+}
 
 Key128 parse_key_text(const std::string& text) {
   std::string digits;
@@ -49,6 +69,9 @@ Key128 parse_key_text(const std::string& text) {
   for (std::size_t i = 0; i < key.size(); ++i)
     key[i] =
         static_cast<std::uint8_t>(hex_value(digits[2 * i]) * 16 + hex_value(digits[2 * i + 1]));
+  if (const std::string weak = key_weakness(key); !weak.empty())
+    throw KeyFileError("refusing a weak key: " + weak +
+                       "; make a new one with: rb5 radio keygen --key FILE");
   return key;
 }
 
@@ -63,13 +86,18 @@ std::string key_to_hex(const Key128& key) {
 }
 
 Key128 load_key_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO given as the key must be refused below, not hang the open.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) throw KeyFileError("cannot open key file " + path + ": " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     const int err = errno;
     ::close(fd);
     throw KeyFileError("cannot stat key file " + path + ": " + std::strerror(err));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw KeyFileError("refusing key file " + path + ": not a regular file");
   }
   if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
     ::close(fd);
@@ -103,8 +131,10 @@ Key128 load_key_file(const std::string& path) {
 
 Key128 generate_key_file(const std::string& path) {
   Key128 key{};
-  if (RAND_bytes(key.data(), static_cast<int>(key.size())) != 1)
-    throw KeyFileError("OpenSSL RAND_bytes failed: no key generated");
+  do {
+    if (RAND_bytes(key.data(), static_cast<int>(key.size())) != 1)
+      throw KeyFileError("OpenSSL RAND_bytes failed: no key generated");
+  } while (!key_weakness(key).empty());  // practically never repeats
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   if (fd < 0)
     throw KeyFileError("cannot create key file " + path + ": " + std::strerror(errno) +

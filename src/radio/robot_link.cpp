@@ -4,11 +4,12 @@
 
 namespace rb5::radio {
 
-RobotLink::RobotLink(const Key128& key, RobotLinkConfig config)
+RobotLink::RobotLink(const Key128& key, RobotLinkConfig config, EstopLatchStore* latch_store)
     : config_(config),
+      latch_store_(latch_store),
       opener_(key, config.robot_id, Direction::uplink),
       sealer_(key, config.robot_id, Direction::downlink),
-      teleop_(config.teleop),
+      teleop_(config.teleop, config.boot),
       help_(config.help) {
   if (config_.lora) {
     scheduler_.emplace(*config_.lora);
@@ -44,7 +45,15 @@ RobotLink::Incoming RobotLink::on_frame(std::span<const std::uint8_t> frame, dou
     teleop_.on_message(opened.message, now_s);  // still proof the link is alive
     return in;
   }
+  const bool was_latched = teleop_.output().estop_latched;
   const AckStatus status = teleop_.on_message(opened.message, now_s);
+  if (latch_store_ && teleop_.output().estop_latched != was_latched) {
+    try {
+      latch_store_->save(teleop_.output().estop_latched);
+    } catch (const std::exception&) {
+      ++stats_.latch_save_failures;  // the e-stop acts anyway; the adapter reports the count
+    }
+  }
   if (needs_ack(opened.header.type)) {
     auto ack = sealer_.seal(Ack{static_cast<std::uint16_t>(opened.counter & 0xFFFF), status});
     if (ack && may_send(now_s, MessageType::ack)) {

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "radio/estop_latch_file.hpp"
 #include "radio/frame.hpp"
 #include "radio/link_counters.hpp"
 #include "radio/reliable_sender.hpp"
@@ -17,6 +18,7 @@ namespace rb5::radio {
 struct RobotLinkConfig {
   std::uint8_t robot_id = 1;
   TeleopConfig teleop;
+  TeleopBootState boot;  ///< the latch as saved before the restart (EstopLatchFile::load())
   double telemetry_interval_s = 2.0;
   ReliableConfig help;  ///< retries of help requests
   /// LoRa: every frame under the dwell limit (checked at construction) and the duty cycle.
@@ -30,12 +32,15 @@ struct RobotLinkStats {
   int rejected_replay = 0;  ///< replays and too-old counters
   int acks_sent = 0;
   int telemetry_sent = 0;
+  int latch_save_failures = 0;  ///< EstopLatchStore::save threw (the latch still holds in memory)
 };
 
 class RobotLink {
  public:
-  /// Throws std::invalid_argument when a frame cannot stay under the dwell limit.
-  RobotLink(const Key128& key, RobotLinkConfig config);
+  /// Throws std::invalid_argument when a frame cannot stay under the dwell limit. `latch_store`
+  /// (may be null; must outlive the link) records every change of the e-stop latch before the
+  /// command is acknowledged.
+  RobotLink(const Key128& key, RobotLinkConfig config, EstopLatchStore* latch_store = nullptr);
 
   struct Incoming {
     OpenResult result;                               ///< what the frame was, or why it was rejected
@@ -65,6 +70,7 @@ class RobotLink {
   bool may_send(double now_s, MessageType type) const;
   void sending(double now_s, MessageType type);
   RobotLinkConfig config_;
+  EstopLatchStore* latch_store_;
   std::optional<TxScheduler> scheduler_;
   std::vector<std::vector<std::uint8_t>> pending_acks_;
   FrameOpener opener_;

@@ -1,6 +1,7 @@
 #include "radio/teleop_state_machine.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace rb5::radio {
 
@@ -8,6 +9,30 @@ WheelCommand to_wheel_command(const DriveCommand& drive, const RobotConfig& robo
   const double forward = std::clamp(drive.forward, -100, 100) / 100.0;
   const double turn = std::clamp(drive.turn, -100, 100) / 100.0;
   return {forward * robot.max_speed_mps, -turn * robot.max_turn_rate_radps};
+}
+
+TeleopStateMachine::TeleopStateMachine(TeleopConfig config, TeleopBootState boot)
+    : config_(config) {
+  out_.estop_latched = boot.estop_latched;
+  set_mode(boot.estop_latched ? TeleopMode::emergency_stop : TeleopMode::hold);
+}
+
+bool TeleopStateMachine::time_is_sane(double now_s) {
+  if (std::isfinite(now_s) && now_s >= latest_s_) {
+    latest_s_ = now_s;
+    return true;
+  }
+  // A NaN or a step backwards: every age computed from it would be meaningless (and a negative
+  // age keeps a command alive), so end what depends on time: the drive command, manual control.
+  // After a step the new timeline counts from now on; a NaN leaves the last good time.
+  if (std::isfinite(now_s)) {
+    latest_s_ = now_s;
+    last_heard_s_ = now_s;
+  }
+  drive_.reset();
+  out_.command = {};
+  if (out_.mode == TeleopMode::manual) set_mode(TeleopMode::hold);
+  return false;
 }
 
 void TeleopStateMachine::set_mode(TeleopMode mode) {
@@ -24,11 +49,12 @@ void TeleopStateMachine::goal_finished() {
 }
 
 AckStatus TeleopStateMachine::on_message(const Message& message, double now_s) {
-  last_heard_s_ = now_s;
+  const bool sane_time = time_is_sane(now_s);
+  if (sane_time) last_heard_s_ = now_s;
   const bool latched = out_.estop_latched;
   if (const auto* drive = std::get_if<DriveCommand>(&message)) {
     // Joystick input counts only in manual mode; it also cancels a position goal.
-    if (out_.mode == TeleopMode::manual && !latched) {
+    if (out_.mode == TeleopMode::manual && !latched && sane_time) {
       drive_ = *drive;
       last_drive_s_ = now_s;
       out_.goal.reset();
@@ -68,6 +94,11 @@ AckStatus TeleopStateMachine::on_message(const Message& message, double now_s) {
 }
 
 const TeleopOutput& TeleopStateMachine::update(double now_s) {
+  if (!time_is_sane(now_s)) {
+    out_.drive_expired = out_.mode == TeleopMode::manual && !out_.goal;
+    out_.autonomy_drives = out_.mode == TeleopMode::autonomous;
+    return out_;
+  }
   if (out_.mode == TeleopMode::manual && now_s - last_heard_s_ > config_.link_timeout_s)
     set_mode(TeleopMode::hold);  // the person can no longer see or stop what we do
   if (drive_ && now_s - last_drive_s_ > config_.drive_timeout_s) drive_.reset();

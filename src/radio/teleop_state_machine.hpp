@@ -8,12 +8,17 @@
 //    motion); while latched every other mode change is refused;
 //  - autonomy resumes only on hand-back (HandBack, or Mode autonomous);
 //  - the link going quiet (no authentic uplink frame for link_timeout_s) in manual mode, or while
-//    going to a position, means hold.
+//    going to a position, means hold;
+//  - boot: hold, or the e-stop if it was latched when the robot went down (TeleopBootState, read
+//    from the latch file by the adapter): autonomy only once the base station says so;
+//  - time that is not finite or runs backwards ends a drive command and a manual session (a
+//    stepped clock must never keep a command alive).
 // Mapping of the joystick to base_link velocities (RobotConfig limits):
 //   linear_mps    =  forward / 100 * max_speed_mps
 //   angular_radps = -turn    / 100 * max_turn_rate_radps   (turn > 0 = right = clockwise)
 #pragma once
 
+#include <limits>
 #include <optional>
 
 #include "common/robot_config.hpp"
@@ -28,13 +33,18 @@ struct TeleopConfig {
   RobotConfig robot;
 };
 
+/// What the robot remembers across a restart (plain data; estop_latch_file.hpp keeps it on disk).
+struct TeleopBootState {
+  bool estop_latched = false;
+};
+
 struct TeleopOutput {
-  TeleopMode mode = TeleopMode::autonomous;
+  TeleopMode mode = TeleopMode::hold;
   bool estop_latched = false;
   /// The teleoperator's command; zero in hold and e-stop, and when the drive command expired.
   WheelCommand command;
   /// True when the explorer drives (autonomous mode, or going to `goal`): its command applies.
-  bool autonomy_drives = true;
+  bool autonomy_drives = false;
   /// A position command in force (map frame); the explorer plans to it.
   std::optional<PositionCommand> goal;
   bool drive_expired = false;  ///< in manual mode with no fresh drive command
@@ -45,7 +55,7 @@ WheelCommand to_wheel_command(const DriveCommand& drive, const RobotConfig& robo
 
 class TeleopStateMachine {
  public:
-  explicit TeleopStateMachine(TeleopConfig config = {}) : config_(config) {}
+  explicit TeleopStateMachine(TeleopConfig config = {}, TeleopBootState boot = {});
 
   /// An authenticated uplink message received at now_s. Returns the ack status for messages
   /// that are acknowledged (ignored for drive commands).
@@ -58,11 +68,15 @@ class TeleopStateMachine {
 
  private:
   void set_mode(TeleopMode mode);
+  /// False (and the drive command dropped, manual mode ended) when now_s is not finite or before
+  /// the latest time seen.
+  bool time_is_sane(double now_s);
   TeleopConfig config_;
   TeleopOutput out_;
   std::optional<DriveCommand> drive_;
   double last_drive_s_ = 0.0;
   double last_heard_s_ = 0.0;
+  double latest_s_ = -std::numeric_limits<double>::infinity();  ///< latest time seen
 };
 
 }  // namespace rb5::radio

@@ -29,6 +29,7 @@ sockaddr_in make_address(const std::string& address, unsigned short port) {
 struct UdpTransport::Impl {
   int fd = -1;
   std::optional<sockaddr_in> peer;
+  std::optional<sockaddr_in> last_sender;  ///< of the datagram receive() returned last
   ~Impl() {
     if (fd >= 0) ::close(fd);
   }
@@ -74,8 +75,23 @@ std::optional<ReceivedFrame> UdpTransport::receive(std::chrono::milliseconds tim
   const ssize_t n = ::recvfrom(impl_->fd, buffer.data(), buffer.size(), MSG_DONTWAIT,
                                reinterpret_cast<sockaddr*>(&sender), &length);
   if (n < 0) return std::nullopt;
-  if (!impl_->peer) impl_->peer = sender;  // answer whoever speaks first (frames are authenticated)
+  impl_->last_sender = sender;  // the peer only once the link says the frame was authentic
   return ReceivedFrame{{buffer.begin(), buffer.begin() + n}, {}, {}};
+}
+
+}  // namespace rb5::radio
+
+namespace rb5::radio {
+
+void UdpTransport::frame_authenticated() {
+  if (impl_->last_sender) impl_->peer = impl_->last_sender;
+}
+
+std::string UdpTransport::peer() const {
+  if (!impl_->peer) return {};
+  char text[INET_ADDRSTRLEN] = {};
+  ::inet_ntop(AF_INET, &impl_->peer->sin_addr, text, sizeof text);
+  return std::string(text) + ":" + std::to_string(ntohs(impl_->peer->sin_port));
 }
 
 }  // namespace rb5::radio

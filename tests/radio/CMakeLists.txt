@@ -6,6 +6,12 @@ rb5_add_test(NAME rb5_radio_tests LABEL radio
           link_duty_cycle_test.cpp link_counters_test.cpp
   LIBS rb5::radio)
 
+# Fault injection of issue 9 (restarts, clocks, forgery, keys): also under the 'safety' label.
+rb5_add_test(NAME rb5_radio_safety_tests LABEL radio safety
+  SOURCES teleop_fault_test.cpp estop_latch_file_test.cpp key_file_fault_test.cpp
+          udp_peer_test.cpp
+  LIBS rb5::radio)
+
 # The `rb5 radio` commands, through the real program.
 add_test(NAME radio_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/radio_cli_test.sh $<TARGET_FILE:rb5>)
 set_tests_properties(radio_cli PROPERTIES LABELS radio TIMEOUT 60)

@@ -20,14 +20,14 @@ void write_file(const std::string& path, const std::string& text, mode_t mode) {
 TEST(KeyFile, LoadsAPrivateFileWithComments) {
   ScratchDir dir;
   const std::string path = dir.file("link.key");
-  write_file(path, "# test key\n00112233445566778899AABBCCDDEEFF\n", 0600);
+  write_file(path, std::string("# test key\n") + testing::kTestKeyHex + "\n", 0600);
   EXPECT_EQ(load_key_file(path), testing::test_key());
 }
 
 TEST(KeyFile, RefusesWorldReadableFileWithAClearMessage) {
   ScratchDir dir;
   const std::string path = dir.file("link.key");
-  write_file(path, "00112233445566778899aabbccddeeff\n", 0644);
+  write_file(path, std::string(testing::kTestKeyHex) + "\n", 0644);
   try {
     load_key_file(path);
     FAIL() << "a world-readable key was accepted";
@@ -41,14 +41,14 @@ TEST(KeyFile, RefusesWorldReadableFileWithAClearMessage) {
 TEST(KeyFile, RefusesGroupReadableFile) {
   ScratchDir dir;
   const std::string path = dir.file("link.key");
-  write_file(path, "00112233445566778899aabbccddeeff\n", 0640);
+  write_file(path, std::string(testing::kTestKeyHex) + "\n", 0640);
   EXPECT_THROW(load_key_file(path), KeyFileError);
 }
 
 TEST(KeyFile, RejectsWrongLengthAndNonHex) {
   EXPECT_THROW(parse_key_text("0011"), KeyFileError);
-  EXPECT_THROW(parse_key_text("00112233445566778899aabbccddeeffzz"), KeyFileError);
-  EXPECT_THROW(parse_key_text("00112233445566778899aabbccddeeff00"), KeyFileError);
+  EXPECT_THROW(parse_key_text(std::string(testing::kTestKeyHex) + "zz"), KeyFileError);
+  EXPECT_THROW(parse_key_text(std::string(testing::kTestKeyHex) + "00"), KeyFileError);
 }
 
 TEST(KeyFile, MissingFileNamesThePath) {

@@ -153,7 +153,7 @@ TEST_F(LinkOverEmulators, TamperedFramesAreRejectedAndDoNothing) {
       << robot_->snapshot().rejections.size();
   const auto snap = robot_->snapshot();
   EXPECT_TRUE(snap.accepted.empty());
-  EXPECT_EQ(snap.output.mode, TeleopMode::autonomous);  // the e-stop never took effect
+  EXPECT_EQ(snap.output.mode, TeleopMode::hold);  // boot mode: the e-stop never took effect
   EXPECT_FALSE(snap.output.estop_latched);
   EXPECT_EQ(snap.stats.acks_sent, 0);
   for (const auto& error : snap.rejection_errors) EXPECT_FALSE(error.empty());

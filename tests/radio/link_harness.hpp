@@ -74,6 +74,7 @@ class RobotSide {
         if (received) {
           auto in = link_.on_frame(received->bytes, now, received->rssi_dbm, received->snr_db);
           if (in.result.frame) {
+            transport_.frame_authenticated();
             accepted_.push_back(in.result.frame->message);
           } else {
             rejections_.push_back(in.result.reason);
@@ -113,6 +114,7 @@ inline void base_step(FrameTransport& transport, BaseLink& base, SteadyClock::ti
   if (auto frame = base.next_frame(seconds_since(epoch))) transport.send(*frame);
   if (auto received = transport.receive(std::chrono::milliseconds(5))) {
     auto in = base.on_frame(received->bytes, seconds_since(epoch));
+    if (in.result.frame) transport.frame_authenticated();
     if (in.reply) transport.send(*in.reply);
   }
 }

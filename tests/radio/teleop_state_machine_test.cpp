@@ -28,6 +28,7 @@ TEST(Teleop, DriveCommandsExpireAfterOneSecond) {
 
 TEST(Teleop, DriveIgnoredOutsideManual) {
   TeleopStateMachine sm;
+  sm.on_message(HandBack{}, 0.0);
   sm.on_message(DriveCommand{0, 100}, 0.0);
   EXPECT_EQ(sm.update(0.1).command, WheelCommand{});
   EXPECT_TRUE(sm.output().autonomy_drives);
@@ -81,6 +82,7 @@ TEST(Teleop, QuietLinkInManualMeansHold) {
 
 TEST(Teleop, QuietLinkInAutonomousKeepsExploring) {
   TeleopStateMachine sm;
+  sm.on_message(HandBack{}, 0.0);
   EXPECT_EQ(sm.update(1000.0).mode, TeleopMode::autonomous);
 }
 
