@@ -4,7 +4,7 @@
 set(RB5_RADIO_DIR ${CMAKE_SOURCE_DIR}/src/radio)
 rb5_add_fuzzer(NAME fuzz_radio_frame SOURCES fuzz_radio_frame.cpp
   ${RB5_RADIO_DIR}/frame.cpp ${RB5_RADIO_DIR}/frame_counter.cpp ${RB5_RADIO_DIR}/messages.cpp
-  ${RB5_RADIO_DIR}/cmac.cpp
+  ${RB5_RADIO_DIR}/cmac.cpp ${RB5_RADIO_DIR}/session.cpp
   LIBS rb5::common OpenSSL::Crypto)
 rb5_add_fuzzer(NAME fuzz_rn2903_reply SOURCES fuzz_rn2903_reply.cpp ${RB5_RADIO_DIR}/rn2903_reply.cpp
   LIBS rb5::common)

@@ -1,5 +1,6 @@
 // `rb5 radio`: LoRa link tools. airtime (Semtech's formula), frames (sizes and times on air of
-// every frame), keygen (a new link key file), encode / decode (inspect a frame as hex).
+// every frame), keygen (a new link key file), encode / decode (inspect a frame as hex; the key
+// given is the frame's key: on the air that is the session key, see docs/radio-protocol.md).
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -46,6 +47,7 @@ struct LoraOptions {
 struct FrameOptions {
   std::string key_file;
   int robot_id = 1;
+  std::size_t mic_bytes = kLoraMicBytes;
   std::string direction;  // encode: from the type; decode: from the header
 };
 
@@ -123,6 +125,8 @@ Direction parse_direction(const std::string& s) {
 void add_frame_options(CLI::App& cmd, FrameOptions& f) {
   cmd.add_option("--key", f.key_file, "link key file (mode 0600)")->required();
   cmd.add_option("--robot-id", f.robot_id, "robot id 0..255")->check(CLI::Range(0, 255));
+  cmd.add_option("--mic-bytes", f.mic_bytes, "MIC length: 4 (LoRa), 8 (UDP), up to 16")
+      ->check(CLI::Range(4, 16));
 }
 
 }  // namespace
@@ -148,19 +152,23 @@ void add_radio_command(CLI::App& app) {
   // frames
   auto lora_frames = std::make_shared<LoraOptions>();
   auto duty = std::make_shared<double>(1.0);
+  auto frames_mic = std::make_shared<std::size_t>(kLoraMicBytes);
   auto* frames = radio->add_subcommand("frames", "size and time on air of every rb5 frame");
   lora_frames->add_to(*frames);
+  frames->add_option("--mic-bytes", *frames_mic, "MIC length: 4 (LoRa), 8 (UDP), up to 16")
+      ->check(CLI::Range(4, 16));
   frames->add_option("--duty-cycle", *duty, "transmitter duty cycle 0..1")
       ->check(CLI::Range(1e-4, 1.0));
-  frames->callback([lora_frames, duty] {
+  frames->callback([lora_frames, duty, frames_mic] {
     const LoraParams p = lora_frames->params();
     std::printf("SF%d / %d kHz / CR %s, preamble %d, CRC %s\n", p.spreading_factor, p.bandwidth_khz,
                 p.coding_rate_text().c_str(), p.preamble_symbols, p.crc_on ? "on" : "off");
     std::printf("%-14s %6s %10s %s\n", "frame", "bytes", "airtime_ms", "under 400 ms dwell");
     for (auto type : {MessageType::drive, MessageType::mode, MessageType::position,
                       MessageType::hand_back, MessageType::estop_release, MessageType::ack,
-                      MessageType::telemetry, MessageType::help_request}) {
-      const std::size_t bytes = frame_size(type);
+                      MessageType::telemetry, MessageType::help_request, MessageType::join_request,
+                      MessageType::join_accept, MessageType::rejoin}) {
+      const std::size_t bytes = frame_size(type, *frames_mic);
       const double t = airtime_ms(p, bytes);
       std::printf("%-14s %6zu %10.3f %s\n", to_string(type), bytes, t,
                   t < kUs915DwellLimitMs ? "yes" : "NO");
@@ -219,7 +227,7 @@ void add_radio_command(CLI::App& app) {
     Direction direction = natural.value_or(Direction::downlink);
     if (!enc_frame->direction.empty()) direction = parse_direction(enc_frame->direction);
     const auto frame = seal_frame(key, static_cast<std::uint8_t>(enc_frame->robot_id), direction,
-                                  enc->counter, message);
+                                  enc->counter, message, enc_frame->mic_bytes);
     std::printf("%s\n", to_hex(frame).c_str());
     std::fprintf(stderr, "%zu bytes, %.3f ms on air at SF%d/%d kHz: %s\n", frame.size(),
                  airtime_ms(enc_lora->params(), frame.size()), enc_lora->sf, enc_lora->bw_khz,
@@ -241,11 +249,13 @@ void add_radio_command(CLI::App& app) {
     const Key128 key = load_key_file(dec_frame->key_file);
     const auto bytes = from_hex(*dec_hex);
     if (!bytes) throw std::runtime_error("not a hex string (odd length or a non-hex character)");
-    const HeaderResult header = parse_frame_header(*bytes);
+    const HeaderResult header = parse_frame_header(*bytes, dec_frame->mic_bytes);
     if (!header.header) throw std::runtime_error("frame rejected (malformed): " + header.error);
     Direction direction = header.header->direction;
     if (!dec_frame->direction.empty()) direction = parse_direction(dec_frame->direction);
-    FrameOpener opener(key, static_cast<std::uint8_t>(dec_frame->robot_id), direction);
+    // An inspection tool: no counter-gap limit (the link refuses jumps, decode shows them).
+    FrameOpener opener(key, static_cast<std::uint8_t>(dec_frame->robot_id), direction,
+                       dec_frame->mic_bytes, 0xFFFFFFFFu);
     if (*last_counter >= 0) {
       ReplayWindow w;
       w.any_accepted = true;

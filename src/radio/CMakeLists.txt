@@ -5,10 +5,10 @@ add_library(rb5_radio
   base_link.cpp
   cmac.cpp
   estop_latch_file.cpp
+  forgery_guard.cpp
   frame.cpp
   frame_counter.cpp
   key_file.cpp
-  link_counters.cpp
   messages.cpp
   reliable_sender.cpp
   rn2903_driver.cpp
@@ -16,6 +16,7 @@ add_library(rb5_radio
   rn2903_emulator_host.cpp
   rn2903_reply.cpp
   robot_link.cpp
+  session.cpp
   simulated_channel.cpp
   teleop_state_machine.cpp
   tx_scheduler.cpp

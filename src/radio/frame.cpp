@@ -5,14 +5,20 @@
 
 namespace rb5::radio {
 
-std::size_t frame_size(MessageType type) {
-  return kHeaderBytes + payload_size(static_cast<std::uint8_t>(type)).value_or(0) + kMicBytes;
+std::string validate_mic_bytes(std::size_t mic_bytes) {
+  if (mic_bytes >= kLoraMicBytes && mic_bytes <= kMaxMicBytes) return {};
+  return "MIC length " + std::to_string(mic_bytes) + " bytes is outside 4..16";
 }
 
-HeaderResult parse_frame_header(std::span<const std::uint8_t> frame) {
-  if (frame.size() < kMinFrameBytes)
-    return {std::nullopt, "frame is " + std::to_string(frame.size()) +
-                              " bytes, shorter than the 8-byte minimum (header + MIC)"};
+std::size_t frame_size(MessageType type, std::size_t mic_bytes) {
+  return kHeaderBytes + payload_size(static_cast<std::uint8_t>(type)).value_or(0) + mic_bytes;
+}
+
+HeaderResult parse_frame_header(std::span<const std::uint8_t> frame, std::size_t mic_bytes) {
+  if (frame.size() < kHeaderBytes + mic_bytes)
+    return {std::nullopt, "frame is " + std::to_string(frame.size()) + " bytes, shorter than the " +
+                              std::to_string(kHeaderBytes + mic_bytes) +
+                              "-byte minimum (header + MIC)"};
   const unsigned version = frame[0] >> 6;
   if (version != kProtocolVersion)
     return {std::nullopt, "protocol version " + std::to_string(version) + ", expected " +
@@ -29,7 +35,7 @@ HeaderResult parse_frame_header(std::span<const std::uint8_t> frame) {
     return {std::nullopt, std::string(to_string(header.type)) + " frame marked " +
                               (header.direction == Direction::uplink ? "uplink" : "downlink") +
                               ", but that type only travels the other way"};
-  const std::size_t expected = kHeaderBytes + *size + kMicBytes;
+  const std::size_t expected = kHeaderBytes + *size + mic_bytes;
   if (frame.size() != expected)
     return {std::nullopt, std::string(to_string(header.type)) + " frame is " +
                               std::to_string(frame.size()) + " bytes, expected " +
@@ -37,24 +43,44 @@ HeaderResult parse_frame_header(std::span<const std::uint8_t> frame) {
   return {header, {}};
 }
 
-std::array<std::uint8_t, kMicBytes> compute_mic(const Key128& key, std::uint8_t robot_id,
-                                                Direction direction, std::uint32_t counter,
-                                                std::span<const std::uint8_t> header_and_payload) {
+std::vector<std::uint8_t> compute_mic(const Key128& key, std::uint8_t robot_id, Direction direction,
+                                      std::span<const std::uint8_t> context,
+                                      std::span<const std::uint8_t> header_and_payload,
+                                      std::size_t mic_bytes) {
   std::vector<std::uint8_t> block;
-  block.reserve(6 + header_and_payload.size());
+  block.reserve(2 + context.size() + header_and_payload.size());
   block.push_back(robot_id);
   block.push_back(static_cast<std::uint8_t>(direction));
-  for (int i = 0; i < 4; ++i) block.push_back(static_cast<std::uint8_t>(counter >> (8 * i)));
+  block.insert(block.end(), context.begin(), context.end());
   block.insert(block.end(), header_and_payload.begin(), header_and_payload.end());
   const Cmac128 tag = aes128_cmac(key, block);
-  std::array<std::uint8_t, kMicBytes> mic{};
-  std::copy_n(tag.begin(), kMicBytes, mic.begin());
-  return mic;
+  return {tag.begin(), tag.begin() + static_cast<std::ptrdiff_t>(std::min(mic_bytes, tag.size()))};
 }
 
-std::vector<std::uint8_t> seal_frame(const Key128& key, std::uint8_t robot_id, Direction direction,
-                                     std::uint32_t counter, const Message& message) {
+std::vector<std::uint8_t> compute_mic(const Key128& key, std::uint8_t robot_id, Direction direction,
+                                      std::uint32_t counter,
+                                      std::span<const std::uint8_t> header_and_payload,
+                                      std::size_t mic_bytes) {
+  std::array<std::uint8_t, 4> context{};
+  for (int i = 0; i < 4; ++i) context[static_cast<std::size_t>(i)] = (counter >> (8 * i)) & 0xFF;
+  return compute_mic(key, robot_id, direction, context, header_and_payload, mic_bytes);
+}
+
+namespace {
+
+std::array<std::uint8_t, 8> nonce_bytes(std::uint64_t nonce) {
+  std::array<std::uint8_t, 8> out{};
+  for (std::size_t i = 0; i < 8; ++i) out[i] = static_cast<std::uint8_t>(nonce >> (8 * i));
+  return out;
+}
+
+/// Header and payload of any frame; the caller appends the MIC.
+std::vector<std::uint8_t> frame_body(std::uint8_t robot_id, Direction direction,
+                                     std::uint32_t counter, const Message& message,
+                                     std::size_t mic_bytes) {
   if (auto error = validate_message(message); !error.empty()) throw std::invalid_argument(error);
+  if (auto error = validate_mic_bytes(mic_bytes); !error.empty())
+    throw std::invalid_argument(error);
   const MessageType type = message_type(message);
   if (const auto d = message_direction(type); d && *d != direction)
     throw std::invalid_argument(std::string(to_string(type)) + " cannot travel this direction");
@@ -67,9 +93,57 @@ std::vector<std::uint8_t> seal_frame(const Key128& key, std::uint8_t robot_id, D
   frame.push_back(static_cast<std::uint8_t>((counter >> 8) & 0xFF));
   const auto payload = encode_payload(message);
   frame.insert(frame.end(), payload.begin(), payload.end());
-  const auto mic = compute_mic(key, robot_id, direction, counter, frame);
+  return frame;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> seal_frame(const Key128& key, std::uint8_t robot_id, Direction direction,
+                                     std::uint32_t counter, const Message& message,
+                                     std::size_t mic_bytes) {
+  if (is_join_type(message_type(message)))
+    throw std::invalid_argument("join frames are sealed with seal_join_frame (the join key)");
+  auto frame = frame_body(robot_id, direction, counter, message, mic_bytes);
+  const auto mic = compute_mic(key, robot_id, direction, counter, frame, mic_bytes);
   frame.insert(frame.end(), mic.begin(), mic.end());
   return frame;
+}
+
+std::vector<std::uint8_t> seal_join_frame(const Key128& join_key, std::uint8_t robot_id,
+                                          const Message& message, std::uint64_t robot_nonce,
+                                          std::size_t mic_bytes) {
+  const MessageType type = message_type(message);
+  if (!is_join_type(type))
+    throw std::invalid_argument(std::string(to_string(type)) + " is not a join frame");
+  const Direction direction = *message_direction(type);
+  auto frame = frame_body(robot_id, direction, 0, message, mic_bytes);
+  const auto context = nonce_bytes(type == MessageType::join_accept ? robot_nonce : 0);
+  const auto mic = compute_mic(join_key, robot_id, direction, context, frame, mic_bytes);
+  frame.insert(frame.end(), mic.begin(), mic.end());
+  return frame;
+}
+
+JoinOpenResult open_join_frame(const Key128& join_key, std::uint8_t robot_id, Direction incoming,
+                               std::span<const std::uint8_t> frame, std::uint64_t robot_nonce,
+                               std::size_t mic_bytes) {
+  const HeaderResult parsed = parse_frame_header(frame, mic_bytes);
+  if (!parsed.header) return {std::nullopt, parsed.error};
+  const FrameHeader& header = *parsed.header;
+  if (!is_join_type(header.type))
+    return {std::nullopt, std::string(to_string(header.type)) + " is not a join frame"};
+  if (header.direction != incoming || header.robot_id != robot_id || header.counter_low != 0)
+    return {std::nullopt, "join frame for another robot or direction, or with a counter"};
+  const auto body = frame.first(frame.size() - mic_bytes);
+  const auto context = nonce_bytes(header.type == MessageType::join_accept ? robot_nonce : 0);
+  const auto mic = compute_mic(join_key, robot_id, incoming, context, body, mic_bytes);
+  if (!tags_equal(mic, frame.last(mic_bytes)))
+    return {std::nullopt,
+            "join frame authentication failed: MIC does not match (wrong key, tampered, or an "
+            "accept for another join)"};
+  PayloadResult payload =
+      decode_payload(header.type, frame.subspan(kHeaderBytes, body.size() - kHeaderBytes));
+  if (!payload.message) return {std::nullopt, payload.error};
+  return {std::move(payload.message), {}};
 }
 
 const char* to_string(RejectReason reason) {
@@ -88,6 +162,14 @@ const char* to_string(RejectReason reason) {
       return "too_old";
     case RejectReason::bad_payload:
       return "bad_payload";
+    case RejectReason::counter_jump:
+      return "counter_jump";
+    case RejectReason::no_session:
+      return "no_session";
+    case RejectReason::rate_limited:
+      return "rate_limited";
+    case RejectReason::stale_join:
+      return "stale_join";
   }
   return "unknown";
 }
@@ -96,9 +178,12 @@ OpenResult FrameOpener::open(std::span<const std::uint8_t> frame) {
   auto reject = [](RejectReason reason, std::string error) {
     return OpenResult{std::nullopt, reason, std::move(error)};
   };
-  const HeaderResult parsed = parse_frame_header(frame);
+  const HeaderResult parsed = parse_frame_header(frame, mic_bytes_);
   if (!parsed.header) return reject(RejectReason::malformed, parsed.error);
   const FrameHeader& header = *parsed.header;
+  if (is_join_type(header.type))
+    return reject(RejectReason::malformed,
+                  std::string(to_string(header.type)) + " is a join frame, not a session frame");
   if (header.direction != incoming_)
     return reject(RejectReason::wrong_direction,
                   std::string("frame travels ") +
@@ -110,12 +195,20 @@ OpenResult FrameOpener::open(std::span<const std::uint8_t> frame) {
                                                  std::to_string(header.robot_id) +
                                                  ", this is robot " + std::to_string(robot_id_));
   const std::uint32_t counter = reconstruct_counter(window_, header.counter_low);
-  const auto body = frame.first(frame.size() - kMicBytes);
-  const auto mic = compute_mic(key_, robot_id_, incoming_, counter, body);
-  if (!tags_equal(mic, frame.last(kMicBytes)))
+  const auto body = frame.first(frame.size() - mic_bytes_);
+  const auto mic = compute_mic(key_, robot_id_, incoming_, counter, body, mic_bytes_);
+  if (!tags_equal(mic, frame.last(mic_bytes_)))
     return reject(RejectReason::bad_mic,
-                  "authentication failed: MIC does not match (tampered frame, wrong key, or a "
-                  "counter more than 32768 away)");
+                  "authentication failed: MIC does not match (tampered frame, wrong key or "
+                  "session, or a counter more than 32768 away)");
+  // Counters start at 0 in every session, so a fresh window measures the gap from -1.
+  const std::int64_t reference = window_.any_accepted ? std::int64_t{window_.highest} : -1;
+  if (std::int64_t{counter} - reference > std::int64_t{max_counter_gap_})
+    return reject(RejectReason::counter_jump,
+                  "counter " + std::to_string(counter) + " is more than " +
+                      std::to_string(max_counter_gap_) + " above the highest accepted (" +
+                      (window_.any_accepted ? std::to_string(window_.highest) : "none") +
+                      "): refused; the link resynchronises by joining again");
   switch (check_counter(window_, counter)) {
     case CounterVerdict::replay:
       return reject(RejectReason::replay,
@@ -143,7 +236,7 @@ std::optional<std::vector<std::uint8_t>> FrameSealer::seal(const Message& messag
   const auto counter = counter_.take();
   if (!counter) return std::nullopt;
   if (counter_used) *counter_used = *counter;
-  return seal_frame(key_, robot_id_, outgoing_, *counter, message);
+  return seal_frame(key_, robot_id_, outgoing_, *counter, message, mic_bytes_);
 }
 
 std::string to_hex(std::span<const std::uint8_t> bytes) {

@@ -42,6 +42,20 @@ std::int16_t get16(std::span<const std::uint8_t> in, std::size_t at) {
   return static_cast<std::int16_t>(static_cast<std::uint16_t>(in[at] | (in[at + 1] << 8)));
 }
 
+void put64(std::vector<std::uint8_t>& out, std::uint64_t value) {
+  for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(value >> (8 * i)));
+}
+std::uint64_t get64(std::span<const std::uint8_t> in) {
+  std::uint64_t value = 0;
+  for (int i = 0; i < 8; ++i) value |= std::uint64_t{in[static_cast<std::size_t>(i)]} << (8 * i);
+  return value;
+}
+std::string hex64(std::uint64_t value) {
+  char buffer[20];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
+  return buffer;
+}
+
 bool position_fits(double x_m, double y_m) {
   const double limit = 32767 * kPositionStepM;
   return std::isfinite(x_m) && std::isfinite(y_m) && std::abs(x_m) <= limit &&
@@ -66,6 +80,9 @@ MessageType message_type(const Message& message) {
                         [](const Ack&) { return MessageType::ack; },
                         [](const Telemetry&) { return MessageType::telemetry; },
                         [](const HelpRequest&) { return MessageType::help_request; },
+                        [](const JoinRequest&) { return MessageType::join_request; },
+                        [](const JoinAccept&) { return MessageType::join_accept; },
+                        [](const Rejoin&) { return MessageType::rejoin; },
                     },
                     message);
 }
@@ -77,9 +94,12 @@ std::optional<Direction> message_direction(MessageType type) {
     case MessageType::position:
     case MessageType::hand_back:
     case MessageType::estop_release:
+    case MessageType::join_accept:
+    case MessageType::rejoin:
       return Direction::uplink;
     case MessageType::telemetry:
     case MessageType::help_request:
+    case MessageType::join_request:
       return Direction::downlink;
     case MessageType::ack:
       return std::nullopt;
@@ -87,8 +107,14 @@ std::optional<Direction> message_direction(MessageType type) {
   return std::nullopt;
 }
 
+bool is_join_type(MessageType type) {
+  return type == MessageType::join_request || type == MessageType::join_accept ||
+         type == MessageType::rejoin;
+}
+
 bool needs_ack(MessageType type) {
-  return type != MessageType::drive && type != MessageType::telemetry && type != MessageType::ack;
+  return type != MessageType::drive && type != MessageType::telemetry && type != MessageType::ack &&
+         !is_join_type(type);  // the join answers itself
 }
 
 std::optional<std::size_t> payload_size(std::uint8_t type_value) {
@@ -106,9 +132,14 @@ std::optional<std::size_t> payload_size(std::uint8_t type_value) {
     case MessageType::ack:
       return 3;
     case MessageType::telemetry:
-      return 13;
+      return 14;
     case MessageType::help_request:
       return 5;
+    case MessageType::join_request:
+    case MessageType::join_accept:
+      return 8;
+    case MessageType::rejoin:
+      return 0;
   }
   return std::nullopt;
 }
@@ -131,6 +162,12 @@ const char* to_string(MessageType type) {
       return "telemetry";
     case MessageType::help_request:
       return "help_request";
+    case MessageType::join_request:
+      return "join_request";
+    case MessageType::join_accept:
+      return "join_accept";
+    case MessageType::rejoin:
+      return "rejoin";
   }
   return "unknown";
 }
@@ -221,12 +258,17 @@ std::string describe(const Message& message) {
                    " battery_v=" + number(m.battery_v) +
                    " uplink_rssi_dbm=" + std::to_string(m.uplink_rssi_dbm) +
                    " uplink_snr_db=" + std::to_string(m.uplink_snr_db) +
-                   " uplink_lost=" + std::to_string(m.uplink_lost);
+                   " uplink_lost=" + std::to_string(m.uplink_lost) +
+                   " forgery_alarm=" + (m.forgery_alarm ? "1" : "0") +
+                   " uplink_bad_mic=" + std::to_string(m.uplink_bad_mic);
           },
           [](const HelpRequest& m) {
             return std::string("help_request reason=") + to_string(m.reason) +
                    " x_m=" + number(m.x_m) + " y_m=" + number(m.y_m);
           },
+          [](const JoinRequest& m) { return "join_request robot_nonce=" + hex64(m.robot_nonce); },
+          [](const JoinAccept& m) { return "join_accept base_nonce=" + hex64(m.base_nonce); },
+          [](const Rejoin&) { return std::string("rejoin"); },
       },
       message);
 }
@@ -267,6 +309,9 @@ std::string validate_message(const Message& message) {
           [](const HelpRequest& m) -> std::string {
             return position_fits(m.x_m, m.y_m) ? "" : "position is not finite or beyond +-655 m";
           },
+          [](const JoinRequest&) -> std::string { return {}; },
+          [](const JoinAccept&) -> std::string { return {}; },
+          [](const Rejoin&) -> std::string { return {}; },
       },
       message);
 }
@@ -295,22 +340,26 @@ std::vector<std::uint8_t> encode_payload(const Message& message) {
                    put16(out, quantize16(m.y_m, kPositionStepM));
                    put16(out, quantize16(m.yaw_rad, kYawStepRad));
                    // mode (2 bits) | activity (3 bits) << 2 | e-stop latched << 5
-                   out.push_back(
-                       static_cast<std::uint8_t>((static_cast<unsigned>(m.mode) & 3u) |
-                                                 ((static_cast<unsigned>(m.activity) & 7u) << 2) |
-                                                 (m.estop_latched ? 0x20u : 0u)));
+                   out.push_back(static_cast<std::uint8_t>(
+                       (static_cast<unsigned>(m.mode) & 3u) |
+                       ((static_cast<unsigned>(m.activity) & 7u) << 2) |
+                       (m.estop_latched ? 0x20u : 0u) | (m.forgery_alarm ? 0x40u : 0u)));
                    out.push_back(quantize_u8(m.coverage_percent, kCoverageStepPercent));
                    out.push_back(static_cast<std::uint8_t>(std::clamp(m.battery_percent, 0, 100)));
                    out.push_back(quantize_u8(m.battery_v, kBatteryStepV));
                    out.push_back(to_i8_bits(m.uplink_rssi_dbm));
                    out.push_back(to_i8_bits(m.uplink_snr_db));
                    out.push_back(static_cast<std::uint8_t>(std::clamp(m.uplink_lost, 0, 255)));
+                   out.push_back(static_cast<std::uint8_t>(std::clamp(m.uplink_bad_mic, 0, 255)));
                  },
                  [&](const HelpRequest& m) {
                    out.push_back(static_cast<std::uint8_t>(m.reason));
                    put16(out, quantize16(m.x_m, kPositionStepM));
                    put16(out, quantize16(m.y_m, kPositionStepM));
                  },
+                 [&](const JoinRequest& m) { put64(out, m.robot_nonce); },
+                 [&](const JoinAccept& m) { put64(out, m.base_nonce); },
+                 [&](const Rejoin&) {},
              },
              message);
   return out;
@@ -349,7 +398,7 @@ PayloadResult decode_payload(MessageType type, std::span<const std::uint8_t> p) 
       m.x_m = get16(p, 0) * kPositionStepM;
       m.y_m = get16(p, 2) * kPositionStepM;
       m.yaw_rad = get16(p, 4) * kYawStepRad;
-      if (p[6] & 0xC0) return fail("state byte has reserved bits set");
+      if (p[6] & 0x80) return fail("state byte has its reserved bit 7 set");
       const unsigned activity = (p[6] >> 2) & 7u;
       if (activity > 6) return fail("activity value " + std::to_string(activity) + " is not 0..6");
       m.mode = static_cast<TeleopMode>(p[6] & 3u);
@@ -364,6 +413,8 @@ PayloadResult decode_payload(MessageType type, std::span<const std::uint8_t> p) 
       m.uplink_rssi_dbm = from_i8_bits(p[10]);
       m.uplink_snr_db = from_i8_bits(p[11]);
       m.uplink_lost = p[12];
+      m.forgery_alarm = (p[6] & 0x40) != 0;
+      m.uplink_bad_mic = p[13];
       return {m, {}};
     }
     case MessageType::help_request:
@@ -371,6 +422,12 @@ PayloadResult decode_payload(MessageType type, std::span<const std::uint8_t> p) 
       return {HelpRequest{static_cast<HelpReason>(p[0]), get16(p, 1) * kPositionStepM,
                           get16(p, 3) * kPositionStepM},
               {}};
+    case MessageType::join_request:
+      return {JoinRequest{get64(p)}, {}};
+    case MessageType::join_accept:
+      return {JoinAccept{get64(p)}, {}};
+    case MessageType::rejoin:
+      return {Rejoin{}, {}};
   }
   return {std::nullopt, "unknown message type"};
 }

@@ -20,6 +20,9 @@ enum class MessageType : std::uint8_t {
   hand_back = 4,      ///< uplink, acknowledged
   estop_release = 5,  ///< uplink, acknowledged
   ack = 6,            ///< both directions
+  join_request = 7,   ///< downlink: the robot's nonce, opens a session (session.hpp)
+  join_accept = 8,    ///< uplink: the base station's nonce, completes it
+  rejoin = 9,         ///< uplink: the base station has no session, asks the robot to join
   telemetry = 16,     ///< downlink, not acknowledged (periodic)
   help_request = 17,  ///< downlink, acknowledged by the base station
 };
@@ -86,6 +89,8 @@ struct Telemetry {
   int uplink_rssi_dbm = 0;        ///< last authentic uplink frame, -128..127
   int uplink_snr_db = 0;          ///< -128..127
   int uplink_lost = 0;            ///< uplink frames missed by counter gaps (saturates at 255)
+  bool forgery_alarm = false;     ///< uplink frames failed authentication in the last 10 s
+  int uplink_bad_mic = 0;         ///< uplink frames that failed authentication (saturates at 255)
   bool operator==(const Telemetry&) const = default;
 };
 struct HelpRequest {
@@ -95,12 +100,27 @@ struct HelpRequest {
   bool operator==(const HelpRequest&) const = default;
 };
 
+/// Session set-up (session.hpp): authenticated with the join key, not a session key.
+struct JoinRequest {
+  std::uint64_t robot_nonce = 0;
+  bool operator==(const JoinRequest&) const = default;
+};
+struct JoinAccept {
+  std::uint64_t base_nonce = 0;
+  bool operator==(const JoinAccept&) const = default;
+};
+struct Rejoin {
+  bool operator==(const Rejoin&) const = default;
+};
+
 using Message = std::variant<DriveCommand, ModeCommand, PositionCommand, HandBack, EstopRelease,
-                             Ack, Telemetry, HelpRequest>;
+                             Ack, Telemetry, HelpRequest, JoinRequest, JoinAccept, Rejoin>;
 
 MessageType message_type(const Message& message);
 /// Which way a message type travels: uplink, downlink, or nullopt for both (acks).
 std::optional<Direction> message_direction(MessageType type);
+/// Join request, join accept, rejoin: sealed with the join key, outside the session counters.
+bool is_join_type(MessageType type);
 /// Whether the receiver acknowledges this type.
 bool needs_ack(MessageType type);
 /// Payload bytes of a type; nullopt for an unknown type value.

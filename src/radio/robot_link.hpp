@@ -1,15 +1,18 @@
-// The robot's end of the link, transport-independent and pure: verifies uplink frames, feeds the
-// teleoperation state machine, answers with acks, sends telemetry periodically and help
-// requests reliably. The caller moves the frames over a FrameTransport (LoRa or UDP).
+// The robot's end of the link, transport-independent and pure: joins a session at start-up
+// (session.hpp), verifies uplink frames, feeds the teleoperation state machine, answers with
+// acks, sends telemetry periodically and help requests reliably. The caller moves the frames
+// over a FrameTransport (LoRa or UDP).
 #pragma once
 
 #include <optional>
 #include <vector>
 
 #include "radio/estop_latch_file.hpp"
+#include "radio/forgery_guard.hpp"
 #include "radio/frame.hpp"
-#include "radio/link_counters.hpp"
+#include "radio/link_security.hpp"
 #include "radio/reliable_sender.hpp"
+#include "radio/session.hpp"
 #include "radio/teleop_state_machine.hpp"
 #include "radio/tx_scheduler.hpp"
 
@@ -21,6 +24,7 @@ struct RobotLinkConfig {
   TeleopBootState boot;  ///< the latch as saved before the restart (EstopLatchFile::load())
   double telemetry_interval_s = 2.0;
   ReliableConfig help;  ///< retries of help requests
+  LinkSecurityConfig security;
   /// LoRa: every frame under the dwell limit (checked at construction) and the duty cycle.
   std::optional<LoraAirtime> lora;
 };
@@ -30,17 +34,23 @@ struct RobotLinkStats {
   int rejected = 0;
   int rejected_bad_mic = 0;
   int rejected_replay = 0;  ///< replays and too-old counters
+  int rejected_rate_limited = 0;
+  int rejected_counter_jump = 0;
   int acks_sent = 0;
   int telemetry_sent = 0;
+  int join_requests_sent = 0;
+  int sessions = 0;             ///< sessions joined since start
   int latch_save_failures = 0;  ///< EstopLatchStore::save threw (the latch still holds in memory)
 };
 
 class RobotLink {
  public:
-  /// Throws std::invalid_argument when a frame cannot stay under the dwell limit. `latch_store`
-  /// (may be null; must outlive the link) records every change of the e-stop latch before the
-  /// command is acknowledged.
-  RobotLink(const Key128& key, RobotLinkConfig config, EstopLatchStore* latch_store = nullptr);
+  /// `root_key`: the key file's key. Throws std::invalid_argument on a bad configuration or when
+  /// a frame cannot stay under the dwell limit. `latch_store` (may be null; must outlive the link)
+  /// records every change of the e-stop latch before the command is acknowledged. The link
+  /// starts joining at once (its first frame is a join request).
+  RobotLink(const Key128& root_key, RobotLinkConfig config, EstopLatchStore* latch_store = nullptr,
+            NonceSource nonces = random_nonce);
 
   struct Incoming {
     OpenResult result;                               ///< what the frame was, or why it was rejected
@@ -50,8 +60,8 @@ class RobotLink {
   Incoming on_frame(std::span<const std::uint8_t> frame, double now_s,
                     std::optional<int> rssi_dbm = {}, std::optional<int> snr_db = {});
   void request_help(const HelpRequest& request) { help_.enqueue(request); }
-  /// The next frame to send now, if any: a delayed ack, a help request (retry), else telemetry
-  /// when due; nothing while the duty cycle forbids.
+  /// The next frame to send now, if any: a join request while joining, a delayed ack, a help
+  /// request (retry), else telemetry when due; nothing while the duty cycle forbids.
   /// `status` is the explorer's part of the telemetry; the link fills mode and link statistics.
   std::optional<std::vector<std::uint8_t>> next_frame(double now_s, Telemetry status);
   /// Once per tick.
@@ -60,21 +70,42 @@ class RobotLink {
   const TeleopOutput& output() const { return teleop_.output(); }
   TeleopStateMachine& teleop() { return teleop_; }
   const RobotLinkStats& stats() const { return stats_; }
-  /// Counter state to persist (link_counters.hpp) so that a restart neither reuses counters nor
-  /// loses the receive window.
-  LinkCounters counters() const { return {sealer_.next_counter(), opener_.window()}; }
-  void restore_counters(const LinkCounters& saved);
+  bool has_session() const { return session_.has_value(); }
+  bool joining() const { return join_nonce_.has_value(); }
+  bool forgery_alarm(double now_s) const { return guard_.alarm(now_s); }
+  std::size_t mic_bytes() const { return mic_bytes_; }
   std::vector<DeliveryReport> take_help_reports();
 
  private:
+  struct Session {
+    FrameOpener opener;
+    FrameSealer sealer;
+  };
   bool may_send(double now_s, MessageType type) const;
   void sending(double now_s, MessageType type);
+  void start_join();
+  Incoming on_join_frame(std::span<const std::uint8_t> frame, const FrameHeader& header,
+                         double now_s);
+  Incoming reject(std::span<const std::uint8_t> frame, RejectReason reason, std::string error,
+                  double now_s);
+  void on_latch_change(bool was_latched);
+  std::optional<std::vector<std::uint8_t>> seal(const Message& message,
+                                                std::uint32_t* counter = nullptr);
+
+  Key128 root_key_;
+  Key128 join_key_;
   RobotLinkConfig config_;
+  std::size_t mic_bytes_;
   EstopLatchStore* latch_store_;
+  NonceSource nonces_;
   std::optional<TxScheduler> scheduler_;
+  std::optional<Session> session_;
+  std::optional<std::uint64_t> join_nonce_;  ///< the join in progress
+  double next_join_s_ = -1e300;              ///< next join request (at once after start)
+  double earliest_rejoin_s_ = -1e300;        ///< rejoin requests honoured no faster than this
+  std::uint64_t jitter_state_ = 0;           ///< xorshift64 for the join retry spread
   std::vector<std::vector<std::uint8_t>> pending_acks_;
-  FrameOpener opener_;
-  FrameSealer sealer_;
+  ForgeryGuard guard_;
   TeleopStateMachine teleop_;
   ReliableSender help_;
   std::vector<DeliveryReport> help_reports_;

@@ -3,13 +3,13 @@ rb5_add_test(NAME rb5_radio_tests LABEL radio
   SOURCES airtime_test.cpp cmac_test.cpp key_file_test.cpp frame_test.cpp rn2903_reply_test.cpp
           rn2903_emulator_test.cpp teleop_state_machine_test.cpp tx_scheduler_test.cpp
           rn2903_driver_test.cpp link_end_to_end_test.cpp udp_link_test.cpp
-          link_duty_cycle_test.cpp link_counters_test.cpp
+          link_duty_cycle_test.cpp
   LIBS rb5::radio)
 
 # Fault injection of issue 9 (restarts, clocks, forgery, keys): also under the 'safety' label.
 rb5_add_test(NAME rb5_radio_safety_tests LABEL radio safety
   SOURCES teleop_fault_test.cpp estop_latch_file_test.cpp key_file_fault_test.cpp
-          udp_peer_test.cpp
+          udp_peer_test.cpp session_test.cpp counter_jump_test.cpp forgery_test.cpp
   LIBS rb5::radio)
 
 # The `rb5 radio` commands, through the real program.

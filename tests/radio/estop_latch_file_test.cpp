@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "radio/robot_link.hpp"
+#include "session_support.hpp"
 #include "test_support.hpp"
 
 namespace rb5::radio {
@@ -64,10 +65,12 @@ TEST(EstopLatchAcrossRestart, RobotBootsIntoTheLatchedEstop) {
   config.robot_id = 2;
   {
     config.boot = file.load();
-    RobotLink robot(test_key(), config, &file);
+    RobotLink robot(test_key(), config, &file, testing::counting_nonces(testing::kRobotNonce));
     EXPECT_EQ(robot.update(0.0).mode, TeleopMode::hold);  // boots into hold, not autonomy
-    const auto estop =
-        seal_frame(test_key(), 2, Direction::uplink, 0, ModeCommand{TeleopMode::emergency_stop});
+    testing::join_by_hand(robot, 2, 0.0);
+    ASSERT_TRUE(robot.has_session());
+    const auto estop = seal_frame(testing::session_key(2), 2, Direction::uplink, 0,
+                                  ModeCommand{TeleopMode::emergency_stop}, robot.mic_bytes());
     ASSERT_TRUE(robot.on_frame(estop, 0.1).result.frame);
     EXPECT_TRUE(robot.output().estop_latched);
   }
@@ -84,9 +87,11 @@ TEST(EstopLatchAcrossRestart, RobotBootsIntoTheLatchedEstop) {
 TEST(EstopLatchAcrossRestart, EstopActsEvenWhenTheLatchCannotBeSaved) {
   FailingStore store;
   RobotLinkConfig config;
-  RobotLink robot(test_key(), config, &store);
-  const auto estop = seal_frame(test_key(), config.robot_id, Direction::uplink, 0,
-                                ModeCommand{TeleopMode::emergency_stop});
+  RobotLink robot(test_key(), config, &store, testing::counting_nonces(testing::kRobotNonce));
+  testing::join_by_hand(robot, config.robot_id, 0.0);
+  const auto estop =
+      seal_frame(testing::session_key(config.robot_id), config.robot_id, Direction::uplink, 0,
+                 ModeCommand{TeleopMode::emergency_stop}, robot.mic_bytes());
   const auto in = robot.on_frame(estop, 0.0);
   ASSERT_TRUE(in.result.frame);
   EXPECT_TRUE(robot.output().estop_latched);

@@ -9,6 +9,7 @@
 #include "radio/base_link.hpp"
 #include "radio/rn2903_driver.hpp"
 #include "radio/rn2903_emulator_host.hpp"
+#include "session_support.hpp"
 #include "test_support.hpp"
 
 namespace rb5::radio {
@@ -48,18 +49,23 @@ class LinkOverEmulators : public ::testing::Test {
     robot.teleop.link_timeout_s = link_timeout_s;
     robot.telemetry_interval_s = telemetry_interval_s;
     robot.lora = LoraAirtime{fast_lora(), TxPolicy{}};
-    robot_ = std::make_unique<RobotSide>(*drivers_[0], test_key(), robot, epoch_);
+    robot.security.join_interval_s = 0.2;  // fast retries when a join frame meets half duplex
+    robot_ = std::make_unique<RobotSide>(*drivers_[0], test_key(), robot, epoch_,
+                                         testing::counting_nonces(testing::kRobotNonce));
     robot_->start();
-    // The robot's first telemetry goes out at once; let it finish before frames are injected
-    // (half duplex: a module on air hears nothing).
-    ASSERT_TRUE(wait_until([&] { return robot_->snapshot().stats.telemetry_sent >= 1; }, 1s));
-    std::this_thread::sleep_for(30ms);
     BaseLinkConfig base;
     base.robot_id = kRobot;
     base.timing = lora_link_timing(fast_lora(), TxPolicy{});
     base.command_lifetime_s = std::min(2.5, 0.8 * link_timeout_s);
     base.lora = LoraAirtime{fast_lora(), TxPolicy{}};
-    base_ = std::make_unique<BaseLink>(test_key(), base);
+    base.security.join_interval_s = 0.2;
+    base_ =
+        std::make_unique<BaseLink>(test_key(), base, testing::counting_nonces(testing::kBaseNonce));
+    // The robot joins first (its join request goes out at once); the session's first telemetry
+    // confirms it. Let that frame finish before frames are injected (half duplex).
+    ASSERT_TRUE(run_base_until([&] { return base_->has_session(); }, 8s));  // 30 % loss: retries
+    ASSERT_TRUE(wait_until([&] { return robot_->snapshot().stats.telemetry_sent >= 1; }, 1s));
+    std::this_thread::sleep_for(30ms);
   }
   void TearDown() override {
     if (robot_) robot_->stop();
@@ -141,7 +147,7 @@ TEST_F(LinkOverEmulators, CommandsArriveAndAct) {
 
 TEST_F(LinkOverEmulators, TamperedFramesAreRejectedAndDoNothing) {
   start(ChannelConfig{}, 3.0, 60.0);
-  const auto good = seal_frame(test_key(), kRobot, Direction::uplink, 10,
+  const auto good = seal_frame(testing::session_key(kRobot), kRobot, Direction::uplink, 10,
                                ModeCommand{TeleopMode::emergency_stop});
   // One flipped bit in every byte position (the unit test flips every bit of a frame).
   for (std::size_t byte = 0; byte < good.size(); ++byte) {
@@ -164,16 +170,18 @@ TEST_F(LinkOverEmulators, TamperedFramesAreRejectedAndDoNothing) {
 
 TEST_F(LinkOverEmulators, ReplaysAndOldCountersAreRejected) {
   start(ChannelConfig{}, 3.0, 60.0);
-  const auto manual =
-      seal_frame(test_key(), kRobot, Direction::uplink, 500, ModeCommand{TeleopMode::manual});
+  const auto manual = seal_frame(testing::session_key(kRobot), kRobot, Direction::uplink, 500,
+                                 ModeCommand{TeleopMode::manual});
   inject(manual);
   ASSERT_TRUE(wait_until([&] { return robot_->snapshot().output.mode == TeleopMode::manual; }, 2s));
-  inject(seal_frame(test_key(), kRobot, Direction::uplink, 501, ModeCommand{TeleopMode::hold}));
+  inject(seal_frame(testing::session_key(kRobot), kRobot, Direction::uplink, 501,
+                    ModeCommand{TeleopMode::hold}));
   ASSERT_TRUE(wait_until([&] { return robot_->snapshot().output.mode == TeleopMode::hold; }, 2s));
   // An attacker who recorded the "manual" frame replays it: rejected, the robot stays in hold.
   inject(manual);
   // A frame with a counter far below the window (e.g. from an earlier session).
-  inject(seal_frame(test_key(), kRobot, Direction::uplink, 400, ModeCommand{TeleopMode::manual}));
+  inject(seal_frame(testing::session_key(kRobot), kRobot, Direction::uplink, 400,
+                    ModeCommand{TeleopMode::manual}));
   ASSERT_TRUE(wait_until([&] { return robot_->snapshot().rejections.size() == 2; }, 2s));
   const auto snap = robot_->snapshot();
   EXPECT_EQ(snap.rejections[0], RejectReason::replay);

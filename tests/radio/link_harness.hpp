@@ -34,8 +34,9 @@ inline bool wait_until(const std::function<bool()>& condition, std::chrono::mill
 class RobotSide {
  public:
   RobotSide(FrameTransport& transport, const Key128& key, RobotLinkConfig config,
-            SteadyClock::time_point epoch)
-      : transport_(transport), link_(key, config), epoch_(epoch) {}
+            SteadyClock::time_point epoch, NonceSource nonces = random_nonce,
+            EstopLatchStore* latch_store = nullptr)
+      : transport_(transport), link_(key, config, latch_store, std::move(nonces)), epoch_(epoch) {}
   ~RobotSide() { stop(); }
 
   void start() {
@@ -50,13 +51,17 @@ class RobotSide {
   struct Snapshot {
     TeleopOutput output;
     RobotLinkStats stats;
-    std::vector<Message> accepted;  ///< every authentic uplink message, in order
-    std::vector<RejectReason> rejections;
+    std::vector<Message> accepted;         ///< every authentic uplink message, in order (not joins)
+    std::vector<RejectReason> rejections;  ///< of session frames (join frames are not counted)
     std::vector<std::string> rejection_errors;
   };
   Snapshot snapshot() {
     std::lock_guard lock(mutex_);
     return {link_.output(), link_.stats(), accepted_, rejections_, rejection_errors_};
+  }
+  bool has_session() {
+    std::lock_guard lock(mutex_);
+    return link_.has_session();
   }
   void request_help(const HelpRequest& request) {
     std::lock_guard lock(mutex_);
@@ -73,8 +78,11 @@ class RobotSide {
         const double now = seconds_since(epoch_);
         if (received) {
           auto in = link_.on_frame(received->bytes, now, received->rssi_dbm, received->snr_db);
-          if (in.result.frame) {
-            transport_.frame_authenticated();
+          const auto header = parse_frame_header(received->bytes, link_.mic_bytes()).header;
+          if (in.result.frame) transport_.frame_authenticated();
+          if (header && is_join_type(header->type)) {
+            // session plumbing, not a command: the tests count commands
+          } else if (in.result.frame) {
             accepted_.push_back(in.result.frame->message);
           } else {
             rejections_.push_back(in.result.reason);

@@ -3,6 +3,7 @@
 
 #include "link_harness.hpp"
 #include "radio/udp_transport.hpp"
+#include "session_support.hpp"
 #include "test_support.hpp"
 
 namespace rb5::radio {
@@ -22,11 +23,15 @@ TEST(UdpLink, CommandsArriveAndTamperedFramesAreRejected) {
   base_config.robot_id = 9;
   base_config.timing = {0.05, 0.1};  // Wi-Fi: no airtime to respect
   BaseLink base(testing::test_key(), base_config);
+  EXPECT_EQ(base.mic_bytes(), kUdpMicBytes);  // 8-byte MICs without LoRa
+  const auto join_deadline = std::chrono::steady_clock::now() + 2s;
+  while (std::chrono::steady_clock::now() < join_deadline && !base.has_session())
+    testing::base_step(base_udp, base, epoch);
+  ASSERT_TRUE(base.has_session());
 
-  // A forged frame first (wrong key): rejected, nothing acts and nothing is answered.
-  Key128 wrong = testing::test_key();
-  wrong[5] ^= 1;
-  ASSERT_TRUE(base_udp.send(seal_frame(wrong, 9, Direction::uplink, 0, ModeCommand{})));
+  // A forged frame (the root key is not the session key): rejected, nothing acts.
+  ASSERT_TRUE(base_udp.send(
+      seal_frame(testing::test_key(), 9, Direction::uplink, 0, ModeCommand{}, kUdpMicBytes)));
   ASSERT_TRUE(testing::wait_until([&] { return robot.snapshot().rejections.size() == 1; }, 1s));
   EXPECT_EQ(robot.snapshot().rejections[0], RejectReason::bad_mic);
 
