@@ -2,5 +2,6 @@
 # (`ctest -L core`, `-L sim`, `-L drive`, `-L radio`).
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(baselines)
 add_subdirectory(drive)
 add_subdirectory(radio)

@@ -22,6 +22,7 @@ namespace {
 
 struct ExploreOptions {
   std::string world = "hallway-loop";
+  std::string planner = "rb5";
   double rate_hz = 2.0;
   std::uint64_t seed = 1;
   double max_time_s = 1200.0;
@@ -46,7 +47,7 @@ void print_progress(const sim::Simulation& s, bool final_line) {
   std::fprintf(stderr, "\r[%s%s] %5.1f %% coverage  t = %6.1f s  d = %6.1f m  %-10s%s",
                std::string(static_cast<std::size_t>(filled), '#').c_str(),
                std::string(static_cast<std::size_t>(kWidth - filled), '-').c_str(), 100.0 * c,
-               s.time_s(), s.metrics().distance_m, to_string(s.explorer().state()),
+               s.time_s(), s.metrics().distance_m, to_string(s.planner().state()),
                final_line ? "\n" : "");
   std::fflush(stderr);
 }
@@ -74,11 +75,12 @@ int run_explore(const ExploreOptions& o) {
   config.seed = o.seed;
   config.max_time_s = o.max_time_s;
   config.pose_mode = o.pose == "perfect" ? sim::PoseMode::kPerfect : sim::PoseMode::kSlam;
+  config.planner.kind = baselines::parse_planner_kind(o.planner);
 
   if (!o.quiet) {
-    std::fprintf(stderr, "rb5 explore: %s (%s), planning %.1f Hz, pose %s, seed %llu\n",
-                 world.name.c_str(), world_path.c_str(), o.rate_hz, o.pose.c_str(),
-                 static_cast<unsigned long long>(o.seed));
+    std::fprintf(stderr, "rb5 explore: %s (%s), planner %s, planning %.1f Hz, pose %s, seed %llu\n",
+                 world.name.c_str(), world_path.c_str(), o.planner.c_str(), o.rate_hz,
+                 o.pose.c_str(), static_cast<unsigned long long>(o.seed));
   }
   sim::Simulation simulation(world, config);
   double next_print = 0.0;
@@ -118,6 +120,11 @@ void add_explore_command(CLI::App& app) {
       "trajectory, coverage stack and a picture");
   cmd->add_option("--world", options->world,
                   "rb5 world or ROS map_server YAML, or a shipped world's name (worlds/)")
+      ->capture_default_str();
+  cmd->add_option("--planner", options->planner,
+                  "exploration decision: rb5, or a baseline (frontier: explore_lite, gap: the "
+                  "authors' gap follower)")
+      ->check(CLI::IsMember({"rb5", "frontier", "gap"}))
       ->capture_default_str();
   cmd->add_option("--rate", options->rate_hz, "planning rate [Hz], 0.5-10")
       ->check(CLI::Range(0.5, 10.0))

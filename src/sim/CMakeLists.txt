@@ -23,6 +23,6 @@ add_library(rb5_sim
 )
 add_library(rb5::sim ALIAS rb5_sim)
 target_link_libraries(rb5_sim
-  PUBLIC rb5::common rb5::perception rb5::explorer rb5::config rb5::control rb5::path
+  PUBLIC rb5::common rb5::perception rb5::explorer rb5::baselines rb5::config rb5::control rb5::path
   PRIVATE rb5::options yaml-cpp PNG::PNG PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 target_compile_definitions(rb5_sim PRIVATE RB5_WORLDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}/worlds")

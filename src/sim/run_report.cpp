@@ -67,6 +67,7 @@ nlohmann::json metrics_json(const Simulation& sim) {
                           {"manual", c.manual}});
   }
   return {{"world", m.world},
+          {"planner", m.planner},
           {"end_reason", m.end_reason},
           {"coverage", m.coverage},
           {"reachable_free_area_m2", m.reachable_free_area_m2},
@@ -90,11 +91,12 @@ nlohmann::json metrics_json(const Simulation& sim) {
           {"goal_reached", m.goal_reached},
           {"final_pose_error_m", m.final_pose_error_m},
           {"max_pose_error_m", m.max_pose_error_m},
-          {"explorer_state", to_string(sim.explorer().state())}};
+          {"explorer_state", to_string(sim.planner().state())}};
 }
 
 nlohmann::json coverage_stack_json(const Simulation& sim) {
   nlohmann::json stack = nlohmann::json::array();
+  if (sim.metrics().planner != "rb5") return stack;  // the baselines keep no coverage stack
   for (const CoverageEntry& e : sim.explorer().coverage_stack()) {
     stack.push_back(
         {{"time_s", e.time_s}, {"pose_map", pose_json(e.pose_map)}, {"phi", path_json(e.phi)}});

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "baselines/rb5_planner.hpp"
+
 namespace rb5::sim {
 
 namespace {
@@ -33,7 +35,8 @@ Simulation::Simulation(const World& world, const SimulationConfig& config)
       pose_(config.pose_mode, config.slam, world.start_map, config.seed * 1299709 + 3),
       compute_(config.compute, config.seed * 15485863 + 4),
       human_(collision_, reachable_, config.human),
-      explorer_(std::make_unique<Explorer>(core_with_boundary(config.core, world))) {
+      planner_(baselines::make_planner(config.planner, core_with_boundary(config.core, world))) {
+  if (auto* rb5 = dynamic_cast<baselines::Rb5Planner*>(planner_.get())) rb5_ = &rb5->explorer();
   if (!(config_.control_rate_hz >= 1.0 && config_.control_rate_hz <= 200.0)) {
     throw std::invalid_argument("control rate must be in [1, 200] Hz");
   }
@@ -43,6 +46,7 @@ Simulation::Simulation(const World& world, const SimulationConfig& config)
   if (!(config_.max_time_s > 0.0)) throw std::invalid_argument("max time must be positive");
   camera_.set_blocking_height(config_.core.robot.clearance_m);
   metrics_.world = world.name;
+  metrics_.planner = planner_->name();
   metrics_.reachable_free_cells = reachable_.free_cells;
   metrics_.reachable_free_area_m2 = static_cast<double>(reachable_.free_cells) *
                                     world.grid.resolution_m * world.grid.resolution_m;
@@ -53,13 +57,21 @@ Simulation::Simulation(const World& world, const SimulationConfig& config)
 
 Simulation::~Simulation() = default;
 
+const Explorer& Simulation::explorer() const {
+  if (rb5_ == nullptr) {
+    throw std::logic_error(std::string("Simulation::explorer(): the run uses the '") +
+                           planner_->name() + "' planner, not rb5's Explorer");
+  }
+  return *rb5_;
+}
+
 void Simulation::record_sample() {
   TrajectorySample s;
   s.time_s = time_s_;
   s.true_map = robot_.pose_map();
   s.slam_map = pose_.estimate_map();
   s.coverage = coverage_.coverage();
-  s.state = explorer_->state();
+  s.state = planner_->state();
   s.manual = manual_;
   trajectory_.push_back(s);
 }
@@ -88,7 +100,7 @@ void Simulation::apply_plan() {
   view.depth_scale_m = config_.core.camera.depth_scale_m;
   view.intrinsics = config_.core.camera.intrinsics;
   const double w0 = wall_now_s();
-  const ExplorerOutput& out = explorer_->update(view, pending_pose_map_, time_s_);
+  planner_->update(view, pending_pose_map_, time_s_);
   const double ms = (wall_now_s() - w0) * 1000.0;
   planning_ms_sum_ += ms;
   metrics_.planning_ms_max = std::max(metrics_.planning_ms_max, ms);
@@ -99,12 +111,15 @@ void Simulation::apply_plan() {
     snap.obstacle = world_.obstacles[id].name;
     snap.time_s = time_s_;
     snap.true_map = robot_.pose_map();
-    snap.scan_pose_map = explorer_->last_scan_pose();
-    snap.scan = explorer_->last_scan();
-    snap.has_phi = out.state != ExplorerState::kStuck && out.state != ExplorerState::kManual;
-    snap.phi = out.phi;
-    snap.direction_sign = out.direction_sign;
-    snap.k_e = out.k_e;
+    snap.scan_pose_map = planner_->last_scan_pose();
+    snap.scan = planner_->last_scan();
+    if (rb5_ != nullptr) {  // the baselines have no phi to draw
+      const ExplorerOutput& out = rb5_->output();
+      snap.has_phi = out.state != ExplorerState::kStuck && out.state != ExplorerState::kManual;
+      snap.phi = out.phi;
+      snap.direction_sign = out.direction_sign;
+      snap.k_e = out.k_e;
+    }
     snapshots_.push_back(std::move(snap));
   }
   pending_detections_.clear();
@@ -113,7 +128,7 @@ void Simulation::apply_plan() {
 }
 
 void Simulation::check_state() {
-  const ExplorerState state = explorer_->state();
+  const ExplorerState state = planner_->state();
   if (state == ExplorerState::kRecovering && last_state_ != ExplorerState::kRecovering) {
     ++metrics_.recoveries;
   }
@@ -124,16 +139,16 @@ void Simulation::check_state() {
       Intervention iv;
       iv.start_s = time_s_;
       iv.start_true_map = robot_.pose_map();
-      iv.reason = to_string(explorer_->stuck_reason());
+      iv.reason = planner_->stuck_reason();
       interventions_.push_back(iv);
-      explorer_->take_manual();
+      planner_->take_manual();
       manual_ = true;
       ++metrics_.interventions;
     } else {
       finish("nothing_left");
     }
   }
-  last_state_ = explorer_->state();
+  last_state_ = planner_->state();
   if (last_state_ == ExplorerState::kDone) finish("done");
 }
 
@@ -147,12 +162,12 @@ void Simulation::control_tick() {
       iv.end_s = time_s_;
       iv.driven_m = human_.driven_m();
       iv.gave_up = human_.gave_up();
-      explorer_->hand_back();
-      last_state_ = explorer_->state();
+      planner_->hand_back();
+      last_state_ = planner_->state();
       command = {};
     }
   } else {
-    command = explorer_->control(pose_.estimate_map(), time_s_);
+    command = planner_->control(pose_.estimate_map(), time_s_);
     check_state();
     if (manual_ || finished_) command = {};
   }
@@ -164,10 +179,10 @@ void Simulation::control_tick() {
     const SkidSteerRobot::StepResult r = robot_.step(command, dt);
     metrics_.distance_m += r.distance_m;
     if (r.new_collision) {
-      collision_log_.push_back({time_s_, robot_.pose_map(), command, explorer_->state(), manual_});
+      collision_log_.push_back({time_s_, robot_.pose_map(), command, planner_->state(), manual_});
     }
     pose_.update(robot_.pose_map());
-    if (pose_.jumped() && !manual_) explorer_->notify_pose_jump();
+    if (pose_.jumped() && !manual_) planner_->notify_pose_jump();
   }
   metrics_.max_pose_error_m = std::max(metrics_.max_pose_error_m, pose_.position_error_m());
 }

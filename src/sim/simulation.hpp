@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "baselines/planner_factory.hpp"
 #include "config/config.hpp"
 #include "explorer/explorer.hpp"
 #include "perception/scan.hpp"
@@ -39,6 +40,8 @@ struct SimulationConfig {
   PoseMode pose_mode = PoseMode::kPerfect;
   SlamDriftConfig slam;
   OperatorConfig human;
+  /// The exploration decision (rb5, frontier or gap); everything else is the same for all.
+  baselines::PlannerOptions planner;
   double max_time_s = 1200.0;         ///< simulated time limit [s]
   double trajectory_period_s = 0.25;  ///< trajectory sample spacing [s]
   std::uint64_t seed = 1;
@@ -87,6 +90,7 @@ struct CollisionEvent {
 
 struct RunMetrics {
   std::string world;
+  std::string planner;     ///< rb5, frontier or gap
   std::string end_reason;  ///< done, goal_reached, max_time, nothing_left, operator_gave_up
   double coverage = 0.0;
   std::size_t reachable_free_cells = 0;
@@ -132,7 +136,10 @@ class Simulation {
   const std::vector<ObstacleSnapshot>& snapshots() const { return snapshots_; }
   const std::vector<Intervention>& interventions() const { return interventions_; }
   const std::vector<CollisionEvent>& collision_log() const { return collision_log_; }
-  const Explorer& explorer() const { return *explorer_; }
+  /// The exploration decision in use.
+  const baselines::ExplorationPlanner& planner() const { return *planner_; }
+  /// rb5's Explorer; throws std::logic_error when the run uses a baseline planner.
+  const Explorer& explorer() const;
   const World& world() const { return world_; }
   const ReachableSpace& reachable() const { return reachable_; }
   const CoverageTracker& coverage_tracker() const { return coverage_; }
@@ -160,7 +167,8 @@ class Simulation {
   PoseSource pose_;
   ComputeModel compute_;
   ScriptedOperator human_;
-  std::unique_ptr<Explorer> explorer_;
+  std::unique_ptr<baselines::ExplorationPlanner> planner_;
+  Explorer* rb5_ = nullptr;  ///< planner_'s Explorer when it is rb5's
 
   double time_s_ = 0.0;
   double next_plan_s_ = 0.0;

@@ -1,0 +1,131 @@
+#include "baselines/frontier/grid_path_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+
+namespace rb5::baselines {
+
+namespace {
+
+constexpr std::uint8_t kInscribed = 253;
+constexpr double kNeutral = 50.0;    // navfn COST_NEUTRAL
+constexpr double kFactor = 0.8;      // navfn COST_FACTOR
+constexpr double kObstacle = 253.0;  // navfn COST_OBS - 1: the dearest passable cell
+
+// navfn's cell cost, or a negative number for an impassable cell.
+double navfn_cost(std::uint8_t v, bool allow_unknown) {
+  if (v < kInscribed) return std::min(kNeutral + kFactor * v, kObstacle);
+  if (v == kNoInformation && allow_unknown) return kObstacle;
+  return -1.0;
+}
+
+}  // namespace
+
+void validate(const GridPathParams& p) {
+  const auto bad = [](const std::string& what) {
+    throw std::invalid_argument("frontier planner: " + what);
+  };
+  if (!(p.inscribed_radius_m > 0.0 && p.inscribed_radius_m < 5.0))
+    bad("inscribed_radius_m must be in (0, 5) m");
+  if (!(p.inflation_radius_m >= p.inscribed_radius_m && p.inflation_radius_m < 10.0))
+    bad("inflation_radius_m must be in [inscribed_radius_m, 10) m");
+  if (!(p.cost_scaling_factor > 0.0 && p.cost_scaling_factor < 1000.0))
+    bad("cost_scaling_factor must be in (0, 1000) 1/m");
+  if (!(p.escape_radius_m >= 0.0 && p.escape_radius_m < 5.0))
+    bad("escape_radius_m must be in [0, 5) m");
+}
+
+CostGrid inflate(const CostGrid& grid, const GridPathParams& params) {
+  CostGrid out = grid;
+  const int r = static_cast<int>(std::ceil(params.inflation_radius_m / grid.resolution_m));
+  for (int iy = 0; iy < grid.height; ++iy) {
+    for (int ix = 0; ix < grid.width; ++ix) {
+      if (grid.cost[grid.index(ix, iy)] != kLethal) continue;
+      for (int dy = -r; dy <= r; ++dy) {
+        for (int dx = -r; dx <= r; ++dx) {
+          if (!grid.contains(ix + dx, iy + dy)) continue;
+          const double d = grid.resolution_m * std::hypot(dx, dy);
+          if (d > params.inflation_radius_m) continue;
+          std::uint8_t c = kInscribed;
+          if (d > params.inscribed_radius_m) {
+            c = static_cast<std::uint8_t>(
+                252.0 * std::exp(-params.cost_scaling_factor * (d - params.inscribed_radius_m)));
+          }
+          std::uint8_t& m = out.cost[out.index(ix + dx, iy + dy)];
+          if (m == kLethal) continue;
+          // costmap_2d: an unknown cell takes the inflated cost only at inscribed level.
+          if (m == kNoInformation) {
+            if (c >= kInscribed) m = c;
+          } else {
+            m = std::max(m, c);
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+GridPath plan_grid_path(const CostGrid& g, const Vec2& start_map, const Vec2& goal_map,
+                        const GridPathParams& params) {
+  GridPath path;
+  int sx = 0, sy = 0, gx = 0, gy = 0;
+  if (!g.cell_of(start_map, sx, sy) || !g.cell_of(goal_map, gx, gy)) return path;
+  const auto passable_cost = [&](int ix, int iy) {
+    const std::uint8_t v = g.cost[g.index(ix, iy)];
+    double c = navfn_cost(v, params.allow_unknown);
+    if (c < 0.0 && v == kInscribed &&
+        g.resolution_m * std::hypot(ix - sx, iy - sy) <= params.escape_radius_m) {
+      c = kObstacle;
+    }
+    return c;
+  };
+  if (passable_cost(gx, gy) < 0.0) return path;  // navfn: the goal is in an obstacle
+  const std::size_t n = g.cost.size();
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<int> parent(n, -1);
+  std::vector<bool> closed(n, false);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  const int start = static_cast<int>(g.index(sx, sy)), goal = static_cast<int>(g.index(gx, gy));
+  const auto heuristic = [&](int ix, int iy) { return kNeutral * std::hypot(ix - gx, iy - gy); };
+  dist[static_cast<std::size_t>(start)] = 0.0;
+  open.push({heuristic(sx, sy), start});
+  while (!open.empty()) {
+    const int cur = open.top().second;
+    open.pop();
+    if (closed[static_cast<std::size_t>(cur)]) continue;
+    closed[static_cast<std::size_t>(cur)] = true;
+    if (cur == goal) break;
+    const int cx = cur % g.width, cy = cur / g.width;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || !g.contains(cx + dx, cy + dy)) continue;
+        const double c = passable_cost(cx + dx, cy + dy);
+        if (c < 0.0) continue;
+        const int j = static_cast<int>(g.index(cx + dx, cy + dy));
+        const double d =
+            dist[static_cast<std::size_t>(cur)] + c * ((dx != 0 && dy != 0) ? M_SQRT2 : 1.0);
+        if (d < dist[static_cast<std::size_t>(j)]) {
+          dist[static_cast<std::size_t>(j)] = d;
+          parent[static_cast<std::size_t>(j)] = cur;
+          open.push({d + heuristic(cx + dx, cy + dy), j});
+        }
+      }
+    }
+  }
+  if (!closed[static_cast<std::size_t>(goal)]) return path;
+  path.found = true;
+  path.cost = dist[static_cast<std::size_t>(goal)];
+  for (int cur = goal; cur != -1; cur = parent[static_cast<std::size_t>(cur)]) {
+    path.waypoints_map.push_back(g.centre_of(cur % g.width, cur / g.width));
+  }
+  std::reverse(path.waypoints_map.begin(), path.waypoints_map.end());
+  return path;
+}
+
+}  // namespace rb5::baselines
