@@ -18,6 +18,9 @@ struct FrontierConfig {
   /// move_base: the goal is reached within this [m], (0, 2]. (DWA's default 0.1 m is below what
   /// a 1 m skid-steer robot settles to; 0.3 m is common in its configurations.)
   double goal_tolerance_m = 0.3;
+  /// ... then it turns to the goal's heading within this [rad], (0, 3.2] (DWA's default 0.05;
+  /// explore_lite's goals all have heading 0 in the SLAM map frame).
+  double yaw_goal_tolerance_rad = 0.1;
   /// The path tracker: waypoints are passed within this [m] and it aims at the farthest
   /// waypoint within the lookahead [m] (as rb5's own Travelling mode), both (0, 3].
   double waypoint_tolerance_m = 0.4;

@@ -41,6 +41,8 @@ void validate(const FrontierConfig& c) {
     bad("map_resolution_m must be in [0.02, 0.2] m");
   if (!(c.goal_tolerance_m > 0.0 && c.goal_tolerance_m <= 2.0))
     bad("goal_tolerance_m must be in (0, 2] m");
+  if (!(c.yaw_goal_tolerance_rad > 0.0 && c.yaw_goal_tolerance_rad <= 3.2))
+    bad("yaw_goal_tolerance_rad must be in (0, 3.2] rad");
   if (!(c.waypoint_tolerance_m > 0.0 && c.waypoint_tolerance_m <= 3.0))
     bad("waypoint_tolerance_m must be in (0, 3] m");
   if (!(c.lookahead_m > 0.0 && c.lookahead_m <= 3.0)) bad("lookahead_m must be in (0, 3] m");
@@ -78,6 +80,7 @@ void FrontierExplorer::update(const Scan& scan, const Pose2& pose_map, double ti
     grid_ = ExploredGrid(pose_map.position(), core_.explorer.grid_size_m, config_.map_resolution_m);
     grid_.set_clearing(core_.explorer.clear_from_m, core_.explorer.clear_short_m);
     slam_origin_map_ = pose_map.position();
+    slam_yaw_rad_ = pose_map.yaw_rad;
     next_plan_s_ = time_s;
   }
   last_scan_ = scan;
@@ -141,6 +144,7 @@ bool FrontierExplorer::send_goal(const CostGrid& grid, const Vec2& target_map,
   const GridPath plan =
       plan_grid_path(inflate(grid, config_.path), pose_map.position(), target_map, config_.path);
   has_goal_ = plan.found;
+  at_goal_ = false;
   goal_map_ = target_map;
   path_ = plan.waypoints_map;
   waypoint_ = 0;
@@ -181,6 +185,7 @@ void FrontierExplorer::replan_path(const Pose2& pose_map) {
     waypoint_ = 0;
     return;
   }
+  at_goal_ = false;
   // move_base gives the goal up: explore_lite blacklists it and plans again at once.
   blacklist_.push_back(goal_map_);
   has_goal_ = false;
@@ -215,18 +220,29 @@ WheelCommand FrontierExplorer::control(const Pose2& pose_map, double time_s) {
     ++waypoint_;
   }
   if ((goal_map_ - p).norm() < config_.goal_tolerance_m || waypoint_ >= path_.size()) {
-    // move_base: SUCCEEDED; explore_lite plans again (the same goal is not re-sent).
-    has_goal_ = false;
-    path_.clear();
-    state_ = ExplorerState::kExploring;
-    plan_now_ = true;
-    return {};
+    at_goal_ = true;
   }
-  std::size_t aim = waypoint_;
-  while (aim + 1 < path_.size() && (path_[aim + 1] - p).norm() <= config_.lookahead_m) ++aim;
-  controller_.set_path(make_line(p, path_[aim]), 1.0, core_.control.k_e_sharp);
-  WheelCommand cmd =
-      controller_.update({pose_map, dt, std::numeric_limits<double>::infinity()}).command;
+  WheelCommand cmd;
+  if (at_goal_) {
+    // explore_lite's goal orientation is the identity quaternion: move_base turns to yaw 0 of
+    // the SLAM map frame (the start heading) before it reports SUCCEEDED.
+    const double error = wrap_angle(slam_yaw_rad_ - pose_map.yaw_rad);
+    if (std::abs(error) <= config_.yaw_goal_tolerance_rad) {
+      // SUCCEEDED: explore_lite plans again (the same goal is not re-sent).
+      has_goal_ = false;
+      at_goal_ = false;
+      path_.clear();
+      state_ = ExplorerState::kExploring;
+      plan_now_ = true;
+      return {};
+    }
+    cmd = {0.0, std::copysign(core_.explorer.recovery_turn_rate_radps, error)};
+  } else {
+    std::size_t aim = waypoint_;
+    while (aim + 1 < path_.size() && (path_[aim + 1] - p).norm() <= config_.lookahead_m) ++aim;
+    controller_.set_path(make_line(p, path_[aim]), 1.0, core_.control.k_e_sharp);
+    cmd = controller_.update({pose_map, dt, std::numeric_limits<double>::infinity()}).command;
+  }
   cmd = saturate_skid_steer(cmd, core_.robot, core_.control.track_width_m);
   const SafetyResult safe = safety_.filter(cmd, pose_map, grid_);
   const bool held =
@@ -236,6 +252,17 @@ WheelCommand FrontierExplorer::control(const Pose2& pose_map, double time_s) {
   } else if (blocked_since_s_ < 0.0) {
     blocked_since_s_ = time_s;
   } else if (time_s - blocked_since_s_ > config_.blocked_replan_s) {
+    if (at_goal_) {
+      // Cannot turn to the goal heading here: move_base gives up (ABORTED), explore_lite
+      // blacklists the goal and plans again.
+      blacklist_.push_back(goal_map_);
+      has_goal_ = false;
+      at_goal_ = false;
+      path_.clear();
+      state_ = ExplorerState::kExploring;
+      plan_now_ = true;
+      return {};
+    }
     replan_ = true;  // re-planned at the next frame
   }
   return safe.command;
@@ -248,6 +275,7 @@ void FrontierExplorer::take_manual() {
 void FrontierExplorer::hand_back() {
   state_ = ExplorerState::kExploring;
   has_goal_ = false;
+  at_goal_ = false;
   path_.clear();
   plan_now_ = true;
 }

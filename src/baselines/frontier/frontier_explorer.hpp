@@ -7,7 +7,8 @@
 // progress_timeout s blacklists the goal and chooses again; the same goal is not re-sent.
 // A new goal is planned on the inflated grid (grid_path_planner.hpp); no plan = move_base
 // aborts: the goal is blacklisted and a new one chosen at once. Reaching the goal (within the
-// goal tolerance) asks for a new plan at the next frame. The path is tracked by rb5's path
+// goal tolerance, then turned to the goal's heading: yaw 0 of the SLAM map) asks for a new plan
+// at the next frame. The path is tracked by rb5's path
 // controller aiming ahead on it, through rb5's safety check; it is re-planned when a new
 // obstacle lies on it or the safety check holds the robot. explore_lite never asks for help.
 #pragma once
@@ -69,6 +70,7 @@ class FrontierExplorer final : public ExplorationPlanner {
   ExplorerState state_ = ExplorerState::kExploring;
 
   Vec2 slam_origin_map_ = Vec2::Zero();
+  double slam_yaw_rad_ = 0.0;  // the SLAM map frame's x axis (the start heading)
   double next_plan_s_ = 0.0;
   bool plan_now_ = true;
   bool have_prev_goal_ = false;
@@ -82,6 +84,7 @@ class FrontierExplorer final : public ExplorationPlanner {
   Vec2 goal_map_ = Vec2::Zero();
   std::vector<Vec2> path_;
   std::size_t waypoint_ = 0;
+  bool at_goal_ = false;  // at the goal position, turning to the goal heading
   bool replan_ = false;
   double blocked_since_s_ = -1.0;
 
