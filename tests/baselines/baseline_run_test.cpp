@@ -28,7 +28,7 @@ RunMetrics run(baselines::PlannerKind kind, double max_time_s) {
 }
 
 TEST(BaselineRun, FrontierExploresTheHallwayLoopWithoutCollisions) {
-  const RunMetrics m = run(baselines::PlannerKind::kFrontier, 300.0);
+  const RunMetrics m = run(baselines::PlannerKind::kFrontier, 150.0);
   EXPECT_EQ(m.planner, "frontier");
   EXPECT_EQ(m.collisions, 0);
   EXPECT_GT(m.coverage, 0.15) << "end: " << m.end_reason;
@@ -36,10 +36,10 @@ TEST(BaselineRun, FrontierExploresTheHallwayLoopWithoutCollisions) {
 }
 
 TEST(BaselineRun, GapFollowerDrivesTheHallwayLoopWithoutCollisions) {
-  const RunMetrics m = run(baselines::PlannerKind::kGap, 300.0);
+  const RunMetrics m = run(baselines::PlannerKind::kGap, 150.0);
   EXPECT_EQ(m.planner, "gap");
   EXPECT_EQ(m.collisions, 0);
-  EXPECT_GT(m.coverage, 0.05) << "end: " << m.end_reason;
+  EXPECT_GT(m.coverage, 0.3) << "end: " << m.end_reason;
   EXPECT_GT(m.distance_m, 5.0);
 }
 
