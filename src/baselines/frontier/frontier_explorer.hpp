@@ -92,6 +92,8 @@ class FrontierExplorer final : public ExplorationPlanner {
   double last_control_s_ = 0.0;
   Pose2 last_pose_;
   bool jump_pending_ = false;
+  bool have_update_ = false;
+  double last_update_s_ = 0.0;
 };
 
 }  // namespace rb5::baselines

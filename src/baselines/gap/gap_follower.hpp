@@ -63,6 +63,8 @@ class GapFollower final : public ExplorationPlanner {
   bool have_control_ = false;
   Pose2 last_pose_;
   bool jump_pending_ = false;
+  bool have_update_ = false;
+  double last_update_s_ = 0.0;
 };
 
 }  // namespace rb5::baselines

@@ -97,6 +97,13 @@ TEST(GapFollower, SteersForTheGapMiddle) {
   EXPECT_EQ(gf.state(), ExplorerState::kExploring);
 }
 
+TEST(GapFollower, RejectsTimeGoingBackwards) {
+  GapFollower gf(Config{}, GapConfig{});
+  Scan scan;
+  gf.update(scan, Pose2{0.0, 0.0, 0.0}, 2.0);
+  EXPECT_THROW(gf.update(scan, Pose2{0.0, 0.0, 0.0}, 1.0), std::invalid_argument);
+}
+
 TEST(GapFollower, RejectsABadConfiguration) {
   GapConfig config;
   config.turn_only_deg = 1.0;  // below straight_deg
