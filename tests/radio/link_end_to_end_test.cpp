@@ -64,7 +64,9 @@ class LinkOverEmulators : public ::testing::Test {
     // The robot joins first (its join request goes out at once); the session's first telemetry
     // confirms it. Let that frame finish before frames are injected (half duplex).
     ASSERT_TRUE(run_base_until([&] { return base_->has_session(); }, 8s));  // 30 % loss: retries
-    ASSERT_TRUE(wait_until([&] { return robot_->snapshot().stats.telemetry_sent >= 1; }, 1s));
+    // The base has a session once it sent its accept; the robot still has to hear it (and may
+    // retry its join under load) before its first telemetry goes out.
+    ASSERT_TRUE(wait_until([&] { return robot_->snapshot().stats.telemetry_sent >= 1; }, 8s));
     std::this_thread::sleep_for(30ms);
   }
   void TearDown() override {
