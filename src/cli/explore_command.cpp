@@ -59,6 +59,7 @@ int run_explore(const ExploreOptions& o) {
   load.robot = core.robot;
   load.map_wall_height_m = o.map_wall_height_m;
   sim::World world = sim::load_world(world_path, load);
+  for (const std::string& w : world.warnings) std::fprintf(stderr, "rb5: warning: %s\n", w.c_str());
   if (!o.start.empty()) {
     if (o.start.size() != 3) throw std::runtime_error("--start takes X_M,Y_M,YAW_DEG");
     world.start_map = {o.start[0], o.start[1], wrap_angle(deg_to_rad(o.start[2]))};

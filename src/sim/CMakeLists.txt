@@ -6,6 +6,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_library(rb5_sim
   height_grid.cpp
+  map_image.cpp
   map_server_map.cpp
   collision_map.cpp
   reachable_space.cpp

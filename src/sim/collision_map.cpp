@@ -10,10 +10,21 @@ CollisionMap::CollisionMap(const HeightGrid& grid, const RobotConfig& robot)
       robot_(robot),
       blocking_(blocking_mask(grid, robot.clearance_m)),
       clearance_m_(distance_to_mask_m(blocking_, grid.width, grid.height, grid.resolution_m)),
-      circumradius_m_(0.5 * std::hypot(robot.length_m, robot.width_m)) {}
+      circumradius_m_(0.5 * std::hypot(robot.length_m, robot.width_m)) {
+  // The nearest cell beyond the edge is straight across the nearest side.
+  const double res = grid.resolution_m;
+  for (int iy = 0; iy < grid.height; ++iy) {
+    const int to_y = std::min(iy + 1, grid.height - iy);
+    for (int ix = 0; ix < grid.width; ++ix) {
+      const int to_edge = std::min({ix + 1, grid.width - ix, to_y});
+      float& c = clearance_m_[grid.index(ix, iy)];
+      c = std::min(c, static_cast<float>(to_edge * res));
+    }
+  }
+}
 
 double CollisionMap::clearance_m(int ix, int iy) const {
-  if (!grid_.contains(ix, iy)) return 1e9;
+  if (!grid_.contains(ix, iy)) return 0.0;
   return clearance_m_[grid_.index(ix, iy)];
 }
 

@@ -1,6 +1,7 @@
 // Collision checks of the robot's rectangular footprint against the cells that block it
 // (height >= clearance), in the `map` frame. Precomputes the clearance of every cell (distance to
-// the nearest blocking cell) so that most checks are one lookup.
+// the nearest blocking cell, the cells beyond the grid's edge included: the world ends in a wall
+// there) so that most checks are one lookup.
 #pragma once
 
 #include <cstdint>
@@ -19,11 +20,13 @@ class CollisionMap {
   /// True when the footprint (length x width rectangle centred on base_link) at `pose_map`
   /// overlaps a blocking cell or reaches beyond the grid (the world ends there).
   bool collides(const Pose2& pose_map) const;
-  /// Distance [m] from a point to the nearest blocking cell centre (large when none).
+  /// Distance [m] from a point to the nearest blocking cell centre, counting the cells beyond the
+  /// edge as blocking (0 outside the grid).
   double clearance_m(const Vec2& p_map) const;
   double clearance_m(int ix, int iy) const;
+  /// True for blocking cells and beyond the grid's edge.
   bool blocked(int ix, int iy) const {
-    return grid_.contains(ix, iy) && blocking_[grid_.index(ix, iy)] != 0;
+    return !grid_.contains(ix, iy) || blocking_[grid_.index(ix, iy)] != 0;
   }
   const HeightGrid& grid() const { return grid_; }
   const RobotConfig& robot() const { return robot_; }

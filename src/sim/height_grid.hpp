@@ -1,6 +1,8 @@
 // The simulated world as a 2.5D grid: one height per square cell, in the `map` frame (the
 // simulator's ground-truth frame; the SLAM pose drifts away from it). Height 0 is floor. Cells
-// taller than the robot's clearance block it; lower ones are driven over.
+// taller than the robot's clearance block it; lower ones are driven over. Beyond the grid's edge
+// is a wall (outside_height_m) for everyone: the camera sees it, the footprint collides with it,
+// and the coverage truth ends there.
 #pragma once
 
 #include <cstddef>
@@ -25,6 +27,7 @@ struct HeightGrid {
   int height = 0;               ///< cells along map y
   std::vector<float> height_m;  ///< per cell, row-major from the bottom row [m above floor]
   std::vector<std::uint8_t> unknown;  ///< per cell: 1 where the source map said "unknown"
+  float outside_height_m = 2.5f;      ///< the wall the world ends in, beyond the grid [m]
 
   void resize(int width_cells, int height_cells) {
     width = width_cells;
@@ -46,8 +49,10 @@ struct HeightGrid {
   Vec2 centre_of(int ix, int iy) const {
     return {origin_map.x() + (ix + 0.5) * resolution_m, origin_map.y() + (iy + 0.5) * resolution_m};
   }
-  /// Height at a cell [m]; outside the grid is open floor.
-  float at(int ix, int iy) const { return contains(ix, iy) ? height_m[index(ix, iy)] : 0.0f; }
+  /// Height at a cell [m]; outside the grid is a wall (outside_height_m).
+  float at(int ix, int iy) const {
+    return contains(ix, iy) ? height_m[index(ix, iy)] : outside_height_m;
+  }
   float at(const Vec2& p_map) const {
     const GridIndex c = cell_of(p_map);
     return at(c.ix, c.iy);

@@ -1,6 +1,5 @@
 #include "sim/map_server_map.hpp"
 
-#include <png.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
@@ -55,21 +54,21 @@ MapServerMetadata read_map_server_yaml(const std::string& yaml_path) {
     fail(yaml_path, std::string("not valid YAML: ") + e.what());
   }
   if (!doc.IsMap()) fail(yaml_path, "expected a mapping of map_server keys");
+  MapServerMetadata meta;
   static const std::set<std::string> known = {"image",           "resolution",  "origin", "negate",
                                               "occupied_thresh", "free_thresh", "mode"};
   for (const auto& kv : doc) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = kv.first.as<std::string>("?");
     if (!known.count(key)) {
-      fail(yaml_path, "unknown key '" + key +
-                          "' (map_server keys: image, resolution, origin, negate, "
-                          "occupied_thresh, free_thresh, mode)");
+      meta.warnings.push_back(yaml_path + ": unknown key '" + key +
+                              "' ignored (map_server keys: image, resolution, origin, negate, "
+                              "occupied_thresh, free_thresh, mode)");
     }
   }
   for (const char* key :
        {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"}) {
     if (!doc[key]) fail(yaml_path, std::string("missing required key '") + key + "'");
   }
-  MapServerMetadata meta;
   const std::string image = doc["image"].as<std::string>("");
   if (image.empty()) fail(yaml_path, "'image' is empty");
   std::filesystem::path image_path(image);
@@ -89,10 +88,6 @@ MapServerMetadata read_map_server_yaml(const std::string& yaml_path) {
   meta.origin_map = {read_number(origin[0], "origin", yaml_path),
                      read_number(origin[1], "origin", yaml_path),
                      read_number(origin[2], "origin", yaml_path)};
-  if (std::abs(meta.origin_map.yaw_rad) > 1e-9) {
-    fail(yaml_path, "origin yaw " + origin[2].as<std::string>() +
-                        " is not supported (most of ROS ignores it too); rotate the image");
-  }
   meta.negate = read_flag(doc["negate"], "negate", yaml_path);
   meta.occupied_thresh = read_number(doc["occupied_thresh"], "occupied_thresh", yaml_path);
   meta.free_thresh = read_number(doc["free_thresh"], "free_thresh", yaml_path);
@@ -118,140 +113,13 @@ MapServerMetadata read_map_server_yaml(const std::string& yaml_path) {
   return meta;
 }
 
-namespace {
-
-// PGM header token reader: skips whitespace and '#' comments.
-bool next_token(std::istream& in, std::string& token) {
-  token.clear();
-  int c = in.get();
-  while (c != EOF) {
-    if (c == '#') {
-      while (c != EOF && c != '\n') c = in.get();
-    } else if (std::isspace(c)) {
-      c = in.get();
-    } else {
-      break;
-    }
-  }
-  while (c != EOF && !std::isspace(c) && c != '#') {
-    token.push_back(static_cast<char>(c));
-    c = in.get();
-  }
-  if (c == '#') in.unget();
-  return !token.empty();
-}
-
-int parse_positive(const std::string& token, const std::string& file, const char* what) {
-  try {
-    std::size_t used = 0;
-    const long v = std::stol(token, &used);
-    if (used != token.size() || v <= 0 || v > 100000) throw std::invalid_argument(what);
-    return static_cast<int>(v);
-  } catch (const std::exception&) {
-    fail(file, std::string("bad PGM header: ") + what + " '" + token + "'");
-  }
-}
-
-MapImage read_pgm(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open the image");
-  std::string magic, tw, th, tm;
-  if (!next_token(in, magic) || (magic != "P5" && magic != "P2")) {
-    fail(path, "not a PGM image (expected P5 or P2)");
-  }
-  if (!next_token(in, tw) || !next_token(in, th) || !next_token(in, tm)) {
-    fail(path, "truncated PGM header");
-  }
-  MapImage img;
-  img.width = parse_positive(tw, path, "width");
-  img.height = parse_positive(th, path, "height");
-  const int maxval = parse_positive(tm, path, "maxval");
-  if (maxval > 65535) fail(path, "PGM maxval above 65535");
-  const std::size_t n = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height);
-  img.pixels.resize(n);
-  const auto scale = [maxval](int v) {
-    return static_cast<std::uint8_t>(maxval == 255 ? v : (v * 255 + maxval / 2) / maxval);
-  };
-  if (magic == "P5") {
-    const std::size_t bytes = maxval > 255 ? 2 : 1;
-    std::vector<unsigned char> raw(n * bytes);
-    in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()));
-    if (static_cast<std::size_t>(in.gcount()) != raw.size()) {
-      fail(path, "truncated PGM data (expected " + std::to_string(raw.size()) + " bytes, got " +
-                     std::to_string(in.gcount()) + ")");
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      int v = bytes == 2 ? (raw[2 * i] << 8) | raw[2 * i + 1] : raw[i];
-      if (v > maxval) v = maxval;
-      img.pixels[i] = scale(v);
-    }
-  } else {
-    std::string tok;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!next_token(in, tok)) fail(path, "truncated P2 data");
-      int v = 0;
-      try {
-        v = std::stoi(tok);
-      } catch (const std::exception&) {
-        fail(path, "bad P2 pixel '" + tok + "'");
-      }
-      if (v < 0 || v > maxval) fail(path, "P2 pixel " + tok + " outside 0..maxval");
-      img.pixels[i] = scale(v);
-    }
-  }
-  return img;
-}
-
-MapImage read_png(const std::string& path) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, path.c_str())) {
-    const std::string msg = image.message;
-    png_image_free(&image);
-    fail(path, "cannot read PNG: " + msg);
-  }
-  MapImage img;
-  img.width = static_cast<int>(image.width);
-  img.height = static_cast<int>(image.height);
-  const bool colour = (image.format & PNG_FORMAT_FLAG_COLOR) != 0;
-  img.has_alpha = (image.format & PNG_FORMAT_FLAG_ALPHA) != 0;
-  if (colour) {
-    image.format = img.has_alpha ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
-  } else {
-    image.format = img.has_alpha ? PNG_FORMAT_GA : PNG_FORMAT_GRAY;
-  }
-  img.channels = static_cast<int>(PNG_IMAGE_PIXEL_CHANNELS(image.format));
-  img.pixels.resize(PNG_IMAGE_SIZE(image));
-  // The simplified API converts 16-bit data to 8 bits; no gamma change for grey/RGB sources in
-  // the sRGB colour space (map images are plain 8-bit files in practice).
-  if (!png_image_finish_read(&image, nullptr, img.pixels.data(), 0, nullptr)) {
-    const std::string msg = image.message;
-    png_image_free(&image);
-    fail(path, "cannot decode PNG: " + msg);
-  }
-  return img;
-}
-
-}  // namespace
-
-MapImage read_map_image(const std::string& image_path) {
-  std::ifstream probe(image_path, std::ios::binary);
-  if (!probe) fail(image_path, "missing image (cannot open the file)");
-  unsigned char sig[8] = {};
-  probe.read(reinterpret_cast<char*>(sig), 8);
-  if (probe.gcount() >= 2 && sig[0] == 'P' && (sig[1] == '5' || sig[1] == '2')) {
-    return read_pgm(image_path);
-  }
-  if (probe.gcount() == 8 && png_sig_cmp(sig, 0, 8) == 0) return read_png(image_path);
-  fail(image_path, "unsupported image format (PGM P5/P2 or PNG)");
-}
-
 OccupancyGrid occupancy_from_image(const MapImage& image, const MapServerMetadata& meta) {
   OccupancyGrid grid;
   grid.width = image.width;
   grid.height = image.height;
   grid.resolution_m = meta.resolution_m;
   grid.origin_map = meta.origin_map.position();
+  grid.origin_yaw_rad = meta.origin_map.yaw_rad;
   grid.data.assign(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height),
                    -1);
   const int n_channels = image.channels;
@@ -294,6 +162,42 @@ OccupancyGrid occupancy_from_image(const MapImage& image, const MapServerMetadat
     }
   }
   return grid;
+}
+
+OccupancyGrid axis_aligned(const OccupancyGrid& grid) {
+  if (grid.origin_yaw_rad == 0.0) return grid;
+  const double res = grid.resolution_m;
+  const double c = std::cos(grid.origin_yaw_rad), s = std::sin(grid.origin_yaw_rad);
+  const auto to_map = [&](double u, double v) {
+    return Vec2(grid.origin_map.x() + c * u - s * v, grid.origin_map.y() + s * u + c * v);
+  };
+  Vec2 lo = to_map(0.0, 0.0), hi = lo;
+  for (const Vec2& p : {to_map(grid.width * res, 0.0), to_map(0.0, grid.height * res),
+                        to_map(grid.width * res, grid.height * res)}) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  OccupancyGrid out;
+  out.resolution_m = res;
+  out.origin_map = lo;
+  // 1e-6 cell: a rotation by 90 degrees keeps the size despite rounding.
+  out.width = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / res - 1e-6)));
+  out.height = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / res - 1e-6)));
+  out.data.assign(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height), -1);
+  for (int iy = 0; iy < out.height; ++iy) {
+    for (int ix = 0; ix < out.width; ++ix) {
+      const Vec2 d = lo + Vec2((ix + 0.5) * res, (iy + 0.5) * res) - grid.origin_map;
+      // Into the source grid's frame: rotate back by the yaw.
+      const int i = static_cast<int>(std::floor((c * d.x() + s * d.y()) / res));
+      const int j = static_cast<int>(std::floor((-s * d.x() + c * d.y()) / res));
+      if (i < 0 || j < 0 || i >= grid.width || j >= grid.height) continue;
+      out.data[static_cast<std::size_t>(iy) * static_cast<std::size_t>(out.width) +
+               static_cast<std::size_t>(ix)] =
+          grid.data[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.width) +
+                    static_cast<std::size_t>(i)];
+    }
+  }
+  return out;
 }
 
 }  // namespace rb5::sim

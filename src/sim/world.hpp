@@ -39,6 +39,7 @@ struct World {
   std::vector<Vec2> boundary_map;  ///< exploration boundary V (polygon); empty = none
   std::vector<NamedObstacle> obstacles;
   std::optional<GoalRegion> goal;
+  std::vector<std::string> warnings;  ///< what the loader accepted but the user should know
 };
 
 }  // namespace rb5::sim

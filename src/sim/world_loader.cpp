@@ -306,6 +306,7 @@ World load_rb5_world(const YAML::Node& doc, const std::string& file,
   world.grid.origin_map = lo;
   world.grid.resize(static_cast<int>(std::ceil((hi.x() - lo.x()) / res)),
                     static_cast<int>(std::ceil((hi.y() - lo.y()) / res)));
+  world.grid.outside_height_m = static_cast<float>(wall_h);
   for (const Solid& s : solids) rasterise(world.grid, s);
   check_start(world, options.robot, file);
   return world;
@@ -326,6 +327,7 @@ World world_from_occupancy(const OccupancyGrid& occupancy, const WorldLoadOption
   world.grid.origin_map = occupancy.origin_map;
   world.grid.resize(occupancy.width, occupancy.height);
   const auto wall_h = static_cast<float>(options.map_wall_height_m);
+  world.grid.outside_height_m = wall_h;
   for (std::size_t i = 0; i < occupancy.data.size(); ++i) {
     const int v = occupancy.data[i];
     if (v < 0) {
@@ -407,11 +409,12 @@ World load_world(const std::string& yaml_path, const WorldLoadOptions& options) 
       fail(yaml_path, std::string("image: ") + e.what());
     }
     World world = world_from_occupancy(
-        occupancy_from_image(image, meta), options,
+        axis_aligned(occupancy_from_image(image, meta)), options,
         std::filesystem::path(yaml_path).parent_path().filename().string(), yaml_path);
     if (world.name.empty() || world.name == ".") {
       world.name = std::filesystem::path(yaml_path).stem().string();
     }
+    world.warnings = meta.warnings;
     world.start_map = automatic_start(world, options.robot);
     return world;
   }

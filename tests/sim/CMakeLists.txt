@@ -3,6 +3,8 @@
 rb5_add_test(NAME rb5_sim_tests LABEL sim
   SOURCES
     map_server_map_test.cpp
+    map_server_conformance_test.cpp
+    map_edge_test.cpp
     world_loader_test.cpp
     depth_camera_test.cpp
     skid_steer_robot_test.cpp
@@ -11,6 +13,11 @@ rb5_add_test(NAME rb5_sim_tests LABEL sim
     scripted_operator_test.cpp
     simulation_test.cpp
   LIBS rb5::sim rb5::perception rb5::planning PNG::PNG nlohmann_json::nlohmann_json)
+
+# Issue 9's bounded map images (own binary: it replaces operator new to watch allocations).
+rb5_add_test(NAME rb5_sim_safety_tests LABEL sim safety
+  SOURCES map_image_limits_test.cpp
+  LIBS rb5::sim PNG::PNG)
 
 # The issue's acceptance runs (whole explorations of the shipped worlds).
 rb5_add_test(NAME rb5_acceptance_tests LABEL sim

@@ -158,8 +158,9 @@ TEST(DepthCamera, CloserThanTheMinimumRangeIsInvalid) {
 // distance-squared noise falls (at 15 m its sigma would be 1.7 m: a -8 sigma draw would come back
 // as a phantom return in front of the camera).
 TEST(DepthCamera, BeyondTheMaximumRangeIsInvalidEvenWithNoise) {
-  HeightGrid g = empty_grid(-1.0, -6.0, 20.0, 6.0);
-  add_box(g, 15.0, -6.0, 15.5, 6.0, 2.5);
+  // Wide enough that the map's sides (walls beyond the edge) are beyond the reach too.
+  HeightGrid g = empty_grid(-1.0, -12.0, 20.0, 12.0);
+  add_box(g, 15.0, -12.0, 15.5, 12.0, 2.5);
   const DepthNoiseConfig noise;
   ASSERT_LT(noise.max_range_m, 14.0);
   DepthCamera camera(CameraConfig{}, noise, 5);

@@ -143,12 +143,11 @@ TEST(MapServerMap, BadFilesNameTheFileAndTheProblem) {
                          "image: m.pgm\nresolution: -0.1\norigin: [0, 0, 0]\nnegate: 0\n"
                          "occupied_thresh: 0.65\nfree_thresh: 0.196\n"),
                "bad resolution");
-  expect_error(dir.write("c.yaml", yaml("m.pgm", "colour: red\n")), "unknown key 'colour'");
   expect_error(dir.write("d.yaml", yaml("m.pgm", "", "fancy")), "invalid mode");
   expect_error(dir.write("e.yaml", "image: m.pgm\nresolution: 0.1\n"), "missing required key");
   expect_error(dir.write("f.yaml", "image: [m.pgm\n"), "not valid YAML");
   dir.write("bad.pgm", "P5\n4 4\n255\nab");
-  expect_error(dir.write("g.yaml", yaml("bad.pgm")), "truncated PGM data");
+  expect_error(dir.write("g.yaml", yaml("bad.pgm")), "truncated binary netpbm data");
   dir.write("text.pgm", "hello");
   expect_error(dir.write("h.yaml", yaml("text.pgm")), "unsupported image format");
   expect_error(dir.file("nonexistent.yaml"), "cannot open");
