@@ -8,11 +8,26 @@
 
 namespace rb5::sim {
 
+double floor_blind_distance_m(const CameraConfig& camera) {
+  const CameraIntrinsics& in = camera.intrinsics;
+  // The lowest pixel row's angle below the horizontal.
+  const double down_rad =
+      camera.extrinsics.pitch_down_rad + std::atan((in.height_px - 1 - in.cy_px) / in.fy_px);
+  if (!(down_rad > 0.0)) return std::numeric_limits<double>::infinity();
+  return std::max(camera.extrinsics.z_m / std::tan(down_rad), 0.0);
+}
+
+ViewLimits camera_view_limits(const CameraConfig& camera, double range_limit_m) {
+  return {camera.extrinsics.x_m + floor_blind_distance_m(camera),
+          camera.extrinsics.x_m + range_limit_m};
+}
+
 CoverageTracker::CoverageTracker(const World& world, const ReachableSpace& reachable,
-                                 double range_limit_m)
+                                 double range_limit_m, double near_m)
     : world_(world),
       reachable_(reachable),
       range_limit_m_(range_limit_m),
+      near_m_(near_m),
       seen_(world.grid.size(), 0),
       obstacle_id_(world.grid.size(), -1),
       detected_(world.obstacles.size(), 0) {
@@ -54,6 +69,16 @@ const std::vector<std::size_t>& CoverageTracker::observe(const DepthCamera& came
       const GridIndex c = g.cell_of(o + r * d);
       if (!g.contains(c.ix, c.iy)) break;
       const std::size_t i = g.index(c.ix, c.iy);
+      // Obstacles are seen at any range (their faces rise into the image); floor only beyond
+      // the blind zone.
+      if (r < near_m_) {
+        const std::int16_t near_id = obstacle_id_[i];
+        if (near_id >= 0 && !detected_[static_cast<std::size_t>(near_id)]) {
+          detected_[static_cast<std::size_t>(near_id)] = 1;
+          newly_detected_.push_back(static_cast<std::size_t>(near_id));
+        }
+        continue;
+      }
       const std::int16_t id = obstacle_id_[i];
       if (id >= 0 && !detected_[static_cast<std::size_t>(id)]) {
         detected_[static_cast<std::size_t>(id)] = 1;

@@ -1,21 +1,32 @@
 // The coverage truth of a run: which cells of the reachable free space the camera has seen
-// (within the perception range limit, up to the first cell that blocks the robot along each
-// bearing), measured from the true pose, and when each named obstacle was first seen.
+// (beyond the camera's near blind zone, within the perception range limit, up to the first cell
+// that blocks the robot along each bearing), measured from the true pose, and when each named
+// obstacle was first seen.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "common/robot_config.hpp"
 #include "sim/depth_camera.hpp"
 #include "sim/reachable_space.hpp"
 #include "sim/world.hpp"
 
 namespace rb5::sim {
 
+/// The floor distance [m] from the camera (its point on the ground) at which the lowest image row
+/// meets the floor: nearer floor is never in view.
+double floor_blind_distance_m(const CameraConfig& camera);
+/// What the camera sees from a robot centre for the coverage truth: the blind zone and the
+/// perception range, measured from the centre (the camera sits x_m ahead of it).
+ViewLimits camera_view_limits(const CameraConfig& camera, double range_limit_m);
+
 class CoverageTracker {
  public:
-  CoverageTracker(const World& world, const ReachableSpace& reachable, double range_limit_m);
+  /// near_m: the camera's blind distance (floor_blind_distance_m); cells nearer are not marked.
+  CoverageTracker(const World& world, const ReachableSpace& reachable, double range_limit_m,
+                  double near_m = 0.0);
 
   /// Marks what the camera's last render() saw. Returns the indices (into World::obstacles) of
   /// the named obstacles seen for the first time in this frame.
@@ -34,6 +45,7 @@ class CoverageTracker {
   const World& world_;
   const ReachableSpace& reachable_;
   double range_limit_m_;
+  double near_m_;
   std::vector<std::uint8_t> seen_;
   std::vector<std::int16_t> obstacle_id_;  ///< -1 or the index of the named obstacle in the cell
   std::vector<std::uint8_t> detected_;

@@ -1,6 +1,8 @@
 #include "sim/reachable_space.hpp"
 
+#include <cmath>
 #include <deque>
+#include <numbers>
 
 #include "common/polygon.hpp"
 
@@ -38,10 +40,35 @@ void flood(const CollisionMap& collision, int sx, int sy, std::vector<std::uint8
   }
 }
 
+// Directions searched from a cell for a centre that sees it: 32 (11.25 deg apart: 0.6 m between
+// neighbouring rays at 3 m, finer than a passage the robot fits in).
+constexpr int kViewDirections = 32;
+
+// True when a reachable centre lies within [near_m, far_m] of cell (ix, iy) along one of the
+// directions with no blocking cell between. Most cells succeed along the first direction tried
+// after a few steps; only cells in dead ends walk all of them.
+bool visible_from_a_centre(const CollisionMap& collision, const std::vector<std::uint8_t>& centre,
+                           int ix, int iy, const ViewLimits& view) {
+  const HeightGrid& g = collision.grid();
+  const double step = 0.5 * g.resolution_m;
+  const Vec2 from = g.centre_of(ix, iy);
+  for (int k = 0; k < kViewDirections; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / kViewDirections;
+    const Vec2 d(std::cos(a), std::sin(a));
+    for (double r = step; r <= view.far_m; r += step) {
+      const GridIndex c = g.cell_of(from + r * d);
+      if (collision.blocked(c.ix, c.iy)) break;
+      if (r >= view.near_m && centre[g.index(c.ix, c.iy)]) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2& start_map,
-                                       const std::vector<Vec2>& boundary_map) {
+                                       const std::vector<Vec2>& boundary_map,
+                                       const ViewLimits& view) {
   const HeightGrid& g = collision.grid();
   ReachableSpace out;
   out.centre.assign(g.size(), 0);
@@ -68,6 +95,12 @@ ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2
     if (out.centre[i]) ++out.centre_cells;
     const bool blocking = static_cast<double>(g.height_m[i]) >= collision.robot().clearance_m;
     if (!blocking && g.unknown[i] == 0 && static_cast<double>(to_centre[i]) <= reach && in_v[i]) {
+      const int ix = static_cast<int>(i % static_cast<std::size_t>(g.width));
+      const int iy = static_cast<int>(i / static_cast<std::size_t>(g.width));
+      if (view.far_m > 0.0 && !visible_from_a_centre(collision, out.centre, ix, iy, view)) {
+        ++out.blind_cells;
+        continue;
+      }
       out.free[i] = 1;
       ++out.free_cells;
     }

@@ -25,9 +25,11 @@ Simulation::Simulation(const World& world, const SimulationConfig& config)
     : world_(world),
       config_(config),
       collision_(world.grid, config.core.robot),
-      reachable_(
-          compute_reachable_space(collision_, world.start_map.position(), world.boundary_map)),
-      coverage_(world, reachable_, config.core.perception.range_limit_m),
+      reachable_(compute_reachable_space(
+          collision_, world.start_map.position(), world.boundary_map,
+          camera_view_limits(config.core.camera, config.core.perception.range_limit_m))),
+      coverage_(world, reachable_, config.core.perception.range_limit_m,
+                floor_blind_distance_m(config.core.camera)),
       camera_(config.core.camera, config.depth, config.seed * 7919 + 1),
       robot_(collision_, config.core.robot, config.slip, world.start_map, config.seed * 104729 + 2),
       pose_(config.pose_mode, config.slam, world.start_map, config.seed * 1299709 + 3),
