@@ -11,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "config/config.hpp"
+#include "sim/map_outside.hpp"
 #include "sim/run_report.hpp"
 #include "sim/simulation.hpp"
 #include "sim/world_loader.hpp"
@@ -32,6 +33,10 @@ struct ExploreOptions {
   double latency_s = sim::ComputeModelConfig{}.latency_mean_s;
   double busy_probability = sim::ComputeModelConfig{}.busy_probability;
   double map_wall_height_m = 2.5;
+  std::vector<double> boundary;  // x1,y1,x2,y2,... [m, map]
+  std::string boundary_file;
+  bool outside_from_border = false;
+  double outside_gap_m = sim::WorldLoadOptions{}.map_outside_gap_m;
   bool quiet = false;
 };
 
@@ -58,6 +63,10 @@ int run_explore(const ExploreOptions& o) {
   sim::WorldLoadOptions load;
   load.robot = core.robot;
   load.map_wall_height_m = o.map_wall_height_m;
+  if (!o.boundary.empty()) load.map_boundary_map = sim::boundary_from_numbers(o.boundary);
+  if (!o.boundary_file.empty()) load.map_boundary_map = sim::read_boundary_file(o.boundary_file);
+  load.map_outside_from_border = o.outside_from_border;
+  load.map_outside_gap_m = o.outside_gap_m;
   sim::World world = sim::load_world(world_path, load);
   for (const std::string& w : world.warnings) std::fprintf(stderr, "rb5: warning: %s\n", w.c_str());
   if (!o.start.empty()) {
@@ -147,6 +156,18 @@ void add_explore_command(CLI::App& app) {
   cmd->add_option("--map-wall-height", options->map_wall_height_m,
                   "height of occupied map_server cells [m]")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--boundary", options->boundary,
+                  "map_server maps: the building's outline X1,Y1,X2,Y2,... [m]; outside is unknown")
+      ->delimiter(',');
+  cmd->add_option("--boundary-file", options->boundary_file,
+                  "map_server maps: the building's outline from a YAML 'boundary: [[x, y], ...]'")
+      ->excludes("--boundary");
+  cmd->add_flag("--outside-from-border", options->outside_from_border,
+                "map_server maps: free space connected to the image border is outside (unknown)");
+  cmd->add_option("--outside-gap", options->outside_gap_m,
+                  "with --outside-from-border: gaps in the outer wall narrower than this hold [m]")
+      ->check(CLI::Range(0.05, 20.0))
       ->capture_default_str();
   cmd->add_flag("--quiet", options->quiet, "no progress bar");
   cmd->callback([options] {

@@ -8,6 +8,7 @@ add_library(rb5_sim
   height_grid.cpp
   map_image.cpp
   map_server_map.cpp
+  map_outside.cpp
   collision_map.cpp
   reachable_space.cpp
   world_loader.cpp

@@ -13,6 +13,7 @@
 
 #include "common/polygon.hpp"
 #include "sim/collision_map.hpp"
+#include "sim/map_outside.hpp"
 #include "sim/reachable_space.hpp"
 
 namespace rb5::sim {
@@ -408,13 +409,19 @@ World load_world(const std::string& yaml_path, const WorldLoadOptions& options) 
     } catch (const WorldError& e) {
       fail(yaml_path, std::string("image: ") + e.what());
     }
+    OccupancyGrid occupancy = axis_aligned(occupancy_from_image(image, meta));
+    mask_outside_polygon(occupancy, options.map_boundary_map);
+    if (options.map_outside_from_border) {
+      mask_outside_from_border(occupancy, options.map_outside_gap_m);
+    }
     World world = world_from_occupancy(
-        axis_aligned(occupancy_from_image(image, meta)), options,
-        std::filesystem::path(yaml_path).parent_path().filename().string(), yaml_path);
+        occupancy, options, std::filesystem::path(yaml_path).parent_path().filename().string(),
+        yaml_path);
     if (world.name.empty() || world.name == ".") {
       world.name = std::filesystem::path(yaml_path).stem().string();
     }
     world.warnings = meta.warnings;
+    if (options.map_boundary_map.size() >= 3) world.boundary_map = options.map_boundary_map;
     world.start_map = automatic_start(world, options.robot);
     return world;
   }

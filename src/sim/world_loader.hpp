@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "common/robot_config.hpp"
 #include "sim/map_server_map.hpp"
@@ -15,6 +16,12 @@ struct WorldLoadOptions {
   RobotConfig robot;                ///< footprint for the start-pose check and the automatic start
   double map_wall_height_m = 2.5;   ///< height of occupied map_server cells [m]
   bool map_unknown_is_wall = true;  ///< map_server "unknown" (-1) cells become walls too
+  /// map_server maps: the building's boundary (map frame; empty = none): outside it is unknown,
+  /// and it is the world's boundary V (map_outside.hpp).
+  std::vector<Vec2> map_boundary_map;
+  /// map_server maps: free space connected to the image border is outside (unknown).
+  bool map_outside_from_border = false;
+  double map_outside_gap_m = 3.0;  ///< gaps in the outer wall narrower than this hold [m], > 0
 };
 
 World load_world(const std::string& yaml_path, const WorldLoadOptions& options = {});

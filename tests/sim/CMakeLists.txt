@@ -6,6 +6,7 @@ rb5_add_test(NAME rb5_sim_tests LABEL sim
     map_server_conformance_test.cpp
     map_edge_test.cpp
     coverage_truth_test.cpp
+    map_outside_test.cpp
     world_loader_test.cpp
     depth_camera_test.cpp
     skid_steer_robot_test.cpp
