@@ -125,12 +125,13 @@ bool ScriptedOperator::begin(const Pose2& true_map, const std::vector<std::uint8
 }
 
 bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& command,
-                            const CollisionMap& map) const {
-  // A careful person looks ahead: the poses over 0.8 s of this command (the body also coasts
-  // under its acceleration limit after a change).
+                            const CollisionMap& map, double horizon_s) const {
+  // A careful person looks ahead: the poses over the horizon of this command (the body also
+  // coasts under its acceleration limit after a change).
   const WheelCommand w = to_wheel_command(command, collision_.robot());
   Pose2 p = true_map;
-  for (int k = 0; k < 8; ++k) {
+  const int steps = static_cast<int>(std::ceil(horizon_s / 0.1));
+  for (int k = 0; k < steps; ++k) {
     p.x_m += 0.1 * w.linear_mps * std::cos(p.yaw_rad);
     p.y_m += 0.1 * w.linear_mps * std::sin(p.yaw_rad);
     p.yaw_rad = wrap_angle(p.yaw_rad + 0.1 * w.angular_radps);
@@ -167,7 +168,15 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
     current_ = {};
     return current_;
   }
-  if (time_s < backing_until_s_) return current_;  // still backing off
+  if (time_s < backing_until_s_) {
+    // Still backing off, as long as the rest of it (and stopping after) stays clear: a back-off
+    // held unchecked for longer than it was checked drove the footprint into the wall behind.
+    if (backing_map_ != nullptr && safe(true_map, current_, *backing_map_,
+                                        backing_until_s_ - time_s + config_.command_period_s)) {
+      return current_;
+    }
+    backing_until_s_ = -1.0;
+  }
   // Stanley-like steering: the path's direction a little ahead, corrected by the cross-track
   // error (positive = the robot is left of the path).
   const std::size_t ahead = std::min(path_map_.size() - 1, progress_ + 6);
@@ -194,7 +203,7 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
   // it, so that it can still be moved away.
   for (const CollisionMap* map : {static_cast<const CollisionMap*>(&careful_), &collision_}) {
     for (const JoystickCommand& c : options) {
-      if ((c.turn != 0 || c.forward != 0) && safe(true_map, c, *map)) {
+      if ((c.turn != 0 || c.forward != 0) && safe(true_map, c, *map, config_.lookahead_s)) {
         current_ = c;
         return current_;
       }
@@ -206,9 +215,11 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
     for (const JoystickCommand back :
          {JoystickCommand{toward, -20}, JoystickCommand{0, -20}, JoystickCommand{-toward, -20},
           JoystickCommand{0, 20}, JoystickCommand{toward, 20}, JoystickCommand{-toward, 20}}) {
-      if (safe(true_map, back, *map)) {
+      if (safe(true_map, back, *map,
+               std::max(config_.lookahead_s, config_.back_off_s + config_.command_period_s))) {
         current_ = back;
-        backing_until_s_ = time_s + 1.0;
+        backing_until_s_ = time_s + config_.back_off_s;
+        backing_map_ = map;
         return current_;
       }
     }

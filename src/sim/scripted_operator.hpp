@@ -37,6 +37,8 @@ struct OperatorConfig {
   double cross_track_gain_per_m = 3.0;    ///< steering toward the path: atan(gain * offset)
   double goal_tolerance_m = 0.2;
   double command_period_s = 0.2;  ///< joystick updates over LoRa (5 Hz)
+  double lookahead_s = 0.8;       ///< each command is checked this far ahead [s], > 0
+  double back_off_s = 1.0;        ///< a back-off lasts this long, re-checked every command [s]
   double max_drive_m = 8.0;       ///< drive at most this far along the path, then hand back [m]
   double max_time_s = 180.0;      ///< give up after this long
   double ahead_half_angle_rad = 1.05;  ///< prefer targets within this of the heading (60 deg)
@@ -64,7 +66,8 @@ class ScriptedOperator {
 
  private:
   bool plan(const Pose2& true_map, const std::vector<std::uint8_t>& seen);
-  bool safe(const Pose2& true_map, const JoystickCommand& command, const CollisionMap& map) const;
+  bool safe(const Pose2& true_map, const JoystickCommand& command, const CollisionMap& map,
+            double horizon_s) const;
 
   const CollisionMap& collision_;
   CollisionMap careful_;  ///< the footprint grown by safety_margin_m, for checking commands
@@ -75,6 +78,7 @@ class ScriptedOperator {
   JoystickCommand current_;
   double next_command_s_ = 0.0;
   double backing_until_s_ = -1.0;
+  const CollisionMap* backing_map_ = nullptr;  ///< the map the back-off was checked on
   double started_s_ = 0.0;
   bool done_ = true;
   bool gave_up_ = false;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "perception/perception.hpp"
 #include "planning/candidate_planner.hpp"
 #include "sim/depth_camera.hpp"
@@ -74,6 +76,45 @@ TEST(ScriptedOperator, NothingLeftToSeeMeansNoTakeOver) {
   const std::vector<std::uint8_t> all_seen(world.grid.size(), 1);
   EXPECT_FALSE(human.begin(world.start_map, all_seen, 0.0));
   EXPECT_TRUE(human.done());
+}
+
+// intel_lab, where the person drove into a wall twice per run (issue 10): the robot stuck at
+// (26.38, 26.77) facing -y with a wall close behind. Backing off was checked 0.8 s ahead and then
+// held for 1 s unchecked. Each take-over from there must end without a contact.
+TEST(ScriptedOperator, IntelLabStuckSpotTakeOversAreCollisionFree) {
+  const std::string map = std::string(RB5_SHARED_DATA_DIR) + "/maps/intel_lab/map.yaml";
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << map << " is absent";
+  const World world = load_world(map);
+  const RobotConfig robot;
+  const CollisionMap collision(world.grid, robot);
+  const ReachableSpace reachable = compute_reachable_space(collision, world.start_map.position());
+  int contacts = 0, takeovers = 0;
+  for (const double yaw : {-1.6038, -1.55, -1.65}) {
+    for (const double dy : {0.0, 0.03, 0.06}) {
+      const Pose2 start{26.376, 26.765 + dy, yaw};
+      if (collision.collides(start)) continue;
+      std::vector<std::uint8_t> seen(world.grid.size(), 0);
+      for (int iy = 0; iy < world.grid.height; ++iy) {
+        for (int ix = 0; ix < world.grid.width; ++ix) {
+          // Seen: everything within 6 m of the spot (the person heads further).
+          if ((world.grid.centre_of(ix, iy) - start.position()).norm() < 6.0) {
+            seen[world.grid.index(ix, iy)] = 1;
+          }
+        }
+      }
+      ScriptedOperator human(collision, reachable, OperatorConfig{});
+      if (!human.begin(start, seen, 0.0)) continue;
+      ++takeovers;
+      SkidSteerRobot body(collision, robot, SlipConfig{}, start, 5);
+      for (double t = 0.0; !human.done() && t < 40.0; t += 0.05) {
+        const WheelCommand w = to_wheel_command(human.step(body.pose_map(), t), robot);
+        for (int k = 0; k < 5; ++k) body.step(w, 0.01);
+      }
+      contacts += body.collisions();
+    }
+  }
+  EXPECT_GT(takeovers, 3);
+  EXPECT_EQ(contacts, 0);
 }
 
 }  // namespace
