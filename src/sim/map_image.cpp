@@ -91,8 +91,11 @@ MapImage read_netpbm(const std::string& path) {
   const std::size_t n = checked_pixels(path, static_cast<std::uint64_t>(img.width),
                                        static_cast<std::uint64_t>(img.height)) *
                         static_cast<std::size_t>(img.channels);
-  const std::streamoff here = in.tellg();
-  const std::uintmax_t left = file_size(path) - static_cast<std::uintmax_t>(here < 0 ? 0 : here);
+  const std::streamoff here = in.tellg();  // -1 when the header ran into the end of the file
+  const std::uintmax_t size = file_size(path);
+  const std::uintmax_t left = here < 0 || static_cast<std::uintmax_t>(here) > size
+                                  ? 0
+                                  : size - static_cast<std::uintmax_t>(here);
   const std::size_t bytes = maxval > 255 ? 2 : 1;
   // Binary: every sample is stored; ASCII: every sample takes a digit and a separator.
   const std::uintmax_t need = binary ? n * bytes : 2 * n - 1;

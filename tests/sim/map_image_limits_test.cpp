@@ -103,6 +103,7 @@ TEST(MapImageLimits, NetpbmClaimingMoreThanTheFileHoldsIsRefused) {
                  "truncated binary netpbm data (4000 x 4000 px need 16000000 bytes");
   expect_refused(dir.write("big16.pgm", "P5\n3000 3000\n65535\n" + std::string(100, 'x')),
                  "need 18000000 bytes");
+  expect_refused(dir.write("header_only.pgm", "P5\n4000 4000\n255"), "the file has 0)");
   expect_refused(dir.write("ascii.pgm", "P2\n4000 4000\n255\n0 0 0 0\n"),
                  "truncated ASCII netpbm data");
   expect_refused(dir.write("big.ppm", "P6\n3000 3000\n255\n" + std::string(100, 'x')),
