@@ -43,6 +43,7 @@ struct World {
   /// The geometric tests (a cell against a shape, a grid row against an edge) the loader made
   /// rasterising the shapes: its work, bounded by the shapes' own areas (0 for map_server maps).
   std::size_t rasterise_tests = 0;
+  std::vector<std::string> warnings;  ///< what the loader accepted but the user should know
 };
 
 }  // namespace rb5::sim

@@ -15,6 +15,7 @@
 #include "common/polygon.hpp"
 #include "io/file_bytes.hpp"
 #include "sim/collision_map.hpp"
+#include "sim/map_outside.hpp"
 #include "sim/reachable_space.hpp"
 
 namespace rb5::sim {
@@ -399,6 +400,7 @@ World load_rb5_world(const YAML::Node& doc, const std::string& file,
   world.grid.origin_map = lo;
   world.grid.resize(static_cast<int>(std::ceil((hi.x() - lo.x()) / res)),
                     static_cast<int>(std::ceil((hi.y() - lo.y()) / res)));
+  world.grid.outside_height_m = static_cast<float>(wall_h);
   std::vector<double> crossings;
   world.rasterise_tests = 0;
   for (const Solid& s : solids) world.rasterise_tests += rasterise(world.grid, s, crossings);
@@ -421,6 +423,7 @@ World world_from_occupancy(const OccupancyGrid& occupancy, const WorldLoadOption
   world.grid.origin_map = occupancy.origin_map;
   world.grid.resize(occupancy.width, occupancy.height);
   const auto wall_h = static_cast<float>(options.map_wall_height_m);
+  world.grid.outside_height_m = wall_h;
   for (std::size_t i = 0; i < occupancy.data.size(); ++i) {
     const int v = occupancy.data[i];
     if (v < 0) {
@@ -514,12 +517,19 @@ World load_world(const std::string& yaml_path, const WorldLoadOptions& options) 
     } catch (const std::exception& e) {  // WorldError, or not a regular file
       fail(yaml_path, std::string("image: ") + e.what());
     }
+    OccupancyGrid occupancy = axis_aligned(occupancy_from_image(image, meta));
+    mask_outside_polygon(occupancy, options.map_boundary_map);
+    if (options.map_outside_from_border) {
+      mask_outside_from_border(occupancy, options.map_outside_gap_m);
+    }
     World world = world_from_occupancy(
-        occupancy_from_image(image, meta), options,
-        std::filesystem::path(yaml_path).parent_path().filename().string(), yaml_path);
+        occupancy, options, std::filesystem::path(yaml_path).parent_path().filename().string(),
+        yaml_path);
     if (world.name.empty() || world.name == ".") {
       world.name = std::filesystem::path(yaml_path).stem().string();
     }
+    world.warnings = meta.warnings;
+    if (options.map_boundary_map.size() >= 3) world.boundary_map = options.map_boundary_map;
     world.start_map = automatic_start(world, options.robot);
     return world;
   }
