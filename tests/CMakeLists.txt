@@ -1,6 +1,7 @@
 # One folder of GoogleTest suites per area; each registers its tests with a CTest label
-# (`ctest -L core`, `-L sim`, `-L drive`, `-L radio`).
+# (`ctest -L core`, `-L sim`, `-L drive`, `-L radio`, `-L bench`).
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(drive)
 add_subdirectory(radio)
+add_subdirectory(bench)

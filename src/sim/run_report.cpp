@@ -82,6 +82,8 @@ nlohmann::json metrics_json(const Simulation& sim) {
           {"wall_time_s", m.wall_time_s},
           {"t90_s", optional_json(m.t90_s)},
           {"t99_s", optional_json(m.t99_s)},
+          {"distance_to_90_m", optional_json(m.distance_to_90_m)},
+          {"interventions_per_hour", m.interventions_per_hour},
           {"planning_rate_hz", m.planning_rate_hz},
           {"planning_steps", m.planning_steps},
           {"planning_skipped", m.planning_skipped},
@@ -118,11 +120,12 @@ void write_run_report(const Simulation& sim, const std::string& out_dir) {
   {
     auto out = open_out(dir / "trajectory.csv");
     out << "time_s,true_x_m,true_y_m,true_yaw_rad,slam_x_m,slam_y_m,slam_yaw_rad,coverage,state,"
-           "manual\n";
+           "manual,distance_m\n";
     for (const TrajectorySample& s : sim.trajectory()) {
       out << s.time_s << ',' << s.true_map.x_m << ',' << s.true_map.y_m << ',' << s.true_map.yaw_rad
           << ',' << s.slam_map.x_m << ',' << s.slam_map.y_m << ',' << s.slam_map.yaw_rad << ','
-          << s.coverage << ',' << to_string(s.state) << ',' << (s.manual ? 1 : 0) << '\n';
+          << s.coverage << ',' << to_string(s.state) << ',' << (s.manual ? 1 : 0) << ','
+          << s.distance_m << '\n';
     }
   }
   write_exploration_figure(sim, (dir / "exploration.svg").string(),

@@ -1,7 +1,9 @@
 // Writes a finished run's files (the simulator's output adapter):
 //  - metrics.json: RunMetrics (coverage, collisions, interventions, stuck_events, distance_m,
-//    sim_time_s, wall_time_s, t90_s/t99_s (null when not reached), planning_* ...);
-//  - trajectory.csv: time, true and SLAM pose, coverage, explorer state, manual flag;
+//    sim_time_s, wall_time_s, t90_s/t99_s and distance_to_90_m (null when not reached),
+//    interventions_per_hour, planning_* ...);
+//  - trajectory.csv: time, true and SLAM pose, coverage, explorer state, manual flag, distance
+//    driven so far (the coverage-over-distance series);
 //  - coverage_stack.json: the coverage stack <phi, t> (each chosen phi with its time);
 //  - exploration.svg and exploration.png (see exploration_figure.hpp).
 #pragma once

@@ -59,6 +59,7 @@ void Simulation::record_sample() {
   s.true_map = robot_.pose_map();
   s.slam_map = pose_.estimate_map();
   s.coverage = coverage_.coverage();
+  s.distance_m = metrics_.distance_m;
   s.state = explorer_->state();
   s.manual = manual_;
   trajectory_.push_back(s);
@@ -73,7 +74,10 @@ void Simulation::planning_tick() {
   const std::vector<std::size_t>& detected = coverage_.observe(camera_);
   pending_detections_.insert(pending_detections_.end(), detected.begin(), detected.end());
   const double c = coverage_.coverage();
-  if (!metrics_.t90_s && c >= 0.90) metrics_.t90_s = time_s_;
+  if (!metrics_.t90_s && c >= 0.90) {
+    metrics_.t90_s = time_s_;
+    metrics_.distance_to_90_m = metrics_.distance_m;
+  }
   if (!metrics_.t99_s && c >= 0.99) metrics_.t99_s = time_s_;
 }
 
@@ -213,6 +217,8 @@ void Simulation::finish(const std::string& reason) {
   metrics_.loop_closures = pose_.loop_closures();
   metrics_.sim_time_s = time_s_;
   metrics_.wall_time_s = wall_now_s() - wall_start_s_;
+  metrics_.interventions_per_hour =
+      time_s_ > 0.0 ? static_cast<double>(metrics_.interventions) * 3600.0 / time_s_ : 0.0;
   metrics_.planning_skipped = compute_.skipped_steps();
   metrics_.planning_ms_mean = metrics_.planning_steps > 0
                                   ? planning_ms_sum_ / static_cast<double>(metrics_.planning_steps)

@@ -50,6 +50,7 @@ struct TrajectorySample {
   Pose2 true_map;
   Pose2 slam_map;
   double coverage = 0.0;
+  double distance_m = 0.0;  ///< odometer of the true body so far (coverage over distance)
   ExplorerState state = ExplorerState::kExploring;
   bool manual = false;
 };
@@ -101,6 +102,8 @@ struct RunMetrics {
   double wall_time_s = 0.0;
   std::optional<double> t90_s;
   std::optional<double> t99_s;
+  std::optional<double> distance_to_90_m;  ///< distance driven when coverage first reached 90 %
+  double interventions_per_hour = 0.0;     ///< interventions per hour of simulated time
   std::size_t planning_steps = 0;
   long planning_skipped = 0;
   double planning_ms_mean = 0.0;

@@ -1,0 +1,232 @@
+// `rb5 bench` end to end with the rb5 program on two small worlds (seconds): a run is
+// deterministic, the bench writes its files, resumes without rerunning, and --shard 1/2 +
+// --shard 2/2 + --merge gives the same results as one bench.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/bench_report.hpp"
+#include "test_worlds.hpp"
+
+namespace rb5::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string output;
+};
+
+Result run(const std::string& args, const std::string& log) {
+  const std::string cmd = std::string("'") + RB5_PROGRAM + "' " + args + " > '" + log + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  Result r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  std::ifstream in(log);
+  std::ostringstream s;
+  s << in.rdbuf();
+  r.output = s.str();
+  return r;
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+nlohmann::json without_wall_clock(nlohmann::json j) {
+  for (const std::string& k : wall_clock_keys()) j.erase(k);
+  return j;
+}
+
+// results.csv without the wall-clock columns, one string per row.
+std::vector<std::string> csv_without_wall_clock(const std::string& path) {
+  std::istringstream in(read(path));
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::string cur;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted) {
+        f.push_back(cur);
+        cur.clear();
+      } else {
+        cur += c;
+      }
+    }
+    f.push_back(cur);
+    rows.push_back(f);
+  }
+  std::vector<std::string> out;
+  if (rows.empty()) return out;
+  std::vector<bool> keep;
+  for (const std::string& h : rows[0]) {
+    const auto& wall = wall_clock_keys();
+    keep.push_back(std::find(wall.begin(), wall.end(), h) == wall.end());
+  }
+  for (const auto& r : rows) {
+    std::string s;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (i < keep.size() && keep[i]) s += r[i] + ",";
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+class BenchCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempFolder("command");
+    dir_->write("worlds/corridor.yaml", testing::kCorridorWorld);
+    dir_->write("worlds/room.yaml", testing::kRoomWorld);
+    single_ = run(grid_args() + " --jobs 2 --out '" + dir_->file("single") + "'",
+                  dir_->file("single.log"));
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string grid_args() {
+    return "bench --worlds '" + dir_->file("worlds") +
+           "' --planners rb5 --rates 2 --seeds 1-2 --max-time 40";
+  }
+  static testing::TempFolder* dir_;
+  static Result single_;
+};
+
+testing::TempFolder* BenchCommand::dir_ = nullptr;
+Result BenchCommand::single_;
+
+TEST_F(BenchCommand, SameRunTwiceGivesTheSameMetrics) {
+  const std::string world = dir_->file("worlds/corridor.yaml");
+  for (const char* out : {"a", "b"}) {
+    const Result r = run("explore --world '" + world + "' --seed 4 --max-time 60 --quiet --out '" +
+                             dir_->file(out) + "'",
+                         dir_->file(std::string(out) + ".log"));
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  const nlohmann::json a = nlohmann::json::parse(read(dir_->file("a/metrics.json")));
+  const nlohmann::json b = nlohmann::json::parse(read(dir_->file("b/metrics.json")));
+  EXPECT_GT(a.at("planning_steps").get<int>(), 50);
+  EXPECT_EQ(without_wall_clock(a), without_wall_clock(b)) << a.dump(1) << "\n" << b.dump(1);
+  EXPECT_EQ(read(dir_->file("a/trajectory.csv")), read(dir_->file("b/trajectory.csv")));
+}
+
+TEST_F(BenchCommand, TwoMapBenchWritesRunsCsvReportAndPictures) {
+  ASSERT_EQ(single_.status, 0) << single_.output;
+  const fs::path out = dir_->file("single");
+  const std::vector<std::string> names = {"corridor__rb5__2hz__s1", "corridor__rb5__2hz__s2",
+                                          "room__rb5__2hz__s1", "room__rb5__2hz__s2"};
+  for (const std::string& n : names) {
+    EXPECT_TRUE(fs::is_regular_file(out / n / "metrics.json")) << n;
+    EXPECT_TRUE(fs::is_regular_file(out / n / "run.json")) << n;
+    EXPECT_GT(fs::file_size(out / n / "exploration.png"), 1000u) << n;
+    EXPECT_FALSE(fs::exists(out / (n + ".partial"))) << n;
+  }
+  const std::vector<std::string> csv = csv_without_wall_clock((out / "results.csv").string());
+  ASSERT_EQ(csv.size(), 5u);
+  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(csv[i + 1].rfind(names[i] + ",", 0), 0u);
+  EXPECT_NE(csv[0].find("distance_to_90_m"), std::string::npos);
+  EXPECT_NE(csv[0].find("interventions_per_hour"), std::string::npos);
+  // The run's metrics.json values are in its row.
+  const nlohmann::json m = nlohmann::json::parse(read((out / names[0] / "metrics.json").string()));
+  std::string coverage_field = ",";
+  coverage_field += m.at("coverage").dump();
+  coverage_field += ',';
+  EXPECT_NE(csv[1].find(coverage_field), std::string::npos) << csv[1];
+  const std::string md = read((out / "report.md").string());
+  EXPECT_NE(md.find("| corridor | 2 | rb5 | 2 ("), std::string::npos) << md;
+  EXPECT_NE(md.find("| room | 2 | rb5 | 2 ("), std::string::npos) << md;
+  EXPECT_NE(md.find("Made by `rb5 bench --worlds"), std::string::npos);
+  for (const char* f :
+       {"figures/corridor__2hz__coverage_time.png", "figures/corridor__2hz__coverage_distance.png",
+        "figures/room__2hz__coverage_time.png", "figures/room__2hz__coverage_distance.png"}) {
+    EXPECT_GT(fs::file_size(out / f), 1000u) << f;
+    EXPECT_NE(md.find(f), std::string::npos) << f;
+  }
+}
+
+TEST_F(BenchCommand, ResumeRunsOnlyWhatIsMissing) {
+  ASSERT_EQ(single_.status, 0) << single_.output;
+  const std::string out = dir_->file("resume");
+  fs::copy(dir_->file("single"), out, fs::copy_options::recursive);
+  const auto stamp = fs::last_write_time(out + "/room__rb5__2hz__s1/metrics.json");
+  fs::remove_all(out + "/corridor__rb5__2hz__s2");
+  fs::create_directories(out + "/room__rb5__2hz__s2.partial");  // an interrupted run
+  fs::rename(out + "/room__rb5__2hz__s2", out + "/room__rb5__2hz__s2.partial/old");
+  const Result r = run(grid_args() + " --jobs 1 --out '" + out + "'", dir_->file("resume.log"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("2 ran, 2 already done, 0 failed"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::last_write_time(out + "/room__rb5__2hz__s1/metrics.json"), stamp);
+  EXPECT_FALSE(fs::exists(out + "/room__rb5__2hz__s2.partial"));
+  EXPECT_EQ(csv_without_wall_clock(out + "/results.csv"),
+            csv_without_wall_clock(dir_->file("single/results.csv")));
+}
+
+TEST_F(BenchCommand, ShardsMergedEqualOneBench) {
+  ASSERT_EQ(single_.status, 0) << single_.output;
+  for (const char* shard : {"1", "2"}) {
+    const Result r = run(grid_args() + " --jobs 1 --shard " + shard + "/2 --out '" +
+                             dir_->file(std::string("shard") + shard) + "'",
+                         dir_->file(std::string("shard") + shard + ".log"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("2 ran, 0 already done"), std::string::npos) << r.output;
+  }
+  const Result m = run("bench --merge '" + dir_->file("shard1") + "' '" + dir_->file("shard2") +
+                           "' --out '" + dir_->file("merged") + "'",
+                       dir_->file("merge.log"));
+  ASSERT_EQ(m.status, 0) << m.output;
+  const std::vector<std::string> merged = csv_without_wall_clock(dir_->file("merged/results.csv"));
+  EXPECT_EQ(merged.size(), 5u);
+  EXPECT_EQ(merged, csv_without_wall_clock(dir_->file("single/results.csv")));
+  EXPECT_TRUE(fs::is_regular_file(dir_->file("merged/figures/room__2hz__coverage_time.png")));
+}
+
+TEST_F(BenchCommand, BadInputIsNamed) {
+  Result r = run("bench --worlds '" + dir_->file("nowhere") + "' --out '" + dir_->file("bad") + "'",
+                 dir_->file("bad1.log"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("nowhere"), std::string::npos) << r.output;
+  r = run(grid_args() + " --shard 3/2 --out '" + dir_->file("bad") + "'", dir_->file("bad2.log"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("3/2"), std::string::npos) << r.output;
+  r = run(
+      "bench --worlds '" + dir_->file("worlds") + "' --seeds 3-1 --out '" + dir_->file("bad") + "'",
+      dir_->file("bad3.log"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("3-1"), std::string::npos) << r.output;
+  r = run("bench --merge '" + dir_->file("nowhere") + "' --out '" + dir_->file("bad") + "'",
+          dir_->file("bad4.log"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("nowhere"), std::string::npos) << r.output;
+}
+
+TEST_F(BenchCommand, OtherPlannersNeedExplorePlannerOption) {
+  const Result help = run("explore --help", dir_->file("help.log"));
+  if (help.output.find("--planner") != std::string::npos) {
+    GTEST_SKIP() << "rb5 explore has --planner: the baselines run";
+  }
+  const Result r =
+      run("bench --worlds '" + dir_->file("worlds/room.yaml") +
+              "' --planners rb5,gap --seeds 1 --max-time 5 --out '" + dir_->file("gap") + "'",
+          dir_->file("gap.log"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("no --planner option"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 ran"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace rb5::bench
