@@ -29,6 +29,7 @@ Pose2 pose_at(long k) {
 void BM_DepthCameraFrame(benchmark::State& state) {
   const rb5::sim::World& world = hallway();
   rb5::sim::DepthCamera camera(rb5::CameraConfig{}, rb5::sim::DepthNoiseConfig{}, 1);
+  camera.set_noise_enabled(state.range(0) != 0);
   camera.render(world.grid, pose_at(0));  // warm up
   long k = 0;
   const long before = rb5::allocation_count();
@@ -42,7 +43,8 @@ void BM_DepthCameraFrame(benchmark::State& state) {
   state.counters["allocs_per_frame"] =
       static_cast<double>(allocations) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_DepthCameraFrame)->Unit(benchmark::kMillisecond);
+// Arg 1: with depth noise and dropouts (as the simulator runs); 0: without (what the noise costs).
+BENCHMARK(BM_DepthCameraFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // A single read pass over a 640 x 480 uint16 image, for scale.
 void BM_ReadPass(benchmark::State& state) {

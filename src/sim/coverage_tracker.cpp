@@ -46,7 +46,6 @@ const std::vector<std::size_t>& CoverageTracker::observe(const DepthCamera& came
   const Vec2 o = camera.camera_ground_map();
   const double base_yaw = camera.camera_yaw_map_rad();
   const double step = 0.5 * res;
-  const bool any_named = !world_.obstacles.empty();
   for (std::size_t b = 0; b < camera.bin_count(); ++b) {
     const double a = base_yaw + camera.bin_bearing_base_rad(b);
     const Vec2 d(std::cos(a), std::sin(a));
@@ -55,8 +54,7 @@ const std::vector<std::size_t>& CoverageTracker::observe(const DepthCamera& came
       const GridIndex c = g.cell_of(o + r * d);
       if (!g.contains(c.ix, c.iy)) break;
       const std::size_t i = g.index(c.ix, c.iy);
-      // Maps have no named obstacles: skip the per-cell id (a cache miss per step on a big map).
-      const std::int16_t id = any_named ? obstacle_id_[i] : std::int16_t{-1};
+      const std::int16_t id = obstacle_id_[i];
       if (id >= 0 && !detected_[static_cast<std::size_t>(id)]) {
         detected_[static_cast<std::size_t>(id)] = 1;
         newly_detected_.push_back(static_cast<std::size_t>(id));

@@ -41,9 +41,8 @@ DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noi
   const std::size_t n =
       static_cast<std::size_t>(in.width_px) * static_cast<std::size_t>(in.height_px);
   std::vector<double> bearing(n);
-  pixel_.resize(n);
-  // The floor range uses the camera height render() uses, in the same float arithmetic.
-  const float zc = static_cast<float>(camera_.extrinsics.z_m);
+  pixel_slope_.resize(n);
+  pixel_depth_per_m_.resize(n);
   const double th = camera_.extrinsics.pitch_down_rad;
   const double ct = std::cos(th), st = std::sin(th);
   const double cy = std::cos(camera_.extrinsics.yaw_rad), sy = std::sin(camera_.extrinsics.yaw_rad);
@@ -61,22 +60,21 @@ DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noi
       const double dx = cy * fx - sy * left;
       const double dy = sy * fx + cy * left;
       const double h = std::hypot(dx, dy);
-      const float slope = static_cast<float>(fz / h);
-      pixel_[i].slope = slope;
-      pixel_[i].floor_range_m = slope < 0.0f ? zc / -slope : std::numeric_limits<float>::max();
-      pixel_[i].depth_per_m = static_cast<float>(1.0 / h);
+      pixel_slope_[i] = static_cast<float>(fz / h);
+      pixel_depth_per_m_[i] = static_cast<float>(1.0 / h);
       bearing[i] = std::atan2(dy, dx);
       bmin = std::min(bmin, bearing[i]);
       bmax = std::max(bmax, bearing[i]);
-      max_slope_ = std::max(max_slope_, static_cast<double>(slope));
+      max_slope_ = std::max(max_slope_, static_cast<double>(pixel_slope_[i]));
     }
   }
   bin_step_rad_ = kBinStepRad;
   bin_min_rad_ = bmin - 0.5 * bin_step_rad_;
   bin_count_ = static_cast<std::size_t>(std::ceil((bmax - bin_min_rad_) / bin_step_rad_)) + 1;
   if (bin_count_ > 65535) throw std::invalid_argument("DepthCamera: field of view too wide");
+  pixel_bin_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    pixel_[i].bin = static_cast<std::uint32_t>(std::min<std::size_t>(
+    pixel_bin_[i] = static_cast<std::uint16_t>(std::min<std::size_t>(
         bin_count_ - 1, static_cast<std::size_t>((bearing[i] - bin_min_rad_) / bin_step_rad_)));
   }
   runs_.resize(bin_count_ * kMaxRunsPerBin);
@@ -164,10 +162,9 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
   const bool noisy = noise_enabled_;
   const std::size_t n = depth_.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const PixelRay& px = pixel_[i];
-    const std::size_t b = px.bin;
-    const float s = px.slope;
-    const float r_floor = px.floor_range_m;
+    const std::size_t b = pixel_bin_[i];
+    const float s = pixel_slope_[i];
+    const float r_floor = s < 0.0f ? zc / -s : std::numeric_limits<float>::max();
     const Run* runs = &runs_[b * kMaxRunsPerBin];
     const std::size_t count = run_count_[b];
     float hit = std::numeric_limits<float>::max();
@@ -191,8 +188,8 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
     // Beyond the sensor's reach there is no stereo match: invalid, whatever the noise would say
     // (a 24 m wall with sigma = 0.0075 z^2 = 4.3 m would otherwise, now and then, come back as a
     // phantom return a few decimetres in front of the camera).
-    if (hit < std::numeric_limits<float>::max() && hit * px.depth_per_m <= max_range) {
-      float z = hit * px.depth_per_m;
+    if (hit < std::numeric_limits<float>::max() && hit * pixel_depth_per_m_[i] <= max_range) {
+      float z = hit * pixel_depth_per_m_[i];
       if (noisy) {
         const std::uint64_t r = next_random(rng_state_);
         z += sigma_k * z * z * gaussian_table_[r & (kGaussianTableSize - 1)];

@@ -68,15 +68,10 @@ class DepthCamera {
   bool noise_enabled_ = true;
   std::uint64_t rng_state_;
   std::vector<float> gaussian_table_;  ///< standard normal samples
-  // Per pixel, precomputed from intrinsics and extrinsics, in one array so render() streams
-  // through 16 bytes per pixel instead of four arrays.
-  struct PixelRay {
-    float slope;          ///< dz / d(horizontal distance) of the pixel ray
-    float floor_range_m;  ///< horizontal distance at which it meets the floor (max: never)
-    float depth_per_m;    ///< optical z per metre of horizontal distance
-    std::uint32_t bin;
-  };
-  std::vector<PixelRay> pixel_;
+  // Per pixel, precomputed from intrinsics and extrinsics.
+  std::vector<std::uint16_t> pixel_bin_;
+  std::vector<float> pixel_slope_;        ///< dz / d(horizontal distance) of the pixel ray
+  std::vector<float> pixel_depth_per_m_;  ///< optical z per metre of horizontal distance
   // Per bin.
   std::size_t bin_count_ = 0;
   double bin_min_rad_ = 0.0;  ///< bearing of bin 0's left edge, camera frame (x forward, y left)
