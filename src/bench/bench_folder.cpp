@@ -148,7 +148,12 @@ std::vector<RunResult> load_results(const std::string& dir) {
     if (!e.is_directory() || e.path().extension() == ".partial") continue;
     const fs::path run = e.path() / "run.json", metrics = e.path() / "metrics.json";
     if (!fs::is_regular_file(run) || !fs::is_regular_file(metrics)) continue;
-    results.push_back({run_from_json(read_json(run), run.string()), read_json(metrics)});
+    const nlohmann::json run_j = read_json(run);
+    RunResult r{run_from_json(run_j, run.string()), read_json(metrics)};
+    if (run_j.contains("cpu_time_s") && run_j["cpu_time_s"].is_number()) {
+      r.cpu_time_s = run_j["cpu_time_s"].get<double>();
+    }
+    results.push_back(std::move(r));
   }
   if (ec) throw std::runtime_error(dir + ": cannot list the bench folder: " + ec.message());
   sort_results(results);

@@ -90,7 +90,7 @@ using GroupKey = std::pair<std::string, double>;  // world label, rate
 
 const std::vector<std::string>& wall_clock_keys() {
   static const std::vector<std::string> keys = {"wall_time_s", "planning_ms_mean",
-                                                "planning_ms_max"};
+                                                "planning_ms_max", "run_cpu_time_s"};
   return keys;
 }
 
@@ -118,13 +118,14 @@ std::string results_csv(const std::vector<RunResult>& results) {
     for (auto it = r.metrics.begin(); it != r.metrics.end(); ++it) keys.insert(it.key());
   }
   std::ostringstream out;
-  out << "run,world_label,run_planner,run_rate_hz,run_seed,run_max_time_s";
+  out << "run,world_label,run_planner,run_rate_hz,run_seed,run_max_time_s,run_cpu_time_s";
   for (const std::string& k : keys) out << ',' << k;
   out << '\n';
   for (const RunResult& r : results) {
     out << csv_field(run_folder_name(r.run)) << ',' << csv_field(r.run.world.label) << ','
         << r.run.planner << ',' << rate_text(r.run.rate_hz) << ',' << r.run.seed << ','
-        << nlohmann::json(r.run.max_time_s).dump();
+        << nlohmann::json(r.run.max_time_s).dump() << ','
+        << (std::isfinite(r.cpu_time_s) ? nlohmann::json(r.cpu_time_s).dump() : std::string());
     for (const std::string& k : keys) {
       out << ',';
       const auto it = r.metrics.find(k);
@@ -167,6 +168,19 @@ std::string report_md(const std::vector<RunResult>& results, const ReportOptions
   for (double t : max_times) out << ' ' << fmt(t, 0) << " s";
   out << ". Medians over seeds; \"not reached\" when half the seeds or more did not reach the "
          "level.\n\n";
+  double sim_s = 0.0, cpu_s = 0.0;
+  std::size_t timed = 0;
+  for (const RunResult& r : results) {
+    if (!std::isfinite(r.cpu_time_s) || !(r.cpu_time_s > 0.0)) continue;
+    sim_s += r.metrics.value("sim_time_s", 0.0);
+    cpu_s += r.cpu_time_s;
+    ++timed;
+  }
+  if (timed > 0) {
+    out << "Simulator speed: " << fmt(sim_s, 0) << " s simulated in " << fmt(cpu_s, 0)
+        << " s of CPU time over " << timed << " runs, " << fmt(sim_s / cpu_s, 0)
+        << "x real time per core.\n\n";
+  }
 
   out << "## Per map and planner\n\n"
          "| map | rate Hz | planner | seeds (reached 90 %) | coverage % | T90 s | T99 s | "

@@ -3,6 +3,7 @@
 // rb5 / frontier and rb5 / gap, the pictures). Plain data in, text out.
 #pragma once
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -15,17 +16,21 @@ namespace rb5::bench {
 struct RunResult {
   BenchRun run;
   nlohmann::json metrics;
+  /// CPU time (user + system) the run's process used [s]; NaN when unknown. With the simulated
+  /// time it says how fast the simulator is, whatever else the computer is doing.
+  double cpu_time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// The metrics.json keys that depend on the computer's wall clock, not on the run (the
-/// determinism check leaves them out).
+/// The results.csv columns that depend on the computer's clocks, not on the run (the
+/// determinism check leaves them out): the metrics' wall times and the run's CPU time.
 const std::vector<std::string>& wall_clock_keys();
 
 /// Orders results by world label, planner (rb5, frontier, gap), rate and seed.
 void sort_results(std::vector<RunResult>& results);
 
 /// One header line and one row per run: run (the folder), world_label, run_planner,
-/// run_rate_hz, run_seed, run_max_time_s (what the bench asked for), then every metrics.json key
+/// run_rate_hz, run_seed, run_max_time_s (what the bench asked for), run_cpu_time_s (empty when
+/// unknown), then every metrics.json key
 /// (the union over the runs, alphabetical): numbers as JSON prints them, null as an empty field, an
 /// array as its length (intervention_log, collision_log), strings quoted when they hold a comma or
 /// a quote.

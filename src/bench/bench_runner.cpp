@@ -2,10 +2,13 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
+#include <sys/time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -121,10 +124,11 @@ RunnerSummary run_plan(const std::vector<BenchRun>& runs, const RunnerOptions& o
     }
     if (running.empty()) continue;
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
+    struct rusage usage {};
+    const pid_t pid = ::wait4(-1, &status, 0, &usage);
     if (pid < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("bench: waitpid failed: ") + std::strerror(errno));
+      throw std::runtime_error(std::string("bench: wait4 failed: ") + std::strerror(errno));
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;  // not one of ours
@@ -138,12 +142,22 @@ RunnerSummary run_plan(const std::vector<BenchRun>& runs, const RunnerOptions& o
     std::ostringstream line;
     line << "[" << finished << "/" << todo.size() << "] " << name << ": ";
     if (ok) {
-      std::ofstream(partial / "run.json") << run_json(r).dump(2) << "\n";
+      nlohmann::json j = run_json(r);
+      const auto seconds = [](const timeval& t) {
+        return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+      };
+      j["cpu_time_s"] = seconds(usage.ru_utime) + seconds(usage.ru_stime);
+      std::ofstream(partial / "run.json") << j.dump(2) << "\n";
       fs::rename(partial, fs::path(options.out_dir) / name, ec);
     }
     if (ok && !ec) {
       ++summary.ran;
-      line << "done";
+      char cpu[64];
+      std::snprintf(
+          cpu, sizeof cpu, "done (%.1f s CPU)",
+          static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+              1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec));
+      line << cpu;
     } else {
       const std::string why =
           ok ? "cannot rename the run folder: " + ec.message()

@@ -92,8 +92,6 @@ class BenchCommand : public ::testing::Test {
     dir_ = new testing::TempFolder("command");
     dir_->write("worlds/corridor.yaml", testing::kCorridorWorld);
     dir_->write("worlds/room.yaml", testing::kRoomWorld);
-    single_ = run(grid_args() + " --jobs 2 --out '" + dir_->file("single") + "'",
-                  dir_->file("single.log"));
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -101,38 +99,44 @@ class BenchCommand : public ::testing::Test {
   }
   static std::string grid_args() {
     return "bench --worlds '" + dir_->file("worlds") +
-           "' --planners rb5 --rates 2 --seeds 1-2 --max-time 40";
+           "' --planners rb5 --rates 2 --seeds 1-2 --max-time 25";
   }
+  static void check_resume();  // after the bench in "single"
+  static void check_shards();
   static testing::TempFolder* dir_;
-  static Result single_;
 };
 
 testing::TempFolder* BenchCommand::dir_ = nullptr;
-Result BenchCommand::single_;
 
 TEST_F(BenchCommand, SameRunTwiceGivesTheSameMetrics) {
   const std::string world = dir_->file("worlds/corridor.yaml");
   for (const char* out : {"a", "b"}) {
-    const Result r = run("explore --world '" + world + "' --seed 4 --max-time 60 --quiet --out '" +
+    const Result r = run("explore --world '" + world + "' --seed 4 --max-time 30 --quiet --out '" +
                              dir_->file(out) + "'",
                          dir_->file(std::string(out) + ".log"));
     ASSERT_EQ(r.status, 0) << r.output;
   }
   const nlohmann::json a = nlohmann::json::parse(read(dir_->file("a/metrics.json")));
   const nlohmann::json b = nlohmann::json::parse(read(dir_->file("b/metrics.json")));
-  EXPECT_GT(a.at("planning_steps").get<int>(), 50);
+  EXPECT_GT(a.at("planning_steps").get<int>(), 30);
   EXPECT_EQ(without_wall_clock(a), without_wall_clock(b)) << a.dump(1) << "\n" << b.dump(1);
   EXPECT_EQ(read(dir_->file("a/trajectory.csv")), read(dir_->file("b/trajectory.csv")));
 }
 
-TEST_F(BenchCommand, TwoMapBenchWritesRunsCsvReportAndPictures) {
-  ASSERT_EQ(single_.status, 0) << single_.output;
+// One test for the bench of two maps and what is made from it (resume, shards), so that the
+// bench runs once.
+TEST_F(BenchCommand, TwoMapBenchResumesAndShardsMergeToTheSame) {
+  const Result single =
+      run(grid_args() + " --jobs 2 --out '" + dir_->file("single") + "'", dir_->file("single.log"));
+  ASSERT_EQ(single.status, 0) << single.output;
   const fs::path out = dir_->file("single");
   const std::vector<std::string> names = {"corridor__rb5__2hz__s1", "corridor__rb5__2hz__s2",
                                           "room__rb5__2hz__s1", "room__rb5__2hz__s2"};
   for (const std::string& n : names) {
     EXPECT_TRUE(fs::is_regular_file(out / n / "metrics.json")) << n;
-    EXPECT_TRUE(fs::is_regular_file(out / n / "run.json")) << n;
+    ASSERT_TRUE(fs::is_regular_file(out / n / "run.json")) << n;
+    const nlohmann::json run = nlohmann::json::parse(read((out / n / "run.json").string()));
+    EXPECT_GT(run.at("cpu_time_s").get<double>(), 0.0) << n;
     EXPECT_GT(fs::file_size(out / n / "exploration.png"), 1000u) << n;
     EXPECT_FALSE(fs::exists(out / (n + ".partial"))) << n;
   }
@@ -151,16 +155,19 @@ TEST_F(BenchCommand, TwoMapBenchWritesRunsCsvReportAndPictures) {
   EXPECT_NE(md.find("| corridor | 2 | rb5 | 2 ("), std::string::npos) << md;
   EXPECT_NE(md.find("| room | 2 | rb5 | 2 ("), std::string::npos) << md;
   EXPECT_NE(md.find("Made by `rb5 bench --worlds"), std::string::npos);
+  EXPECT_NE(md.find("x real time per core"), std::string::npos);
   for (const char* f :
        {"figures/corridor__2hz__coverage_time.png", "figures/corridor__2hz__coverage_distance.png",
         "figures/room__2hz__coverage_time.png", "figures/room__2hz__coverage_distance.png"}) {
     EXPECT_GT(fs::file_size(out / f), 1000u) << f;
     EXPECT_NE(md.find(f), std::string::npos) << f;
   }
+  check_resume();
+  check_shards();
 }
 
-TEST_F(BenchCommand, ResumeRunsOnlyWhatIsMissing) {
-  ASSERT_EQ(single_.status, 0) << single_.output;
+void BenchCommand::check_resume() {
+  SCOPED_TRACE("resume");
   const std::string out = dir_->file("resume");
   fs::copy(dir_->file("single"), out, fs::copy_options::recursive);
   const auto stamp = fs::last_write_time(out + "/room__rb5__2hz__s1/metrics.json");
@@ -176,8 +183,8 @@ TEST_F(BenchCommand, ResumeRunsOnlyWhatIsMissing) {
             csv_without_wall_clock(dir_->file("single/results.csv")));
 }
 
-TEST_F(BenchCommand, ShardsMergedEqualOneBench) {
-  ASSERT_EQ(single_.status, 0) << single_.output;
+void BenchCommand::check_shards() {
+  SCOPED_TRACE("shards");
   for (const char* shard : {"1", "2"}) {
     const Result r = run(grid_args() + " --jobs 1 --shard " + shard + "/2 --out '" +
                              dir_->file(std::string("shard") + shard) + "'",

@@ -56,20 +56,22 @@ TEST(BenchReport, CsvHasOneRowPerRunAndEveryKey) {
                                result("a_map", "rb5", 2, 0.95, 100.0, 20.5),
                                result("a_map", "rb5", 1, 0.97, 90.0, 18.0)};
   rs[0].metrics["only_here"] = "x,y";
+  rs[2].cpu_time_s = 12.5;
   sort_results(rs);
   const std::vector<std::string> l = lines(results_csv(rs));
   ASSERT_EQ(l.size(), 4u);
   EXPECT_EQ(l[0],
-            "run,world_label,run_planner,run_rate_hz,run_seed,run_max_time_s,collisions,coverage,"
+            "run,world_label,run_planner,run_rate_hz,run_seed,run_max_time_s,run_cpu_time_s,"
+            "collisions,coverage,"
             "distance_to_90_m,"
             "end_reason,intervention_log,interventions,interventions_per_hour,only_here,"
             "planning_ms_max,planning_ms_mean,t90_s,t99_s,world");
   EXPECT_EQ(l[1],
-            "a_map__rb5__2hz__s1,a_map,rb5,2,1,600.0,0,0.97,18.0,max_time,2,1,6.0,,4.0,1.5,"
+            "a_map__rb5__2hz__s1,a_map,rb5,2,1,600.0,12.5,0,0.97,18.0,max_time,2,1,6.0,,4.0,1.5,"
             "90.0,,a_map");
   EXPECT_EQ(l[2].rfind("a_map__rb5__2hz__s2,a_map,rb5,2,2,", 0), 0u);
   EXPECT_EQ(l[3],
-            "b_map__gap__2hz__s1,b_map,gap,2,1,600.0,0,0.5,,max_time,2,1,6.0,\"x,y\",4.0,"
+            "b_map__gap__2hz__s1,b_map,gap,2,1,600.0,,0,0.5,,max_time,2,1,6.0,\"x,y\",4.0,"
             "1.5,,,b_map");
 }
 
@@ -84,7 +86,16 @@ TEST(BenchReport, ReportHasMediansAndRatios) {
   rs.push_back(result("a_map", "frontier", 2, 0.96, 200.0, 80.0));
   // gap never reaches 90 %.
   rs.push_back(result("a_map", "gap", 1, 0.40, nullptr, nullptr));
+  for (RunResult& r : rs) {
+    r.metrics["sim_time_s"] = 600.0;
+    r.cpu_time_s = 2.0;
+  }
+  rs[0].cpu_time_s = std::numeric_limits<double>::quiet_NaN();  // unknown: left out
   const std::string md = report_md(rs, {"rb5 bench --worlds x", true});
+  EXPECT_NE(md.find("Simulator speed: 3000 s simulated in 10 s of CPU time over 5 runs, 300x real "
+                    "time per core."),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("Made by `rb5 bench --worlds x`"), std::string::npos);
   EXPECT_NE(md.find("| a_map | 2 | rb5 | 3 (2) | 95.0 | 100 | not reached | 20 | 0.0 | 6.0 | "
                     "1.50 | 4.00 |"),
