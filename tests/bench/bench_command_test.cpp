@@ -221,18 +221,23 @@ TEST_F(BenchCommand, BadInputIsNamed) {
   EXPECT_NE(r.output.find("nowhere"), std::string::npos) << r.output;
 }
 
-TEST_F(BenchCommand, OtherPlannersNeedExplorePlannerOption) {
-  const Result help = run("explore --help", dir_->file("help.log"));
-  if (help.output.find("--planner") != std::string::npos) {
-    GTEST_SKIP() << "rb5 explore has --planner: the baselines run";
+TEST_F(BenchCommand, RunsEveryPlannerAndReportsTheirRatios) {
+  const Result r = run("bench --worlds '" + dir_->file("worlds/room.yaml") +
+                           "' --planners rb5,frontier,gap --seeds 1 --max-time 20 --out '" +
+                           dir_->file("planners") + "'",
+                       dir_->file("planners.log"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string csv = read(dir_->file("planners/results.csv"));
+  for (const char* planner : {"rb5", "frontier", "gap"}) {
+    EXPECT_NE(csv.find(std::string(",") + planner + ","), std::string::npos) << planner << csv;
+    const std::string metrics =
+        dir_->file(std::string("planners/room__") + planner + "__2hz__s1/metrics.json");
+    ASSERT_TRUE(fs::exists(metrics)) << metrics;
+    EXPECT_EQ(nlohmann::json::parse(read(metrics)).at("planner"), planner);
   }
-  const Result r =
-      run("bench --worlds '" + dir_->file("worlds/room.yaml") +
-              "' --planners rb5,gap --seeds 1 --max-time 5 --out '" + dir_->file("gap") + "'",
-          dir_->file("gap.log"));
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find("no --planner option"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("1 ran"), std::string::npos) << r.output;
+  const std::string report = read(dir_->file("planners/report.md"));
+  EXPECT_NE(report.find("frontier"), std::string::npos) << report;
+  EXPECT_NE(report.find("gap"), std::string::npos) << report;
 }
 
 }  // namespace
