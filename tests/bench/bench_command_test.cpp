@@ -230,10 +230,20 @@ TEST_F(BenchCommand, RunsEveryPlannerAndReportsTheirRatios) {
   const std::string csv = read(dir_->file("planners/results.csv"));
   for (const char* planner : {"rb5", "frontier", "gap"}) {
     EXPECT_NE(csv.find(std::string(",") + planner + ","), std::string::npos) << planner << csv;
-    const std::string metrics =
-        dir_->file(std::string("planners/room__") + planner + "__2hz__s1/metrics.json");
-    ASSERT_TRUE(fs::exists(metrics)) << metrics;
-    EXPECT_EQ(nlohmann::json::parse(read(metrics)).at("planner"), planner);
+    // One run folder per planner (named world__planner__rate__seed), its metrics naming it.
+    const std::string suffix = std::string("__") + planner + "__2hz__s1";
+    int found = 0;
+    for (const auto& entry : fs::directory_iterator(dir_->file("planners"))) {
+      const std::string name = entry.path().filename().string();
+      if (name.size() < suffix.size() ||
+          name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+        continue;
+      ++found;
+      const nlohmann::json metrics = nlohmann::json::parse(read(entry.path() / "metrics.json"));
+      EXPECT_EQ(metrics.at("planner"), planner);
+      EXPECT_EQ(metrics.at("collisions"), 0) << planner;
+    }
+    EXPECT_EQ(found, 1) << planner;
   }
   const std::string report = read(dir_->file("planners/report.md"));
   EXPECT_NE(report.find("frontier"), std::string::npos) << report;
