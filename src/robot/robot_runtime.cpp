@@ -1,0 +1,307 @@
+#include "robot/robot_runtime.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rb5::robot {
+namespace {
+
+using namespace std::chrono_literals;
+
+void check_range(double value, double lo, double hi, const char* name) {
+  if (!(value >= lo && value <= hi)) {
+    throw std::invalid_argument(std::string("robot runtime: ") + name + " = " +
+                                std::to_string(value) + " is outside [" + std::to_string(lo) +
+                                ", " + std::to_string(hi) + "]");
+  }
+}
+
+bool finite(const WheelCommand& c) {
+  return std::isfinite(c.linear_mps) && std::isfinite(c.angular_radps);
+}
+
+nlohmann::json pose_json(const Pose2& p) {
+  return {{"x_m", p.x_m}, {"y_m", p.y_m}, {"yaw_rad", p.yaw_rad}};
+}
+
+radio::RobotActivity activity_of(ExplorerState state) {
+  switch (state) {
+    case ExplorerState::kExploring:
+    case ExplorerState::kTravelling:
+      return radio::RobotActivity::exploring;
+    case ExplorerState::kRecovering:
+      return radio::RobotActivity::recovering;
+    case ExplorerState::kStuck:
+      return radio::RobotActivity::stuck;
+    case ExplorerState::kManual:
+      return radio::RobotActivity::teleoperated;
+    case ExplorerState::kDone:
+      return radio::RobotActivity::finished;
+  }
+  return radio::RobotActivity::idle;
+}
+
+}  // namespace
+
+const char* to_string(Driver driver) {
+  switch (driver) {
+    case Driver::kAutonomy:
+      return "autonomy";
+    case Driver::kManual:
+      return "manual";
+    case Driver::kHold:
+      return "hold";
+    case Driver::kEstop:
+      return "estop";
+  }
+  return "?";
+}
+
+void validate(const RuntimeOptions& options) {
+  check_range(options.control_period_s, 0.005, 0.5, "control_period_s");
+  check_range(options.planning_period_s, 0.01, 60.0, "planning_period_s");
+  check_range(options.max_radio_frames_per_step, 1, 1000, "max_radio_frames_per_step");
+}
+
+RobotRuntime::RobotRuntime(const Config& config, SensorSource& sensor, PoseSource& pose,
+                           MotorOutput& motors, EventLog& log, RuntimeOptions options,
+                           std::optional<TeleopPorts> teleop)
+    : explorer_(config),
+      sensor_(sensor),
+      pose_source_(pose),
+      motors_(motors),
+      log_(log),
+      options_(options),
+      teleop_(teleop) {
+  validate(options_);
+  driver_ = decide_driver();
+}
+
+Driver RobotRuntime::decide_driver() {
+  if (!teleop_) return Driver::kAutonomy;
+  const auto& out = teleop_->link.output();
+  if (out.estop_latched || out.mode == radio::TeleopMode::emergency_stop) return Driver::kEstop;
+  switch (out.mode) {
+    case radio::TeleopMode::autonomous:
+      return out.goal ? Driver::kHold : Driver::kAutonomy;
+    case radio::TeleopMode::manual:
+      return Driver::kManual;
+    default:
+      return Driver::kHold;
+  }
+}
+
+void RobotRuntime::step(double now_s) {
+  if (shut_down_) return;
+  if (!std::isfinite(now_s) || now_s < latest_now_s_) {
+    log_.write(latest_now_s_, "fault", {{"what", "clock"}, {"now_s", now_s}});
+    return;
+  }
+  latest_now_s_ = now_s;
+  if (!started_) {
+    started_ = true;
+    next_control_s_ = now_s;
+    log_.write(now_s, "start", {{"driver", to_string(driver_)}});
+  }
+  poll_pose(now_s);
+  if (teleop_) service_radio(now_s);
+  plan(now_s);
+  if (now_s >= next_control_s_) {
+    control_tick(now_s);
+    // Ticks keep their phase; a loop that fell behind skips the missed ones.
+    next_control_s_ += options_.control_period_s;
+    if (next_control_s_ <= now_s) next_control_s_ = now_s + options_.control_period_s;
+  }
+  motors_.service(0ms);
+}
+
+void RobotRuntime::poll_pose(double now_s) {
+  auto sample = pose_source_.poll(now_s);
+  if (!sample) return;
+  if (sample->loop_closure) {
+    ++counters_.loop_closures;
+    explorer_.notify_pose_jump();
+    log_.write(now_s, "loop_closure", {{"pose_map", pose_json(sample->pose_map)}});
+  }
+  if (!sample->pose_map.is_finite() || !std::isfinite(sample->stamp_s)) {
+    // Kept: control() answers a non-finite pose with zero; planning skips it.
+    log_.write(now_s, "fault", {{"what", "pose_not_finite"}, {"stamp_s", sample->stamp_s}});
+  }
+  pose_ = sample;
+}
+
+void RobotRuntime::service_radio(double now_s) {
+  auto& link = teleop_->link;
+  auto& transport = teleop_->transport;
+  for (int i = 0; i < options_.max_radio_frames_per_step; ++i) {
+    auto frame = transport.receive(0ms);
+    if (!frame) break;
+    ++counters_.radio_frames_in;
+    auto in = link.on_frame(frame->bytes, now_s, frame->rssi_dbm, frame->snr_db);
+    if (!in.result.frame) {
+      ++counters_.radio_frames_rejected;
+      log_.write(now_s, "radio_rejected", {{"error", in.result.error}});
+      continue;
+    }
+    transport.frame_authenticated();
+    if (in.reply && transport.send(*in.reply)) ++counters_.radio_frames_out;
+  }
+  link.update(now_s);
+  for (const auto& report : link.take_help_reports()) {
+    log_.write(now_s, "help_delivery", {{"delivered", report.delivered}});
+  }
+  if (auto out = link.next_frame(now_s, telemetry())) {
+    if (transport.send(*out)) {
+      ++counters_.radio_frames_out;
+    } else {
+      ++counters_.radio_send_failures;
+    }
+  }
+}
+
+radio::Telemetry RobotRuntime::telemetry() const {
+  radio::Telemetry t;
+  if (pose_ && pose_->pose_map.is_finite()) {
+    t.x_m = pose_->pose_map.x_m;
+    t.y_m = pose_->pose_map.y_m;
+    t.yaw_rad = pose_->pose_map.yaw_rad;
+  }
+  t.activity = activity_of(explorer_.state());
+  const double coverage = explorer_.output().coverage;
+  t.coverage_percent = std::isfinite(coverage) ? std::clamp(coverage * 100.0, 0.0, 100.0) : 0.0;
+  const double battery_v = motors_.battery_v();
+  if (std::isfinite(battery_v)) t.battery_v = std::clamp(battery_v, 0.0, 51.0);
+  return t;
+}
+
+void RobotRuntime::plan(double now_s) {
+  if (auto frame = sensor_.poll(now_s)) {
+    ++counters_.frames_received;
+    if (pending_frame_) ++counters_.frames_skipped;
+    pending_frame_ = std::move(frame);
+  }
+  if (!pending_frame_ || now_s - last_plan_s_ < options_.planning_period_s) return;
+  SensorFrame frame = std::move(*pending_frame_);
+  pending_frame_.reset();
+  if (!(frame.stamp_s > last_frame_stamp_s_) || !std::isfinite(frame.stamp_s)) {
+    ++counters_.frames_skipped;
+    log_.write(now_s, "fault",
+               {{"what", "frame_stamp_not_increasing"}, {"stamp_s", frame.stamp_s}});
+    return;
+  }
+  if (!pose_ || !pose_->pose_map.is_finite()) {
+    ++counters_.frames_without_pose;
+    return;
+  }
+  try {
+    // The frame is planned at its capture time: control() then sees its true age.
+    if (frame.is_cloud) {
+      explorer_.update(frame.cloud_view(), pose_->pose_map, frame.stamp_s);
+    } else {
+      explorer_.update(frame.depth_view(), pose_->pose_map, frame.stamp_s);
+    }
+  } catch (const std::exception& e) {
+    ++counters_.explorer_errors;
+    motors_.stop();
+    log_.write(now_s, "fault", {{"what", "explorer_update"}, {"error", e.what()}});
+    return;
+  }
+  last_frame_stamp_s_ = frame.stamp_s;
+  last_plan_s_ = now_s;
+  ++counters_.planning_steps;
+  if (explorer_.output().blind) log_.write(now_s, "blind_frame", {{"stamp_s", frame.stamp_s}});
+  note_explorer_state(now_s);
+}
+
+void RobotRuntime::note_explorer_state(double now_s) {
+  const ExplorerState state = explorer_.state();
+  if (state == explorer_state_) return;
+  log_.write(now_s, "explorer_state",
+             {{"from", to_string(explorer_state_)},
+              {"to", to_string(state)},
+              {"stuck_reason", to_string(explorer_.stuck_reason())}});
+  explorer_state_ = state;
+  if (state == ExplorerState::kStuck && pose_) {
+    ++counters_.help_requests;
+    radio::HelpRequest request;
+    request.reason = radio::HelpReason::stuck;
+    request.x_m = pose_->pose_map.is_finite() ? pose_->pose_map.x_m : 0.0;
+    request.y_m = pose_->pose_map.is_finite() ? pose_->pose_map.y_m : 0.0;
+    if (teleop_) teleop_->link.request_help(request);
+    log_.write(now_s, "help_request",
+               {{"reason", to_string(explorer_.stuck_reason())}, {"sent", teleop_.has_value()}});
+  }
+}
+
+void RobotRuntime::control_tick(double now_s) {
+  ++counters_.control_ticks;
+  const Driver driver = decide_driver();
+  if (driver != driver_) {
+    log_.write(now_s, "driver", {{"from", to_string(driver_)}, {"to", to_string(driver)}});
+    driver_ = driver;
+  }
+  if (teleop_ && teleop_->link.output().goal && !goal_logged_) {
+    goal_logged_ = true;
+    log_.write(now_s, "unsupported", {{"what", "position_command"}, {"action", "hold"}});
+  }
+  // The explorer is Manual whenever a person (or the link's hold) is in charge, and resumes
+  // from the new pose on hand-back.
+  const bool person = driver_ != Driver::kAutonomy;
+  if (person && explorer_.state() != ExplorerState::kManual) {
+    explorer_.take_manual();
+  } else if (!person && explorer_.state() == ExplorerState::kManual) {
+    explorer_.hand_back();
+  }
+  note_explorer_state(now_s);
+
+  WheelCommand explorer_command;
+  if (pose_) {
+    explorer_command = explorer_.control(pose_->pose_map, pose_->stamp_s, now_s);
+  }  // no pose yet: stand still
+  WheelCommand command;
+  switch (driver_) {
+    case Driver::kAutonomy:
+      command = explorer_command;
+      break;
+    case Driver::kManual:
+      command = teleop_->link.output().command;
+      break;
+    case Driver::kHold:
+    case Driver::kEstop:
+      break;
+  }
+  if (!finite(command)) {
+    log_.write(now_s, "fault", {{"what", "command_not_finite"}});
+    command = {};
+  }
+  last_command_ = command;
+  if (driver_ == Driver::kEstop) {
+    motors_.stop();
+  } else {
+    motors_.command(command);
+  }
+  if (command.linear_mps != 0.0 || command.angular_radps != 0.0) ++counters_.nonzero_commands;
+}
+
+void RobotRuntime::shutdown(double now_s) {
+  if (shut_down_) return;
+  shut_down_ = true;
+  // Motors first: STOP out on the wire before anything else is done.
+  motors_.stop();
+  last_command_ = {};
+  motors_.service(0ms);
+  log_.write(now_s, "shutdown",
+             {{"planning_steps", counters_.planning_steps},
+              {"control_ticks", counters_.control_ticks},
+              {"frames_received", counters_.frames_received},
+              {"explorer_errors", counters_.explorer_errors},
+              {"help_requests", counters_.help_requests},
+              {"loop_closures", counters_.loop_closures},
+              {"radio_frames_in", counters_.radio_frames_in},
+              {"radio_frames_rejected", counters_.radio_frames_rejected},
+              {"explored_area_m2", explorer_.output().explored_area_m2},
+              {"explorer_state", to_string(explorer_.state())}});
+}
+
+}  // namespace rb5::robot

@@ -1,0 +1,120 @@
+// The whole robot in one loop: sensor and pose sources in, the explorer at the planning rate,
+// control() at the control rate, the teleoperation link deciding who drives, the wheel command
+// out to the motors, and an event log. One thread calls step() repeatedly with the time of the
+// runtime's clock (the wall clock on the robot, the simulation's clock in a simulation); there is
+// no shared mutable state, so no locks. Every adapter (sources, motor output, radio transport)
+// is polled without blocking.
+//
+// Who drives (the TeleopStateMachine of the radio link decides; without a link, autonomy):
+//  - autonomous: the explorer's command;
+//  - manual: the joystick's command (the explorer is in its Manual state and keeps mapping);
+//  - hold: zero; e-stop latched: STOP to the board at every tick;
+//  - hand-back (autonomous again): the explorer resumes from the new pose.
+// A position command (go to a point) is not supported yet: the robot holds (logged).
+// The motors never run without a fresh command: the command is set once per control tick and
+// the motor output expires it on its own (MotorLink command_lifetime, then the board watchdog).
+#pragma once
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "config/config.hpp"
+#include "explorer/explorer.hpp"
+#include "radio/frame_transport.hpp"
+#include "radio/robot_link.hpp"
+#include "robot/event_log.hpp"
+#include "robot/motor_output.hpp"
+#include "robot/sensor_source.hpp"
+
+namespace rb5::robot {
+
+struct RuntimeOptions {
+  double control_period_s = 0.05;  ///< control() and the motor command [s; 0.005 .. 0.5]
+  /// Explorer updates at most this often (as frames arrive, never faster) [s; 0.01 .. 60].
+  double planning_period_s = 0.5;
+  /// Radio frames read per step at most (a flood cannot starve the control loop) [1 .. 1000].
+  int max_radio_frames_per_step = 16;
+};
+
+/// Throws std::invalid_argument naming the option out of range.
+void validate(const RuntimeOptions& options);
+
+/// The radio side: the link (pure) and the transport that moves its frames (RN2903 or UDP).
+struct TeleopPorts {
+  radio::RobotLink& link;
+  radio::FrameTransport& transport;
+};
+
+enum class Driver { kAutonomy, kManual, kHold, kEstop };
+const char* to_string(Driver driver);
+
+struct RuntimeCounters {
+  std::size_t planning_steps = 0;
+  std::size_t control_ticks = 0;
+  std::size_t frames_received = 0;
+  std::size_t frames_skipped = 0;  ///< arrived while planning was not due, or out of order
+  std::size_t frames_without_pose = 0;
+  std::size_t explorer_errors = 0;  ///< update() threw (bad input): logged, motors stopped
+  std::size_t loop_closures = 0;
+  std::size_t help_requests = 0;
+  std::size_t radio_frames_in = 0;
+  std::size_t radio_frames_rejected = 0;
+  std::size_t radio_frames_out = 0;
+  std::size_t radio_send_failures = 0;
+  std::size_t nonzero_commands = 0;  ///< control ticks that sent motion
+};
+
+class RobotRuntime {
+ public:
+  /// Throws std::invalid_argument for a bad `config` or `options`. `teleop` may be empty (no
+  /// radio: autonomy drives). All references must outlive the runtime.
+  RobotRuntime(const Config& config, SensorSource& sensor, PoseSource& pose, MotorOutput& motors,
+               EventLog& log, RuntimeOptions options = {},
+               std::optional<TeleopPorts> teleop = std::nullopt);
+
+  /// One loop iteration at `now_s` (must not decrease; a backwards step is logged and ignored).
+  void step(double now_s);
+  /// Motors stopped first (STOP sent and serviced), then the run's counters are logged.
+  void shutdown(double now_s);
+
+  Driver driver() const { return driver_; }
+  const WheelCommand& last_command() const { return last_command_; }
+  const Explorer& explorer() const { return explorer_; }
+  const RuntimeCounters& counters() const { return counters_; }
+  const std::optional<PoseSample>& latest_pose() const { return pose_; }
+  /// The time of the next control tick (a loop can sleep until then).
+  double next_control_s() const { return next_control_s_; }
+
+ private:
+  void poll_pose(double now_s);
+  void service_radio(double now_s);
+  void plan(double now_s);
+  void control_tick(double now_s);
+  Driver decide_driver();
+  void note_explorer_state(double now_s);
+  radio::Telemetry telemetry() const;
+
+  Explorer explorer_;
+  SensorSource& sensor_;
+  PoseSource& pose_source_;
+  MotorOutput& motors_;
+  EventLog& log_;
+  RuntimeOptions options_;
+  std::optional<TeleopPorts> teleop_;
+
+  std::optional<PoseSample> pose_;
+  std::optional<SensorFrame> pending_frame_;
+  double last_frame_stamp_s_ = -1e300;
+  double last_plan_s_ = -1e300;
+  double next_control_s_ = 0.0;
+  double latest_now_s_ = -1e300;
+  bool started_ = false;
+  bool shut_down_ = false;
+  Driver driver_ = Driver::kHold;
+  ExplorerState explorer_state_ = ExplorerState::kExploring;
+  bool goal_logged_ = false;
+  WheelCommand last_command_;
+  RuntimeCounters counters_;
+};
+
+}  // namespace rb5::robot
