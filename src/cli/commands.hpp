@@ -9,5 +9,6 @@ void add_demo_command(CLI::App& app);     // demo_command.cpp: the exploration c
 void add_explore_command(CLI::App& app);  // explore_command.cpp: simulated exploration
 void add_drive_command(CLI::App& app);    // drive_command.cpp: motor-controller bring-up
 void add_radio_command(CLI::App& app);    // radio_command.cpp: LoRa tools
+void add_robot_command(CLI::App& app);    // robot_command.cpp: the robot program
 
 }  // namespace rb5::cli

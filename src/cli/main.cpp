@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   rb5::cli::add_explore_command(app);
   rb5::cli::add_drive_command(app);
   rb5::cli::add_radio_command(app);
+  rb5::cli::add_robot_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,203 @@
+// `rb5 robot`: the robot-side program (docs/robot.md). Opens the motor controller, the radio
+// (RN2903 or UDP) and the sources, then runs RobotRuntime on the wall clock until SIGINT/SIGTERM
+// (or --duration, or the end of a --replay recording): motors stopped first on the way out.
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "drive/motor_link.hpp"
+#include "radio/estop_latch_file.hpp"
+#include "radio/key_file.hpp"
+#include "radio/rn2903_driver.hpp"
+#include "radio/udp_transport.hpp"
+#include "robot/recorded_source.hpp"
+#include "robot/robot_io_config.hpp"
+#include "robot/robot_runtime.hpp"
+#include "serial/serial_port.hpp"
+
+namespace rb5::cli {
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int signal) {
+  g_stop_signal = signal;
+}
+
+struct RobotArgs {
+  std::string config_path;
+  bool print_config = false;
+  std::string replay_dir;
+  std::string out_dir;
+  double duration_s = 0.0;
+};
+
+struct RadioPorts {
+  std::unique_ptr<SerialPort> lora_port;  ///< outlives the driver using it
+  std::unique_ptr<radio::FrameTransport> transport;
+};
+
+RadioPorts open_radio(const robot::RobotIoConfig& io, const std::string& source) {
+  RadioPorts ports;
+  if (io.radio == robot::RadioKind::kRn2903) {
+    ports.lora_port = std::make_unique<SerialPort>();
+    ports.lora_port->open({io.radio_device, io.radio_baud});
+    auto driver =
+        std::make_unique<radio::Rn2903Driver>(*ports.lora_port, radio::Rn2903DriverConfig{});
+    driver->start();
+    ports.transport = std::move(driver);
+  } else if (io.radio == robot::RadioKind::kUdp) {
+    const auto bind = robot::parse_host_port(io.udp_bind, source, "robot_io.udp_bind");
+    radio::UdpEndpointConfig udp;
+    udp.bind_address = bind.host;
+    udp.bind_port = bind.port;
+    if (!io.udp_peer.empty()) {
+      const auto peer = robot::parse_host_port(io.udp_peer, source, "robot_io.udp_peer");
+      udp.peer_address = peer.host;
+      udp.peer_port = peer.port;
+    }
+    ports.transport = std::make_unique<radio::UdpTransport>(udp);
+  }
+  return ports;
+}
+
+void print_status(double now_s, const robot::RobotRuntime& runtime, const MotorLink& motors) {
+  const auto& status = motors.latest_status();
+  std::fprintf(stderr,
+               "\r[%7.1f s] driver %-8s explorer %-10s explored %7.1f m2  motor link %-4s"
+               "  battery %5.2f V ",
+               now_s, robot::to_string(runtime.driver()), to_string(runtime.explorer().state()),
+               runtime.explorer().output().explored_area_m2, motors.link_up() ? "up" : "DOWN",
+               status ? status->battery_mv / 1000.0 : 0.0);
+}
+
+void run(const RobotArgs& a) {
+  const robot::RobotFileConfig file = robot::load_robot_config_yaml(a.config_path);
+  if (a.print_config) {
+    std::printf("%s", robot::to_yaml(file).c_str());
+    return;
+  }
+  if (a.replay_dir.empty()) {
+    // The live camera and SLAM pose come through ROS (issue: ROS adapter), not built yet.
+    throw std::runtime_error(
+        "no sensor source: give --replay DIR (the live RealSense/RTAB-Map source is the ROS "
+        "adapter, not built yet)");
+  }
+  const robot::Recording recording = robot::load_recording(a.replay_dir);
+  // The recording's intrinsics.json describes the camera that took it: it replaces the
+  // configured intrinsics and depth unit (Perception refuses frames that differ).
+  Config core = file.core;
+  core.camera.intrinsics = recording.stream.intrinsics;
+  core.camera.depth_scale_m = recording.stream.depth_unit_m;
+  validate(core, a.replay_dir + "/intrinsics.json");
+
+  std::ofstream log_file;
+  std::ostream* log_out = &std::cout;
+  if (!a.out_dir.empty()) {
+    std::filesystem::create_directories(a.out_dir);
+    const auto path = std::filesystem::path(a.out_dir) / "events.jsonl";
+    log_file.open(path);
+    if (!log_file) throw std::runtime_error(path.string() + ": cannot open for writing");
+    log_out = &log_file;
+  }
+  robot::EventLog log(log_out, 0);
+
+  MotorLinkOptions motor_options;
+  motor_options.serial.device = file.io.serial_device;
+  motor_options.serial.baud = file.io.serial_baud;
+  MotorLink motors(motor_options);
+  robot::MotorLinkOutput motor_output(motors);
+
+  RadioPorts radio_ports = open_radio(file.io, a.config_path);
+  std::optional<radio::EstopLatchFile> latch;
+  std::unique_ptr<radio::RobotLink> link;
+  std::optional<robot::TeleopPorts> teleop;
+  if (radio_ports.transport) {
+    if (!file.io.estop_latch_file.empty()) latch.emplace(file.io.estop_latch_file);
+    radio::RobotLinkConfig link_config;
+    link_config.robot_id = static_cast<std::uint8_t>(file.io.robot_id);
+    link_config.telemetry_interval_s = file.io.telemetry_interval_s;
+    link_config.teleop.robot = file.core.robot;
+    if (latch) link_config.boot = latch->load();
+    if (file.io.radio == robot::RadioKind::kRn2903) {
+      link_config.lora = radio::LoraAirtime{radio::LoraParams{}, radio::TxPolicy{}};
+    }
+    link = std::make_unique<radio::RobotLink>(radio::load_key_file(file.io.key_file), link_config,
+                                              latch ? &*latch : nullptr);
+    teleop.emplace(robot::TeleopPorts{*link, *radio_ports.transport});
+  }
+
+  robot::RuntimeOptions options;
+  options.control_period_s = 1.0 / file.io.control_rate_hz;
+  options.planning_period_s = file.core.explorer.planning_period_s;
+  robot::RecordedSensorSource camera(recording);
+  robot::RecordedPoseSource pose(recording);
+  robot::RobotRuntime runtime(core, camera, pose, motor_output, log, options, teleop);
+
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto since_start = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  // A replay ends 2 s after its last sample (the robot has stopped on stale frames by then).
+  const double replay_end_s =
+      std::max(recording.frames.back().t_s, recording.poses.back().stamp_s) + 2.0;
+  const double end_s = a.duration_s > 0.0 ? a.duration_s : replay_end_s;
+  double next_status_s = 0.0;
+  double now_s = 0.0;
+  while (!g_stop_signal && (now_s = since_start()) < end_s) {
+    try {
+      runtime.step(now_s);
+    } catch (const std::exception& e) {
+      // A source that fails (a bad PNG in the recording) ends the run, motors stopped first.
+      log.write(now_s, "fault", {{"what", "source"}, {"error", e.what()}});
+      runtime.shutdown(now_s);
+      throw;
+    }
+    if (now_s >= next_status_s) {
+      print_status(now_s, runtime, motors);
+      next_status_s = now_s + 1.0;
+    }
+    // Sleep until the next control tick, reading the motor link meanwhile (at most 5 ms).
+    const double wait_s = std::clamp(runtime.next_control_s() - since_start(), 0.0, 0.005);
+    motors.update(std::chrono::milliseconds(static_cast<int>(wait_s * 1000.0)));
+  }
+  if (g_stop_signal) log.write(since_start(), "signal", {{"signal", int(g_stop_signal)}});
+  runtime.shutdown(since_start());
+  // Give the STOP time on the wire (and the board time to confirm it).
+  const auto stop_end = Clock::now() + std::chrono::milliseconds(200);
+  while (Clock::now() < stop_end) motors.update(std::chrono::milliseconds(20));
+  std::fprintf(stderr, "\n");
+}
+
+}  // namespace
+
+void add_robot_command(CLI::App& app) {
+  auto args = std::make_shared<RobotArgs>();
+  auto* cmd = app.add_subcommand("robot", "run the robot: explorer, motor link and teleop link");
+  cmd->add_option("--config", args->config_path, "robot YAML (core keys + robot_io)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--print-config", args->print_config, "print every key (defaults too) and exit");
+  cmd->add_option("--replay", args->replay_dir,
+                  "sensor and pose source: a recording folder (frames.csv, poses.csv, "
+                  "intrinsics.json, depth PNGs)");
+  cmd->add_option("--out", args->out_dir,
+                  "run folder: events.jsonl (else the events go to stdout)");
+  cmd->add_option("--duration", args->duration_s,
+                  "stop after this many seconds (0: until the "
+                  "recording ends or SIGINT/SIGTERM)")
+      ->check(CLI::Range(0.0, 1e7));
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace rb5::cli
