@@ -64,6 +64,9 @@ TEST(RobotRuntime, CameraStopsThenTheRobotStopsWithinOneTickOfTheFrameAgeLimitAn
   const auto& e = loop.world.config.explorer;
   const double limit_s = e.planning_period_s + e.frame_age_margin_s;
   ASSERT_GT(stopped_at_s, 0.0) << "the robot never stopped without frames";
+  RecordProperty("stopped_after_last_frame_s", std::to_string(stopped_at_s - last_frame_s));
+  std::printf("stopped %.3f s after the last frame (limit %.3f s + one tick)\n",
+              stopped_at_s - last_frame_s, limit_s);
   EXPECT_LE(stopped_at_s - last_frame_s, limit_s + 0.05 + 1e-9)
       << "stopped " << stopped_at_s - last_frame_s << " s after the last frame";
   const double x_stopped = loop.world.pose.x_m;

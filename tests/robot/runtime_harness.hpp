@@ -44,7 +44,14 @@ struct CorridorWorld {
   bool camera_on = true;
   bool camera_blind = false;
   bool pose_nan = false;
-  Config config;
+  Config config = half_resolution();
+
+  // A 320 x 240 depth stream (same field of view): keeps each test well under a second.
+  static Config half_resolution() {
+    Config c;
+    c.camera.intrinsics = {320, 240, 168.45, 216.45, 159.5, 119.5};
+    return c;
+  }
 
   std::vector<std::uint16_t> render() const {
     SyntheticScene scene;
