@@ -73,6 +73,8 @@ class RobotRuntime {
                std::optional<TeleopPorts> teleop = std::nullopt);
 
   /// One loop iteration at `now_s` (must not decrease; a backwards step is logged and ignored).
+  /// Explorer errors are logged and stop the motors; an exception from a source (e.g. an
+  /// unreadable recorded PNG) propagates: the caller logs it and calls shutdown().
   void step(double now_s);
   /// Motors stopped first (STOP sent and serviced), then the run's counters are logged.
   void shutdown(double now_s);

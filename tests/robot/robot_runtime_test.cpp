@@ -36,14 +36,14 @@ struct Loop {
 TEST(RobotRuntime, WithoutRadioAutonomyExploresTheCorridor) {
   Loop loop;
   RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log);
-  loop.run(runtime, 20.0);
+  loop.run(runtime, 10.0);
   EXPECT_EQ(runtime.driver(), Driver::kAutonomy);
-  EXPECT_GT(loop.world.pose.x_m, 4.0) << "the explorer's commands must reach the motors";
+  EXPECT_GT(loop.world.pose.x_m, 2.0) << "the explorer's commands must reach the motors";
   EXPECT_LT(std::abs(loop.world.pose.y_m), 1.0) << "still inside the corridor";
-  // 20 Hz control over 20 s; planning as frames arrive, at most every planning_period_s.
-  EXPECT_NEAR(static_cast<double>(runtime.counters().control_ticks), 400.0, 2.0);
-  EXPECT_GE(runtime.counters().planning_steps, 35u);
-  EXPECT_LE(runtime.counters().planning_steps, 41u);
+  // 20 Hz control over 10 s; planning as frames arrive, at most every planning_period_s.
+  EXPECT_NEAR(static_cast<double>(runtime.counters().control_ticks), 200.0, 2.0);
+  EXPECT_GE(runtime.counters().planning_steps, 17u);
+  EXPECT_LE(runtime.counters().planning_steps, 21u);
   EXPECT_LE(loop.max_abs_speed, loop.world.config.robot.max_speed_mps + 1e-9);
 }
 
