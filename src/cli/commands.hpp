@@ -10,5 +10,6 @@ void add_explore_command(CLI::App& app);  // explore_command.cpp: simulated expl
 void add_drive_command(CLI::App& app);    // drive_command.cpp: motor-controller bring-up
 void add_radio_command(CLI::App& app);    // radio_command.cpp: LoRa tools
 void add_bench_command(CLI::App& app);    // bench_command.cpp: sweeps of explore runs
+void add_robot_command(CLI::App& app);    // robot_command.cpp: the robot program
 
 }  // namespace rb5::cli
