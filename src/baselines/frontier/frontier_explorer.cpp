@@ -72,16 +72,7 @@ void FrontierExplorer::update(const DepthImageView& depth, const Pose2& pose_map
 }
 
 void FrontierExplorer::update(const Scan& scan, const Pose2& pose_map, double time_s) {
-  if (!pose_map.is_finite() || !std::isfinite(time_s)) {
-    throw std::invalid_argument("FrontierExplorer::update: non-finite pose or time");
-  }
-  if (have_update_ && time_s < last_update_s_) {
-    throw std::invalid_argument("FrontierExplorer::update: time_s " + std::to_string(time_s) +
-                                " is before the previous frame's " +
-                                std::to_string(last_update_s_));
-  }
-  have_update_ = true;
-  last_update_s_ = time_s;
+  input_check_.check("FrontierExplorer", pose_map, time_s);
   if (grid_.empty()) {
     // The SLAM map starts where the robot does (gmapping's map frame).
     grid_ = ExploredGrid(pose_map.position(), core_.explorer.grid_size_m, config_.map_resolution_m);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "baselines/common/exploration_planner.hpp"
+#include "baselines/common/frame_input_check.hpp"
 #include "baselines/common/safety_check.hpp"
 #include "baselines/frontier/frontier_config.hpp"
 #include "config/config.hpp"
@@ -92,8 +93,7 @@ class FrontierExplorer final : public ExplorationPlanner {
   double last_control_s_ = 0.0;
   Pose2 last_pose_;
   bool jump_pending_ = false;
-  bool have_update_ = false;
-  double last_update_s_ = 0.0;
+  FrameInputCheck input_check_;
 };
 
 }  // namespace rb5::baselines

@@ -23,16 +23,7 @@ void GapFollower::update(const DepthImageView& depth, const Pose2& pose_map, dou
 }
 
 void GapFollower::update(const Scan& scan, const Pose2& pose_map, double time_s) {
-  if (!pose_map.is_finite() || !std::isfinite(time_s)) {
-    throw std::invalid_argument("GapFollower::update: non-finite pose or time");
-  }
-  if (have_update_ && time_s < last_update_s_) {
-    throw std::invalid_argument("GapFollower::update: time_s " + std::to_string(time_s) +
-                                " is before the previous frame's " +
-                                std::to_string(last_update_s_));
-  }
-  have_update_ = true;
-  last_update_s_ = time_s;
+  input_check_.check("GapFollower", pose_map, time_s);
   if (grid_.empty()) {
     grid_ =
         ExploredGrid(pose_map.position(), core_.explorer.grid_size_m, core_.explorer.grid_cell_m);

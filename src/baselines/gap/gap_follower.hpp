@@ -10,6 +10,7 @@
 #include <string>
 
 #include "baselines/common/exploration_planner.hpp"
+#include "baselines/common/frame_input_check.hpp"
 #include "baselines/common/safety_check.hpp"
 #include "baselines/gap/gap_config.hpp"
 #include "baselines/gap/gap_finder.hpp"
@@ -63,8 +64,7 @@ class GapFollower final : public ExplorationPlanner {
   bool have_control_ = false;
   Pose2 last_pose_;
   bool jump_pending_ = false;
-  bool have_update_ = false;
-  double last_update_s_ = 0.0;
+  FrameInputCheck input_check_;
 };
 
 }  // namespace rb5::baselines
