@@ -151,9 +151,7 @@ std::optional<SensorFrame> RecordedSensorSource::poll(double now_s) {
   }
   SensorFrame frame;
   frame.stamp_s = entry.t_s + offset_s_;
-  frame.width_px = image.width_px;
-  frame.height_px = image.height_px;
-  frame.depth = std::move(image.depth);
+  frame.image = std::move(image);
   frame.depth_scale_m = recording_.stream.depth_unit_m;
   frame.intrinsics = intr;
   return frame;

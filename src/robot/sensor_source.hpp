@@ -8,6 +8,7 @@
 
 #include "common/geometry.hpp"
 #include "common/robot_config.hpp"
+#include "io/depth_png.hpp"
 #include "perception/sensor_frame.hpp"
 
 namespace rb5::robot {
@@ -17,25 +18,14 @@ namespace rb5::robot {
 struct SensorFrame {
   double stamp_s = 0.0;
   bool is_cloud = false;
-  // Depth image (is_cloud false).
-  int width_px = 0;
-  int height_px = 0;
-  std::vector<std::uint16_t> depth;  ///< row-major, width_px * height_px, 0 = no return
+  // Depth image (is_cloud false): the decoded image, its depth unit and intrinsics.
+  io::DepthImage image;
   double depth_scale_m = 0.001;
   CameraIntrinsics intrinsics;
   // Point cloud (is_cloud true): interleaved xyz [m].
   std::vector<float> xyz;
 
-  DepthImageView depth_view() const {
-    DepthImageView v;
-    v.data = depth.data();
-    v.width_px = width_px;
-    v.height_px = height_px;
-    v.row_stride_px = static_cast<std::size_t>(width_px);
-    v.depth_scale_m = depth_scale_m;
-    v.intrinsics = intrinsics;
-    return v;
-  }
+  DepthImageView depth_view() const { return image.view(intrinsics, depth_scale_m); }
   PointCloudView cloud_view() const { return {xyz.data(), xyz.size() / 3, 3}; }
 };
 

@@ -52,8 +52,8 @@ TEST_F(RecordingFolder, FramesAndPosesAreDeliveredByTimeNewestFirst) {
   auto f = camera.poll(10.7);  // frames at 10.0 and 10.5 are due: the newer one comes
   ASSERT_TRUE(f.has_value());
   EXPECT_DOUBLE_EQ(f->stamp_s, 10.5);
-  EXPECT_EQ(f->width_px, 640);
-  EXPECT_EQ(f->depth.size(), 640u * 480u);
+  EXPECT_EQ(f->image.width_px, 640);
+  EXPECT_EQ(f->image.depth.size(), 640u * 480u);
   EXPECT_NEAR(f->depth_scale_m, 0.001, 1e-9);
   EXPECT_FALSE(camera.poll(10.8).has_value()) << "each frame once";
   ASSERT_TRUE(camera.poll(11.0).has_value());

@@ -80,9 +80,9 @@ struct WorldCamera : SensorSource {
     next_s = now_s + world.frame_period_s;
     SensorFrame f;
     f.stamp_s = now_s;
-    f.depth = world.render();
-    f.width_px = world.config.camera.intrinsics.width_px;
-    f.height_px = world.config.camera.intrinsics.height_px;
+    f.image.depth = world.render();
+    f.image.width_px = world.config.camera.intrinsics.width_px;
+    f.image.height_px = world.config.camera.intrinsics.height_px;
     f.depth_scale_m = world.config.camera.depth_scale_m;
     f.intrinsics = world.config.camera.intrinsics;
     return f;
