@@ -1,9 +1,9 @@
 # The exploration decision behind one interface: rb5's Explorer and the baselines run in the same
 # simulator (explore_lite's frontier explorer, the authors' reactive gap follower).
-add_library(rb5_baseline_common common/safety_check.cpp)
+add_library(rb5_baseline_common INTERFACE)
 add_library(rb5::baseline_common ALIAS rb5_baseline_common)
-target_link_libraries(rb5_baseline_common PUBLIC rb5::common rb5::explorer rb5::perception
-  rb5::config PRIVATE rb5::options)
+target_link_libraries(rb5_baseline_common INTERFACE rb5::common rb5::explorer rb5::safety
+  rb5::perception rb5::config)
 
 add_library(rb5_frontier
   frontier/cost_grid.cpp

@@ -122,6 +122,24 @@ std::vector<Entry> registry(Config& c) {
       {"explorer.help_frontier_min_m", &e.help_frontier_min_m},
       {"explorer.travel_waypoint_tolerance_m", &e.travel_waypoint_tolerance_m},
       {"explorer.travel_timeout_s", &e.travel_timeout_s},
+      {"explorer.travel_aim_distance_m", &e.travel_aim_distance_m},
+      {"explorer.travel_face_distance_m", &e.travel_face_distance_m},
+      {"explorer.travel_progress_m", &e.travel_progress_m},
+      {"explorer.travel_progress_timeout_s", &e.travel_progress_timeout_s},
+      {"explorer.travel_safety_stop_timeout_s", &e.travel_safety_stop_timeout_s},
+      {"explorer.facing_tolerance_rad", &e.facing_tolerance_rad},
+      {"explorer.approach_refused_turn_s", &e.approach_refused_turn_s},
+      {"explorer.approach_arrival_m", &e.approach_arrival_m},
+      {"explorer.blocked_recovery_s", &e.blocked_recovery_s},
+      {"explorer.planner_memory_radius_m", &e.planner_memory_radius_m},
+      {"explorer.safety_memory_radius_m", &e.safety_memory_radius_m},
+      {"explorer.frontier_min_distance_m", &e.frontier_min_distance_m},
+      {"explorer.blacklist_radius_m", &e.blacklist_radius_m},
+      {"explorer.path_comfort_margin_m", &e.path_comfort_margin_m},
+      {"explorer.path_wall_distance_m", &e.path_wall_distance_m},
+      {"explorer.path_wall_penalty", &e.path_wall_penalty},
+      {"explorer.path_waypoint_spacing_m", &e.path_waypoint_spacing_m},
+      {"explorer.max_control_dt_s", &e.max_control_dt_s},
       {"explorer.pose_jump_m", &e.pose_jump_m},
       {"explorer.pose_jump_rad", &e.pose_jump_rad},
       {"explorer.planning_period_s", &e.planning_period_s},
@@ -311,6 +329,42 @@ void validate(const Config& c, const std::string& source) {
           e.travel_waypoint_tolerance_m, "must be in [0.01, 10]");
   require(in(e.travel_timeout_s, 1.0, 1e6), "explorer.travel_timeout_s", e.travel_timeout_s,
           "must be in [1, 1e6]");
+  require(in(e.travel_aim_distance_m, 0.1, 10.0), "explorer.travel_aim_distance_m",
+          e.travel_aim_distance_m, "must be in [0.1, 10]");
+  require(in(e.travel_face_distance_m, 0.0, 20.0), "explorer.travel_face_distance_m",
+          e.travel_face_distance_m, "must be in [0, 20]");
+  require(in(e.travel_progress_m, 0.01, 10.0), "explorer.travel_progress_m", e.travel_progress_m,
+          "must be in [0.01, 10]");
+  require(in(e.travel_progress_timeout_s, 1.0, 3600.0), "explorer.travel_progress_timeout_s",
+          e.travel_progress_timeout_s, "must be in [1, 3600]");
+  require(in(e.travel_safety_stop_timeout_s, 0.1, 3600.0), "explorer.travel_safety_stop_timeout_s",
+          e.travel_safety_stop_timeout_s, "must be in [0.1, 3600]");
+  require(in(e.facing_tolerance_rad, 0.01, 3.1416), "explorer.facing_tolerance_rad",
+          e.facing_tolerance_rad, "must be in [0.01, 3.1416]");
+  require(in(e.approach_refused_turn_s, 0.0, 600.0), "explorer.approach_refused_turn_s",
+          e.approach_refused_turn_s, "must be in [0, 600]");
+  require(in(e.approach_arrival_m, 0.1, 10.0), "explorer.approach_arrival_m", e.approach_arrival_m,
+          "must be in [0.1, 10]");
+  require(in(e.blocked_recovery_s, 0.1, 600.0), "explorer.blocked_recovery_s", e.blocked_recovery_s,
+          "must be in [0.1, 600]");
+  require(in(e.planner_memory_radius_m, 0.0, 20.0), "explorer.planner_memory_radius_m",
+          e.planner_memory_radius_m, "must be in [0, 20]");
+  require(in(e.safety_memory_radius_m, 0.5, 20.0), "explorer.safety_memory_radius_m",
+          e.safety_memory_radius_m, "must be in [0.5, 20]");
+  require(in(e.frontier_min_distance_m, 0.0, 20.0), "explorer.frontier_min_distance_m",
+          e.frontier_min_distance_m, "must be in [0, 20]");
+  require(in(e.blacklist_radius_m, 0.0, 20.0), "explorer.blacklist_radius_m", e.blacklist_radius_m,
+          "must be in [0, 20]");
+  require(in(e.path_comfort_margin_m, 0.0, 5.0), "explorer.path_comfort_margin_m",
+          e.path_comfort_margin_m, "must be in [0, 5]");
+  require(in(e.path_wall_distance_m, 0.1, 10.0), "explorer.path_wall_distance_m",
+          e.path_wall_distance_m, "must be in [0.1, 10]");
+  require(in(e.path_wall_penalty, 0.0, 100.0), "explorer.path_wall_penalty", e.path_wall_penalty,
+          "must be in [0, 100]");
+  require(in(e.path_waypoint_spacing_m, 0.05, 10.0), "explorer.path_waypoint_spacing_m",
+          e.path_waypoint_spacing_m, "must be in [0.05, 10]");
+  require(in(e.max_control_dt_s, 0.01, 10.0), "explorer.max_control_dt_s", e.max_control_dt_s,
+          "must be in [0.01, 10]");
   require(in(e.pose_jump_m, 0.01, 100), "explorer.pose_jump_m", e.pose_jump_m,
           "must be in [0.01, 100]");
   require(in(e.pose_jump_rad, 0.01, 6.3), "explorer.pose_jump_rad", e.pose_jump_rad,

@@ -4,15 +4,18 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <stdexcept>
 #include <string>
 
 #include "config/config.hpp"
 #include "control/path_controller.hpp"
+#include "explorer/frontier_search.hpp"
+#include "explorer/recover_behaviour.hpp"
+#include "explorer/travel_behaviour.hpp"
 #include "path/path_factory.hpp"
 #include "perception/perception.hpp"
 #include "planning/candidate_planner.hpp"
+#include "safety/footprint_safety.hpp"
 
 namespace rb5 {
 
@@ -97,29 +100,51 @@ double freshness(double age_s, double ramp_start_s, double limit_s) {
   return (limit_s - age_s) / (limit_s - ramp_start_s);
 }
 
-// Signed distance from a point (base_link) to the footprint rectangle: negative inside, by how
-// deep the point is (a cell of P that pose drift has put under the robot).
-double footprint_distance(const Vec2& q, double half_length, double half_width) {
-  const double ex = std::abs(q.x()) - half_length, ey = std::abs(q.y()) - half_width;
-  if (ex <= 0.0 && ey <= 0.0) return std::max(ex, ey);
-  return std::hypot(std::max(ex, 0.0), std::max(ey, 0.0));
+}  // namespace
+
+namespace {
+
+RecoverParams recover_params(const ExplorerConfig& e) {
+  return {e.recovery_turn_rate_radps, e.recovery_turn_rad, e.recovery_backoff_m,
+          e.recovery_backoff_speed_mps};
+}
+
+TravelParams travel_params(const Config& c) {
+  const ExplorerConfig& e = c.explorer;
+  TravelParams p;
+  p.waypoint_tolerance_m = e.travel_waypoint_tolerance_m;
+  p.aim_distance_m = e.travel_aim_distance_m;
+  p.face_distance_m = e.travel_face_distance_m;
+  p.progress_m = e.travel_progress_m;
+  p.progress_timeout_s = e.travel_progress_timeout_s;
+  p.safety_stop_timeout_s = e.travel_safety_stop_timeout_s;
+  p.refused_turn_s = e.approach_refused_turn_s;
+  p.k_e = c.control.k_e_sharp;
+  p.face = {e.recovery_turn_rate_radps, e.facing_tolerance_rad};
+  return p;
+}
+
+// A jump between two consecutive poses larger than the robot can drive in dt.
+bool is_jump(const Pose2& a, const Pose2& b, double dt_s, const RobotConfig& robot,
+             const ExplorerConfig& e) {
+  const double dt = std::abs(dt_s);
+  return (b.position() - a.position()).norm() > robot.max_speed_mps * dt + e.pose_jump_m ||
+         std::abs(wrap_angle(b.yaw_rad - a.yaw_rad)) >
+             robot.max_turn_rate_radps * dt + e.pose_jump_rad;
 }
 
 }  // namespace
 
 struct Explorer::Impl {
-  enum class RecoveryPhase { kTurn, kBackoff, kFinished };
-
   Config config;
   std::unique_ptr<Perception> perception;
   CandidatePlanner planner;
   PathController controller;
-  double clearance_m;  // half width + planning margin
+  FootprintSafety safety;  // the last scan's obstacles in the map frame, the tick's view
+  FrontierSearchBuffers frontier_buffers;
+  RecoverBehaviour recover;
+  TravelBehaviour travel;
 
-  // Obstacles of the last scan in the map frame, and nearby map obstacles (reused buffers).
-  std::vector<Vec2> obstacles_map;
-  std::vector<Vec2> nearby_map;
-  std::vector<Vec2> unknown_map;  // never-seen cells of P around the robot (sweep check)
   std::vector<Vec2> memory_base;  // occupied cells of P near the robot, in base_link
   double blocked_since_s = -1.0;  // Exploring: since when the safety check holds the robot
 
@@ -133,48 +158,25 @@ struct Explorer::Impl {
   double last_control_s = 0.0;
   bool hold = true;  // stand still until the next planning step (start, jump, hand back, blind)
 
-  // Recovery.
-  RecoveryPhase phase = RecoveryPhase::kTurn;
-  double turned_rad = 0.0;
-  double turn_sign = 1.0;
-  bool backed_off = false;
-  Vec2 backoff_start = Vec2::Zero();
-
   // Exploration progress: (time, new area) over the exhaustion window.
   std::vector<std::pair<double, double>> gains;  // a few dozen entries; reused, no allocation
   double exploring_since_s = 0.0;  // start of the current exhaustion window (reset on hand back)
-  bool approaching = false;        // Travelling towards an unreachable frontier, then Stuck
-  Vec2 approach_frontier_map = Vec2::Zero();  // that frontier: faced before asking for help
   int blind_frames = 0;
   double help_area_m2 = 0.0;  // explored area when the livelock watchdog last saw progress
   double help_since_s = -1.0;
 
   // Travelling.
-  std::size_t waypoint = 0;
   double travel_since_s = 0.0;
-  Vec2 progress_map = Vec2::Zero();  // where the robot was when it last made 0.3 m of progress
-  double progress_s = 0.0;
-  bool facing_target = false;  // Travelling: near the frontier and facing it
-  double safety_stopped_since_s = -1.0;
-  std::vector<Vec2> blacklist;
-
-  // Frontier search buffers (bounding box of the touched cells).
-  std::vector<float> clearance;
-  std::vector<int> parent;
-  std::vector<float> cost;
-  std::vector<int> queue;
-  std::vector<int> reached;  // cells reachable with the planning clearance (approach search)
-  std::vector<int> cluster;  // frontier cluster size test
+  std::vector<Vec2> blacklist;  // frontiers given up
 
   explicit Impl(const Config& c)
       : config(c),
         perception(std::make_unique<Perception>(c.perception, c.camera, c.robot)),
         planner(c.robot, c.planning),
         controller(c.robot, c.control),
-        clearance_m(c.robot.half_width_m() + c.planning.safety_margin_m) {
-    obstacles_map.reserve(4096);
-    nearby_map.reserve(4096);
-    unknown_map.reserve(1024);
+        safety(footprint_safety_params(c.robot, c.control, c.explorer)),
+        recover(recover_params(c.explorer)),
+        travel(travel_params(c)) {
     memory_base.reserve(8192);
     gains.reserve(1024);
   }
@@ -191,6 +193,10 @@ Explorer::~Explorer() = default;
 
 const PlanResult& Explorer::last_plan() const {
   return impl_->planner.result();
+}
+
+const std::vector<Vec2>& Explorer::travel_path() const {
+  return impl_->travel.path_map();
 }
 
 void Explorer::set_boundary(const std::vector<Vec2>& polygon_map) {
@@ -238,7 +244,7 @@ void Explorer::hand_back() {
   impl_->blind_frames = 0;
   impl_->exploring_since_s = impl_->last_time_s;
   impl_->help_since_s = -1.0;
-  travel_path_.clear();
+  impl_->travel.stop();
 }
 
 void Explorer::notify_pose_jump() {
@@ -246,43 +252,30 @@ void Explorer::notify_pose_jump() {
   grid_.new_epoch();  // what P holds was placed with the error SLAM just removed
 }
 
-namespace {
-
-// A jump between two consecutive poses larger than the robot can drive in dt.
-bool is_jump(const Pose2& a, const Pose2& b, double dt_s, const RobotConfig& robot,
-             const ExplorerConfig& e) {
-  const double dt = std::abs(dt_s);
-  return (b.position() - a.position()).norm() > robot.max_speed_mps * dt + e.pose_jump_m ||
-         std::abs(wrap_angle(b.yaw_rad - a.yaw_rad)) >
-             robot.max_turn_rate_radps * dt + e.pose_jump_rad;
-}
-
-}  // namespace
-
-// Re-anchors everything kept in the map frame by the correction a SLAM jump applied.
-static void reanchor(const Pose2& correction, std::vector<Vec2>& points, std::vector<Vec2>& path) {
-  for (Vec2& p : points) p = correction.to_parent(p);
-  for (Vec2& p : path) p = correction.to_parent(p);
-}
-
-const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, double time_s) {
-  Impl& m = *impl_;
+void Explorer::check_update_input(const Scan& scan, const Pose2& pose_map, double time_s) const {
   require_finite(pose_map, time_s, "Explorer::update");
-  if (m.have_update && time_s < m.last_update_s) {
+  if (impl_->have_update && time_s < impl_->last_update_s) {
     throw std::invalid_argument("Explorer::update: time_s " + std::to_string(time_s) +
                                 " is before the previous planning step's " +
-                                std::to_string(m.last_update_s));
+                                std::to_string(impl_->last_update_s));
   }
   if (scan.free_space.observed.size() != scan.free_space.size()) {
     throw std::invalid_argument("Explorer::update: scan.free_space.observed has " +
                                 std::to_string(scan.free_space.observed.size()) +
                                 " bins, range_m has " + std::to_string(scan.free_space.size()));
   }
+}
+
+// The frame's bookkeeping: a SLAM jump, P (Line 10), the exhaustion window, the outputs.
+void Explorer::take_frame(const Scan& scan, const Pose2& pose_map, double time_s) {
+  Impl& m = *impl_;
   const ExplorerConfig& e = m.config.explorer;
   if (m.have_pose && is_jump(m.last_pose, pose_map, time_s - m.last_time_s, m.config.robot, e)) {
     // Loop closure: the kept obstacles follow the correction, the phi anchored to the stale pose
     // is dropped (this step plans afresh).
-    reanchor(pose_map.compose(m.last_pose.inverse()), m.obstacles_map, travel_path_);
+    const Pose2 correction = pose_map.compose(m.last_pose.inverse());
+    m.safety.reanchor(correction);
+    m.travel.reanchor(correction);
     grid_.new_epoch();
   }
   if (grid_.empty()) grid_ = make_grid(pose_map.position(), e.grid_size_m, e);
@@ -296,14 +289,11 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
 
   last_scan_ = scan;
   last_scan_pose_ = pose_map;
-  m.obstacles_map.clear();
-  for (const ScanPoint& p : scan.points)
-    m.obstacles_map.push_back(pose_map.to_parent(p.point_base));
+  m.safety.set_scan(scan, pose_map);
 
   ExplorerOutput& out = output_;
   out.new_phi = false;
   out.new_area_m2 = 0.0;
-
   std::size_t observed = 0;
   for (bool b : scan.free_space.observed) observed += b ? 1 : 0;
   out.blind = scan.free_space.size() == 0 ||
@@ -319,17 +309,22 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
   m.gains.erase(m.gains.begin(), stale);
   out.explored_area_m2 = grid_.explored_area_m2();
   out.coverage = grid_.boundary_coverage();
+}
 
+// The states that do not plan this step: manual, done (Line 2), blind, waiting for help. True
+// when the step ends here.
+bool Explorer::settle_without_planning() {
+  Impl& m = *impl_;
+  const ExplorerConfig& e = m.config.explorer;
+  ExplorerOutput& out = output_;
   const ExplorerState state = out.state;
-  if (state == ExplorerState::kManual || state == ExplorerState::kDone) return out;
-
+  if (state == ExplorerState::kManual || state == ExplorerState::kDone) return true;
   // Line 2: the bounded space is covered.
   if (!grid_.boundary().empty() && out.coverage >= e.done_coverage_fraction) {
     out.state = ExplorerState::kDone;
     m.hold = true;
-    return out;
+    return true;
   }
-
   if (out.blind) {
     // No valid depth is never free space: stand still, ask for help if it lasts.
     m.hold = true;
@@ -337,165 +332,206 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
       out.state = ExplorerState::kStuck;
       out.stuck_reason = StuckReason::kBlind;
     }
-    return out;
+    return true;
   }
   m.blind_frames = 0;
   if (state == ExplorerState::kStuck) {
-    if (out.stuck_reason != StuckReason::kBlind) return out;  // waits for a person
-    out.state = ExplorerState::kExploring;                    // the camera sees again
+    if (out.stuck_reason != StuckReason::kBlind) return true;  // waits for a person
+    out.state = ExplorerState::kExploring;                     // the camera sees again
     out.stuck_reason = StuckReason::kNone;
   }
+  return false;
+}
 
-  // Obstacles remembered in P near the robot (e.g. a door leaf that has left the view beside it).
+// Lines 5-8 with the obstacles remembered in P near the robot (e.g. a door leaf that has left
+// the view beside it).
+const PlanResult& Explorer::plan(const Scan& scan, const Pose2& pose_map) {
+  Impl& m = *impl_;
   m.memory_base.clear();
-  {
-    const int r = static_cast<int>(std::ceil(3.5 / grid_.cell_m()));
-    if (const auto c = grid_.index_of(pose_map.position())) {
-      for (int iy = c->iy - r; iy <= c->iy + r; ++iy) {
-        for (int ix = c->ix - r; ix <= c->ix + r; ++ix) {
-          const GridIndex i{ix, iy};
-          if (grid_.inside_bounds(i) && grid_.at(i) == CellState::kOccupied) {
-            m.memory_base.push_back(pose_map.to_child(grid_.centre_of(i)));
-          }
+  const int r =
+      static_cast<int>(std::ceil(m.config.explorer.planner_memory_radius_m / grid_.cell_m()));
+  if (const auto c = grid_.index_of(pose_map.position())) {
+    for (int iy = c->iy - r; iy <= c->iy + r; ++iy) {
+      for (int ix = c->ix - r; ix <= c->ix + r; ++ix) {
+        const GridIndex i{ix, iy};
+        if (grid_.inside_bounds(i) && grid_.at(i) == CellState::kOccupied) {
+          m.memory_base.push_back(pose_map.to_child(grid_.centre_of(i)));
         }
       }
     }
   }
-  const PlanResult& plan = m.planner.update(scan, pose_map, m.memory_base);  // Lines 5-8
+  return m.planner.update(scan, pose_map, m.memory_base);
+}
 
-  // Livelock watchdog: no new area for help_after_s, whatever the state machine is trying (e.g.
-  // turning back and forth at a passage the planner rejects): ask for help.
+// Livelock watchdog: no new area for help_after_s, whatever the state machine is trying (e.g.
+// turning back and forth at a passage the planner rejects): ask for help. True when the step
+// ends here.
+bool Explorer::watchdog(const Pose2& pose_map, double time_s) {
+  Impl& m = *impl_;
+  const ExplorerConfig& e = m.config.explorer;
+  ExplorerOutput& out = output_;
   if (out.explored_area_m2 > m.help_area_m2 + e.exhausted_min_gain_m2 || m.help_since_s < 0.0) {
     m.help_area_m2 = out.explored_area_m2;
     m.help_since_s = time_s;
-  } else if (time_s - m.help_since_s > e.help_after_s) {
-    if (out.state == ExplorerState::kTravelling && !m.approaching) {
-      // A long trip to a remembered frontier that has not paid off: give that frontier up and
-      // choose again (another one, done, or help) rather than ask for help straight away.
-      m.blacklist.push_back(out.target_map);
-      m.help_since_s = time_s;
-      start_travel(pose_map, time_s, true);
-      return out;
-    }
-    out.state = ExplorerState::kStuck;
-    out.stuck_reason = StuckReason::kNoFeasiblePath;
-    m.hold = true;
-    travel_path_.clear();
-    return out;
+    return false;
   }
-  const auto adopt = [&](const PathFunction& phi) {
-    m.controller.set_path(phi, pose_map.position(), pose_map.heading());
-    out.phi = phi;
-    out.direction_sign = m.controller.direction_sign();
-    out.k_e = m.controller.k_e();
-    out.new_phi = true;
-    coverage_stack_.push_back({time_s, phi, pose_map});  // Line 9
-    m.hold = false;
-  };
-  const auto local_view_exhausted = [&]() {
-    if (time_s - m.exploring_since_s < e.exhausted_window_s) return false;
-    double gain = 0.0;
-    for (const auto& g : m.gains) gain += g.second;
-    return gain < e.exhausted_min_gain_m2;
-  };
+  if (time_s - m.help_since_s <= e.help_after_s) return false;
+  if (out.state == ExplorerState::kTravelling && !m.travel.approaching()) {
+    // A long trip to a remembered frontier that has not paid off: give that frontier up and
+    // choose again (another one, done, or help) rather than ask for help straight away.
+    m.blacklist.push_back(out.target_map);
+    m.help_since_s = time_s;
+    start_travel(pose_map, time_s, true);
+    return true;
+  }
+  out.state = ExplorerState::kStuck;
+  out.stuck_reason = StuckReason::kNoFeasiblePath;
+  m.hold = true;
+  m.travel.stop();
+  return true;
+}
 
-  switch (out.state) {
-    case ExplorerState::kExploring: {
-      const bool blocked = m.blocked_since_s >= 0.0 && time_s - m.blocked_since_s > 3.0;
-      if (!plan.stuck && !blocked) {
-        adopt(plan.phi);
-        if (local_view_exhausted()) start_travel(pose_map, time_s, false);
-      } else {
-        // Line 6: no feasible candidate (or the safety check has held the robot for a while).
-        // Recover before asking for help.
-        m.blocked_since_s = -1.0;
-        out.state = ExplorerState::kRecovering;
-        m.phase = Impl::RecoveryPhase::kTurn;
-        m.turned_rad = 0.0;
-        m.backed_off = false;
-        double left = 0.0, right = 0.0;
-        const FreeSpaceProfile& f = scan.free_space;
-        for (std::size_t k = 0; k < f.size(); ++k)
-          (f.bearing_of(k) > 0 ? left : right) += f.range_m[k];
-        m.turn_sign = left >= right ? 1.0 : -1.0;
-        m.hold = false;
-      }
+void Explorer::adopt(const PathFunction& phi, const Pose2& pose_map, double time_s) {
+  Impl& m = *impl_;
+  ExplorerOutput& out = output_;
+  m.controller.set_path(phi, pose_map.position(), pose_map.heading());
+  out.phi = phi;
+  out.direction_sign = m.controller.direction_sign();
+  out.k_e = m.controller.k_e();
+  out.new_phi = true;
+  coverage_stack_.push_back({time_s, phi, pose_map});  // Line 9
+  m.hold = false;
+}
+
+bool Explorer::local_view_exhausted(double time_s) const {
+  const Impl& m = *impl_;
+  const ExplorerConfig& e = m.config.explorer;
+  if (time_s - m.exploring_since_s < e.exhausted_window_s) return false;
+  double gain = 0.0;
+  for (const auto& g : m.gains) gain += g.second;
+  return gain < e.exhausted_min_gain_m2;
+}
+
+const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, double time_s) {
+  check_update_input(scan, pose_map, time_s);
+  take_frame(scan, pose_map, time_s);
+  if (settle_without_planning()) return output_;
+  const PlanResult& p = plan(scan, pose_map);  // Lines 5-8
+  Impl& m = *impl_;
+  // A trip the travel behaviour gave up (no progress, held by the safety filter): that frontier
+  // is not tried again.
+  if (output_.state == ExplorerState::kTravelling &&
+      m.travel.status() == BehaviourStatus::kFailed) {
+    m.blacklist.push_back(output_.target_map);
+  }
+  if (watchdog(pose_map, time_s)) return output_;
+  switch (output_.state) {
+    case ExplorerState::kExploring:
+      step_exploring(p, scan, pose_map, time_s);
       break;
-    }
-    case ExplorerState::kRecovering: {
-      if (!plan.stuck && !plan.fallback && !local_view_exhausted()) {
-        out.state = ExplorerState::kExploring;
-        adopt(plan.phi);
-      } else if (m.phase == Impl::RecoveryPhase::kFinished || local_view_exhausted()) {
-        start_travel(pose_map, time_s, true);
-      }
+    case ExplorerState::kRecovering:
+      step_recovering(p, pose_map, time_s);
       break;
-    }
-    case ExplorerState::kTravelling: {
-      const bool timed_out = time_s - m.travel_since_s > e.travel_timeout_s;
-      const auto target = grid_.index_of(out.target_map);
-      const bool seen = !target || !grid_.is_frontier(*target);
-      if (timed_out) m.blacklist.push_back(out.target_map);
-      if (m.facing_target && !seen) m.blacklist.push_back(out.target_map);
-      const bool arrived =
-          m.facing_target || travel_path_.empty() || m.waypoint >= travel_path_.size();
-      if (m.approaching && m.facing_target && !timed_out &&
-          (out.target_map - pose_map.position()).norm() < 1.0) {
-        // As near as the planner's clearance allows to the frontier it cannot reach, and looking
-        // at it: if it is still unseen, ask for help; if this view saw it, carry on.
-        const auto f = grid_.index_of(m.approach_frontier_map);
-        travel_path_.clear();
-        if (f && grid_.is_frontier(*f)) {
-          out.state = ExplorerState::kStuck;
-          out.stuck_reason = StuckReason::kNoFeasiblePath;
-          m.hold = true;
-        } else {
-          out.state = ExplorerState::kExploring;
-          m.exploring_since_s = time_s;
-          m.gains.clear();
-          if (!plan.stuck) adopt(plan.phi);
-        }
-        break;
-      }
-      m.hold = false;  // keep following the (re-anchored) path after a pose jump
-      if (m.approaching && arrived && !timed_out &&
-          (out.target_map - pose_map.position()).norm() < 1.0) {
-        break;  // at the approach cell, still turning to look at the frontier (control())
-      }
-      if (timed_out || (seen && !m.approaching) || arrived) {
-        travel_path_.clear();
-        out.state = ExplorerState::kExploring;
-        m.exploring_since_s = time_s;
-        m.gains.clear();
-        if (!plan.stuck) adopt(plan.phi);
-      }
+    case ExplorerState::kTravelling:
+      step_travelling(p, pose_map, time_s);
       break;
-    }
     default:
       break;
   }
-  return out;
+  return output_;
+}
+
+void Explorer::step_exploring(const PlanResult& plan, const Scan& scan, const Pose2& pose_map,
+                              double time_s) {
+  Impl& m = *impl_;
+  const bool blocked =
+      m.blocked_since_s >= 0.0 && time_s - m.blocked_since_s > m.config.explorer.blocked_recovery_s;
+  if (!plan.stuck && !blocked) {
+    adopt(plan.phi, pose_map, time_s);
+    if (local_view_exhausted(time_s)) start_travel(pose_map, time_s, false);
+    return;
+  }
+  // Line 6: no feasible candidate (or the safety check has held the robot for a while).
+  // Recover before asking for help, turning towards the side with more free space.
+  m.blocked_since_s = -1.0;
+  output_.state = ExplorerState::kRecovering;
+  double left = 0.0, right = 0.0;
+  const FreeSpaceProfile& f = scan.free_space;
+  for (std::size_t k = 0; k < f.size(); ++k) (f.bearing_of(k) > 0 ? left : right) += f.range_m[k];
+  m.recover.start(left >= right ? 1.0 : -1.0);
+  m.hold = false;
+}
+
+void Explorer::step_recovering(const PlanResult& plan, const Pose2& pose_map, double time_s) {
+  Impl& m = *impl_;
+  if (!plan.stuck && !plan.fallback && !local_view_exhausted(time_s)) {
+    output_.state = ExplorerState::kExploring;
+    adopt(plan.phi, pose_map, time_s);
+  } else if (m.recover.status() != BehaviourStatus::kRunning || local_view_exhausted(time_s)) {
+    start_travel(pose_map, time_s, true);
+  }
+}
+
+// Back to the local planner after a trip (a new exhaustion window).
+void Explorer::resume_exploring(const PlanResult& plan, const Pose2& pose_map, double time_s) {
+  Impl& m = *impl_;
+  m.travel.stop();
+  output_.state = ExplorerState::kExploring;
+  m.exploring_since_s = time_s;
+  m.gains.clear();
+  if (!plan.stuck) adopt(plan.phi, pose_map, time_s);
+}
+
+void Explorer::step_travelling(const PlanResult& plan, const Pose2& pose_map, double time_s) {
+  Impl& m = *impl_;
+  const ExplorerConfig& e = m.config.explorer;
+  ExplorerOutput& out = output_;
+  TravelBehaviour& travel = m.travel;
+  const bool timed_out = time_s - m.travel_since_s > e.travel_timeout_s;
+  const auto target = grid_.index_of(out.target_map);
+  const bool seen = !target || !grid_.is_frontier(*target);
+  if (timed_out) m.blacklist.push_back(out.target_map);
+  if (travel.facing() && !seen) m.blacklist.push_back(out.target_map);
+  const bool arrived = travel.status() != BehaviourStatus::kRunning;
+  const bool at_approach_cell =
+      travel.approaching() && !timed_out &&
+      (out.target_map - pose_map.position()).norm() < e.approach_arrival_m;
+  if (at_approach_cell && travel.facing()) {
+    // As near as the planner's clearance allows to the frontier it cannot reach, and looking
+    // at it: if it is still unseen, ask for help; if this view saw it, carry on.
+    const auto f = grid_.index_of(travel.frontier_map());
+    if (f && grid_.is_frontier(*f)) {
+      travel.stop();
+      out.state = ExplorerState::kStuck;
+      out.stuck_reason = StuckReason::kNoFeasiblePath;
+      m.hold = true;
+    } else {
+      resume_exploring(plan, pose_map, time_s);
+    }
+    return;
+  }
+  m.hold = false;  // keep following the (re-anchored) path after a pose jump
+  if (at_approach_cell && arrived) return;  // still turning to look at the frontier (control())
+  if (timed_out || (seen && !travel.approaching()) || arrived)
+    resume_exploring(plan, pose_map, time_s);
 }
 
 void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_recovery) {
   Impl& m = *impl_;
   ExplorerOutput& out = output_;
-  const FrontierSearch found = find_frontier(pose_map);
+  const FrontierTarget found =
+      find_frontier(grid_, pose_map, m.config, m.blacklist, m.frontier_buffers);
   out.frontier_cells = found.reachable_frontier_cells;
-  m.approaching = !found.found && found.approach_found;
-  m.approach_frontier_map = found.frontier_map;
-  if (found.found || m.approaching) {
+  const bool approaching = !found.found && found.approach_found;
+  if (found.found || approaching) {
     out.state = ExplorerState::kTravelling;
     out.target_map = found.found ? found.target_map : found.approach_map;
-    m.waypoint = 0;
-    m.facing_target = false;
+    m.travel.start(found.path_map, out.target_map, approaching, found.frontier_map, pose_map,
+                   time_s);
     m.travel_since_s = time_s;
-    m.progress_map = pose_map.position();
-    m.progress_s = time_s;
-    m.safety_stopped_since_s = -1.0;
     m.hold = false;
-    if (!travel_path_.empty()) {
-      const PathFunction line = make_line(pose_map.position(), travel_path_.front());
+    if (!found.path_map.empty()) {
+      const PathFunction line = make_line(pose_map.position(), found.path_map.front());
       m.controller.set_path(line, 1.0, m.config.control.k_e_normal);
       out.phi = line;
       out.direction_sign = 1.0;
@@ -503,236 +539,128 @@ void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_rec
     }
     return;
   }
+  m.travel.start({}, out.target_map, false, found.frontier_map, pose_map, time_s);
+  m.hold = true;
   if (!found.real_frontier) {
     out.state = ExplorerState::kDone;  // Line 2: nothing left to see that is within reach
-    m.hold = true;
     return;
   }
-  if (after_recovery) {
-    out.state = ExplorerState::kStuck;  // Line 6: ask a person for help
-    out.stuck_reason = StuckReason::kNoFeasiblePath;
-    m.hold = true;
-  } else {
-    // Frontiers remain but none is reachable by the planner's clearance: ask for help.
-    out.state = ExplorerState::kStuck;
-    out.stuck_reason = StuckReason::kNoReachableFrontier;
-    m.hold = true;
-  }
-}
-
-Explorer::FrontierSearch Explorer::find_frontier(const Pose2& pose_map) {
-  Impl& m = *impl_;
-  const ExplorerConfig& e = m.config.explorer;
-  FrontierSearch result;
-  travel_path_.clear();
-  if (grid_.empty() || grid_.touched_min().ix > grid_.touched_max().ix) return result;
-  const GridIndex lo{std::max(0, grid_.touched_min().ix - 1),
-                     std::max(0, grid_.touched_min().iy - 1)};
-  const GridIndex hi{std::min(grid_.width() - 1, grid_.touched_max().ix + 1),
-                     std::min(grid_.height() - 1, grid_.touched_max().iy + 1)};
-  const int w = hi.ix - lo.ix + 1, h = hi.iy - lo.iy + 1;
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  const double cell = grid_.cell_m();
-  const auto local = [&](int ix, int iy) {
-    return static_cast<std::size_t>(iy - lo.iy) * static_cast<std::size_t>(w) +
-           static_cast<std::size_t>(ix - lo.ix);
-  };
-
-  // Distance to the nearest occupied cell, up to the planning clearance (brute-force inflation).
-  m.clearance.assign(n, std::numeric_limits<float>::infinity());
-  const int r_cells = static_cast<int>(std::ceil(1.0 / cell)) + 1;  // clearance known up to 1 m
-  for (int iy = lo.iy; iy <= hi.iy; ++iy) {
-    for (int ix = lo.ix; ix <= hi.ix; ++ix) {
-      if (grid_.at(GridIndex{ix, iy}) != CellState::kOccupied) continue;
-      for (int dy = -r_cells; dy <= r_cells; ++dy) {
-        for (int dx = -r_cells; dx <= r_cells; ++dx) {
-          const int jx = ix + dx, jy = iy + dy;
-          if (jx < lo.ix || jy < lo.iy || jx > hi.ix || jy > hi.iy) continue;
-          float& c = m.clearance[local(jx, jy)];
-          c = std::min(c, static_cast<float>(cell * std::hypot(dx, dy)));
-        }
-      }
-    }
-  }
-  const double half_width = m.config.robot.half_width_m();
-  // A real frontier: a frontier cell the robot's body fits at (the margin aside), in a cluster.
-  const auto real_frontier = [&](int ix, int iy) {
-    if (!grid_.is_frontier(GridIndex{ix, iy}) ||
-        static_cast<double>(m.clearance[local(ix, iy)]) <= half_width + e.body_clearance_margin_m) {
-      return false;
-    }
-    int neighbours = 0;
-    for (int dy = -2; dy <= 2; ++dy) {
-      for (int dx = -2; dx <= 2; ++dx) {
-        const int jx = ix + dx, jy = iy + dy;
-        if (jx < lo.ix || jy < lo.iy || jx > hi.ix || jy > hi.iy) continue;
-        neighbours += grid_.is_frontier(GridIndex{jx, jy}) ? 1 : 0;
-      }
-    }
-    return neighbours >= e.frontier_min_cells;
-  };
-  // Breadth-first search from the robot over free cells with the planning clearance (cells near
-  // the start may have less: the robot has to be able to leave where it stands). A first pass
-  // keeps a comfortable distance from walls (paths through the middle); the second allows the
-  // planning clearance itself.
-  const auto start = grid_.index_of(pose_map.position());
-  if (!start || start->ix < lo.ix || start->iy < lo.iy || start->ix > hi.ix || start->iy > hi.iy) {
-    return result;
-  }
-  const int start_local = static_cast<int>(local(start->ix, start->iy));
-  const Vec2 start_map = pose_map.position();
-  int target = -1;
-  // Dijkstra over free cells: step length times a penalty growing as the clearance falls under
-  // 1 m, so that paths run down the middle of corridors rather than along a wall.
-  // Frontier cells 8-connected to (ix, iy), counted up to `cap` (cluster size test).
-  const auto cluster_at_least = [&](int ix, int iy, int cap) {
-    m.cluster.clear();
-    m.cluster.push_back(static_cast<int>(local(ix, iy)));
-    for (std::size_t q = 0;
-         q < m.cluster.size() && m.cluster.size() < static_cast<std::size_t>(cap); ++q) {
-      const int cx = lo.ix + m.cluster[q] % w, cy = lo.iy + m.cluster[q] / w;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int jx = cx + dx, jy = cy + dy;
-          if (jx < lo.ix || jy < lo.iy || jx > hi.ix || jy > hi.iy) continue;
-          if (!grid_.is_frontier(GridIndex{jx, jy})) continue;
-          const int jl = static_cast<int>(local(jx, jy));
-          if (std::find(m.cluster.begin(), m.cluster.end(), jl) == m.cluster.end()) {
-            m.cluster.push_back(jl);
-          }
-        }
-      }
-    }
-    return m.cluster.size() >= static_cast<std::size_t>(cap);
-  };
-  const int help_cells = std::max(1, static_cast<int>(std::ceil(e.help_frontier_min_m / cell)));
-  const auto search = [&](double min_clearance_m, bool use_blacklist, int min_cluster_cells) {
-    m.parent.assign(n, -1);
-    m.cost.assign(n, std::numeric_limits<float>::infinity());
-    std::priority_queue<std::pair<float, int>, std::vector<std::pair<float, int>>, std::greater<>>
-        open;
-    m.queue.clear();
-    m.parent[static_cast<std::size_t>(start_local)] = start_local;
-    m.cost[static_cast<std::size_t>(start_local)] = 0.0F;
-    open.emplace(0.0F, start_local);
-    result.reachable_frontier_cells = 0;
-    while (!open.empty()) {
-      const auto [cost, cur] = open.top();
-      open.pop();
-      if (cost > m.cost[static_cast<std::size_t>(cur)]) continue;
-      m.queue.push_back(cur);  // settled cells, in order
-      const int cx = lo.ix + cur % w, cy = lo.iy + cur / w;
-      const Vec2 c_map = grid_.centre_of(GridIndex{cx, cy});
-      if ((c_map - start_map).norm() >= 1.0 && real_frontier(cx, cy) &&
-          (min_cluster_cells <= 1 || cluster_at_least(cx, cy, min_cluster_cells))) {
-        bool banned = false;
-        if (use_blacklist) {
-          for (const Vec2& b : m.blacklist) banned = banned || (b - c_map).norm() < 1.0;
-        }
-        if (!banned) {
-          ++result.reachable_frontier_cells;
-          target = cur;
-          return;
-        }
-      }
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = cx + dx, ny = cy + dy;
-          if ((dx == 0 && dy == 0) || nx < lo.ix || ny < lo.iy || nx > hi.ix || ny > hi.iy) {
-            continue;
-          }
-          const int nl = static_cast<int>(local(nx, ny));
-          const GridIndex ni{nx, ny};
-          if (grid_.at(ni) != CellState::kFree) continue;
-          const double clear = static_cast<double>(m.clearance[static_cast<std::size_t>(nl)]);
-          const bool near_start = (grid_.centre_of(ni) - start_map).norm() < min_clearance_m;
-          if (!near_start && clear < min_clearance_m) continue;
-          const double penalty = 1.0 + 4.0 * std::max(0.0, 1.0 - std::min(clear, 1.0));
-          const float next =
-              cost + static_cast<float>((dx != 0 && dy != 0 ? 1.4142 : 1.0) * penalty);
-          if (next >= m.cost[static_cast<std::size_t>(nl)]) continue;
-          m.cost[static_cast<std::size_t>(nl)] = next;
-          m.parent[static_cast<std::size_t>(nl)] = cur;
-          open.emplace(next, nl);
-        }
-      }
-    }
-  };
-  search(m.clearance_m + 0.25, true, 1);
-  if (target < 0) search(m.clearance_m, true, 1);
-  result.real_frontier = target >= 0;
-  bool needs_help = false;
-  if (target < 0) {
-    // Nothing the planner's clearance reaches: is a frontier worth a person's help left (a
-    // cluster at least help_frontier_min_m long)? The nearest the robot's body reaches over
-    // free cells first (through a gap narrower than the planner's clearance: the tunnel
-    // entrance); the robot goes as near as it can and asks for help. Without one: done (Line 2).
-    m.reached = m.queue;
-    search(half_width + e.body_clearance_margin_m, false, help_cells);
-    if (target < 0) {
-      // None even so: P may show a passage narrower than it is (drift doubles walls), so any
-      // frontier worth a person's help still counts, the nearest in a straight line. Only
-      // leftovers too small for that remain: done.
-      double best = std::numeric_limits<double>::infinity();
-      for (int iy = lo.iy; iy <= hi.iy; ++iy) {
-        for (int ix = lo.ix; ix <= hi.ix; ++ix) {
-          const double d = (grid_.centre_of(GridIndex{ix, iy}) - start_map).norm();
-          if (d >= best || !real_frontier(ix, iy) || !cluster_at_least(ix, iy, help_cells)) {
-            continue;
-          }
-          best = d;
-          target = static_cast<int>(local(ix, iy));
-        }
-      }
-    }
-    result.real_frontier = needs_help = target >= 0;
-    result.reachable_frontier_cells = 0;
-  }
-  if (needs_help) {
-    const Vec2 frontier = grid_.centre_of(GridIndex{lo.ix + target % w, lo.iy + target / w});
-    target = -1;
-    // Where the robot can stand with its front short of the stop distance from any obstacle.
-    const double stand_m = 0.5 * m.config.robot.length_m + m.config.control.stop_distance_m;
-    double best = std::numeric_limits<double>::infinity();
-    for (const int cell_local : m.reached) {
-      const Vec2 c = grid_.centre_of(GridIndex{lo.ix + cell_local % w, lo.iy + cell_local / w});
-      if (static_cast<double>(m.clearance[static_cast<std::size_t>(cell_local)]) < stand_m)
-        continue;
-      const double d = (c - frontier).norm();
-      if (d < best) best = d, target = cell_local;
-    }
-    if (target >= 0) {
-      result.approach_found = true;
-      result.frontier_map = frontier;
-      result.approach_map = grid_.centre_of(GridIndex{lo.ix + target % w, lo.iy + target / w});
-      // The path to the approach cell over the cells reached with the planning clearance.
-      search(m.clearance_m, true, 1);  // reaches no frontier: settles every reachable cell
-      target = -1;
-      const GridIndex a = *grid_.index_of(result.approach_map);
-      const int al = static_cast<int>(local(a.ix, a.iy));
-      if (m.parent[static_cast<std::size_t>(al)] >= 0) target = al;
-    }
-  }
-  if (target < 0) return result;
-  result.found = !result.approach_found;
-  result.target_map = grid_.centre_of(GridIndex{lo.ix + target % w, lo.iy + target / w});
-  // Waypoints every ~0.5 m along the cell path, from the robot to the frontier.
-  for (int cur = target; cur != start_local; cur = m.parent[static_cast<std::size_t>(cur)]) {
-    travel_path_.push_back(grid_.centre_of(GridIndex{lo.ix + cur % w, lo.iy + cur / w}));
-  }
-  std::reverse(travel_path_.begin(), travel_path_.end());
-  const std::size_t stride = std::max<std::size_t>(1, static_cast<std::size_t>(0.5 / cell));
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < travel_path_.size(); ++i) {
-    if ((i + 1) % stride == 0 || i + 1 == travel_path_.size())
-      travel_path_[kept++] = travel_path_[i];
-  }
-  travel_path_.resize(kept);
-  return result;
+  // Line 6: ask a person for help: no way on after recovery, or frontiers remain but none is
+  // reachable by the planner's clearance.
+  out.state = ExplorerState::kStuck;
+  out.stuck_reason =
+      after_recovery ? StuckReason::kNoFeasiblePath : StuckReason::kNoReachableFrontier;
 }
 
 WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
   return control(pose_map, time_s, time_s);
+}
+
+// The tick's bookkeeping: a SLAM jump (re-anchor, hold), the time and pose. Returns the yaw
+// turned since the previous tick (recovery counts its turn).
+double Explorer::begin_tick(const Pose2& pose_map, double time_s) {
+  Impl& m = *impl_;
+  ControlOutput& out = control_output_;
+  if (m.have_pose &&
+      is_jump(m.last_pose, pose_map, time_s - m.last_time_s, m.config.robot, m.config.explorer)) {
+    out.pose_jump = true;
+    const Pose2 correction = pose_map.compose(m.last_pose.inverse());
+    m.safety.reanchor(correction);
+    m.travel.reanchor(correction);
+    grid_.new_epoch();
+    if (m.controller.has_path()) {
+      m.controller.set_path(transformed(m.controller.path(), correction),
+                            m.controller.direction_sign(), m.controller.k_e());
+    }
+    m.hold = true;  // re-plan at the next planning step rather than track a stale phi
+  }
+  const double turned =
+      m.have_pose ? std::abs(wrap_angle(pose_map.yaw_rad - m.last_pose.yaw_rad)) : 0.0;
+  m.have_control = true;
+  m.last_control_s = time_s;
+  m.have_pose = true;
+  m.last_pose = pose_map;
+  m.last_time_s = std::max(m.last_time_s, time_s);
+  return turned;
+}
+
+// What the safety filter respects this tick: the last scan's points and the occupied cells of P
+// nearby, the never-seen cells a turn or back-off sweeps; and the free distance ahead.
+void Explorer::gather_obstacles(const Pose2& pose_map) {
+  Impl& m = *impl_;
+  const RobotConfig& robot = m.config.robot;
+  // The robot stands here: its footprint is free (a trail of known free cells as it drives),
+  // shrunk by a cell so that pose drift does not mark free cells beyond a wall beside it.
+  if (!grid_.empty()) {
+    grid_.mark_footprint_free(pose_map, 0.5 * robot.length_m - grid_.cell_m(),
+                              robot.half_width_m() - grid_.cell_m());
+  }
+  m.safety.gather(pose_map, grid_);
+  control_output_.obstacle_ahead_m =
+      m.safety.obstacle_ahead_m(pose_map, m.config.control.footprint_margin_m);
+}
+
+// The wanted command of the state's behaviour (before the safety filter).
+WheelCommand Explorer::wanted_command(const Pose2& pose_map, double time_s, double dt_s,
+                                      double turned_rad) {
+  Impl& m = *impl_;
+  const double ahead = control_output_.obstacle_ahead_m;
+  switch (output_.state) {
+    case ExplorerState::kExploring:
+      if (m.hold) return {};
+      return m.controller.update({pose_map, dt_s, ahead}).command;
+    case ExplorerState::kTravelling:
+      if (m.hold) return {};
+      return m.travel.step(pose_map, time_s, dt_s, ahead, m.controller);
+    case ExplorerState::kRecovering:
+      return m.recover.step(pose_map, turned_rad);
+    default:
+      return {};  // stuck, manual, done: stand still
+  }
+}
+
+// The safety filter: the nearest safe command (recovering: none, the behaviour chooses).
+WheelCommand Explorer::make_safe(const WheelCommand& wanted, const Pose2& pose_map) {
+  Impl& m = *impl_;
+  const bool recovering = output_.state == ExplorerState::kRecovering;
+  const SafetyVerdict v = m.safety.filter(wanted, pose_map, !recovering);
+  control_output_.safety_stop = v.stopped;
+  if (v.stopped && recovering) m.recover.refused(pose_map);
+  return v.command;
+}
+
+// Stale information: slow down to a stop as the frame or the pose ages past its limit.
+WheelCommand Explorer::apply_freshness(const WheelCommand& cmd, double pose_time_s, double time_s) {
+  const Impl& m = *impl_;
+  const ExplorerConfig& e = m.config.explorer;
+  ControlOutput& out = control_output_;
+  out.frame_age_s = m.have_update ? time_s - m.last_update_s : 0.0;
+  out.pose_age_s = time_s - pose_time_s;
+  const double frame_limit_s = e.planning_period_s + e.frame_age_margin_s;
+  out.freshness =
+      std::min(m.have_update ? freshness(out.frame_age_s, e.planning_period_s, frame_limit_s) : 1.0,
+               freshness(out.pose_age_s, 0.5 * e.max_pose_age_s, e.max_pose_age_s));
+  WheelCommand c{cmd.linear_mps * out.freshness, cmd.angular_radps * out.freshness};
+  if (!std::isfinite(c.linear_mps) || !std::isfinite(c.angular_radps)) c = WheelCommand{};
+  return c;
+}
+
+// Standing still while exploring (held by the safety check or by an obstacle under the stop
+// distance): after blocked_recovery_s the next planning step starts a recovery. Ticks slowed by
+// stale information neither start nor end that wait (no recovery for a late frame). Travelling
+// counts the safety filter's stops.
+void Explorer::watch_progress(const WheelCommand& cmd, double time_s) {
+  Impl& m = *impl_;
+  const ControlOutput& out = control_output_;
+  if (output_.state == ExplorerState::kExploring && !m.hold && out.freshness >= 1.0) {
+    const bool stalled = std::abs(cmd.linear_mps) < 1e-3 && std::abs(cmd.angular_radps) < 0.05;
+    if (!stalled) {
+      m.blocked_since_s = -1.0;
+    } else if (m.blocked_since_s < 0.0) {
+      m.blocked_since_s = time_s;
+    }
+  }
+  if (output_.state == ExplorerState::kTravelling) m.travel.filtered(out.safety_stop, time_s);
 }
 
 WheelCommand Explorer::control(const Pose2& pose_map, double pose_time_s, double time_s) {
@@ -749,279 +677,18 @@ WheelCommand Explorer::control(const Pose2& pose_map, double pose_time_s, double
                                 " is before the previous tick's " +
                                 std::to_string(m.last_control_s));
   }
-  const ExplorerConfig& e = m.config.explorer;
-  const RobotConfig& robot = m.config.robot;
-  const ControlConfig& cc = m.config.control;
-  ControlOutput& out = control_output_;
-  out = ControlOutput{};
-  const double dt = m.have_control ? std::clamp(time_s - m.last_control_s, 0.0, 0.5) : 0.0;
-  if (m.have_pose && is_jump(m.last_pose, pose_map, time_s - m.last_time_s, robot, e)) {
-    out.pose_jump = true;
-    const Pose2 correction = pose_map.compose(m.last_pose.inverse());
-    reanchor(correction, m.obstacles_map, travel_path_);
-    grid_.new_epoch();
-    if (m.controller.has_path()) {
-      m.controller.set_path(transformed(m.controller.path(), correction),
-                            m.controller.direction_sign(), m.controller.k_e());
-    }
-    m.hold = true;  // re-plan at the next planning step rather than track a stale phi
-  }
-  if (m.have_pose && output_.state == ExplorerState::kRecovering &&
-      m.phase == Impl::RecoveryPhase::kTurn) {
-    m.turned_rad += std::abs(wrap_angle(pose_map.yaw_rad - m.last_pose.yaw_rad));
-  }
-  m.have_control = true;
-  m.last_control_s = time_s;
-  m.have_pose = true;
-  m.last_pose = pose_map;
-  m.last_time_s = std::max(m.last_time_s, time_s);
-
-  // Obstacles to respect: the last scan's points and the occupied cells of P within 2 m.
-  m.nearby_map.assign(m.obstacles_map.begin(), m.obstacles_map.end());
-  if (!grid_.empty()) {
-    const int r = static_cast<int>(2.0 / grid_.cell_m());
-    if (const auto c = grid_.index_of(pose_map.position())) {
-      for (int iy = c->iy - r; iy <= c->iy + r; ++iy) {
-        for (int ix = c->ix - r; ix <= c->ix + r; ++ix) {
-          const GridIndex i{ix, iy};
-          if (grid_.inside_bounds(i) && grid_.at(i) == CellState::kOccupied) {
-            m.nearby_map.push_back(grid_.centre_of(i));
-          }
-        }
-      }
-    }
-  }
-  const double half_length = 0.5 * robot.length_m, half_width = robot.half_width_m();
-  // The robot stands here: its footprint is free (a trail of known free cells as it drives),
-  // shrunk by a cell so that pose drift does not mark free cells beyond a wall beside it.
-  grid_.mark_footprint_free(pose_map, half_length - grid_.cell_m(), half_width - grid_.cell_m());
-  // Never-seen cells the corners can sweep when turning in place or backing up.
-  m.unknown_map.clear();
-  if (e.unknown_blocks_sweep && !grid_.empty()) {
-    const double reach = std::hypot(half_length, half_width) + e.turn_in_place_margin_m + 0.1;
-    const int r = static_cast<int>(std::ceil(reach / grid_.cell_m()));
-    if (const auto c = grid_.index_of(pose_map.position())) {
-      for (int iy = c->iy - r; iy <= c->iy + r; ++iy) {
-        for (int ix = c->ix - r; ix <= c->ix + r; ++ix) {
-          const GridIndex i{ix, iy};
-          // Never seen, or seen free before the last SLAM correction (P is not corrected: that
-          // free cell may be where a wall is now).
-          if (!grid_.inside_bounds(i) || grid_.at(i) == CellState::kOccupied) continue;
-          if (grid_.at(i) == CellState::kFree && grid_.is_current(i)) continue;
-          const Vec2 p = grid_.centre_of(i);
-          // Under the footprint the robot stands: not an obstacle, whatever P says. Ahead of
-          // the front the camera looks (and the planner decides).
-          const Vec2 q = pose_map.to_child(p);
-          if ((p - pose_map.position()).norm() <= reach && q.x() <= half_length &&
-              footprint_distance(q, half_length, half_width) >= 0.0) {
-            m.unknown_map.push_back(p);
-          }
-        }
-      }
-    }
-  }
-  out.obstacle_ahead_m = std::numeric_limits<double>::infinity();
-  for (const Vec2& p : m.nearby_map) {
-    const Vec2 q = pose_map.to_child(p);
-    if (q.x() > 0.0 && std::abs(q.y()) <= half_width + cc.footprint_margin_m) {
-      out.obstacle_ahead_m = std::min(out.obstacle_ahead_m, std::max(0.0, q.x() - half_length));
-    }
-  }
-
-  WheelCommand cmd;
-  switch (output_.state) {
-    case ExplorerState::kExploring:
-      if (!m.hold) cmd = m.controller.update({pose_map, dt, out.obstacle_ahead_m}).command;
-      break;
-    case ExplorerState::kTravelling: {
-      if (m.hold) break;
-      // Pure pursuit along the grid path: drop waypoints within tolerance, aim at the farthest
-      // one within 1 m, tracked as the field of the line from here to it.
-      const Vec2 p = pose_map.position();
-      while (m.waypoint < travel_path_.size() &&
-             (travel_path_[m.waypoint] - p).norm() < e.travel_waypoint_tolerance_m) {
-        ++m.waypoint;
-      }
-      if ((p - m.progress_map).norm() > 0.3) {
-        m.progress_map = p;
-        m.progress_s = time_s;
-      } else if (time_s - m.progress_s > 15.0 && !m.facing_target) {
-        // No progress for a while (blocked, or the path runs too close to a wall): give up.
-        m.blacklist.push_back(output_.target_map);
-        travel_path_.clear();
-        break;
-      }
-      if (m.waypoint >= travel_path_.size()) {
-        if (m.approaching && !m.facing_target) {
-          // At the approach cell: look at the frontier before asking for help (a turn the
-          // safety check refuses for a second ends the look).
-          const Vec2 d = m.approach_frontier_map - p;
-          const double error = wrap_angle(std::atan2(d.y(), d.x()) - pose_map.yaw_rad);
-          const bool refused =
-              m.safety_stopped_since_s >= 0.0 && time_s - m.safety_stopped_since_s > 1.0;
-          if (std::abs(error) > 0.3 && !refused) {
-            cmd = {0.0, std::copysign(e.recovery_turn_rate_radps, error)};
-          } else {
-            m.facing_target = true;
-          }
-        }
-        break;
-      }
-      if (!m.approaching && (output_.target_map - p).norm() < 2.0) {
-        // Near enough to see the frontier: face it (the next planning step marks it seen; if it
-        // is still a frontier then, it cannot be seen from here and is given up). Not nearer:
-        // the camera sees the floor only from about 0.5 m ahead of it.
-        const Vec2 d = output_.target_map - p;
-        const double error = wrap_angle(std::atan2(d.y(), d.x()) - pose_map.yaw_rad);
-        if (std::abs(error) > 0.3) {
-          cmd = {0.0, std::copysign(e.recovery_turn_rate_radps, error)};
-        } else {
-          m.facing_target = true;
-        }
-        break;
-      }
-      std::size_t aim = m.waypoint;
-      while (aim + 1 < travel_path_.size() && (travel_path_[aim + 1] - p).norm() <= 1.0) ++aim;
-      m.controller.set_path(make_line(p, travel_path_[aim]), 1.0, cc.k_e_sharp);
-      cmd = m.controller.update({pose_map, dt, out.obstacle_ahead_m}).command;
-      break;
-    }
-    case ExplorerState::kRecovering:
-      if (m.phase == Impl::RecoveryPhase::kTurn) {
-        cmd = {0.0, m.turn_sign * e.recovery_turn_rate_radps};
-        if (m.turned_rad >= e.recovery_turn_rad) {
-          m.phase = m.backed_off ? Impl::RecoveryPhase::kFinished : Impl::RecoveryPhase::kBackoff;
-          m.backoff_start = pose_map.position();
-        }
-      }
-      if (m.phase == Impl::RecoveryPhase::kBackoff) {
-        cmd = {-e.recovery_backoff_speed_mps, 0.0};
-        if ((pose_map.position() - m.backoff_start).norm() >= e.recovery_backoff_m) {
-          m.backed_off = true;  // turn (again) from here unless the look-around is complete
-          m.phase = m.turned_rad >= e.recovery_turn_rad ? Impl::RecoveryPhase::kFinished
-                                                        : Impl::RecoveryPhase::kTurn;
-        }
-      }
-      if (m.phase == Impl::RecoveryPhase::kFinished) cmd = {};
-      break;
-    default:
-      break;  // stuck, manual, done: stand still
-  }
-  cmd = saturate_skid_steer(cmd, robot, cc.track_width_m);
-
-  // Safety: predict the footprint under the command; never get closer than the margin to a seen
-  // obstacle (unless the command moves away from it).
-  const auto min_clearance = [&](const WheelCommand& c, const std::vector<Vec2>& points) {
-    double worst = std::numeric_limits<double>::infinity();
-    constexpr int kSteps = 6;
-    for (int k = 0; k <= kSteps; ++k) {
-      const double t = cc.safety_horizon_s * k / kSteps;
-      const double yaw = pose_map.yaw_rad + c.angular_radps * t;
-      Pose2 p = pose_map;
-      if (std::abs(c.angular_radps) < 1e-6) {
-        p.x_m += c.linear_mps * t * std::cos(pose_map.yaw_rad);
-        p.y_m += c.linear_mps * t * std::sin(pose_map.yaw_rad);
-      } else {
-        const double r = c.linear_mps / c.angular_radps;
-        p.x_m += r * (std::sin(yaw) - std::sin(pose_map.yaw_rad));
-        p.y_m -= r * (std::cos(yaw) - std::cos(pose_map.yaw_rad));
-      }
-      p.yaw_rad = yaw;
-      // A point under the footprint now (a cell of P shifted there by pose drift, or the wall
-      // the robot really touches) counts by its depth: a command may make it shallower, never
-      // deeper (see safe() below).
-      for (const Vec2& o : points) {
-        worst = std::min(worst, footprint_distance(p.to_child(o), half_length, half_width));
-      }
-    }
-    return worst;
-  };
-  if (cmd.linear_mps != 0.0 || cmd.angular_radps != 0.0) {
-    const double now = min_clearance(WheelCommand{}, m.nearby_map);
-    const double now_unknown =
-        m.unknown_map.empty() ? 0.0 : min_clearance(WheelCommand{}, m.unknown_map);
-    const auto safe = [&](const WheelCommand& c) {
-      const double d = min_clearance(c, m.nearby_map);
-      // Turning in place sweeps the corners beside the robot, mostly outside the camera's view:
-      // keep more room for it.
-      const bool turn_in_place = c.linear_mps == 0.0 && c.angular_radps != 0.0;
-      const double margin = turn_in_place
-                                ? std::max(cc.footprint_margin_m, e.turn_in_place_margin_m)
-                                : cc.footprint_margin_m;
-      if (!(d >= margin || d >= now - 1e-4)) return false;
-      // Turning (the corner on the outside of the turn swings out) and backing up sweep ground
-      // beside and behind the robot that the camera does not see now: a never-seen cell there
-      // may be a wall (an inner corner passed beside the robot). Driving straight on does not.
-      if (m.unknown_map.empty() || (c.linear_mps > 0.0 && c.angular_radps == 0.0)) return true;
-      const double du = min_clearance(c, m.unknown_map);
-      return du >= margin || du >= now_unknown - 1e-4;
-    };
-    if (!safe(cmd)) {
-      out.safety_stop = true;
-      if (output_.state == ExplorerState::kRecovering) {
-        cmd = WheelCommand{};
-      } else {
-        // The nearest safe command: less turning first (a forward arc swings the rear corner on
-        // the outside of the turn towards a wall beside the robot), then slower, then turning in
-        // place; standing still when none is safe.
-        const WheelCommand wanted = cmd;
-        cmd = WheelCommand{};
-        constexpr double kTurnScale[] = {0.5, 0.25, 0.0};
-        constexpr double kSpeedScale[] = {1.0, 0.5};
-        bool found = false;
-        for (const double sv : kSpeedScale) {
-          for (const double sw : kTurnScale) {
-            const WheelCommand c{sv * wanted.linear_mps, sw * wanted.angular_radps};
-            if (!found && c.linear_mps > 0.0 && safe(c)) cmd = c, found = true;
-          }
-        }
-        const WheelCommand turn_only{0.0, wanted.angular_radps};
-        if (!found && wanted.angular_radps != 0.0 && safe(turn_only)) cmd = turn_only;
-      }
-      if (output_.state == ExplorerState::kRecovering) {
-        // Cannot turn here safely: back off first; cannot back off either: recovery is over.
-        if (m.phase == Impl::RecoveryPhase::kTurn && !m.backed_off) {
-          m.phase = Impl::RecoveryPhase::kBackoff;
-          m.backoff_start = pose_map.position();
-        } else {
-          m.phase = Impl::RecoveryPhase::kFinished;
-        }
-      }
-    }
-  }
-  // Stale information: slow down to a stop as the frame or the pose ages past its limit.
-  out.frame_age_s = m.have_update ? time_s - m.last_update_s : 0.0;
-  out.pose_age_s = time_s - pose_time_s;
-  const double frame_limit_s = e.planning_period_s + e.frame_age_margin_s;
-  out.freshness =
-      std::min(m.have_update ? freshness(out.frame_age_s, e.planning_period_s, frame_limit_s) : 1.0,
-               freshness(out.pose_age_s, 0.5 * e.max_pose_age_s, e.max_pose_age_s));
-  cmd.linear_mps *= out.freshness;
-  cmd.angular_radps *= out.freshness;
-  if (!std::isfinite(cmd.linear_mps) || !std::isfinite(cmd.angular_radps)) cmd = WheelCommand{};
-  if (output_.state == ExplorerState::kExploring && !m.hold && out.freshness >= 1.0) {
-    // Standing still while exploring (held by the safety check or by an obstacle under the stop
-    // distance): after a few seconds the next planning step starts a recovery. Ticks slowed by
-    // stale information neither start nor end that wait (no recovery for a late frame).
-    const bool stalled = std::abs(cmd.linear_mps) < 1e-3 && std::abs(cmd.angular_radps) < 0.05;
-    if (!stalled) {
-      m.blocked_since_s = -1.0;
-    } else if (m.blocked_since_s < 0.0) {
-      m.blocked_since_s = time_s;
-    }
-  }
-  if (output_.state == ExplorerState::kTravelling) {
-    if (out.safety_stop) {
-      if (m.safety_stopped_since_s < 0.0) m.safety_stopped_since_s = time_s;
-      if (time_s - m.safety_stopped_since_s > 10.0) {
-        m.blacklist.push_back(output_.target_map);  // blocked on the way: try elsewhere
-        travel_path_.clear();
-      }
-    } else {
-      m.safety_stopped_since_s = -1.0;
-    }
-  }
-  out.command = cmd;
+  control_output_ = ControlOutput{};
+  const double dt = m.have_control ? std::clamp(time_s - m.last_control_s, 0.0,
+                                                m.config.explorer.max_control_dt_s)
+                                   : 0.0;
+  const double turned = begin_tick(pose_map, time_s);
+  gather_obstacles(pose_map);
+  WheelCommand cmd = wanted_command(pose_map, time_s, dt, turned);
+  cmd = saturate_skid_steer(cmd, m.config.robot, m.config.control.track_width_m);
+  cmd = make_safe(cmd, pose_map);
+  cmd = apply_freshness(cmd, pose_time_s, time_s);
+  watch_progress(cmd, time_s);
+  control_output_.command = cmd;
   return cmd;
 }
 

@@ -150,25 +150,33 @@ class Explorer {
   const Pose2& last_scan_pose() const { return last_scan_pose_; }
   const PlanResult& last_plan() const;
   /// The grid path being followed while Travelling (map frame).
-  const std::vector<Vec2>& travel_path() const { return travel_path_; }
+  const std::vector<Vec2>& travel_path() const;
   std::size_t planning_steps() const { return planning_steps_; }
 
  private:
-  struct FrontierSearch {
-    bool found = false;  ///< a reachable frontier: target_map and travel_path_ are set
-    /// A frontier is left: one the planner's clearance reaches, or (to ask for help) a cluster
-    /// at least help_frontier_min_m long; false = nothing left: Done.
-    bool real_frontier = false;
-    Vec2 target_map = Vec2::Zero();
-    std::size_t reachable_frontier_cells = 0;
-    /// No reachable frontier but a real one exists: the reachable cell nearest to it (the robot
-    /// goes there before asking for help, e.g. right at a too-narrow tunnel entrance).
-    bool approach_found = false;
-    Vec2 approach_map = Vec2::Zero();
-    Vec2 frontier_map = Vec2::Zero();  ///< the frontier the approach is for
-  };
+  // update() in parts: input checks, the frame's bookkeeping (jump, P, gains), the states that
+  // do not plan (done, blind, stuck), the livelock watchdog, and one step per planning state.
+  void check_update_input(const Scan& scan, const Pose2& pose_map, double time_s) const;
+  void take_frame(const Scan& scan, const Pose2& pose_map, double time_s);
+  bool settle_without_planning();
+  const PlanResult& plan(const Scan& scan, const Pose2& pose_map);
+  bool watchdog(const Pose2& pose_map, double time_s);
+  void adopt(const PathFunction& phi, const Pose2& pose_map, double time_s);
+  bool local_view_exhausted(double time_s) const;
+  void step_exploring(const PlanResult& plan, const Scan& scan, const Pose2& pose_map,
+                      double time_s);
+  void step_recovering(const PlanResult& plan, const Pose2& pose_map, double time_s);
+  void step_travelling(const PlanResult& plan, const Pose2& pose_map, double time_s);
+  void resume_exploring(const PlanResult& plan, const Pose2& pose_map, double time_s);
   void start_travel(const Pose2& pose_map, double time_s, bool after_recovery);
-  FrontierSearch find_frontier(const Pose2& pose_map);
+  // control() in parts: the tick's bookkeeping (jump, recovery turn), the safety filter's view,
+  // the behaviour's wanted command, the filter and the stale-information scaling.
+  double begin_tick(const Pose2& pose_map, double time_s);
+  void gather_obstacles(const Pose2& pose_map);
+  WheelCommand wanted_command(const Pose2& pose_map, double time_s, double dt_s, double turned_rad);
+  WheelCommand make_safe(const WheelCommand& wanted, const Pose2& pose_map);
+  WheelCommand apply_freshness(const WheelCommand& cmd, double pose_time_s, double time_s);
+  void watch_progress(const WheelCommand& cmd, double time_s);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -178,7 +186,6 @@ class Explorer {
   ExploredGrid grid_;
   Scan last_scan_;
   Pose2 last_scan_pose_;
-  std::vector<Vec2> travel_path_;
   std::size_t planning_steps_ = 0;
 };
 

@@ -70,6 +70,45 @@ struct ExplorerConfig {
   /// Travel to a remembered frontier: waypoint reached within this [m]; give up after [s].
   double travel_waypoint_tolerance_m = 0.4;
   double travel_timeout_s = 120.0;
+  /// Travel: pure pursuit aims at the farthest waypoint within this [m].
+  double travel_aim_distance_m = 1.0;
+  /// Travel: within this of the frontier the robot turns to face it rather than drive on (the
+  /// camera sees the floor only from about 0.5 m ahead of it) [m].
+  double travel_face_distance_m = 2.0;
+  /// Travel gives the frontier up when the robot has not moved `travel_progress_m` for
+  /// `travel_progress_timeout_s` (blocked, or a path too close to a wall) [m, s].
+  double travel_progress_m = 0.3;
+  double travel_progress_timeout_s = 15.0;
+  /// Travel gives the frontier up when the safety filter has cut its command this long [s].
+  double travel_safety_stop_timeout_s = 10.0;
+  /// Facing a point (a frontier, an approach's frontier): heading error accepted [rad].
+  double facing_tolerance_rad = 0.3;
+  /// Approach: a turn to face the frontier that the safety filter refuses this long ends the
+  /// look (the robot asks for help from where it stands) [s].
+  double approach_refused_turn_s = 1.0;
+  /// Approach: at the approach cell when within this of it [m].
+  double approach_arrival_m = 1.0;
+  /// Exploring: a robot held still (safety filter, obstacle under the stop distance) this long
+  /// starts a recovery at the next planning step [s].
+  double blocked_recovery_s = 3.0;
+  /// Occupied cells of P within this of the robot are given to the local planner as obstacles
+  /// (a door leaf that has left the view beside the robot) [m].
+  double planner_memory_radius_m = 3.5;
+  /// Occupied cells of P within this of the robot are obstacles for the safety filter [m].
+  double safety_memory_radius_m = 2.0;
+  /// Frontier search (frontier_search.hpp): a target at least this far from the robot [m]; none
+  /// within blacklist_radius_m of a given-up target [m]; a first pass keeps the planning
+  /// clearance plus path_comfort_margin_m [m]; each step costs 1 + path_wall_penalty x (1 -
+  /// clearance / path_wall_distance_m) under path_wall_distance_m [-, m]; waypoints every
+  /// path_waypoint_spacing_m [m].
+  double frontier_min_distance_m = 1.0;
+  double blacklist_radius_m = 1.0;
+  double path_comfort_margin_m = 0.25;
+  double path_wall_distance_m = 1.0;
+  double path_wall_penalty = 4.0;
+  double path_waypoint_spacing_m = 0.5;
+  /// control(): the time step given to the tracking controller is capped at this [s].
+  double max_control_dt_s = 0.5;
   /// A pose change between consecutive calls beyond what the robot can drive plus these is a SLAM
   /// jump (loop closure): re-anchor and re-plan [m, rad].
   double pose_jump_m = 0.3;

@@ -2,7 +2,6 @@
 # gap follower) on hand-drawn grids and point sets, and short runs of each in the simulator.
 rb5_add_test(NAME rb5_baselines_tests LABEL bench
   SOURCES
-    common/safety_check_test.cpp
     frontier/frontier_search_test.cpp
     frontier/grid_path_planner_test.cpp
     frontier/frontier_explorer_test.cpp

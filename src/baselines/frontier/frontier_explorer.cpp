@@ -55,7 +55,7 @@ FrontierExplorer::FrontierExplorer(const Config& core, const FrontierConfig& con
     : core_(core),
       config_(with_robot(config, core)),
       perception_(core.perception, core.camera, core.robot),
-      safety_(core),
+      safety_(footprint_safety_params(core.robot, core.control, core.explorer)),
       controller_(core.robot, core.control) {
   validate(config_);
 }
@@ -242,7 +242,8 @@ WheelCommand FrontierExplorer::control(const Pose2& pose_map, double time_s) {
     cmd = controller_.update({pose_map, dt, std::numeric_limits<double>::infinity()}).command;
   }
   cmd = saturate_skid_steer(cmd, core_.robot, core_.control.track_width_m);
-  const SafetyResult safe = safety_.filter(cmd, pose_map, grid_);
+  safety_.gather(pose_map, grid_);
+  const SafetyVerdict safe = safety_.filter(cmd, pose_map, true);
   const bool held =
       std::abs(safe.command.linear_mps) < 1e-3 && std::abs(safe.command.angular_radps) < 0.05;
   if (!held) {

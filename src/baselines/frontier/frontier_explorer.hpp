@@ -19,12 +19,12 @@
 
 #include "baselines/common/exploration_planner.hpp"
 #include "baselines/common/frame_input_check.hpp"
-#include "baselines/common/safety_check.hpp"
 #include "baselines/frontier/frontier_config.hpp"
 #include "config/config.hpp"
 #include "control/path_controller.hpp"
 #include "explorer/explored_grid.hpp"
 #include "perception/perception.hpp"
+#include "safety/footprint_safety.hpp"
 
 namespace rb5::baselines {
 
@@ -63,7 +63,7 @@ class FrontierExplorer final : public ExplorationPlanner {
   Config core_;
   FrontierConfig config_;
   Perception perception_;
-  SafetyCheck safety_;
+  FootprintSafety safety_;
   PathController controller_;
   ExploredGrid grid_;
   Scan last_scan_;

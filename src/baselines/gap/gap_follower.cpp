@@ -14,7 +14,7 @@ GapFollower::GapFollower(const Config& core, const GapConfig& config)
     : core_(core),
       config_(config),
       perception_(core.perception, core.camera, core.robot),
-      safety_(core) {
+      safety_(footprint_safety_params(core.robot, core.control, core.explorer)) {
   validate(config_);
 }
 
@@ -76,7 +76,8 @@ WheelCommand GapFollower::control(const Pose2& pose_map, double time_s) {
   WheelCommand cmd{j.forward / 100.0 * core_.robot.max_speed_mps,
                    j.turn / 100.0 * core_.robot.max_turn_rate_radps};
   cmd = saturate_skid_steer(cmd, core_.robot, core_.control.track_width_m);
-  const SafetyResult safe = safety_.filter(cmd, pose_map, grid_);
+  safety_.gather(pose_map, grid_);
+  const SafetyVerdict safe = safety_.filter(cmd, pose_map, true);
   const bool held =
       std::abs(safe.command.linear_mps) < 1e-3 && std::abs(safe.command.angular_radps) < 0.05;
   if (!held) {

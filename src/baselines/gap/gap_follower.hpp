@@ -11,13 +11,13 @@
 
 #include "baselines/common/exploration_planner.hpp"
 #include "baselines/common/frame_input_check.hpp"
-#include "baselines/common/safety_check.hpp"
 #include "baselines/gap/gap_config.hpp"
 #include "baselines/gap/gap_finder.hpp"
 #include "config/config.hpp"
 #include "explorer/explored_grid.hpp"
 #include "path/path_function.hpp"
 #include "perception/perception.hpp"
+#include "safety/footprint_safety.hpp"
 
 namespace rb5::baselines {
 
@@ -49,7 +49,7 @@ class GapFollower final : public ExplorationPlanner {
   Config core_;
   GapConfig config_;
   Perception perception_;
-  SafetyCheck safety_;
+  FootprintSafety safety_;
   ExploredGrid grid_;  // only for the safety check's memory
   Scan last_scan_;
   Pose2 last_scan_pose_;

@@ -1,0 +1,62 @@
+// The frontier search behind the explorer's Travelling state: from the robot's cell over the
+// seen free cells of the explored grid P to the nearest reachable frontier, and the grid path
+// there. A seam: the global layer may replace it by any function with the same inputs/outputs.
+//
+// Dijkstra over free cells with the planning clearance (robot half width +
+// planning.safety_margin_m; a first pass keeps explorer.path_comfort_margin_m more), each step
+// weighted by a penalty that grows as the clearance falls under `path_wall_distance_m`, so paths
+// run down the middle of corridors. A target is a frontier cell the robot's body fits at (half
+// width + body_clearance_margin_m), at least `frontier_min_cells` frontier cells in its 5 x 5
+// window, `frontier_min_distance_m` from the robot and not within `blacklist_radius_m` of a
+// given-up target. With none reachable: the nearest frontier cluster at least `help_frontier_min_m`
+// long that the body reaches (else the nearest in a straight line), and the reachable cell nearest
+// to it where the robot's front stands short of control.stop_distance_m from obstacles (the
+// approach cell). The explorer keys are documented in explorer_config.hpp.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "common/geometry.hpp"
+#include "explorer/explored_grid.hpp"
+
+namespace rb5 {
+
+struct Config;
+
+/// What one search found.
+struct FrontierTarget {
+  bool found = false;  ///< a reachable frontier: target_map and path_map are set
+  /// A frontier is left: one the planner's clearance reaches, or (to ask for help) a cluster at
+  /// least help_frontier_min_m long; false = nothing left: done.
+  bool real_frontier = false;
+  Vec2 target_map = Vec2::Zero();
+  std::size_t reachable_frontier_cells = 0;
+  /// No reachable frontier but a real one exists: the reachable cell nearest to it (the robot
+  /// goes there before asking for help, e.g. right at a too-narrow tunnel entrance).
+  bool approach_found = false;
+  Vec2 approach_map = Vec2::Zero();
+  Vec2 frontier_map = Vec2::Zero();  ///< the frontier the approach is for
+  /// Waypoints every ~path_waypoint_spacing_m from the robot to the target (or approach cell).
+  std::vector<Vec2> path_map;
+};
+
+/// Reused working memory of the search (bounding box of the touched cells).
+struct FrontierSearchBuffers {
+  std::vector<float> clearance;
+  std::vector<int> parent;
+  std::vector<float> cost;
+  std::vector<int> settled;
+  std::vector<int> reached;
+  std::vector<int> cluster;
+};
+
+/// The search with the robot, planning, control and explorer keys of `config` (the ones named
+/// above). `blacklist_map`: targets given up (none within blacklist_radius_m is chosen).
+FrontierTarget find_frontier(const ExploredGrid& grid, const Pose2& pose_map, const Config& config,
+                             const std::vector<Vec2>& blacklist_map,
+                             FrontierSearchBuffers& buffers);
+FrontierTarget find_frontier(const ExploredGrid& grid, const Pose2& pose_map, const Config& config,
+                             const std::vector<Vec2>& blacklist_map = {});
+
+}  // namespace rb5

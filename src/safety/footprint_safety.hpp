@@ -1,0 +1,95 @@
+// The footprint safety filter: a wheel command -> the nearest safe command and its clearance,
+// outside any controller (as nav2's collision checker or an OMPL state-validity checker).
+//
+// The robot's footprint rectangle, predicted under a command over `horizon_s`, must keep
+// `margin_m` from every obstacle seen (the last scan's points, kept in the map frame, and the
+// occupied cells of the explored grid within `memory_radius_m`) or not get closer than it is
+// now; a point under the footprint now (pose drift) counts by its depth, so a command may make
+// it shallower, never deeper. Turning in place keeps `turn_margin_m`. Turning and backing up
+// sweep ground beside and behind the robot the camera does not see now: there, cells never seen
+// and free cells from before the last SLAM correction count as obstacles too
+// (`unknown_blocks_sweep`), except under the footprint itself; driving straight on is checked
+// against seen obstacles only. An unsafe command is replaced by the nearest safe one (half, a
+// quarter of the turn rate, none; then half the speed; then turning in place) or by standing
+// still. Used by Explorer::control() and by the baselines.
+//
+// Units SI, poses are base_link in map. Buffers are reserved up front: no allocation per tick
+// for scans up to a few thousand points.
+#pragma once
+
+#include <vector>
+
+#include "common/geometry.hpp"
+#include "common/robot_config.hpp"
+#include "common/wheel_command.hpp"
+#include "control/control_config.hpp"
+#include "explorer/explored_grid.hpp"
+#include "explorer/explorer_config.hpp"
+#include "perception/scan.hpp"
+
+namespace rb5 {
+
+struct FootprintSafetyParams {
+  double half_length_m = 0.4955;
+  double half_width_m = 0.381;
+  double margin_m = 0.05;       ///< control.footprint_margin_m
+  double turn_margin_m = 0.15;  ///< max(margin_m, explorer.turn_in_place_margin_m)
+  double horizon_s = 0.6;       ///< control.safety_horizon_s
+  bool unknown_blocks_sweep = true;
+  double memory_radius_m = 2.0;  ///< explorer.safety_memory_radius_m
+};
+FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,
+                                              const ControlConfig& control,
+                                              const ExplorerConfig& explorer);
+
+struct SafetyVerdict {
+  WheelCommand command;  ///< the safe command (== wanted when that was safe)
+  bool stopped = false;  ///< the wanted command was refused (changed)
+  /// Of `command` over the horizon to seen obstacles [m]; +inf when not computed (standing
+  /// still, or no obstacle); for a refused command with no substitute, the clearance now.
+  double clearance_m = 0.0;
+};
+
+class FootprintSafety {
+ public:
+  explicit FootprintSafety(const FootprintSafetyParams& params);
+
+  /// Keeps the obstacle points of a new scan (base_link at `pose_map`) in the map frame.
+  void set_scan(const Scan& scan, const Pose2& pose_map);
+  /// A SLAM correction (map_new <- map_old): the kept points follow it.
+  void reanchor(const Pose2& correction);
+  /// Collects the obstacles and the never-seen cells around `pose_map` from the kept scan points
+  /// and `grid` (an empty grid: the scan points only). Call once per tick before the queries.
+  void gather(const Pose2& pose_map, const ExploredGrid& grid);
+
+  /// Free distance ahead of the front within the footprint's width plus `side_margin_m` [m].
+  double obstacle_ahead_m(const Pose2& pose_map, double side_margin_m) const;
+  /// Smallest signed footprint distance to `points` over the horizon under `command`.
+  double clearance_m(const WheelCommand& command, const Pose2& pose_map) const;
+  /// Whether `command` is safe at `pose_map` (after gather()).
+  bool is_safe(const WheelCommand& command, const Pose2& pose_map) const;
+  /// `wanted` if safe; else, with `substitute`, the nearest safe command, without it zero.
+  SafetyVerdict filter(const WheelCommand& wanted, const Pose2& pose_map, bool substitute) const;
+
+  const std::vector<Vec2>& scan_points_map() const { return scan_map_; }
+  const std::vector<Vec2>& obstacles_map() const { return nearby_map_; }
+  const std::vector<Vec2>& unknown_map() const { return unknown_map_; }
+  const FootprintSafetyParams& params() const { return params_; }
+
+ private:
+  double min_clearance(const WheelCommand& c, const Pose2& pose_map,
+                       const std::vector<Vec2>& points) const;
+  bool safe(const WheelCommand& c, const Pose2& pose_map, double now, double now_unknown,
+            double& clearance_m) const;
+
+  FootprintSafetyParams params_;
+  std::vector<Vec2> scan_map_;
+  std::vector<Vec2> nearby_map_;
+  std::vector<Vec2> unknown_map_;
+};
+
+/// Signed distance from a point (base_link) to the footprint rectangle: negative inside, by how
+/// deep the point is.
+double footprint_distance(const Vec2& q_base, double half_length_m, double half_width_m);
+
+}  // namespace rb5

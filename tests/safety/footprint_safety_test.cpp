@@ -1,0 +1,175 @@
+// The footprint safety filter on small hand-drawn obstacle sets and grids: a command that would
+// bring the predicted footprint within the margin of a seen obstacle (or, turning and backing
+// up, of a never-seen cell beside or behind the robot) is cut to the nearest safe one.
+#include "safety/footprint_safety.hpp"
+
+#include <gtest/gtest.h>
+
+#include "config/config.hpp"
+
+namespace rb5 {
+namespace {
+
+FootprintSafetyParams params(bool unknown_blocks_sweep = true) {
+  Config core;
+  core.explorer.unknown_blocks_sweep = unknown_blocks_sweep;
+  return footprint_safety_params(core.robot, core.control, core.explorer);
+}
+
+// A wall of obstacle points across the path, `gap_m` ahead of the robot's front.
+Scan wall_ahead(double gap_m) {
+  const Config core;
+  Scan scan;
+  for (double y = -1.0; y <= 1.0; y += 0.05) {
+    ScanPoint p{};
+    p.point_base = Vec2(0.5 * core.robot.length_m + gap_m, y);
+    scan.points.push_back(p);
+  }
+  return scan;
+}
+
+// Paints the cells whose centres lie in [x0, x1] x [y0, y1] (map frame) seen free.
+void paint_free(ExploredGrid& grid, double x0, double y0, double x1, double y1) {
+  grid.mark_footprint_free(Pose2{0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0}, 0.5 * (x1 - x0),
+                           0.5 * (y1 - y0));
+}
+
+const Pose2 kOrigin{0.0, 0.0, 0.0};
+
+TEST(FootprintSafety, StraightAheadBlockedIsSlowedAndAFarWallIsNot) {
+  const WheelCommand forward{0.5, 0.0};
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  FootprintSafety near_check(params());
+  near_check.set_scan(wall_ahead(0.2), kOrigin);  // 0.5 m/s x 0.6 s horizon = 0.3 m > 0.2 m
+  near_check.gather(kOrigin, grid);
+  const SafetyVerdict near = near_check.filter(forward, kOrigin, true);
+  EXPECT_TRUE(near.stopped);
+  EXPECT_LT(near.command.linear_mps, forward.linear_mps);
+  EXPECT_TRUE(near_check.is_safe(near.command, kOrigin));
+  EXPECT_GE(near.clearance_m, near_check.params().margin_m - 1e-9);
+  EXPECT_NEAR(near_check.obstacle_ahead_m(kOrigin, 0.05), 0.2, 1e-9);
+  // Without a substitute: standing still.
+  EXPECT_EQ(near_check.filter(forward, kOrigin, false).command, WheelCommand{});
+
+  FootprintSafety far_check(params());
+  far_check.set_scan(wall_ahead(1.5), kOrigin);
+  far_check.gather(kOrigin, grid);
+  const SafetyVerdict far = far_check.filter(forward, kOrigin, true);
+  EXPECT_FALSE(far.stopped);
+  EXPECT_EQ(far.command, forward);
+  EXPECT_NEAR(far.clearance_m, 1.5 - 0.5 * 0.6, 1e-9);  // the wall minus the horizon's travel
+}
+
+TEST(FootprintSafety, RemembersOccupiedGridCellsNearby) {
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  Scan scan = wall_ahead(0.2);
+  scan.free_space.origin_base = Vec2(0.25, 0.0);
+  scan.free_space.bearing_min_rad = -0.7;
+  scan.free_space.bearing_step_rad = 0.1;
+  scan.free_space.range_m.assign(14, 0.5);
+  scan.free_space.observed.assign(14, true);
+  scan.range_limit_m = 3.0;
+  grid.mark_scan(scan, kOrigin);  // the wall's cells are occupied in the grid
+  FootprintSafety check(params());
+  check.set_scan(Scan{}, kOrigin);  // the wall has left the view
+  check.gather(kOrigin, grid);
+  EXPECT_TRUE(check.filter({0.5, 0.0}, kOrigin, true).stopped);
+  FootprintSafety no_grid(params());
+  no_grid.gather(kOrigin, ExploredGrid{});
+  EXPECT_FALSE(no_grid.filter({0.5, 0.0}, kOrigin, true).stopped);
+}
+
+// Seen free all around except a pocket of never-seen cells beside the left rear corner (x -0.5
+// to -0.1 m, y 0.45 to 0.8 m): an inner corner the camera has not seen.
+ExploredGrid grid_with_unseen_corner() {
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -3.0, -3.0, 3.0, 0.42);
+  paint_free(grid, -3.0, 0.42, -0.52, 3.0);
+  paint_free(grid, -0.08, 0.42, 3.0, 3.0);
+  paint_free(grid, -3.0, 0.82, 3.0, 3.0);
+  return grid;
+}
+
+TEST(FootprintSafety, TurnInPlaceBlockedByAnUnseenCorner) {
+  const ExploredGrid grid = grid_with_unseen_corner();
+  FootprintSafety check(params());
+  check.gather(kOrigin, grid);
+  ASSERT_FALSE(check.unknown_map().empty());
+  // Turning right swings the left rear corner into the pocket; turning left swings it away.
+  const SafetyVerdict right = check.filter({0.0, -0.5}, kOrigin, true);
+  EXPECT_TRUE(right.stopped);
+  EXPECT_EQ(right.command, WheelCommand{});
+  EXPECT_FALSE(check.filter({0.0, 0.5}, kOrigin, true).stopped);
+  // Straight on is checked against seen obstacles only.
+  EXPECT_FALSE(check.filter({0.5, 0.0}, kOrigin, true).stopped);
+  // Without the sweep rule the pocket is not an obstacle.
+  FootprintSafety lax(params(false));
+  lax.gather(kOrigin, grid);
+  EXPECT_TRUE(lax.unknown_map().empty());
+  EXPECT_FALSE(lax.filter({0.0, -0.5}, kOrigin, true).stopped);
+}
+
+TEST(FootprintSafety, BackOffBlockedByUnseenGroundBehind) {
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -0.5, -3.0, 3.0, 3.0);  // never seen behind x = -0.5 m (the rear: -0.4955)
+  FootprintSafety check(params());
+  check.gather(kOrigin, grid);
+  EXPECT_TRUE(check.filter({-0.15, 0.0}, kOrigin, false).stopped);
+  EXPECT_FALSE(check.filter({0.3, 0.0}, kOrigin, false).stopped);
+  // Seen free behind too: backing off is fine.
+  paint_free(grid, -3.0, -3.0, -0.5, 3.0);
+  check.gather(kOrigin, grid);
+  EXPECT_FALSE(check.filter({-0.15, 0.0}, kOrigin, false).stopped);
+}
+
+TEST(FootprintSafety, ClearCaseKeepsEveryCommand) {
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -3.0, -3.0, 3.0, 3.0);
+  FootprintSafety check(params());
+  check.set_scan(wall_ahead(2.5), kOrigin);
+  check.gather(kOrigin, grid);
+  for (const WheelCommand c : {WheelCommand{0.5, 0.0}, WheelCommand{0.3, 0.5},
+                               WheelCommand{0.0, -0.8}, WheelCommand{-0.15, 0.0}}) {
+    const SafetyVerdict v = check.filter(c, kOrigin, true);
+    EXPECT_FALSE(v.stopped) << c.linear_mps << " " << c.angular_radps;
+    EXPECT_EQ(v.command, c);
+  }
+}
+
+TEST(FootprintSafety, AnArcTowardsAWallIsStraightenedFirst) {
+  // A wall beside the robot on the left, 0.2 m from its side: a left arc brings the front
+  // corner into it, driving straight on does not.
+  Scan scan;
+  for (double x = -1.0; x <= 3.0; x += 0.05) {
+    ScanPoint p{};
+    p.point_base = Vec2(x, 0.381 + 0.2);
+    scan.points.push_back(p);
+  }
+  FootprintSafety check(params(false));
+  check.set_scan(scan, kOrigin);
+  check.gather(kOrigin, ExploredGrid{});
+  const WheelCommand arc{0.4, 0.8};
+  const SafetyVerdict v = check.filter(arc, kOrigin, true);
+  EXPECT_TRUE(v.stopped);
+  EXPECT_DOUBLE_EQ(v.command.linear_mps, arc.linear_mps);  // full speed kept
+  EXPECT_LT(v.command.angular_radps, arc.angular_radps);   // less turning
+  EXPECT_TRUE(check.is_safe(v.command, kOrigin));
+}
+
+TEST(FootprintSafety, KeptPointsFollowASlamCorrection) {
+  FootprintSafety check(params());
+  check.set_scan(wall_ahead(0.2), kOrigin);
+  check.reanchor(Pose2{0.0, 5.0, 0.0});  // the map moved the wall 5 m to the left
+  check.gather(kOrigin, ExploredGrid{});
+  EXPECT_FALSE(check.filter({0.5, 0.0}, kOrigin, true).stopped);
+  EXPECT_NEAR(check.scan_points_map().front().y(), 4.0, 1e-9);
+}
+
+TEST(FootprintSafety, DistanceIsSignedInsideTheFootprint) {
+  EXPECT_NEAR(footprint_distance(Vec2(0.0, 0.0), 0.5, 0.4), -0.4, 1e-12);
+  EXPECT_NEAR(footprint_distance(Vec2(0.8, 0.0), 0.5, 0.4), 0.3, 1e-12);
+  EXPECT_NEAR(footprint_distance(Vec2(0.8, 0.8), 0.5, 0.4), 0.5, 1e-12);
+}
+
+}  // namespace
+}  // namespace rb5
