@@ -5,27 +5,52 @@
 
 namespace rb5::sim {
 
-CollisionMap::CollisionMap(const HeightGrid& grid, const RobotConfig& robot)
-    : grid_(grid),
-      robot_(robot),
-      blocking_(blocking_mask(grid, robot.clearance_m)),
-      clearance_m_(distance_to_mask_m(blocking_, grid.width, grid.height, grid.resolution_m)),
-      circumradius_m_(0.5 * std::hypot(robot.length_m, robot.width_m)) {
-  // The nearest cell beyond the edge is straight across the nearest side.
+namespace {
+
+// Distance from each cell centre to the nearest blocking cell centre, the cells beyond the grid's
+// edge included (the nearest one is straight across the nearest side).
+std::vector<float> clearance_field_m(const HeightGrid& grid,
+                                     const std::vector<std::uint8_t>& blocking) {
+  std::vector<float> clearance =
+      distance_to_mask_m(blocking, grid.width, grid.height, grid.resolution_m);
   const double res = grid.resolution_m;
   for (int iy = 0; iy < grid.height; ++iy) {
     const int to_y = std::min(iy + 1, grid.height - iy);
     for (int ix = 0; ix < grid.width; ++ix) {
       const int to_edge = std::min({ix + 1, grid.width - ix, to_y});
-      float& c = clearance_m_[grid.index(ix, iy)];
+      float& c = clearance[grid.index(ix, iy)];
       c = std::min(c, static_cast<float>(to_edge * res));
     }
   }
+  return clearance;
 }
+
+}  // namespace
+
+CollisionMap::CollisionMap(const HeightGrid& grid, const RobotConfig& robot)
+    : grid_(grid),
+      robot_(robot),
+      blocking_(std::make_shared<const std::vector<std::uint8_t>>(
+          blocking_mask(grid, robot.clearance_m))),
+      clearance_m_(std::make_shared<const std::vector<float>>(clearance_field_m(grid, *blocking_))),
+      circumradius_m_(0.5 * std::hypot(robot.length_m, robot.width_m)) {}
+
+CollisionMap::CollisionMap(const CollisionMap& same_grid, const RobotConfig& robot)
+    : grid_(same_grid.grid_),
+      robot_(robot),
+      blocking_(robot.clearance_m == same_grid.robot_.clearance_m
+                    ? same_grid.blocking_
+                    : std::make_shared<const std::vector<std::uint8_t>>(
+                          blocking_mask(grid_, robot.clearance_m))),
+      clearance_m_(
+          robot.clearance_m == same_grid.robot_.clearance_m
+              ? same_grid.clearance_m_
+              : std::make_shared<const std::vector<float>>(clearance_field_m(grid_, *blocking_))),
+      circumradius_m_(0.5 * std::hypot(robot.length_m, robot.width_m)) {}
 
 double CollisionMap::clearance_m(int ix, int iy) const {
   if (!grid_.contains(ix, iy)) return 0.0;
-  return clearance_m_[grid_.index(ix, iy)];
+  return (*clearance_m_)[grid_.index(ix, iy)];
 }
 
 double CollisionMap::clearance_m(const Vec2& p_map) const {
@@ -69,9 +94,10 @@ bool CollisionMap::collides(const Pose2& pose_map) const {
       }
     }
   }
+  const std::uint8_t* blocking = blocking_->data();
   for (int iy = std::max(lo.iy, 0); iy <= std::min(hi.iy, grid_.height - 1); ++iy) {
     for (int ix = std::max(lo.ix, 0); ix <= std::min(hi.ix, grid_.width - 1); ++ix) {
-      if (!blocking_[grid_.index(ix, iy)]) continue;
+      if (!blocking[grid_.index(ix, iy)]) continue;
       const Vec2 d = grid_.centre_of(ix, iy) - pose_map.position();
       const double along = c * d.x() + s * d.y();
       const double across = -s * d.x() + c * d.y();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "common/geometry.hpp"
@@ -16,6 +17,10 @@ namespace rb5::sim {
 class CollisionMap {
  public:
   CollisionMap(const HeightGrid& grid, const RobotConfig& robot);
+  /// The same grid for another footprint (the operator's, grown by its margin): the blocking
+  /// cells and their distance transform are shared when the clearance height is the same (the
+  /// transform is the set-up's largest cost on a big map), computed again otherwise.
+  CollisionMap(const CollisionMap& same_grid, const RobotConfig& robot);
 
   /// True when the footprint (length x width rectangle centred on base_link) at `pose_map`
   /// overlaps a blocking cell or reaches beyond the grid (the world ends there).
@@ -26,19 +31,19 @@ class CollisionMap {
   double clearance_m(int ix, int iy) const;
   /// True for blocking cells and beyond the grid's edge.
   bool blocked(int ix, int iy) const {
-    return !grid_.contains(ix, iy) || blocking_[grid_.index(ix, iy)] != 0;
+    return !grid_.contains(ix, iy) || (*blocking_)[grid_.index(ix, iy)] != 0;
   }
   const HeightGrid& grid() const { return grid_; }
   const RobotConfig& robot() const { return robot_; }
-  const std::vector<float>& clearance_grid_m() const { return clearance_m_; }
+  const std::vector<float>& clearance_grid_m() const { return *clearance_m_; }
 
  private:
   bool inside_margin(const Vec2& p_map, double margin_m) const;
 
   const HeightGrid& grid_;
   RobotConfig robot_;
-  std::vector<std::uint8_t> blocking_;
-  std::vector<float> clearance_m_;
+  std::shared_ptr<const std::vector<std::uint8_t>> blocking_;
+  std::shared_ptr<const std::vector<float>> clearance_m_;
   double circumradius_m_ = 0.0;
 };
 

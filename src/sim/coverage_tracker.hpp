@@ -42,6 +42,8 @@ class CoverageTracker {
   std::size_t seen_free_cells() const { return seen_free_cells_; }
 
  private:
+  void detect(std::size_t cell);  ///< a named obstacle in this cell is detected (first time: new)
+
   const World& world_;
   const ReachableSpace& reachable_;
   double range_limit_m_;

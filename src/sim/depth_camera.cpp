@@ -16,18 +16,22 @@ namespace {
 constexpr double kBinStepRad = 0.1 * std::numbers::pi / 180.0;
 constexpr std::size_t kGaussianTableSize = 1u << 16;
 
-inline std::uint64_t next_random(std::uint64_t& s) {  // xorshift64*
-  s ^= s >> 12;
-  s ^= s << 25;
-  s ^= s >> 27;
-  return s * 2685821657736338717ull;
+constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ull;
+
+// splitmix64's finaliser. The noise is counter-based: a pixel's random number is this hash of
+// (seed, frame, pixel), so pixels do not wait on each other (a serial generator's state chain
+// bounded the loop) and each number is the same whichever other pixels are drawn.
+inline std::uint64_t mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
 }
 
 }  // namespace
 
 DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noise,
                          std::uint64_t seed)
-    : camera_(camera), noise_(noise), rng_state_(seed * 0x9E3779B97F4A7C15ull + 1ull) {
+    : camera_(camera), noise_(noise), noise_key_(mix64(seed * kGolden + 1ull)) {
   const CameraIntrinsics& in = camera_.intrinsics;
   // Before anything is allocated: the pixel tables below take 24 bytes per pixel.
   if (in.width_px <= 0 || in.height_px <= 0 || in.width_px > kMaxDepthImageSidePx ||
@@ -170,6 +174,8 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
       static_cast<std::uint32_t>(noise_.dropout_probability * 16777216.0);  // of 2^24
   const float inv_scale = static_cast<float>(1.0 / camera_.depth_scale_m);
   const bool noisy = noise_enabled_;
+  const std::uint64_t frame_key = mix64(noise_key_ + frame_count_ * kGolden);
+  ++frame_count_;
   const std::size_t n = depth_.size();
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t b = pixel_bin_[i];
@@ -201,7 +207,7 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
     if (hit < std::numeric_limits<float>::max() && hit * pixel_depth_per_m_[i] <= max_range) {
       float z = hit * pixel_depth_per_m_[i];
       if (noisy) {
-        const std::uint64_t r = next_random(rng_state_);
+        const std::uint64_t r = mix64(frame_key + i * kGolden);
         z += sigma_k * z * z * gaussian_table_[r & (kGaussianTableSize - 1)];
         if (static_cast<std::uint32_t>((r >> 20) & 0xFFFFFF) < drop_threshold) z = 0.0f;
       }

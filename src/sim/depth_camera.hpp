@@ -66,7 +66,8 @@ class DepthCamera {
   CameraConfig camera_;
   DepthNoiseConfig noise_;
   bool noise_enabled_ = true;
-  std::uint64_t rng_state_;
+  std::uint64_t noise_key_;            ///< from the seed: the noise's counter-based key
+  std::uint64_t frame_count_ = 0;      ///< frames rendered (the noise counter's frame part)
   std::vector<float> gaussian_table_;  ///< standard normal samples
   // Per pixel, precomputed from intrinsics and extrinsics.
   std::vector<std::uint16_t> pixel_bin_;

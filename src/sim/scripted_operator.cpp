@@ -16,6 +16,9 @@ WheelCommand to_wheel_command(const JoystickCommand& command, const RobotConfig&
 
 namespace {
 
+// The spacing of the poses a command is checked at [s].
+constexpr double kCheckStepS = 0.05;
+
 RobotConfig with_margin(RobotConfig robot, double margin_m) {
   robot.length_m += 2.0 * margin_m;
   robot.width_m += 2.0 * margin_m;
@@ -27,7 +30,7 @@ RobotConfig with_margin(RobotConfig robot, double margin_m) {
 ScriptedOperator::ScriptedOperator(const CollisionMap& collision, const ReachableSpace& reachable,
                                    const OperatorConfig& config)
     : collision_(collision),
-      careful_(collision.grid(), with_margin(collision.robot(), config.safety_margin_m)),
+      careful_(collision, with_margin(collision.robot(), config.safety_margin_m)),
       reachable_(reachable),
       config_(config) {}
 
@@ -124,17 +127,27 @@ bool ScriptedOperator::begin(const Pose2& true_map, const std::vector<std::uint8
   return !done_;
 }
 
-bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& command,
-                            const CollisionMap& map, double horizon_s) const {
-  // A careful person looks ahead: the poses over the horizon of this command (the body also
-  // coasts under its acceleration limit after a change).
-  const WheelCommand w = to_wheel_command(command, collision_.robot());
+bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& from,
+                            const JoystickCommand& command, const CollisionMap& map,
+                            double horizon_s) const {
+  // A careful person looks ahead: the poses over the horizon of this command as the body
+  // follows it from the last command, under its acceleration limits (it coasts after a change),
+  // every kCheckStepS (at most 2.5 cm of travel and 0.04 rad of turn apart, so that the samples
+  // do not straddle the corner of a cell).
+  const RobotConfig& robot = collision_.robot();
+  const WheelCommand want = to_wheel_command(command, robot);
+  const WheelCommand start = to_wheel_command(from, robot);
+  double v = start.linear_mps, w = start.angular_radps;
+  const double dv = robot.max_accel_mps2 * kCheckStepS;
+  const double dw = robot.max_turn_accel_radps2 * kCheckStepS;
   Pose2 p = true_map;
-  const int steps = static_cast<int>(std::ceil(horizon_s / 0.1));
+  const int steps = static_cast<int>(std::ceil(horizon_s / kCheckStepS));
   for (int k = 0; k < steps; ++k) {
-    p.x_m += 0.1 * w.linear_mps * std::cos(p.yaw_rad);
-    p.y_m += 0.1 * w.linear_mps * std::sin(p.yaw_rad);
-    p.yaw_rad = wrap_angle(p.yaw_rad + 0.1 * w.angular_radps);
+    v = std::clamp(want.linear_mps, v - dv, v + dv);
+    w = std::clamp(want.angular_radps, w - dw, w + dw);
+    p.x_m += kCheckStepS * v * std::cos(p.yaw_rad);
+    p.y_m += kCheckStepS * v * std::sin(p.yaw_rad);
+    p.yaw_rad = wrap_angle(p.yaw_rad + kCheckStepS * w);
     if (map.collides(p)) return false;
   }
   return true;
@@ -171,7 +184,7 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
   if (time_s < backing_until_s_) {
     // Still backing off, as long as the rest of it (and stopping after) stays clear: a back-off
     // held unchecked for longer than it was checked drove the footprint into the wall behind.
-    if (backing_map_ != nullptr && safe(true_map, current_, *backing_map_,
+    if (backing_map_ != nullptr && safe(true_map, current_, current_, *backing_map_,
                                         backing_until_s_ - time_s + config_.command_period_s)) {
       return current_;
     }
@@ -198,12 +211,17 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
   // Check before sending; fall back to gentler commands, else stop.
   const JoystickCommand options[] = {
       want, {want.turn, want.forward / 2}, {want.turn, 0}, {0, want.forward / 2}};
+  const JoystickCommand sent = current_;
   current_ = {};
   // With the margin first; when the robot is already that close (it touched something), without
-  // it, so that it can still be moved away.
+  // it, so that it can still be moved away: then only straight, since a turn's path is the
+  // uncertain one (the body turns 7-17 % less than commanded and sweeps its corners sideways),
+  // and without the margin there is no room for that: such a turn drove into the wall.
   for (const CollisionMap* map : {static_cast<const CollisionMap*>(&careful_), &collision_}) {
+    const bool straight_only = map == &collision_;
     for (const JoystickCommand& c : options) {
-      if ((c.turn != 0 || c.forward != 0) && safe(true_map, c, *map, config_.lookahead_s)) {
+      if ((c.turn != 0 || c.forward != 0) && !(straight_only && c.turn != 0) &&
+          safe(true_map, sent, c, *map, config_.lookahead_s)) {
         current_ = c;
         return current_;
       }
@@ -215,7 +233,8 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
     for (const JoystickCommand back :
          {JoystickCommand{toward, -20}, JoystickCommand{0, -20}, JoystickCommand{-toward, -20},
           JoystickCommand{0, 20}, JoystickCommand{toward, 20}, JoystickCommand{-toward, 20}}) {
-      if (safe(true_map, back, *map,
+      if (!(straight_only && back.turn != 0) &&
+          safe(true_map, sent, back, *map,
                std::max(config_.lookahead_s, config_.back_off_s + config_.command_period_s))) {
         current_ = back;
         backing_until_s_ = time_s + config_.back_off_s;

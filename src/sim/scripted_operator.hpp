@@ -66,8 +66,10 @@ class ScriptedOperator {
 
  private:
   bool plan(const Pose2& true_map, const std::vector<std::uint8_t>& seen);
-  bool safe(const Pose2& true_map, const JoystickCommand& command, const CollisionMap& map,
-            double horizon_s) const;
+  /// True when `command`, sent after `from` (the body is still moving as that one asked), keeps
+  /// the footprint of `map` clear for horizon_s.
+  bool safe(const Pose2& true_map, const JoystickCommand& from, const JoystickCommand& command,
+            const CollisionMap& map, double horizon_s) const;
 
   const CollisionMap& collision_;
   CollisionMap careful_;  ///< the footprint grown by safety_margin_m, for checking commands

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "sim_scenes.hpp"
 
@@ -143,6 +144,55 @@ TEST(DepthCamera, NoiseGrowsWithTheSquareOfDistanceAndStaysUnderTwoPercentAtTwoM
   }
   ASSERT_GT(far_n, 1000);
   EXPECT_NEAR(std::sqrt(far2 / far_n), noise.depth_rms_per_m2, 0.1 * noise.depth_rms_per_m2);
+}
+
+// The noise is counter-based (a hash of seed, frame and pixel): the same seed gives the same
+// frames, every frame gets fresh noise, and neither consecutive frames nor neighbouring pixels
+// share it (a hash without the frame, or with a weak pixel mix, would fail here).
+TEST(DepthCamera, NoiseIsTheSameForTheSameSeedFreshEachFrameAndUncorrelated) {
+  HeightGrid g = empty_grid(-1.0, -6.0, 8.0, 6.0);
+  add_box(g, 2.25, -6.0, 2.45, 6.0, 2.5);
+  const CameraConfig cam;
+  DepthCamera clean(cam, DepthNoiseConfig{}, 1);
+  clean.set_noise_enabled(false);
+  clean.render(g, Pose2{});
+  const std::vector<std::uint16_t> truth = clean.buffer();
+  DepthCamera a(cam, DepthNoiseConfig{}, 9), b(cam, DepthNoiseConfig{}, 9),
+      other(cam, DepthNoiseConfig{}, 10);
+  a.render(g, Pose2{});
+  const std::vector<std::uint16_t> a1 = a.buffer();
+  b.render(g, Pose2{});
+  EXPECT_EQ(a1, b.buffer());
+  other.render(g, Pose2{});
+  EXPECT_NE(a1, other.buffer());
+  a.render(g, Pose2{});
+  const std::vector<std::uint16_t> a2 = a.buffer();
+  // Noise of each pixel seeing the wall (about 2 m: sigma 3 cm, 30 depth units).
+  double s11 = 0, s22 = 0, s12 = 0, sn = 0, snn = 0;
+  long n = 0, same = 0, pairs = 0;
+  for (int v = 100; v < 180; ++v) {
+    for (int u = 200; u < 440; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v * 640 + u);
+      if (truth[i] < 1900 || truth[i] > 2200 || a1[i] == 0 || a2[i] == 0) continue;
+      const double e1 = a1[i] - static_cast<double>(truth[i]), e2 = a2[i] - static_cast<double>(truth[i]);
+      s11 += e1 * e1;
+      s22 += e2 * e2;
+      s12 += e1 * e2;
+      same += a1[i] == a2[i] ? 1 : 0;
+      ++n;
+      if (a1[i + 1] != 0 && truth[i + 1] >= 1900 && truth[i + 1] <= 2200) {
+        const double e_next = a1[i + 1] - static_cast<double>(truth[i + 1]);
+        sn += e1 * e_next;
+        snn += e_next * e_next;
+        ++pairs;
+      }
+    }
+  }
+  ASSERT_GT(n, 15000);
+  ASSERT_GT(pairs, 15000);
+  EXPECT_LT(static_cast<double>(same) / static_cast<double>(n), 0.05);
+  EXPECT_LT(std::abs(s12 / std::sqrt(s11 * s22)), 0.03);  // frame to frame
+  EXPECT_LT(std::abs(sn / std::sqrt(s11 * snn)), 0.03);   // pixel to its right neighbour
 }
 
 TEST(DepthCamera, CloserThanTheMinimumRangeIsInvalid) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "perception/perception.hpp"
@@ -114,6 +115,50 @@ TEST(ScriptedOperator, IntelLabStuckSpotTakeOversAreCollisionFree) {
     }
   }
   EXPECT_GT(takeovers, 3);
+  EXPECT_EQ(contacts, 0);
+}
+
+// willow_garage_full with planner gap (issue 10's first full report, seed 1): the gap follower
+// touched a wall at (22.12, 36.14) heading -109 deg and asked for help. No command kept the 2 cm
+// margin there, so the person checked commands without it: straight ahead was fine for 15 cm,
+// then a slight right turn that passed the check (poses 0.1 s apart) touched the wall in the
+// body's first 10 ms, and from then on every such turn did (the person gave up after 180 s).
+// Take-overs from the poses along that drive must end without a contact.
+TEST(ScriptedOperator, WillowGarageTakeOversFromAWallContactAreCollisionFree) {
+  const std::string map = std::string(RB5_SHARED_DATA_DIR) + "/maps/willow_garage_full/map.yaml";
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << map << " is absent";
+  const World world = load_world(map);
+  const RobotConfig robot;
+  const CollisionMap collision(world.grid, robot);
+  const ReachableSpace reachable = compute_reachable_space(collision, world.start_map.position());
+  int contacts = 0, takeovers = 0;
+  // The true poses of that take-over (its start, on the way, where it touched).
+  for (const Pose2 start : {Pose2{22.1179, 36.1401, -1.9105}, Pose2{22.0992, 36.0871, -1.9105},
+                            Pose2{22.0684, 36.0002, -1.9105}}) {
+    ASSERT_FALSE(collision.collides(start));
+    for (const double seen_radius_m : {0.0, 4.0, 8.0}) {
+      std::vector<std::uint8_t> seen(world.grid.size(), 0);
+      for (int iy = 0; iy < world.grid.height; ++iy) {
+        for (int ix = 0; ix < world.grid.width; ++ix) {
+          if ((world.grid.centre_of(ix, iy) - start.position()).norm() < seen_radius_m) {
+            seen[world.grid.index(ix, iy)] = 1;
+          }
+        }
+      }
+      for (const std::uint64_t slip_seed : {1u, 2u}) {
+        ScriptedOperator human(collision, reachable, OperatorConfig{});
+        if (!human.begin(start, seen, 0.0)) continue;
+        ++takeovers;
+        SkidSteerRobot body(collision, robot, SlipConfig{}, start, slip_seed);
+        for (double t = 0.0; !human.done() && t < 60.0; t += 0.05) {
+          const WheelCommand w = to_wheel_command(human.step(body.pose_map(), t), robot);
+          for (int k = 0; k < 5; ++k) body.step(w, 0.01);
+        }
+        contacts += body.collisions();
+      }
+    }
+  }
+  EXPECT_GE(takeovers, 12);
   EXPECT_EQ(contacts, 0);
 }
 
