@@ -141,6 +141,24 @@ bool run_finished(const std::string& out_dir, const BenchRun& run) {
   }
 }
 
+nlohmann::json timed_out_metrics(const BenchRun& run, double wall_s, double timeout_s) {
+  return {{"end_reason", "timed_out"}, {"timed_out", true},      {"wall_time_s", wall_s},
+          {"timeout_s", timeout_s},    {"planner", run.planner}, {"world", run.world.label}};
+}
+
+double recorded_timeout_s(const std::string& out_dir, const BenchRun& run) {
+  const fs::path dir = fs::path(out_dir) / run_folder_name(run);
+  std::error_code ec;
+  if (!fs::is_regular_file(dir / "metrics.json", ec)) return 0.0;
+  try {
+    const nlohmann::json m = read_json(dir / "metrics.json");
+    if (m.value("end_reason", std::string()) != "timed_out") return 0.0;
+    return m.value("timeout_s", 0.0);
+  } catch (const std::exception&) {
+    return 0.0;
+  }
+}
+
 std::vector<RunResult> load_results(const std::string& dir) {
   std::vector<RunResult> results;
   std::error_code ec;
@@ -224,6 +242,7 @@ void write_bench_outputs(const std::string& dir, std::vector<RunResult> results,
   std::map<std::pair<std::string, double>, std::pair<std::vector<PlotLine>, std::vector<PlotLine>>>
       groups;
   for (const RunResult& r : results) {
+    if (timed_out(r)) continue;  // killed: no trajectory.csv
     PlotLine t{r.run.planner, {}, {}}, d{r.run.planner, {}, {}};
     read_coverage_series((fs::path(dir) / run_folder_name(r.run)).string(), t, d);
     auto& g = groups[{r.run.world.label, r.run.rate_hz}];

@@ -30,6 +30,14 @@ BenchRun run_from_json(const nlohmann::json& j, const std::string& where);
 /// metrics.json).
 bool run_finished(const std::string& out_dir, const BenchRun& run);
 
+/// The metrics.json the bench writes for a run it killed at the wall-clock limit: end_reason
+/// "timed_out", timed_out true, wall_time_s, timeout_s, planner and world (nothing else is known).
+nlohmann::json timed_out_metrics(const BenchRun& run, double wall_s, double timeout_s);
+
+/// The wall-clock limit [s] a finished run in <out_dir> was killed at, 0 when it was not
+/// (or is not there).
+double recorded_timeout_s(const std::string& out_dir, const BenchRun& run);
+
 /// Every finished run folder directly under `dir` (unfinished ones, *.partial, are skipped).
 /// Throws std::runtime_error naming a run.json or metrics.json that does not parse.
 std::vector<RunResult> load_results(const std::string& dir);

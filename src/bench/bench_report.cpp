@@ -56,14 +56,23 @@ std::string ratio(double a, double b) {
 }
 
 struct PlannerSummary {
-  std::size_t seeds = 0;
+  std::size_t seeds = 0;  ///< runs that finished (the medians are over these)
   std::size_t reached_90 = 0;
+  std::size_t timed_out = 0;  ///< runs killed at the wall-clock limit
   double coverage = 0, t90 = 0, t99 = 0, d90 = 0, collisions = 0, interventions_ph = 0;
   double planning_mean = 0, planning_max = 0;
 };
 
-PlannerSummary summarise(const std::vector<const RunResult*>& runs) {
+PlannerSummary summarise(const std::vector<const RunResult*>& all) {
   PlannerSummary s;
+  std::vector<const RunResult*> runs;
+  for (const RunResult* r : all) {
+    if (timed_out(*r)) {
+      ++s.timed_out;
+    } else {
+      runs.push_back(r);
+    }
+  }
   s.seeds = runs.size();
   auto med = [&](const char* key, double scale = 1.0) {
     std::vector<double> v;
@@ -87,6 +96,10 @@ PlannerSummary summarise(const std::vector<const RunResult*>& runs) {
 using GroupKey = std::pair<std::string, double>;  // world label, rate
 
 }  // namespace
+
+bool timed_out(const RunResult& result) {
+  return result.metrics.value("end_reason", std::string()) == "timed_out";
+}
 
 const std::vector<std::string>& wall_clock_keys() {
   static const std::vector<std::string> keys = {"wall_time_s", "planning_ms_mean",
@@ -170,7 +183,12 @@ std::string report_md(const std::vector<RunResult>& results, const ReportOptions
          "level.\n\n";
   double sim_s = 0.0, cpu_s = 0.0;
   std::size_t timed = 0;
+  std::size_t killed = 0;
   for (const RunResult& r : results) {
+    if (timed_out(r)) {
+      ++killed;
+      continue;
+    }
     if (!std::isfinite(r.cpu_time_s) || !(r.cpu_time_s > 0.0)) continue;
     sim_s += r.metrics.value("sim_time_s", 0.0);
     cpu_s += r.cpu_time_s;
@@ -180,6 +198,11 @@ std::string report_md(const std::vector<RunResult>& results, const ReportOptions
     out << "Simulator speed: " << fmt(sim_s, 0) << " s simulated in " << fmt(cpu_s, 0)
         << " s of CPU time over " << timed << " runs, " << fmt(sim_s / cpu_s, 0)
         << "x real time per core.\n\n";
+  }
+  if (killed > 0) {
+    out << "**" << killed << " run" << (killed == 1 ? "" : "s")
+        << " timed out** (killed at the bench's wall-clock limit per run; listed under Runs, "
+           "left out of the medians: the seeds column counts the finished runs).\n\n";
   }
 
   out << "## Per map and planner\n\n"
@@ -193,7 +216,8 @@ std::string report_md(const std::vector<RunResult>& results, const ReportOptions
       const PlannerSummary s = summarise(runs);
       summaries[key][rank] = s;
       out << "| " << key.first << " | " << rate_text(key.second) << " | "
-          << runs.front()->run.planner << " | " << s.seeds << " (" << s.reached_90 << ") | "
+          << runs.front()->run.planner << " | " << s.seeds << " (" << s.reached_90 << ")"
+          << (s.timed_out > 0 ? " + " + std::to_string(s.timed_out) + " timed out" : "") << " | "
           << fmt(s.coverage, 1) << " | " << fmt(s.t90, 0) << " | " << fmt(s.t99, 0) << " | "
           << fmt(s.d90, 0) << " | " << fmt(s.collisions, 1) << " | " << fmt(s.interventions_ph, 1)
           << " | " << fmt(s.planning_mean, 2) << " | " << fmt(s.planning_max, 2) << " |\n";
@@ -233,6 +257,12 @@ std::string report_md(const std::vector<RunResult>& results, const ReportOptions
   for (const RunResult& r : results) {
     const std::string name = run_folder_name(r.run);
     const nlohmann::json& m = r.metrics;
+    if (timed_out(r)) {
+      out << "| " << name << " | timed out (" << fmt(m.value("wall_time_s", 0.0), 1)
+          << " s wall, limit " << fmt(m.value("timeout_s", 0.0), 1) << " s) | - | - | - | [log]("
+          << name << "/log.txt) |\n";
+      continue;
+    }
     out << "| " << name << " | " << m.value("end_reason", std::string("?")) << " | "
         << fmt(100.0 * m.value("coverage", 0.0), 1) << " | " << m.value("collisions", 0) << " | "
         << m.value("interventions", 0) << " | [exploration.png](" << name

@@ -21,6 +21,10 @@ struct RunResult {
   double cpu_time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// True for a run the bench killed at its wall-clock limit (metrics end_reason "timed_out"):
+/// it is listed and counted, but has no coverage, times or distances to take medians of.
+bool timed_out(const RunResult& result);
+
 /// The results.csv columns that depend on the computer's clocks, not on the run (the
 /// determinism check leaves them out): the metrics' wall times and the run's CPU time.
 const std::vector<std::string>& wall_clock_keys();

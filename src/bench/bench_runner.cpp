@@ -8,6 +8,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +18,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "bench/bench_folder.hpp"
 
@@ -59,7 +63,40 @@ std::string last_line(const std::string& path) {
   return last;
 }
 
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string duration_text(double s) {
+  const long total = std::lround(std::max(0.0, s));
+  char buf[48];
+  if (total >= 3600) {
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", total / 3600, (total / 60) % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", total / 60, total % 60);
+  }
+  return buf;
+}
+
+double seconds(const timeval& t) {
+  return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+}
+
+// A running run: what it is, when it started, whether it was killed at the wall-clock limit.
+struct Running {
+  const BenchRun* run = nullptr;
+  double started_s = 0.0;
+  bool killed = false;
+};
+
 }  // namespace
+
+std::string progress_text(double elapsed_s, std::size_t finished, std::size_t todo) {
+  std::string s = "elapsed " + duration_text(elapsed_s) + ", ETA ";
+  if (finished == 0 || finished > todo) return s + "?";
+  return s + duration_text(elapsed_s / static_cast<double>(finished) *
+                           static_cast<double>(todo - finished));
+}
 
 std::vector<std::string> explore_arguments(const BenchRun& run, const std::string& run_dir,
                                            bool pass_planner) {
@@ -79,6 +116,9 @@ std::vector<std::string> explore_arguments(const BenchRun& run, const std::strin
 
 RunnerSummary run_plan(const std::vector<BenchRun>& runs, const RunnerOptions& options) {
   if (options.jobs == 0) throw std::invalid_argument("bench: --jobs must be at least 1");
+  if (!(options.run_timeout_s >= 0.0) || !std::isfinite(options.run_timeout_s)) {
+    throw std::invalid_argument("bench: the run timeout must be a number of seconds >= 0");
+  }
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec) {
@@ -87,7 +127,10 @@ RunnerSummary run_plan(const std::vector<BenchRun>& runs, const RunnerOptions& o
   RunnerSummary summary;
   std::vector<const BenchRun*> todo;
   for (const BenchRun& r : runs) {
-    if (run_finished(options.out_dir, r)) {
+    const double timed_out_at = recorded_timeout_s(options.out_dir, r);
+    const bool longer_limit_now = timed_out_at > 0.0 && (options.run_timeout_s == 0.0 ||
+                                                         options.run_timeout_s > timed_out_at);
+    if (run_finished(options.out_dir, r) && !longer_limit_now) {
       ++summary.already_done;
     } else if (r.planner != "rb5" && !options.explore_has_planner) {
       summary.failures.push_back(run_folder_name(r) +
@@ -100,7 +143,8 @@ RunnerSummary run_plan(const std::vector<BenchRun>& runs, const RunnerOptions& o
   auto say = [&](const std::string& s) {
     if (options.log) options.log(s);
   };
-  std::map<pid_t, const BenchRun*> running;
+  const double t0 = now_s();
+  std::map<pid_t, Running> running;
   std::size_t next = 0, finished = 0;
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && running.size() < options.jobs) {
@@ -120,50 +164,73 @@ RunnerSummary run_plan(const std::vector<BenchRun>& runs, const RunnerOptions& o
                                    (ec ? partial.string() + ": " + ec.message() : error));
         continue;
       }
-      running[pid] = &r;
+      running[pid] = {&r, now_s(), false};
     }
     if (running.empty()) continue;
     int status = 0;
     struct rusage usage {};
-    const pid_t pid = ::wait4(-1, &status, 0, &usage);
+    // With a limit, look every 0.1 s (and kill runs over it); without, block until one ends.
+    const bool limited = options.run_timeout_s > 0.0;
+    const pid_t pid = ::wait4(-1, &status, limited ? WNOHANG : 0, &usage);
+    if (pid == 0) {
+      for (auto& [p, run] : running) {
+        if (!run.killed && now_s() - run.started_s > options.run_timeout_s) {
+          ::kill(p, SIGKILL);  // a run stuck inside a planning step ignores nothing softer
+          run.killed = true;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
     if (pid < 0) {
       if (errno == EINTR) continue;
       throw std::runtime_error(std::string("bench: wait4 failed: ") + std::strerror(errno));
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;  // not one of ours
-    const BenchRun& r = *it->second;
+    const BenchRun& r = *it->second.run;
+    const bool killed = it->second.killed;
+    const double wall_s = now_s() - it->second.started_s;
     running.erase(it);
     ++finished;
     const std::string name = run_folder_name(r);
     const fs::path partial = fs::path(options.out_dir) / (name + ".partial");
     const std::string log_path = (partial / "log.txt").string();
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    const bool timed_out = !ok && killed;
     std::ostringstream line;
-    line << "[" << finished << "/" << todo.size() << "] " << name << ": ";
-    if (ok) {
+    line << "[" << finished << "/" << todo.size() << ", "
+         << progress_text(now_s() - t0, finished, todo.size()) << "] " << name << ": ";
+    const double cpu_s = seconds(usage.ru_utime) + seconds(usage.ru_stime);
+    if (ok || timed_out) {
       nlohmann::json j = run_json(r);
-      const auto seconds = [](const timeval& t) {
-        return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
-      };
-      j["cpu_time_s"] = seconds(usage.ru_utime) + seconds(usage.ru_stime);
+      j["cpu_time_s"] = cpu_s;
+      if (timed_out) {
+        j["timeout_s"] = options.run_timeout_s;
+        std::ofstream(partial / "metrics.json")
+            << timed_out_metrics(r, wall_s, options.run_timeout_s).dump(2) << "\n";
+      }
       std::ofstream(partial / "run.json") << j.dump(2) << "\n";
       fs::rename(partial, fs::path(options.out_dir) / name, ec);
     }
-    if (ok && !ec) {
+    char cpu[96];
+    if ((ok || timed_out) && !ec) {
       ++summary.ran;
-      char cpu[64];
-      std::snprintf(
-          cpu, sizeof cpu, "done (%.1f s CPU)",
-          static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-              1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec));
+      if (timed_out) {
+        summary.timed_out.push_back(name);
+        std::snprintf(cpu, sizeof cpu, "TIMED OUT after %.0f s wall (limit %.0f s), recorded",
+                      wall_s, options.run_timeout_s);
+      } else {
+        std::snprintf(cpu, sizeof cpu, "done (%.1f s CPU, %.1f s wall)", cpu_s, wall_s);
+      }
       line << cpu;
     } else {
       const std::string why =
-          ok ? "cannot rename the run folder: " + ec.message()
-             : (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
-                                  : "killed by signal " + std::to_string(WTERMSIG(status))) +
-                   " (" + last_line(log_path) + "; log " + log_path + ")";
+          ok || timed_out
+              ? "cannot rename the run folder: " + ec.message()
+              : (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                   : "killed by signal " + std::to_string(WTERMSIG(status))) +
+                    " (" + last_line(log_path) + "; log " + log_path + ")";
       summary.failures.push_back(name + ": " + why);
       line << "FAILED: " << why;
     }

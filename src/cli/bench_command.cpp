@@ -26,6 +26,7 @@ struct BenchOptions {
   std::string rates = "2";
   std::string seeds = "1-3";
   double max_time_s = 7200.0;
+  double run_timeout_s = 0.0;  // wall-clock limit per run, 0 = none
   std::size_t jobs = std::max(1u, std::thread::hardware_concurrency());
   std::string out_dir = "bench-out";
   std::string shard;
@@ -57,6 +58,7 @@ std::string command_line(const BenchOptions& o) {
     list("--worlds", o.worlds);
     c << " --planners " << o.planners << " --rates " << o.rates << " --seeds " << o.seeds
       << " --max-time " << o.max_time_s << " --jobs " << o.jobs;
+    if (o.run_timeout_s > 0.0) c << " --run-timeout " << o.run_timeout_s;
     if (!o.shard.empty()) c << " --shard " << o.shard;
   }
   c << " --out " << o.out_dir;
@@ -92,6 +94,7 @@ int run_bench(const BenchOptions& o) {
   runner.program = self_program();
   runner.out_dir = o.out_dir;
   runner.jobs = o.jobs;
+  runner.run_timeout_s = o.run_timeout_s;
   runner.explore_has_planner = bench::explore_supports_planner(runner.program);
   runner.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   std::fprintf(stderr, "rb5 bench: %zu runs (%zu worlds) into %s, %zu in parallel\n", plan.size(),
@@ -110,10 +113,13 @@ int run_bench(const BenchOptions& o) {
   }
   bench::write_bench_outputs(o.out_dir, results, {o.command, !o.no_figures});
   std::printf(
-      "rb5 bench: %zu ran, %zu already done, %zu failed; wrote %s/results.csv, "
-      "report.md%s\n",
-      summary.ran, summary.already_done, summary.failures.size(), o.out_dir.c_str(),
-      o.no_figures ? "" : ", figures/");
+      "rb5 bench: %zu ran, %zu already done, %zu failed, %zu timed out (recorded); wrote "
+      "%s/results.csv, report.md%s\n",
+      summary.ran, summary.already_done, summary.failures.size(), summary.timed_out.size(),
+      o.out_dir.c_str(), o.no_figures ? "" : ", figures/");
+  for (const std::string& t : summary.timed_out) {
+    std::fprintf(stderr, "timed out (recorded): %s\n", t.c_str());
+  }
   for (const std::string& f : summary.failures) std::fprintf(stderr, "failed: %s\n", f.c_str());
   return summary.failures.empty() ? 0 : 1;
 }
@@ -136,6 +142,11 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--seeds", options->seeds, "seeds: 1-3, 1,2,5 or 1-3,7")->capture_default_str();
   cmd->add_option("--max-time", options->max_time_s, "simulated time limit per run [s]")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--run-timeout", options->run_timeout_s,
+                  "wall-clock limit of one run [s], 0 = none; a run over it is killed and "
+                  "recorded as timed out")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--jobs", options->jobs, "runs in parallel")
       ->check(CLI::Range(std::size_t{1}, std::size_t{256}))

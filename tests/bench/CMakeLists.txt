@@ -6,6 +6,7 @@ rb5_add_test(NAME rb5_bench_tests LABEL bench
     bench_plan_test.cpp
     bench_report_test.cpp
     run_metrics_test.cpp
+    bench_runner_test.cpp
     bench_command_test.cpp
   LIBS rb5::bench rb5::sim nlohmann_json::nlohmann_json)
 # The end-to-end tests run the rb5 program itself.
