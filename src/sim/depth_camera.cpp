@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -14,13 +14,27 @@ namespace rb5::sim {
 namespace {
 
 constexpr double kBinStepRad = 0.1 * std::numbers::pi / 180.0;
-constexpr std::size_t kGaussianTableSize = 1u << 16;
+// The standard normal table: 4096 quantiles (16 KiB, it stays in the L1 cache: the previous
+// 65536 random samples, 256 KiB, made the table load most of the noise's cost).
+constexpr unsigned kGaussianBits = 12;
+constexpr std::size_t kGaussianTableSize = std::size_t{1} << kGaussianBits;
+constexpr std::uint64_t kGaussianMask = kGaussianTableSize - 1;
+
+// Phi^-1(p) of the standard normal, by bisection on erfc (only at construction).
+double normal_quantile(double p) {
+  double lo = -10.0, hi = 10.0;
+  for (int k = 0; k < 80; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(-mid / std::numbers::sqrt2) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
 constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ull;
 
 // splitmix64's finaliser. The noise is counter-based: a pixel's random number is this hash of
-// (seed, frame, pixel), so pixels do not wait on each other (a serial generator's state chain
-// bounded the loop) and each number is the same whichever other pixels are drawn.
+// (seed, frame, pixel), so pixels do not wait on a serial generator's state and each number is
+// the same whichever other pixels are drawn (or in which order).
 inline std::uint64_t mix64(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
@@ -47,10 +61,19 @@ DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noi
       noise_.dropout_probability > 1.0 || !(noise_.max_range_m > camera_.min_range_m)) {
     throw std::invalid_argument("DepthCamera: bad noise configuration");
   }
-  std::mt19937_64 gen(seed);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
+  // Each draw is (T[a] + T[b]) / sqrt(2) of two independent table entries: the sum of two
+  // normals is normal, with 2^24 values and tails to 4.9 sigma instead of one entry's 3.5. The
+  // table is scaled to unit variance, so sigma is exactly depth_rms_per_m2 * z^2.
   gaussian_table_.resize(kGaussianTableSize);
-  for (float& g : gaussian_table_) g = normal(gen);
+  double sum2 = 0.0;
+  for (std::size_t k = 0; k < kGaussianTableSize; ++k) {
+    const double g =
+        normal_quantile((static_cast<double>(k) + 0.5) / static_cast<double>(kGaussianTableSize));
+    gaussian_table_[k] = static_cast<float>(g);
+    sum2 += g * g;
+  }
+  const double to_unit = 1.0 / std::sqrt(2.0 * sum2 / static_cast<double>(kGaussianTableSize));
+  for (float& g : gaussian_table_) g = static_cast<float>(static_cast<double>(g) * to_unit);
 
   const std::size_t n =
       static_cast<std::size_t>(in.width_px) * static_cast<std::size_t>(in.height_px);
@@ -96,6 +119,7 @@ DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noi
   cast_range_m_.assign(bin_count_, 0.0f);
   block_range_m_.assign(bin_count_, 0.0);
   depth_.assign(n, 0);
+  row_z_m_.assign(static_cast<std::size_t>(in.width_px), 0.0f);
 }
 
 double DepthCamera::bin_bearing_base_rad(std::size_t bin) const {
@@ -176,46 +200,59 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
   const bool noisy = noise_enabled_;
   const std::uint64_t frame_key = mix64(noise_key_ + frame_count_ * kGolden);
   ++frame_count_;
+  const auto width = static_cast<std::size_t>(camera_.intrinsics.width_px);
   const std::size_t n = depth_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t b = pixel_bin_[i];
-    const float s = pixel_slope_[i];
-    const float r_floor = s < 0.0f ? zc / -s : std::numeric_limits<float>::max();
-    const Run* runs = &runs_[b * kMaxRunsPerBin];
-    const std::size_t count = run_count_[b];
-    float hit = std::numeric_limits<float>::max();
-    for (std::size_t k = 0; k < count; ++k) {
-      const Run& run = runs[k];
-      if (r_floor <= run.r_in_m) break;
-      if (zc + s * run.r_in_m <= run.height_m) {
-        hit = run.r_in_m;
-        break;
-      }
-      if (s < 0.0f) {
-        const float r_top = (run.height_m - zc) / s;
-        if (r_top < run.r_out_m) {
-          hit = r_top;
+  float* row_z = row_z_m_.data();
+  // Row by row: first the true depth of each pixel (0: no return), then noise, dropouts and
+  // quantisation in a second loop without the first one's data-dependent branches, where the
+  // pixels' hashes and table look-ups overlap.
+  for (std::size_t row = 0; row < n; row += width) {
+    for (std::size_t u = 0; u < width; ++u) {
+      const std::size_t i = row + u;
+      const std::size_t b = pixel_bin_[i];
+      const float s = pixel_slope_[i];
+      const float r_floor = s < 0.0f ? zc / -s : std::numeric_limits<float>::max();
+      const Run* runs = &runs_[b * kMaxRunsPerBin];
+      const std::size_t count = run_count_[b];
+      float hit = std::numeric_limits<float>::max();
+      for (std::size_t k = 0; k < count; ++k) {
+        const Run& run = runs[k];
+        if (r_floor <= run.r_in_m) break;
+        if (zc + s * run.r_in_m <= run.height_m) {
+          hit = run.r_in_m;
           break;
         }
+        if (s < 0.0f) {
+          const float r_top = (run.height_m - zc) / s;
+          if (r_top < run.r_out_m) {
+            hit = r_top;
+            break;
+          }
+        }
       }
+      if (hit == std::numeric_limits<float>::max() && r_floor <= cast_range_m_[b]) hit = r_floor;
+      // Beyond the sensor's reach there is no stereo match: invalid, whatever the noise would
+      // say (a 24 m wall with sigma = 0.0075 z^2 = 4.3 m would otherwise, now and then, come back
+      // as a phantom return a few decimetres in front of the camera).
+      const bool ok =
+          hit < std::numeric_limits<float>::max() && hit * pixel_depth_per_m_[i] <= max_range;
+      row_z[u] = ok ? hit * pixel_depth_per_m_[i] : 0.0f;
     }
-    if (hit == std::numeric_limits<float>::max() && r_floor <= cast_range_m_[b]) hit = r_floor;
-    std::uint16_t out = 0;
-    // Beyond the sensor's reach there is no stereo match: invalid, whatever the noise would say
-    // (a 24 m wall with sigma = 0.0075 z^2 = 4.3 m would otherwise, now and then, come back as a
-    // phantom return a few decimetres in front of the camera).
-    if (hit < std::numeric_limits<float>::max() && hit * pixel_depth_per_m_[i] <= max_range) {
-      float z = hit * pixel_depth_per_m_[i];
+    std::uint16_t* out = &depth_[row];
+    for (std::size_t u = 0; u < width; ++u) {
+      float z = row_z[u];
       if (noisy) {
-        const std::uint64_t r = mix64(frame_key + i * kGolden);
-        z += sigma_k * z * z * gaussian_table_[r & (kGaussianTableSize - 1)];
-        if (static_cast<std::uint32_t>((r >> 20) & 0xFFFFFF) < drop_threshold) z = 0.0f;
+        const std::uint64_t r = mix64(frame_key + (row + u) * kGolden);
+        // Bits 0-23: the two table entries; bits 24-47: the dropout draw.
+        const float g = gaussian_table_[r & kGaussianMask] +
+                        gaussian_table_[(r >> kGaussianBits) & kGaussianMask];
+        z += sigma_k * z * z * g;
+        if (static_cast<std::uint32_t>((r >> 24) & 0xFFFFFF) < drop_threshold) z = 0.0f;
       }
-      if (z >= min_range && z <= max_range) {
-        out = static_cast<std::uint16_t>(std::min(65535.0f, z * inv_scale + 0.5f));
-      }
+      out[u] = z >= min_range && z <= max_range
+                   ? static_cast<std::uint16_t>(std::min(65535.0f, z * inv_scale + 0.5f))
+                   : std::uint16_t{0};
     }
-    depth_[i] = out;
   }
   DepthImageView view;
   view.data = depth_.data();

@@ -68,7 +68,7 @@ class DepthCamera {
   bool noise_enabled_ = true;
   std::uint64_t noise_key_;            ///< from the seed: the noise's counter-based key
   std::uint64_t frame_count_ = 0;      ///< frames rendered (the noise counter's frame part)
-  std::vector<float> gaussian_table_;  ///< standard normal samples
+  std::vector<float> gaussian_table_;  ///< normal quantiles, each of variance 1/2 (two per draw)
   // Per pixel, precomputed from intrinsics and extrinsics.
   std::vector<std::uint16_t> pixel_bin_;
   std::vector<float> pixel_slope_;        ///< dz / d(horizontal distance) of the pixel ray
@@ -83,6 +83,7 @@ class DepthCamera {
   std::vector<float> cast_range_m_;  ///< how far each bin was cast
   std::vector<double> block_range_m_;
   std::vector<std::uint16_t> depth_;
+  std::vector<float> row_z_m_;  ///< one row's true depths before noise (0: no return)
   Vec2 camera_ground_map_ = Vec2::Zero();
   double camera_yaw_map_rad_ = 0.0;
   double camera_height_m_ = 0.0;
