@@ -9,6 +9,9 @@ add_library(rb5_frontier
   frontier/cost_grid.cpp
   frontier/frontier_search.cpp
   frontier/grid_path_planner.cpp
+  frontier/path_tracker.cpp
+  frontier/rotate_in_place.cpp
+  frontier/move_base.cpp
   frontier/frontier_explorer.cpp)
 add_library(rb5::frontier ALIAS rb5_frontier)
 target_link_libraries(rb5_frontier PUBLIC rb5::baseline_common rb5::control rb5::path

@@ -1,8 +1,9 @@
-// `--planner rb5|frontier|gap`: the exploration decision a simulated run uses.
+// `--planner rb5|frontier|frontier-spin|gap`: the exploration decision a simulated run uses.
 #pragma once
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "baselines/common/exploration_planner.hpp"
 #include "baselines/frontier/frontier_config.hpp"
@@ -11,10 +12,14 @@
 
 namespace rb5::baselines {
 
-enum class PlannerKind { kRb5, kFrontier, kGap };
+/// kFrontierSpin: explore_lite + move_base as `frontier`, plus a full turn in place at the start
+/// and at each goal reached (FrontierConfig::spin_at_goal), an opt-in variant.
+enum class PlannerKind { kRb5, kFrontier, kFrontierSpin, kGap };
 const char* to_string(PlannerKind kind);
-/// "rb5", "frontier" or "gap"; throws std::invalid_argument naming the value otherwise.
+/// One of planner_names(); throws std::invalid_argument naming the value otherwise.
 PlannerKind parse_planner_kind(const std::string& name);
+/// Every `--planner` value, in PlannerKind's order.
+const std::vector<std::string>& planner_names();
 
 struct PlannerOptions {
   PlannerKind kind = PlannerKind::kRb5;

@@ -135,9 +135,10 @@ void add_explore_command(CLI::App& app) {
                   "rb5 world or ROS map_server YAML, or a shipped world's name (worlds/)")
       ->capture_default_str();
   cmd->add_option("--planner", options->planner,
-                  "exploration decision: rb5, or a baseline (frontier: explore_lite, gap: the "
-                  "authors' gap follower)")
-      ->check(CLI::IsMember({"rb5", "frontier", "gap"}))
+                  "exploration decision: rb5, or a baseline (frontier: explore_lite + move_base, "
+                  "frontier-spin: the same turning a full turn at each goal, gap: the authors' "
+                  "gap follower)")
+      ->check(CLI::IsMember(baselines::planner_names()))
       ->capture_default_str();
   cmd->add_option("--rate", options->rate_hz, "planning rate [Hz], 0.5-10")
       ->check(finite_in(0.5, 10.0))

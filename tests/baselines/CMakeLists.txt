@@ -6,6 +6,8 @@ rb5_add_test(NAME rb5_baselines_tests LABEL bench
     frontier/frontier_search_test.cpp
     frontier/grid_path_planner_test.cpp
     frontier/frontier_explorer_test.cpp
+    frontier/move_base_test.cpp
+    frontier/path_tracker_test.cpp
     gap/gap_finder_test.cpp
   LIBS rb5::baselines rb5::frontier rb5::gap)
 

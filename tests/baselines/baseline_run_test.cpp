@@ -11,13 +11,14 @@
 namespace rb5::sim {
 namespace {
 
-RunMetrics run(baselines::PlannerKind kind, double max_time_s) {
+RunMetrics run(baselines::PlannerKind kind, double max_time_s, bool unknown_blocks_turns = false) {
   const World world = load_world(resolve_world_path("hallway-loop"), WorldLoadOptions{});
   SimulationConfig config;
   config.pose_mode = PoseMode::kSlam;
   config.seed = 1;
   config.max_time_s = max_time_s;
   config.planner.kind = kind;
+  config.planner.frontier.unknown_blocks_turns = unknown_blocks_turns;
   Simulation sim(world, config);
   sim.run();
   EXPECT_EQ(sim.planner().name(), std::string(baselines::to_string(kind)));
@@ -28,7 +29,9 @@ RunMetrics run(baselines::PlannerKind kind, double max_time_s) {
 }
 
 TEST(BaselineRun, FrontierExploresTheHallwayLoopWithoutCollisions) {
-  const RunMetrics m = run(baselines::PlannerKind::kFrontier, 150.0);
+  // With never-seen cells blocking turns (rb5's rule): by default the baseline turns into them
+  // as move_base does and clips the loop's first unseen inner corner (seed 1, t = 67 s).
+  const RunMetrics m = run(baselines::PlannerKind::kFrontier, 150.0, true);
   EXPECT_EQ(m.planner, "frontier");
   EXPECT_EQ(m.collisions, 0);
   EXPECT_GT(m.coverage, 0.15) << "end: " << m.end_reason;

@@ -2,11 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
-
-#include "path/path_factory.hpp"
 
 namespace rb5::baselines {
 
@@ -16,8 +13,21 @@ constexpr double kBlacklistToleranceCells = 5.0;  // explore.cpp's goalOnBlackli
 constexpr double kSameGoalM = 0.01;               // explore.cpp's Point operator==
 
 FrontierConfig with_robot(FrontierConfig c, const Config& core) {
-  c.path.inscribed_radius_m = core.robot.half_width_m();
-  c.path.inflation_radius_m = std::max(c.path.inflation_radius_m, c.path.inscribed_radius_m);
+  GridPathParams& path = c.move_base.path;
+  path.inscribed_radius_m = core.robot.half_width_m();
+  path.inflation_radius_m = std::max(path.inflation_radius_m, path.inscribed_radius_m);
+  return c;
+}
+
+// move_base's local costmap (rolling window, track_unknown_space false) treats never-seen cells
+// as free: unless told otherwise they do not block the robot's turns here either.
+Config safety_config(Config core, const FrontierConfig& c) {
+  core.explorer.unknown_blocks_sweep = c.unknown_blocks_turns;
+  return core;
+}
+
+FrontierConfig validated(FrontierConfig c) {
+  validate(c);
   return c;
 }
 
@@ -39,26 +49,17 @@ void validate(const FrontierConfig& c) {
     bad("progress_timeout_s must be in (0, 1e5) s");
   if (!(c.map_resolution_m >= 0.02 && c.map_resolution_m <= 0.2))
     bad("map_resolution_m must be in [0.02, 0.2] m");
-  if (!(c.goal_tolerance_m > 0.0 && c.goal_tolerance_m <= 2.0))
-    bad("goal_tolerance_m must be in (0, 2] m");
-  if (!(c.yaw_goal_tolerance_rad > 0.0 && c.yaw_goal_tolerance_rad <= 3.2))
-    bad("yaw_goal_tolerance_rad must be in (0, 3.2] rad");
-  if (!(c.waypoint_tolerance_m > 0.0 && c.waypoint_tolerance_m <= 3.0))
-    bad("waypoint_tolerance_m must be in (0, 3] m");
-  if (!(c.lookahead_m > 0.0 && c.lookahead_m <= 3.0)) bad("lookahead_m must be in (0, 3] m");
-  if (!(c.blocked_replan_s > 0.0 && c.blocked_replan_s <= 60.0))
-    bad("blocked_replan_s must be in (0, 60] s");
-  validate(c.path);
+  validate(c.move_base);
 }
 
 FrontierExplorer::FrontierExplorer(const Config& core, const FrontierConfig& config)
     : core_(core),
-      config_(with_robot(config, core)),
+      config_(validated(with_robot(config, core))),
       perception_(core.perception, core.camera, core.robot),
-      safety_(core),
-      controller_(core.robot, core.control) {
-  validate(config_);
-}
+      safety_(safety_config(core, config)),
+      move_base_(config_.move_base, core.robot, core.control),
+      spin_(config_.move_base.rotate, core.robot.max_turn_rate_radps),
+      spin_pending_(config_.spin_at_goal) {}
 
 bool FrontierExplorer::on_blacklist(const Vec2& goal) const {
   const double tol = kBlacklistToleranceCells * grid_.cell_m();
@@ -93,13 +94,14 @@ void FrontierExplorer::update(const Scan& scan, const Pose2& pose_map, double ti
   if (!blind) grid_.mark_scan(scan, pose_map);
   if (state_ == ExplorerState::kManual || state_ == ExplorerState::kDone) return;
 
-  if (has_goal_ && !replan_) replan_ = path_blocked(pose_map);
-  if (time_s + 1e-9 >= next_plan_s_ || plan_now_) {
+  move_base_.update(grid_, pose_map, time_s);
+  goal_done();
+  if (!spin_pending_ && (time_s + 1e-9 >= next_plan_s_ || plan_now_)) {
     plan_now_ = false;
     while (next_plan_s_ <= time_s + 1e-9) next_plan_s_ += 1.0 / config_.planner_frequency_hz;
     make_plan(pose_map, time_s);
   }
-  if (has_goal_ && replan_) replan_path(pose_map);
+  sync_state();
 }
 
 void FrontierExplorer::make_plan(const Pose2& pose_map, double time_s) {
@@ -114,8 +116,8 @@ void FrontierExplorer::make_plan(const Pose2& pose_map, double time_s) {
     });
     if (f == frontiers.end()) {
       state_ = ExplorerState::kDone;  // stop(): no frontier, or all blacklisted
-      has_goal_ = false;
-      path_.clear();
+      move_base_.cancel();
+      goal_outstanding_ = false;
       return;
     }
     const Vec2 target = f->centroid_map;
@@ -131,65 +133,26 @@ void FrontierExplorer::make_plan(const Pose2& pose_map, double time_s) {
       continue;
     }
     if (same_goal) return;
-    if (send_goal(grid, target, pose_map)) return;
-    blacklist_.push_back(target);  // move_base aborted: reachedGoal() blacklists, plans again
-  }
-}
-
-bool FrontierExplorer::send_goal(const CostGrid& grid, const Vec2& target_map,
-                                 const Pose2& pose_map) {
-  ++goals_sent_;
-  const GridPath plan =
-      plan_grid_path(inflate(grid, config_.path), pose_map.position(), target_map, config_.path);
-  has_goal_ = plan.found;
-  at_goal_ = false;
-  goal_map_ = target_map;
-  path_ = plan.waypoints_map;
-  waypoint_ = 0;
-  replan_ = false;
-  blocked_since_s_ = -1.0;
-  state_ = plan.found ? ExplorerState::kTravelling : ExplorerState::kExploring;
-  return plan.found;
-}
-
-bool FrontierExplorer::path_blocked(const Pose2& pose_map) const {
-  // A waypoint ahead (beyond the escape radius) now within the inscribed radius of an occupied
-  // cell: the costmap has changed under the path.
-  const double r_m = config_.path.inscribed_radius_m;
-  const int r = static_cast<int>(std::ceil(r_m / grid_.cell_m()));
-  for (std::size_t k = waypoint_; k < path_.size(); ++k) {
-    if ((path_[k] - pose_map.position()).norm() <= config_.path.escape_radius_m) continue;
-    const auto c = grid_.index_of(path_[k]);
-    if (!c) continue;
-    for (int dy = -r; dy <= r; ++dy) {
-      for (int dx = -r; dx <= r; ++dx) {
-        const GridIndex i{c->ix + dx, c->iy + dy};
-        if (grid_.cell_m() * std::hypot(dx, dy) > r_m || !grid_.inside_bounds(i)) continue;
-        if (grid_.at(i) == CellState::kOccupied) return true;
-      }
-    }
-  }
-  return false;
-}
-
-void FrontierExplorer::replan_path(const Pose2& pose_map) {
-  replan_ = false;
-  blocked_since_s_ = -1.0;
-  const GridPath plan =
-      plan_grid_path(inflate(cost_grid_from(grid_, pose_map.position()), config_.path),
-                     pose_map.position(), goal_map_, config_.path);
-  if (plan.found) {
-    path_ = plan.waypoints_map;
-    waypoint_ = 0;
+    ++goals_sent_;
+    move_base_.send_goal(target, slam_yaw_rad_, time_s);
+    goal_outstanding_ = true;
     return;
   }
-  at_goal_ = false;
-  // move_base gives the goal up: explore_lite blacklists it and plans again at once.
-  blacklist_.push_back(goal_map_);
-  has_goal_ = false;
-  path_.clear();
-  state_ = ExplorerState::kExploring;
-  plan_now_ = true;
+}
+
+void FrontierExplorer::goal_done() {
+  if (!goal_outstanding_) return;
+  const MoveBaseState s = move_base_.state();
+  if (s != MoveBaseState::kSucceeded && s != MoveBaseState::kAborted) return;
+  goal_outstanding_ = false;
+  if (s == MoveBaseState::kAborted) blacklist_.push_back(move_base_.goal_map());
+  if (s == MoveBaseState::kSucceeded && config_.spin_at_goal) spin_pending_ = true;
+  plan_now_ = true;  // explore_lite: a 0 s timer to makePlan()
+}
+
+void FrontierExplorer::sync_state() {
+  if (state_ == ExplorerState::kManual || state_ == ExplorerState::kDone) return;
+  state_ = move_base_.active() ? ExplorerState::kTravelling : ExplorerState::kExploring;
 }
 
 WheelCommand FrontierExplorer::control(const Pose2& pose_map, double time_s) {
@@ -198,10 +161,10 @@ WheelCommand FrontierExplorer::control(const Pose2& pose_map, double time_s) {
   }
   const double dt = have_control_ ? std::clamp(time_s - last_control_s_, 0.0, 0.5) : 0.0;
   if (jump_pending_ && have_control_) {
-    // A SLAM correction: the kept points and the path follow it, the map starts a new epoch.
+    // A SLAM correction: the kept points and the plan follow it, the map starts a new epoch.
     const Pose2 correction = pose_map.compose(last_pose_.inverse());
     safety_.reanchor(correction);
-    for (Vec2& p : path_) p = correction.to_parent(p);
+    move_base_.reanchor(correction);
     grid_.new_epoch();
   }
   jump_pending_ = false;
@@ -209,72 +172,34 @@ WheelCommand FrontierExplorer::control(const Pose2& pose_map, double time_s) {
   last_control_s_ = time_s;
   last_pose_ = pose_map;
   if (grid_.empty()) return {};
-  const double half_length = 0.5 * core_.robot.length_m, half_width = core_.robot.half_width_m();
-  grid_.mark_footprint_free(pose_map, half_length - grid_.cell_m(), half_width - grid_.cell_m());
-  if (state_ != ExplorerState::kTravelling || !has_goal_) return {};
 
-  const Vec2 p = pose_map.position();
-  while (waypoint_ < path_.size() && (path_[waypoint_] - p).norm() < config_.waypoint_tolerance_m) {
-    ++waypoint_;
-  }
-  if ((goal_map_ - p).norm() < config_.goal_tolerance_m || waypoint_ >= path_.size()) {
-    at_goal_ = true;
-  }
-  WheelCommand cmd;
-  if (at_goal_) {
-    // explore_lite's goal orientation is the identity quaternion: move_base turns to yaw 0 of
-    // the SLAM map frame (the start heading) before it reports SUCCEEDED.
-    const double error = wrap_angle(slam_yaw_rad_ - pose_map.yaw_rad);
-    if (std::abs(error) <= config_.yaw_goal_tolerance_rad) {
-      // SUCCEEDED: explore_lite plans again (the same goal is not re-sent).
-      has_goal_ = false;
-      at_goal_ = false;
-      path_.clear();
-      state_ = ExplorerState::kExploring;
-      plan_now_ = true;
-      return {};
+  if (state_ == ExplorerState::kManual || state_ == ExplorerState::kDone) return {};
+  if (spin_pending_ && !move_base_.active()) {
+    if (!spin_.running()) {
+      spin_.start(pose_map);
+      ++spins_;
     }
-    cmd = {0.0, std::copysign(core_.explorer.recovery_turn_rate_radps, error)};
-  } else {
-    std::size_t aim = waypoint_;
-    while (aim + 1 < path_.size() && (path_[aim + 1] - p).norm() <= config_.lookahead_m) ++aim;
-    controller_.set_path(make_line(p, path_[aim]), 1.0, core_.control.k_e_sharp);
-    cmd = controller_.update({pose_map, dt, std::numeric_limits<double>::infinity()}).command;
+    WheelCommand cmd;
+    if (spin_.step(pose_map, safety_, grid_, cmd) == RotateInPlace::Status::kRunning) return cmd;
+    spin_pending_ = false;
+    plan_now_ = true;
+    return {};
   }
-  cmd = saturate_skid_steer(cmd, core_.robot, core_.control.track_width_m);
-  const SafetyResult safe = safety_.filter(cmd, pose_map, grid_);
-  const bool held =
-      std::abs(safe.command.linear_mps) < 1e-3 && std::abs(safe.command.angular_radps) < 0.05;
-  if (!held) {
-    blocked_since_s_ = -1.0;
-  } else if (blocked_since_s_ < 0.0) {
-    blocked_since_s_ = time_s;
-  } else if (time_s - blocked_since_s_ > config_.blocked_replan_s) {
-    if (at_goal_) {
-      // Cannot turn to the goal heading here: move_base gives up (ABORTED), explore_lite
-      // blacklists the goal and plans again.
-      blacklist_.push_back(goal_map_);
-      has_goal_ = false;
-      at_goal_ = false;
-      path_.clear();
-      state_ = ExplorerState::kExploring;
-      plan_now_ = true;
-      return {};
-    }
-    replan_ = true;  // re-planned at the next frame
-  }
-  return safe.command;
+  const WheelCommand cmd = move_base_.control(pose_map, time_s, dt, safety_, grid_);
+  goal_done();
+  sync_state();
+  return cmd;
 }
 
 void FrontierExplorer::take_manual() {
+  move_base_.cancel();
+  goal_outstanding_ = false;
+  spin_ = RotateInPlace(config_.move_base.rotate, core_.robot.max_turn_rate_radps);
   state_ = ExplorerState::kManual;
 }
 
 void FrontierExplorer::hand_back() {
   state_ = ExplorerState::kExploring;
-  has_goal_ = false;
-  at_goal_ = false;
-  path_.clear();
   plan_now_ = true;
 }
 

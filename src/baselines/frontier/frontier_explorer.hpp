@@ -1,16 +1,14 @@
 // The `frontier` baseline: explore_lite's exploration loop (hrnr/m-explore explore.cpp) driving
-// a move_base-like goal follower, on a SLAM-like map built from the same camera frames rb5 sees.
+// move_base (move_base.hpp), on a SLAM-like map built from the same camera frames rb5 sees.
 //
 // Every 1 / planner_frequency s (makePlan): search the frontiers, take the cheapest one whose
 // centroid is not within 5 cells of a blacklisted goal (none: exploration stops, Done); a
 // different goal, or the same goal with a smaller min_distance, is progress; no progress for
-// progress_timeout s blacklists the goal and chooses again; the same goal is not re-sent.
-// A new goal is planned on the inflated grid (grid_path_planner.hpp); no plan = move_base
-// aborts: the goal is blacklisted and a new one chosen at once. Reaching the goal (within the
-// goal tolerance, then turned to the goal's heading: yaw 0 of the SLAM map) asks for a new plan
-// at the next frame. The path is tracked by rb5's path
-// controller aiming ahead on it, through rb5's safety check; it is re-planned when a new
-// obstacle lies on it or the safety check holds the robot. explore_lite never asks for help.
+// progress_timeout s blacklists the goal and chooses again; the same goal is not re-sent. A
+// goal move_base ABORTS is blacklisted; after any result (SUCCEEDED or ABORTED) explore_lite
+// plans again at once. Goals carry the identity orientation: yaw 0 of the SLAM map frame.
+// explore_lite never asks for help. The `frontier-spin` variant (spin_at_goal) turns a full
+// turn at the start and at each goal reached before it plans.
 #pragma once
 
 #include <memory>
@@ -22,7 +20,6 @@
 #include "baselines/common/safety_check.hpp"
 #include "baselines/frontier/frontier_config.hpp"
 #include "config/config.hpp"
-#include "control/path_controller.hpp"
 #include "explorer/explored_grid.hpp"
 #include "perception/perception.hpp"
 
@@ -33,7 +30,7 @@ class FrontierExplorer final : public ExplorationPlanner {
   /// Throws std::invalid_argument naming the bad field of either configuration.
   FrontierExplorer(const Config& core, const FrontierConfig& config);
 
-  const char* name() const override { return "frontier"; }
+  const char* name() const override { return config_.spin_at_goal ? "frontier-spin" : "frontier"; }
   void update(const DepthImageView& depth, const Pose2& pose_map, double time_s) override;
   /// The same step from a scan already in base_link at `pose_map` (tests).
   void update(const Scan& scan, const Pose2& pose_map, double time_s);
@@ -48,23 +45,28 @@ class FrontierExplorer final : public ExplorationPlanner {
 
   const ExploredGrid& map() const { return grid_; }
   const std::vector<Vec2>& blacklist() const { return blacklist_; }
-  const std::vector<Vec2>& path() const { return path_; }
-  bool has_goal() const { return has_goal_; }
-  const Vec2& goal_map() const { return goal_map_; }
+  const std::vector<Vec2>& path() const { return move_base_.plan(); }
+  /// move_base is pursuing a goal (planning, driving or recovering).
+  bool has_goal() const { return move_base_.active(); }
+  const Vec2& goal_map() const { return move_base_.goal_map(); }
   int goals_sent() const { return goals_sent_; }
+  const MoveBase& move_base() const { return move_base_; }
+  /// Full turns of the `frontier-spin` variant started so far.
+  int spins() const { return spins_; }
 
  private:
   void make_plan(const Pose2& pose_map, double time_s);
-  bool send_goal(const CostGrid& grid, const Vec2& target_map, const Pose2& pose_map);
   bool on_blacklist(const Vec2& goal_map) const;
-  void replan_path(const Pose2& pose_map);
-  bool path_blocked(const Pose2& pose_map) const;
+  /// explore_lite's reachedGoal(): a finished move_base goal.
+  void goal_done();
+  void sync_state();
 
   Config core_;
   FrontierConfig config_;
   Perception perception_;
   SafetyCheck safety_;
-  PathController controller_;
+  MoveBase move_base_;
+  RotateInPlace spin_;
   ExploredGrid grid_;
   Scan last_scan_;
   Pose2 last_scan_pose_;
@@ -80,14 +82,9 @@ class FrontierExplorer final : public ExplorationPlanner {
   double last_progress_s_ = 0.0;
   std::vector<Vec2> blacklist_;
   int goals_sent_ = 0;
-
-  bool has_goal_ = false;
-  Vec2 goal_map_ = Vec2::Zero();
-  std::vector<Vec2> path_;
-  std::size_t waypoint_ = 0;
-  bool at_goal_ = false;  // at the goal position, turning to the goal heading
-  bool replan_ = false;
-  double blocked_since_s_ = -1.0;
+  bool goal_outstanding_ = false;  // a goal sent whose result explore_lite has not handled
+  bool spin_pending_ = false;      // frontier-spin: turn before the next plan
+  int spins_ = 0;
 
   bool have_control_ = false;
   double last_control_s_ = 0.0;

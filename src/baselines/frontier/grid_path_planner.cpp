@@ -41,28 +41,38 @@ void validate(const GridPathParams& p) {
 
 CostGrid inflate(const CostGrid& grid, const GridPathParams& params) {
   CostGrid out = grid;
+  // The cost of each offset within the inflation radius, computed once (as costmap_2d's cached
+  // cost table).
+  struct Offset {
+    int dx, dy;
+    std::uint8_t cost;
+  };
+  std::vector<Offset> kernel;
   const int r = static_cast<int>(std::ceil(params.inflation_radius_m / grid.resolution_m));
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const double d = grid.resolution_m * std::hypot(dx, dy);
+      if (d > params.inflation_radius_m) continue;
+      std::uint8_t c = kInscribed;
+      if (d > params.inscribed_radius_m) {
+        c = static_cast<std::uint8_t>(
+            252.0 * std::exp(-params.cost_scaling_factor * (d - params.inscribed_radius_m)));
+      }
+      kernel.push_back({dx, dy, c});
+    }
+  }
   for (int iy = 0; iy < grid.height; ++iy) {
     for (int ix = 0; ix < grid.width; ++ix) {
       if (grid.cost[grid.index(ix, iy)] != kLethal) continue;
-      for (int dy = -r; dy <= r; ++dy) {
-        for (int dx = -r; dx <= r; ++dx) {
-          if (!grid.contains(ix + dx, iy + dy)) continue;
-          const double d = grid.resolution_m * std::hypot(dx, dy);
-          if (d > params.inflation_radius_m) continue;
-          std::uint8_t c = kInscribed;
-          if (d > params.inscribed_radius_m) {
-            c = static_cast<std::uint8_t>(
-                252.0 * std::exp(-params.cost_scaling_factor * (d - params.inscribed_radius_m)));
-          }
-          std::uint8_t& m = out.cost[out.index(ix + dx, iy + dy)];
-          if (m == kLethal) continue;
-          // costmap_2d: an unknown cell takes the inflated cost only at inscribed level.
-          if (m == kNoInformation) {
-            if (c >= kInscribed) m = c;
-          } else {
-            m = std::max(m, c);
-          }
+      for (const Offset& k : kernel) {
+        if (!grid.contains(ix + k.dx, iy + k.dy)) continue;
+        std::uint8_t& m = out.cost[out.index(ix + k.dx, iy + k.dy)];
+        if (m == kLethal) continue;
+        // costmap_2d: an unknown cell takes the inflated cost only at inscribed level.
+        if (m == kNoInformation) {
+          if (k.cost >= kInscribed) m = k.cost;
+        } else {
+          m = std::max(m, k.cost);
         }
       }
     }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace rb5::baselines {
 namespace {
@@ -90,6 +91,58 @@ TEST(FrontierExplorer, StopsWhenEveryFrontierIsBlacklisted) {
   EXPECT_EQ(fe.blacklist().size(), frontiers.size());
   EXPECT_GE(fe.blacklist().size(), 2u);
   EXPECT_FALSE(fe.has_goal());
+}
+
+// Ticks the explorer at 20 Hz from `pose` with a frame every 0.5 s, integrating its commands;
+// returns the counter-clockwise turn done in place.
+double drive(FrontierExplorer& fe, const Scan& scan, Pose2& pose, double from_s, double to_s) {
+  double turned = 0.0;
+  int k = 0;
+  for (double t = from_s; t < to_s; t += 0.05, ++k) {
+    if (k % 10 == 0) fe.update(scan, pose, t);
+    const WheelCommand c = fe.control(pose, t);
+    if (c.linear_mps == 0.0 && c.angular_radps > 0.0) turned += c.angular_radps * 0.05;
+    pose = Pose2{pose.x_m + c.linear_mps * 0.05 * std::cos(pose.yaw_rad),
+                 pose.y_m + c.linear_mps * 0.05 * std::sin(pose.yaw_rad),
+                 wrap_angle(pose.yaw_rad + c.angular_radps * 0.05)};
+  }
+  return turned;
+}
+
+TEST(FrontierExplorer, SpinVariantTurnsAFullTurnBeforeItsFirstGoal) {
+  const Config core;
+  FrontierConfig config;
+  config.spin_at_goal = true;
+  FrontierExplorer fe(core, config);
+  EXPECT_STREQ(fe.name(), "frontier-spin");
+  Pose2 pose{0.0, 0.0, 0.0};
+  const Scan scan = corridor_view();
+  fe.update(scan, pose, 0.0);
+  EXPECT_FALSE(fe.has_goal()) << "no goal while it turns";
+  const double turned = drive(fe, scan, pose, 0.0, 12.0);
+  EXPECT_EQ(fe.spins(), 1);
+  EXPECT_GT(turned, 2.0 * M_PI - 0.3);
+  EXPECT_LT(turned, 2.0 * M_PI + 0.3);
+  EXPECT_EQ(fe.goals_sent(), 1) << "explore_lite plans once the turn is done";
+}
+
+TEST(FrontierExplorer, NeverSeenGroundBesideTheRobotBlocksTurnsOnlyWhenAskedTo) {
+  // At the start everything beside and behind the robot is unseen. move_base's local costmap
+  // (track_unknown_space false) lets it turn there; rb5's unknown-cells rule does not.
+  const Config core;
+  for (const bool blocks : {false, true}) {
+    FrontierConfig config;
+    config.spin_at_goal = true;
+    config.unknown_blocks_turns = blocks;
+    FrontierExplorer fe(core, config);
+    Pose2 pose{0.0, 0.0, 0.0};
+    const double turned = drive(fe, corridor_view(), pose, 0.0, 12.0);
+    if (blocks) {
+      EXPECT_LT(turned, 0.2) << "the turn is refused at once";
+    } else {
+      EXPECT_GT(turned, 2.0 * M_PI - 0.3);
+    }
+  }
 }
 
 TEST(FrontierExplorer, RejectsABadConfiguration) {
