@@ -9,6 +9,7 @@ rb5_add_test(NAME rb5_baselines_tests LABEL bench
     frontier/move_base_test.cpp
     frontier/path_tracker_test.cpp
     gap/gap_finder_test.cpp
+    planner_factory_test.cpp
   LIBS rb5::baselines rb5::frontier rb5::gap)
 
 rb5_add_test(NAME rb5_baseline_run_tests LABEL bench sim
