@@ -41,41 +41,63 @@ void validate(const GridPathParams& p) {
 
 CostGrid inflate(const CostGrid& grid, const GridPathParams& params) {
   CostGrid out = grid;
-  // The cost of each offset within the inflation radius, computed once (as costmap_2d's cached
-  // cost table).
-  struct Offset {
-    int dx, dy;
-    std::uint8_t cost;
-  };
-  std::vector<Offset> kernel;
+  if (grid.cost.empty()) return out;
+  // costmap_2d's InflationLayer: cells are reached outwards from the lethal cells in order of
+  // their distance to the lethal cell they came from (buckets of squared cell distance), each
+  // cell once, with the cost of that distance from a table computed once.
   const int r = static_cast<int>(std::ceil(params.inflation_radius_m / grid.resolution_m));
-  for (int dy = -r; dy <= r; ++dy) {
-    for (int dx = -r; dx <= r; ++dx) {
-      const double d = grid.resolution_m * std::hypot(dx, dy);
-      if (d > params.inflation_radius_m) continue;
-      std::uint8_t c = kInscribed;
-      if (d > params.inscribed_radius_m) {
-        c = static_cast<std::uint8_t>(
-            252.0 * std::exp(-params.cost_scaling_factor * (d - params.inscribed_radius_m)));
-      }
-      kernel.push_back({dx, dy, c});
-    }
+  const int r2_max = r * r;
+  std::vector<std::uint8_t> cost_at(static_cast<std::size_t>(r2_max) + 1, 0);
+  std::vector<bool> within(cost_at.size(), false);
+  for (int d2 = 0; d2 <= r2_max; ++d2) {
+    const double d = grid.resolution_m * std::sqrt(static_cast<double>(d2));
+    if (d > params.inflation_radius_m) continue;
+    within[static_cast<std::size_t>(d2)] = true;
+    cost_at[static_cast<std::size_t>(d2)] =
+        d <= params.inscribed_radius_m
+            ? kInscribed
+            : static_cast<std::uint8_t>(
+                  252.0 * std::exp(-params.cost_scaling_factor * (d - params.inscribed_radius_m)));
   }
+  struct Item {
+    int ix, iy, sx, sy;  // the cell and the lethal cell it was reached from
+  };
+  std::vector<std::vector<Item>> buckets(cost_at.size());
+  std::vector<bool> done(grid.cost.size(), false);
   for (int iy = 0; iy < grid.height; ++iy) {
     for (int ix = 0; ix < grid.width; ++ix) {
-      if (grid.cost[grid.index(ix, iy)] != kLethal) continue;
-      for (const Offset& k : kernel) {
-        if (!grid.contains(ix + k.dx, iy + k.dy)) continue;
-        std::uint8_t& m = out.cost[out.index(ix + k.dx, iy + k.dy)];
-        if (m == kLethal) continue;
+      if (grid.cost[grid.index(ix, iy)] == kLethal) buckets[0].push_back({ix, iy, ix, iy});
+    }
+  }
+  for (std::size_t b = 0; b < buckets.size(); ++b) {
+    // Pushes go to buckets >= b (a neighbour is never nearer the source), so index, not
+    // iterators: the vector may grow while it is read.
+    for (std::size_t k = 0; k < buckets[b].size(); ++k) {
+      const Item it = buckets[b][k];
+      const std::size_t i = grid.index(it.ix, it.iy);
+      if (done[i]) continue;
+      done[i] = true;
+      std::uint8_t& m = out.cost[i];
+      const std::uint8_t c = cost_at[b];
+      if (m != kLethal) {
         // costmap_2d: an unknown cell takes the inflated cost only at inscribed level.
         if (m == kNoInformation) {
-          if (k.cost >= kInscribed) m = k.cost;
+          if (c >= kInscribed) m = c;
         } else {
-          m = std::max(m, k.cost);
+          m = std::max(m, c);
+        }
+      }
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = it.ix + dx, ny = it.iy + dy;
+          if ((dx == 0 && dy == 0) || !grid.contains(nx, ny) || done[grid.index(nx, ny)]) continue;
+          const int d2 = (nx - it.sx) * (nx - it.sx) + (ny - it.sy) * (ny - it.sy);
+          if (d2 > r2_max || !within[static_cast<std::size_t>(d2)]) continue;
+          buckets[static_cast<std::size_t>(d2)].push_back({nx, ny, it.sx, it.sy});
         }
       }
     }
+    buckets[b] = {};
   }
   return out;
 }
