@@ -107,7 +107,28 @@ void MoveBase::reanchor(const Pose2& correction) {
   }
 }
 
+bool MoveBase::goal_impassable(const ExploredGrid& map, const Pose2& pose_map) const {
+  // navfn has no plan to a goal in an occupied cell or within the inscribed radius of one (as
+  // inflate() + plan_grid_path() would find, without inflating the whole map first).
+  const auto g = map.index_of(goal_map_);
+  if (!g) return false;  // off the map: left to the planner
+  const double r_m = params_.path.inscribed_radius_m;
+  const bool escape =
+      (map.centre_of(*g) - pose_map.position()).norm() <= params_.path.escape_radius_m;
+  const int r = static_cast<int>(std::ceil(r_m / map.cell_m()));
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const GridIndex i{g->ix + dx, g->iy + dy};
+      if (!map.inside_bounds(i) || map.at(i) != CellState::kOccupied) continue;
+      if (dx == 0 && dy == 0) return true;
+      if (!escape && map.cell_m() * std::hypot(dx, dy) <= r_m) return true;
+    }
+  }
+  return false;
+}
+
 bool MoveBase::plan_to_goal(const ExploredGrid& map, const Pose2& pose_map) {
+  if (goal_impassable(map, pose_map)) return false;
   const GridPath plan =
       plan_grid_path(inflate(cost_grid_from(map, pose_map.position()), params_.path),
                      pose_map.position(), goal_map_, params_.path);

@@ -85,6 +85,7 @@ class MoveBase {
  private:
   enum class Trigger { kNone, kPlanning, kControlling };
   bool plan_to_goal(const ExploredGrid& map, const Pose2& pose_map);
+  bool goal_impassable(const ExploredGrid& map, const Pose2& pose_map) const;
   bool plan_blocked(const ExploredGrid& map, const Pose2& pose_map) const;
   WheelCommand clearing(const Pose2& pose_map, double time_s, SafetyCheck& safety,
                         const ExploredGrid& map);
