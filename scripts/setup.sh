@@ -13,7 +13,13 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev socat
   # Teensy 4.0 (Cortex-M7) cross build of the firmware core
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev
+  # the base station's browser test (headless Chromium; docs/station.md)
+  chromium
 )
+# Node.js and npm for the station page's npm packages; a Node.js that brings its own npm (e.g.
+# NodeSource's) is kept: Debian's npm package would conflict with it.
+command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -23,10 +29,21 @@ for p in "${PACKAGES[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages already installed"
-  exit 0
+else
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  echo "setup: installing ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-echo "setup: installing ${missing[*]}"
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+
+# The station page's npm packages (web/package-lock.json: nipplejs, playwright-core) into the
+# default build tree; only when the lockfile changed. Other build trees get them from the CMake
+# build (web/CMakeLists.txt), the same `npm ci`.
+root="$(cd "$(dirname "$0")/.." && pwd)"
+stamp="$root/build/web/node_modules/.package-lock.json"
+if [ ! -f "$stamp" ] || [ "$root/web/package-lock.json" -nt "$stamp" ]; then
+  mkdir -p "$root/build/web"
+  cp "$root/web/package.json" "$root/web/package-lock.json" "$root/build/web/"
+  (cd "$root/build/web" && npm ci --no-audit --no-fund --loglevel=error)
+fi

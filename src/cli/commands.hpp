@@ -11,5 +11,6 @@ void add_drive_command(CLI::App& app);    // drive_command.cpp: motor-controller
 void add_radio_command(CLI::App& app);    // radio_command.cpp: LoRa tools
 void add_bench_command(CLI::App& app);    // bench_command.cpp: sweeps of explore runs
 void add_robot_command(CLI::App& app);    // robot_command.cpp: the robot program
+void add_station_command(CLI::App& app);  // station_command.cpp: the base station
 
 }  // namespace rb5::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   rb5::cli::add_radio_command(app);
   rb5::cli::add_bench_command(app);
   rb5::cli::add_robot_command(app);
+  rb5::cli::add_station_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,23 @@
+# Tests labelled 'station' (docs/station.md): the core, the web server over real UDP links, and
+# the page in headless Chromium (also labelled 'browser').
+rb5_add_test(NAME rb5_station_tests LABEL station
+  SOURCES station_unit_test.cpp station_server_test.cpp
+  LIBS rb5::station_server)
+target_compile_definitions(rb5_station_tests PRIVATE
+  RB5_STATION_VENDOR_DIR="${CMAKE_BINARY_DIR}/web/node_modules")
+
+# The page in headless Chromium (playwright-core from web/package.json, npm ci at build time).
+find_program(RB5_NODE node)
+if(RB5_NODE)
+  rb5_add_test(NAME rb5_station_browser_test LABEL station browser
+    SOURCES browser_test.cpp LIBS rb5::station_server)
+  target_compile_definitions(rb5_station_browser_test PRIVATE
+    RB5_STATION_VENDOR_DIR="${CMAKE_BINARY_DIR}/web/node_modules"
+    RB5_NODE="${RB5_NODE}" RB5_NODE_MODULES="${CMAKE_BINARY_DIR}/web/node_modules"
+    RB5_PLAYWRIGHT="${CMAKE_BINARY_DIR}/web/node_modules/playwright-core/package.json"
+    RB5_CHROMIUM="/usr/bin/chromium"
+    RB5_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}/station-screenshots")
+  if(TARGET rb5_station_web)
+    add_dependencies(rb5_station_browser_test rb5_station_web)
+  endif()
+endif()

@@ -1,0 +1,78 @@
+// The station page in headless Chromium (playwright-core), driven by browser_test.cpp, which
+// runs the station and the robot and reads this script's progress lines from stdout:
+//   robot-seen, help-seen, took-over, drove, estop-seen, done.
+// Usage: node browser_test.cjs URL SCREENSHOT_DIR
+'use strict';
+const { chromium } = require('playwright-core');
+
+const [url, shots] = process.argv.slice(2);
+const step = (name) => console.log(name);  // one line per step: the C++ side waits for them
+const timeout = 10000;
+
+/// Polls fn (run in the page) until it returns true. Not page.waitForFunction: that evaluates a
+/// string in the page, which the page's CSP (no 'unsafe-eval') rightly refuses.
+async function until(page, fn, what, ms = timeout) {
+  const end = Date.now() + ms;
+  while (Date.now() < end) {
+    if (await page.evaluate(fn)) return;
+    await page.waitForTimeout(100);
+  }
+  throw new Error('timed out waiting for ' + what);
+}
+
+(async () => {
+  const browser = await chromium.launch({
+    executablePath: process.env.RB5_CHROMIUM || '/usr/bin/chromium',
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
+           '--disable-component-update', '--no-first-run'],
+  });
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  try {
+    await page.goto(url);
+    // Log in: the dialog opens by itself without a session.
+    await page.fill('#login-user', 'alice', { timeout });
+    await page.fill('#login-password', 'alice-password');
+    await page.click('#login-submit');
+    await page.waitForSelector('#connection.good', { timeout });
+    // The robot appears with its telemetry.
+    await until(page, () => {
+      const row = document.querySelector('#robots tr[data-robot="1"]');
+      return !!row && !/unknown/.test(row.cells[1].textContent);
+    }, 'the robot with telemetry');
+    if (!(await page.evaluate(() => typeof window.nipplejs === 'object'))) throw new Error('nipplejs did not load');
+    step('robot-seen');
+    // The help request: banner with the reason, and the title.
+    await page.waitForSelector('#help-banner:not([hidden])', { timeout });
+    const banner = await page.textContent('#help-banner');
+    if (!/recovery failed/.test(banner)) throw new Error('help banner without the reason: ' + banner);
+    await until(page, () => /HELP/.test(document.title), 'HELP in the title', 3000);
+    await page.screenshot({ path: shots + '/station-help.png' });
+    step('help-seen');
+    // Take over (the page's button), then drive with the keyboard.
+    await page.click('#take-over');
+    await until(page, () => {
+      const row = document.querySelector('#robots tr[data-robot="1"]');
+      return !!row && row.cells[8].textContent === 'alice' && /manual/.test(row.cells[1].textContent);
+    }, 'alice driving robot 1 in manual mode');
+    step('took-over');
+    await page.keyboard.down('ArrowUp');
+    await page.waitForTimeout(1500);
+    await page.keyboard.up('ArrowUp');
+    step('drove');
+    // E-stop: shown as latched only when the robot's telemetry says so.
+    await page.click('#estop-all');
+    await page.waitForSelector('#robots tr[data-robot="1"] td[data-estop="latched"]', { timeout });
+    await page.screenshot({ path: shots + '/station-estop.png' });
+    step('estop-seen');
+    if (errors.length) throw new Error('page errors: ' + errors.join('; '));
+    step('done');
+  } catch (e) {
+    console.log('FAIL ' + e.message.split('\n')[0]);
+    await page.screenshot({ path: shots + '/station-failure.png' }).catch(() => {});
+    process.exitCode = 1;
+  } finally {
+    await browser.close();
+  }
+})();

@@ -1,0 +1,61 @@
+// The page in a real browser: headless Chromium driven by playwright-core (browser_test.cjs)
+// against the real station over UDP with a real RobotLink: the robot appears, its help request
+// raises the alert, the keyboard drives it after a take-over (checked on the robot's side), and
+// the e-stop shows as latched once the robot reports it.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "station_fixture.hpp"
+
+namespace rb5::station::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(StationBrowser, WatchHelpTakeOverDriveAndEstop) {
+  if (!std::filesystem::exists(RB5_CHROMIUM) || !std::filesystem::exists(RB5_PLAYWRIGHT))
+    GTEST_SKIP() << "needs " << RB5_CHROMIUM << " and " << RB5_PLAYWRIGHT
+                 << " (scripts/setup.sh installs chromium and npm; the build runs npm ci)";
+  StationFixture f;
+  ASSERT_TRUE(radio::testing::wait_until([&] { return f.joined(); }, 3s));
+  const std::string shots = std::string(RB5_SCREENSHOT_DIR);
+  std::filesystem::create_directories(shots);
+  const std::string command = "NODE_PATH='" + std::string(RB5_NODE_MODULES) + "' '" RB5_NODE "' '" +
+                              std::string(RB5_SOURCE_DIR) + "/tests/station/browser_test.cjs' " +
+                              "http://127.0.0.1:" + std::to_string(f.port()) + "/ '" + shots +
+                              "' 2>&1";
+  FILE* node = ::popen(command.c_str(), "r");
+  ASSERT_NE(node, nullptr);
+  std::vector<std::string> steps;
+  char line[4096];
+  while (std::fgets(line, sizeof line, node)) {
+    std::string s(line);
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+    steps.push_back(s);
+    if (s == "robot-seen") f.robot(0).request_help({radio::HelpReason::recovery_failed, 1.0, 2.0});
+  }
+  const int status = ::pclose(node);
+  std::string transcript;
+  for (const auto& s : steps) transcript += s + "\n";
+  EXPECT_EQ(status, 0) << transcript;
+  ASSERT_FALSE(steps.empty());
+  EXPECT_EQ(steps.back(), "done") << transcript;
+  // The robot's side: drive commands ahead at the slider's 50 %, then the release's zero, and
+  // the latched e-stop.
+  const auto robot = f.robot(0).snapshot();
+  int ahead = 0, zero_after = 0;
+  for (const auto& m : robot.accepted) {
+    if (const auto* d = std::get_if<radio::DriveCommand>(&m)) {
+      if (d->forward == 50 && d->turn == 0) ++ahead;
+      if (ahead > 0 && d->forward == 0 && d->turn == 0) ++zero_after;
+    }
+  }
+  EXPECT_GE(ahead, 10) << "1.5 s of ArrowUp at 20 Hz";
+  EXPECT_GE(zero_after, 1) << "releasing the key must send a stop";
+  EXPECT_TRUE(robot.output.estop_latched);
+}
+
+}  // namespace
+}  // namespace rb5::station::testing
