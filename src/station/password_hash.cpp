@@ -123,6 +123,13 @@ std::string check_password_hash_format(const std::string& stored) {
   return error;
 }
 
+std::optional<ScryptCost> password_hash_cost(const std::string& stored) {
+  std::string error;
+  const auto parsed = parse(stored, error);
+  if (!parsed) return std::nullopt;
+  return parsed->cost;
+}
+
 bool verify_password(const std::string& password, const std::string& stored) {
   std::string error;
   const auto parsed = parse(stored, error);

@@ -2,6 +2,7 @@
 // "scrypt$<log2 N>$<r>$<p>$<salt hex>$<hash hex>". Never the password itself.
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace rb5::station {
@@ -19,6 +20,9 @@ std::string hash_password(const std::string& password, ScryptCost cost = {});
 
 /// Empty when `stored` is a well-formed hash, else what is wrong with it.
 std::string check_password_hash_format(const std::string& stored);
+
+/// The cost a well-formed hash was made with.
+std::optional<ScryptCost> password_hash_cost(const std::string& stored);
 
 /// Whether `password` matches `stored` (constant-time comparison). A malformed hash matches
 /// nothing.

@@ -38,6 +38,9 @@ std::optional<Right> parse_right(const std::string& text) {
 
 UserSessions::UserSessions(std::vector<UserAccount> users, SessionConfig config)
     : users_(std::move(users)), config_(config) {
+  ScryptCost cost;
+  if (!users_.empty()) cost = password_hash_cost(users_.front().password_hash).value_or(cost);
+  unknown_user_hash_ = hash_password("rb5-not-a-user", cost);
   if (!(config_.lifetime_s > 0.0)) throw std::invalid_argument("sessions: lifetime_s must be > 0");
   if (config_.max_sessions < 1) throw std::invalid_argument("sessions: max_sessions must be >= 1");
 }
@@ -47,9 +50,9 @@ std::optional<std::string> UserSessions::login(const std::string& name, const st
   const auto user = std::find_if(users_.begin(), users_.end(),
                                  [&](const UserAccount& u) { return u.name == name; });
   // An unknown name costs a hash too, so the answer time does not tell which names exist.
-  static const std::string dummy = hash_password("rb5-not-a-user");
-  const bool ok = verify_password(password, user == users_.end() ? dummy : user->password_hash) &&
-                  user != users_.end();
+  const bool ok =
+      verify_password(password, user == users_.end() ? unknown_user_hash_ : user->password_hash) &&
+      user != users_.end();
   if (!ok) return std::nullopt;
   for (auto it = sessions_.begin(); it != sessions_.end();)
     it = it->second.expires_s <= now_s ? sessions_.erase(it) : std::next(it);

@@ -52,6 +52,7 @@ class UserSessions {
     double created_s = 0.0;
   };
   std::vector<UserAccount> users_;
+  std::string unknown_user_hash_;  ///< checked for unknown names, at the users' cost
   SessionConfig config_;
   std::map<std::string, Session> sessions_;
 };

@@ -1,7 +1,7 @@
 # Tests labelled 'station' (docs/station.md): the core, the web server over real UDP links, and
 # the page in headless Chromium (also labelled 'browser').
 rb5_add_test(NAME rb5_station_tests LABEL station
-  SOURCES station_unit_test.cpp station_server_test.cpp
+  SOURCES station_unit_test.cpp station_server_test.cpp station_lora_test.cpp
   LIBS rb5::station_server)
 target_compile_definitions(rb5_station_tests PRIVATE
   RB5_STATION_VENDOR_DIR="${CMAKE_BINARY_DIR}/web/node_modules")

@@ -6,7 +6,9 @@
 const { chromium } = require('playwright-core');
 
 const [url, shots] = process.argv.slice(2);
-const step = (name) => console.log(name);  // one line per step: the C++ side waits for them
+const t0 = Date.now();
+// One line per step, "name elapsed-ms": the C++ side acts on some of them.
+const step = (name) => console.log(name + ' ' + (Date.now() - t0));
 const timeout = 10000;
 
 /// Polls fn (run in the page) until it returns true. Not page.waitForFunction: that evaluates a
@@ -21,11 +23,13 @@ async function until(page, fn, what, ms = timeout) {
 }
 
 (async () => {
+  step('node');
   const browser = await chromium.launch({
     executablePath: process.env.RB5_CHROMIUM || '/usr/bin/chromium',
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
            '--disable-component-update', '--no-first-run'],
   });
+  step('launched');
   const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));

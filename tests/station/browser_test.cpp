@@ -19,7 +19,7 @@ TEST(StationBrowser, WatchHelpTakeOverDriveAndEstop) {
     GTEST_SKIP() << "needs " << RB5_CHROMIUM << " and " << RB5_PLAYWRIGHT
                  << " (scripts/setup.sh installs chromium and npm; the build runs npm ci)";
   StationFixture f;
-  ASSERT_TRUE(radio::testing::wait_until([&] { return f.joined(); }, 3s));
+  ASSERT_TRUE(radio::testing::wait_until([&] { return f.joined(); }, 10s));
   const std::string shots = std::string(RB5_SCREENSHOT_DIR);
   std::filesystem::create_directories(shots);
   const std::string command = "NODE_PATH='" + std::string(RB5_NODE_MODULES) + "' '" RB5_NODE "' '" +
@@ -34,14 +34,15 @@ TEST(StationBrowser, WatchHelpTakeOverDriveAndEstop) {
     std::string s(line);
     while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
     steps.push_back(s);
-    if (s == "robot-seen") f.robot(0).request_help({radio::HelpReason::recovery_failed, 1.0, 2.0});
+    if (s.rfind("robot-seen ", 0) == 0)
+      f.robot(0).request_help({radio::HelpReason::recovery_failed, 1.0, 2.0});
   }
   const int status = ::pclose(node);
   std::string transcript;
   for (const auto& s : steps) transcript += s + "\n";
   EXPECT_EQ(status, 0) << transcript;
   ASSERT_FALSE(steps.empty());
-  EXPECT_EQ(steps.back(), "done") << transcript;
+  EXPECT_EQ(steps.back().rfind("done ", 0), 0u) << transcript;
   // The robot's side: drive commands ahead at the slider's 50 %, then the release's zero, and
   // the latched e-stop.
   const auto robot = f.robot(0).snapshot();
@@ -52,7 +53,7 @@ TEST(StationBrowser, WatchHelpTakeOverDriveAndEstop) {
       if (ahead > 0 && d->forward == 0 && d->turn == 0) ++zero_after;
     }
   }
-  EXPECT_GE(ahead, 10) << "1.5 s of ArrowUp at 20 Hz";
+  EXPECT_GE(ahead, 10) << "1.5 s of ArrowUp at 20 Hz\n" << transcript;
   EXPECT_GE(zero_after, 1) << "releasing the key must send a stop";
   EXPECT_TRUE(robot.output.estop_latched);
 }

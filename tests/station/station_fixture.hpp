@@ -33,13 +33,20 @@ struct FixtureOptions {
   int robots = 1;  ///< ids 1, 2, ...
   bool allow_viewers = false;
   std::string extra_yaml;
+  /// Set: the station uses this RN2903 (an emulator's pseudo-terminal) at SF7/500 kHz, and the
+  /// test runs the robots itself.
+  std::string lora_device = {};
 };
 
 class StationFixture {
  public:
   explicit StationFixture(FixtureOptions options = {}) {
     const auto epoch = radio::testing::SteadyClock::now();
-    std::string yaml = "radio: udp\nlisten: 127.0.0.1:0\nusers_file: users.yaml\nallow_viewers: " +
+    const bool lora = !options.lora_device.empty();
+    std::string yaml = std::string(lora ? "radio: rn2903\nradio_device: " + options.lora_device +
+                                              "\nlora_bw_khz: 500\n"
+                                        : "radio: udp\n") +
+                       "listen: 127.0.0.1:0\nusers_file: users.yaml\nallow_viewers: " +
                        std::string(options.allow_viewers ? "true" : "false") + "\n" +
                        options.extra_yaml + "robots:\n";
     for (int i = 0; i < options.robots; ++i) {
@@ -47,6 +54,11 @@ class StationFixture {
       const std::string key = dir_.file("robot" + std::to_string(id) + ".key");
       std::ofstream(key) << radio::testing::kTestKeyHex << "\n";
       ::chmod(key.c_str(), 0600);
+      if (lora) {
+        yaml += "  - id: " + std::to_string(id) + "\n    key_file: robot" + std::to_string(id) +
+                ".key\n";
+        continue;
+      }
       robot_udp_.push_back(std::make_unique<radio::UdpTransport>(
           radio::UdpEndpointConfig{"127.0.0.1", 0, "127.0.0.1", 0}));
       yaml += "  - id: " + std::to_string(id) + "\n    key_file: robot" + std::to_string(id) +

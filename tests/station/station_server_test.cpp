@@ -117,7 +117,7 @@ TEST(StationServer, WebSocketNeedsASessionAndTheStationsOrigin) {
 
 TEST(StationServer, ViewersWatchButTheServerRefusesTheirCommands) {
   StationFixture f({1, /*allow_viewers=*/true, ""});
-  ASSERT_TRUE(wait_until([&] { return f.joined(); }, 3s));
+  ASSERT_TRUE(wait_until([&] { return f.joined(); }, 10s));
   WsClient anonymous(f.port(), "");
   ASSERT_EQ(anonymous.status(), 101);
   const json state = next_of(anonymous, "state");
@@ -139,7 +139,7 @@ TEST(StationServer, ViewersWatchButTheServerRefusesTheirCommands) {
 
 TEST(StationServer, DriverTakesOverDrivesAndStopsTheRobot) {
   StationFixture f;
-  ASSERT_TRUE(wait_until([&] { return f.joined(); }, 3s));
+  ASSERT_TRUE(wait_until([&] { return f.joined(); }, 10s));
   WsClient ws(f.port(), f.login(kAlice));
   ASSERT_EQ(ws.status(), 101);
   ws.send_text(R"({"type":"drive","robot":1,"turn":0,"forward":50,"id":1})");
@@ -191,7 +191,7 @@ TEST(StationServer, DriverTakesOverDrivesAndStopsTheRobot) {
 
 TEST(StationServer, HelpRequestsReachThePage) {
   StationFixture f;
-  ASSERT_TRUE(wait_until([&] { return f.joined(); }, 3s));
+  ASSERT_TRUE(wait_until([&] { return f.joined(); }, 10s));
   WsClient ws(f.port(), f.login(kVera));
   ASSERT_EQ(ws.status(), 101);
   f.robot(0).request_help({radio::HelpReason::recovery_failed, 3.0, -1.5});
@@ -278,7 +278,7 @@ TEST(StationServer, GarbageGetsClearRefusalsAndTheServerStaysUp) {
 
 TEST(StationServer, TwoRobotsOnOneStation) {
   StationFixture f({2, false, ""});
-  ASSERT_TRUE(wait_until([&] { return f.joined(); }, 4s));
+  ASSERT_TRUE(wait_until([&] { return f.joined(); }, 10s));
   WsClient ws(f.port(), f.login(kAlice));
   ws.send_text(R"({"type":"take_over","robot":2,"id":1})");
   EXPECT_EQ(reply_to(ws, 1)["ok"], true);

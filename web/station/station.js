@@ -99,6 +99,7 @@ function onState(m) {
   st.robots = m.robots;
   const body = document.querySelector('#robots tbody');
   body.textContent = '';
+  const lora = !!(st.link && st.link.radio === 'lora');
   for (const r of m.robots) {
     const tr = document.createElement('tr');
     tr.dataset.robot = r.id;
@@ -108,8 +109,9 @@ function onState(m) {
     const estop = r.estop_latched ? 'LATCHED' : (r.estop_pending ? 'sending…' : 'off');
     const cells = [
       r.id, r.state, estop, (r.link_lost ? 'LOST · ' : '') + heard,
-      fmt(r.uplink_rssi_dbm, ' dBm') + ' / ' + fmt(r.uplink_snr_db, ' dB') + ' · ' +
-        fmt(r.downlink_rssi_dbm, ' dBm') + ' / ' + fmt(r.downlink_snr_db, ' dB'),
+      // RSSI and SNR exist on LoRa only (over UDP the robot reports zeros).
+      lora ? fmt(r.uplink_rssi_dbm, ' dBm') + ' / ' + fmt(r.uplink_snr_db, ' dB') + ' · ' +
+        fmt(r.downlink_rssi_dbm, ' dBm') + ' / ' + fmt(r.downlink_snr_db, ' dB') : 'n/a (Wi-Fi)',
       'up ' + fmt(r.uplink_lost, '') + ' · down ' + r.downlink_lost_of_100 + '/100',
       r.battery_percent === undefined ? '–' : r.battery_percent + ' % (' + fmt(r.battery_v, ' V', 1) + ')',
       fmt(r.coverage_percent, ' %', 1), r.driver || '–',
