@@ -87,8 +87,20 @@ std::vector<json> Station::events_since(std::size_t from, std::size_t* next) con
 std::optional<std::vector<std::uint8_t>> Station::next_frame(std::size_t index, double now_s) {
   Robot& r = robots_.at(index);
   auto frame = r.link.next_frame(now_s);
+  if (frame && r.stick_changed) note_on_air(r, *frame, now_s);
   collect(r, now_s);
   return frame;
+}
+
+void Station::note_on_air(Robot& r, const std::vector<std::uint8_t>& frame, double now_s) {
+  const auto header = radio::parse_frame_header(frame, r.link.mic_bytes()).header;
+  if (!header || header->type != radio::MessageType::drive) return;
+  r.stick_changed = false;
+  json fields = {{"robot", r.status.id}, {"in_station_ms", (now_s - r.stick_changed_s) * 1000.0}};
+  // The page stamps its input event with its wall clock: the same clock on the same laptop.
+  if (r.stick_browser_t_ms > 0.0)
+    fields["from_input_ms"] = unix_time_s() * 1000.0 - r.stick_browser_t_ms;
+  note(now_s, "drive_on_air", std::move(fields));
 }
 
 Station::FrameResult Station::on_frame(std::size_t index, const radio::ReceivedFrame& frame,
@@ -281,6 +293,11 @@ json Station::act(Robot& r, const Identity& who, const ClientMessage& m, double 
 void Station::drive(Robot& r, const Identity& who, const ClientMessage& m, double now_s) {
   const radio::DriveCommand command{m.turn, m.forward};
   const bool starting = !r.stick;
+  if (!r.stick || *r.stick != command) {
+    r.stick_changed = true;
+    r.stick_changed_s = now_s;
+    r.stick_browser_t_ms = m.browser_time;
+  }
   r.stick = command;
   r.stick_until_s = now_s + config_.joystick_hold_s;
   r.link.set_joystick(r.stick);

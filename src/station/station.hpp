@@ -97,12 +97,18 @@ class Station {
     int sessions_seen = 0;       ///< link.stats().sessions at the last look
     int drive_messages = 0;      ///< since the last drive log line
     double drive_logged_s = -1e9;
+    /// A new stick value waits for its first drive frame (then `drive_on_air` is logged: the
+    /// command latency from the page's input event to the frame leaving for the radio).
+    bool stick_changed = false;
+    double stick_changed_s = 0.0;
+    double stick_browser_t_ms = 0.0;
   };
   nlohmann::json fail(const ClientMessage& m, const std::string& error) const;
   nlohmann::json act(Robot& r, const Identity& who, const ClientMessage& m, double now_s);
   void drive(Robot& r, const Identity& who, const ClientMessage& m, double now_s);
   void send(Robot& r, const radio::Message& message, const Identity& who, double now_s);
   void collect(Robot& r, double now_s);
+  void note_on_air(Robot& r, const std::vector<std::uint8_t>& frame, double now_s);
   nlohmann::json robot_state(const Robot& r, double now_s) const;
 
   StationCoreConfig config_;

@@ -56,6 +56,15 @@ TEST(StationBrowser, WatchHelpTakeOverDriveAndEstop) {
   EXPECT_GE(ahead, 10) << "1.5 s of ArrowUp at 20 Hz\n" << transcript;
   EXPECT_GE(zero_after, 1) << "releasing the key must send a stop";
   EXPECT_TRUE(robot.output.estop_latched);
+  // The command latency over UDP: the key event (the page's clock) to the drive frame leaving
+  // the station for the radio (the station's clock; the same machine).
+  const auto latency = f.logged("drive_on_air", "from_input_ms");
+  ASSERT_GE(latency.size(), 2u) << "the key press and the release each reach the air";
+  for (double ms : latency) {
+    EXPECT_GT(ms, 0.0);
+    EXPECT_LT(ms, 1000.0);
+    std::printf("key event -> drive frame on air (UDP): %.1f ms\n", ms);
+  }
 }
 
 }  // namespace

@@ -113,6 +113,14 @@ class StationFixture {
         std::string(R"({"user":")") + user.name + R"(","password":")" + user.password + R"("})");
     return session_cookie(r);
   }
+  /// `field` of every logged `event` that has it (e.g. drive_on_air's from_input_ms).
+  std::vector<double> logged(const std::string& event, const std::string& field) {
+    std::lock_guard lock(process_->mutex());
+    std::vector<double> out;
+    for (const auto& e : process_->station().log().recent())
+      if (e.value("event", "") == event && e.contains(field)) out.push_back(e[field].get<double>());
+    return out;
+  }
   /// Whether every robot's link has a session with the station.
   bool joined() {
     std::lock_guard lock(process_->mutex());

@@ -46,12 +46,23 @@ TEST(StationLora, JoinTakeOverDriveAndEstopOverTheEmulatedRn2903) {
   ws.send_text(R"({"type":"take_over","robot":1})");
   ASSERT_TRUE(wait_until(
       [&] {
-        ws.send_text(R"({"type":"drive","robot":1,"turn":0,"forward":40})");
+        const double now_ms = std::chrono::duration<double, std::milli>(
+                                  std::chrono::system_clock::now().time_since_epoch())
+                                  .count();
+        ws.send_text(R"({"type":"drive","robot":1,"turn":0,"forward":40,"t":)" +
+                     std::to_string(now_ms) + "}");
         std::this_thread::sleep_for(50ms);
         return robot.snapshot().output.command.linear_mps > 0.0;
       },
       8s));
   EXPECT_DOUBLE_EQ(robot.snapshot().output.command.linear_mps, 0.2);
+  // The first drive message to the first drive frame on air, over the LoRa driver.
+  const auto latency = f.logged("drive_on_air", "from_input_ms");
+  ASSERT_FALSE(latency.empty());
+  EXPECT_GT(latency.front(), 0.0);
+  EXPECT_LT(latency.front(), 1000.0);
+  std::printf("drive message -> drive frame on air (emulated LoRa SF7/500): %.1f ms\n",
+              latency.front());
   ws.send_text(R"({"type":"estop"})");
   EXPECT_TRUE(wait_until([&] { return robot.snapshot().output.estop_latched; }, 5s));
   robot.stop();

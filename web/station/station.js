@@ -5,6 +5,7 @@
 const $ = (id) => document.getElementById(id);
 const st = {
   ws: null, me: null, link: null, robots: [], selected: null, log: [],
+  inputT: 0,  // wall-clock ms of the last input event (sent with drive: latency in the log)
   keys: new Set(), stick: null, gamepad: null, driving: false, helpSeen: new Set(),
   titleTimer: null,
 };
@@ -299,20 +300,30 @@ if (window.nipplejs) {
     if (!d || !d.angle) return;
     const mag = Math.min(1, d.distance / 75);
     st.stick = { x: Math.cos(d.angle.radian) * mag, y: Math.sin(d.angle.radian) * mag };
+    st.inputT = wallNow();
   });
-  manager.on('end', () => { st.stick = null; });
+  manager.on('end', () => { st.stick = null; st.inputT = wallNow(); });
 } else {
   $('joystick').textContent = 'joystick library missing (nipplejs: run the CMake build); keyboard and gamepad still work';
 }
+
+function wallNow() { return performance.timeOrigin + performance.now(); }
 
 const keyMap = { ArrowUp: 'up', KeyW: 'up', ArrowDown: 'down', KeyS: 'down', ArrowLeft: 'left', KeyA: 'left', ArrowRight: 'right', KeyD: 'right' };
 window.addEventListener('keydown', (e) => {
   if (e.target.tagName === 'INPUT') return;
   if (e.code === 'Space') { e.preventDefault(); st.keys.clear(); st.stick = null; stopDriving(); return; }
   const k = keyMap[e.code];
-  if (k) { e.preventDefault(); st.keys.add(k); }
+  if (k) {
+    e.preventDefault();
+    if (!st.keys.has(k)) st.inputT = performance.timeOrigin + e.timeStamp;
+    st.keys.add(k);
+  }
 });
-window.addEventListener('keyup', (e) => { const k = keyMap[e.code]; if (k) st.keys.delete(k); });
+window.addEventListener('keyup', (e) => {
+  const k = keyMap[e.code];
+  if (k) { st.keys.delete(k); st.inputT = performance.timeOrigin + e.timeStamp; }
+});
 window.addEventListener('blur', () => st.keys.clear());
 window.addEventListener('gamepadconnected', (e) => { $('gamepad').textContent = 'gamepad: ' + e.gamepad.id.slice(0, 30); });
 window.addEventListener('gamepaddisconnected', () => { $('gamepad').textContent = 'no gamepad'; });
@@ -327,13 +338,16 @@ function wanted() {
   for (const p of pads) {
     if (!p) continue;
     const x = p.axes[0] || 0, y = -(p.axes[1] || 0);
-    if (Math.hypot(x, y) > 0.15) return { x, y };  // dead zone
+    if (Math.hypot(x, y) > 0.15) {  // dead zone
+      st.inputT = wallNow();  // polled: the poll is the first the page knows of it
+      return { x, y };
+    }
   }
   return null;
 }
 
 function stopDriving() {
-  if (st.selected !== null) send({ type: 'drive', robot: st.selected, turn: 0, forward: 0, t: performance.timeOrigin + performance.now() });
+  if (st.selected !== null) send({ type: 'drive', robot: st.selected, turn: 0, forward: 0, t: st.inputT || wallNow() });
   st.driving = false;
 }
 
@@ -348,7 +362,7 @@ function restartDriveLoop() {
     if (!w) { if (st.driving) stopDriving(); return; }  // release = stop
     const limit = Number($('speed').value);
     const clamp = (v) => Math.max(-100, Math.min(100, Math.round(v * limit)));
-    send({ type: 'drive', robot: r.id, turn: clamp(w.x), forward: clamp(w.y), t: performance.timeOrigin + performance.now() });
+    send({ type: 'drive', robot: r.id, turn: clamp(w.x), forward: clamp(w.y), t: st.inputT || wallNow() });
     st.driving = true;
   }, interval);
 }
