@@ -291,6 +291,17 @@ TEST(StationServer, TwoRobotsOnOneStation) {
       3s));
   EXPECT_LT(f.robot(1).snapshot().output.command.angular_radps, 0.0);  // turn > 0 is right
   EXPECT_EQ(f.robot(0).snapshot().output.command.angular_radps, 0.0);  // robot 1 untouched
+  // Click-to-go: a position command for robot 2.
+  ws.send_text(R"({"type":"position","robot":2,"x":1.5,"y":-2.25,"id":2})");
+  EXPECT_EQ(reply_to(ws, 2)["ok"], true);
+  EXPECT_TRUE(wait_until(
+      [&] {
+        for (const auto& m : f.robot(1).snapshot().accepted)
+          if (const auto* p = std::get_if<radio::PositionCommand>(&m))
+            return std::abs(p->x_m - 1.5) < 0.02 && std::abs(p->y_m + 2.25) < 0.02;
+        return false;
+      },
+      3s));
   const json state = next_of(ws, "state");
   ASSERT_EQ(state["robots"].size(), 2u);
   EXPECT_EQ(state["robots"][1]["driver"], "alice");

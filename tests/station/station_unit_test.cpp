@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "../radio/test_support.hpp"
+#include "radio/robot_link.hpp"
 #include "station/client_message.hpp"
 #include "station/password_hash.hpp"
 #include "station/robot_status.hpp"
@@ -160,6 +161,41 @@ TEST(Station, TheStickTimesOutToZeroThenNothing) {
   s.tick(0.6);  // joystick_hold_s 0.5 passed without a message
   EXPECT_TRUE(s.state(0.6)["robots"][0]["stick"].is_null());
   EXPECT_EQ(s.log().count("drive_timeout"), 1u);
+}
+
+TEST(Station, TheEstopIsSentAgainUntilTheRobotAcknowledgesIt) {
+  Station s(one_robot(), nullptr);
+  radio::RobotLinkConfig robot_config;
+  robot_config.robot_id = 1;
+  radio::RobotLink robot(radio::testing::test_key(), robot_config);
+  // Frames between the two in simulated time; `deliver` false drops the station's frames.
+  double t = 0.0;
+  const auto run = [&](double until_s, bool deliver) {
+    for (; t < until_s; t += 0.002) {
+      if (auto down = robot.next_frame(t, radio::Telemetry{})) {
+        auto in = s.on_frame(0, {*down, {}, {}}, t);
+        if (in.reply && deliver) robot.on_frame(*in.reply, t);
+      }
+      if (auto up = s.next_frame(0, t); up && deliver) {
+        auto in = robot.on_frame(*up, t);
+        if (in.reply) s.on_frame(0, {*in.reply, {}, {}}, t);
+      }
+      robot.update(t);
+      s.tick(t);
+    }
+  };
+  run(3.0, true);
+  ASSERT_TRUE(s.link(0).has_session());
+  s.handle({"alice", Right::drive}, message(R"({"type":"estop"})"), t);
+  run(t + 6.0, false);  // the link gives up after 2.5 s: the station queues it again
+  EXPECT_FALSE(robot.output().estop_latched);
+  EXPECT_GE(s.log().count("undelivered"), 1u);
+  EXPECT_GE(s.log().count("retry"), 1u);
+  EXPECT_EQ(s.state(t)["robots"][0]["estop_pending"], true);
+  run(t + 3.0, true);
+  EXPECT_TRUE(robot.output().estop_latched);
+  EXPECT_EQ(s.state(t)["robots"][0]["estop_pending"], false);
+  EXPECT_EQ(s.state(t)["robots"][0]["estop_latched"], true);  // from the robot's telemetry
 }
 
 }  // namespace
