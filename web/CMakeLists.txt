@@ -9,7 +9,9 @@ if(RB5_NPM)
   add_custom_command(OUTPUT ${stamp}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/package.json
             ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json ${CMAKE_BINARY_DIR}/web/
-    COMMAND ${RB5_NPM} ci --no-audit --no-fund --loglevel=error
+    # Offline, the build goes on without them (the page then lacks the joystick and the browser
+    # test skips); the next build tries again.
+    COMMAND sh -c "'${RB5_NPM}' ci --no-audit --no-fund --loglevel=error || echo 'rb5: npm ci failed: the station page has no joystick library; the browser test will skip'"
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/web
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
     COMMENT "npm ci: nipplejs and playwright-core into ${RB5_WEB_MODULES}")
