@@ -13,6 +13,11 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev socat
   # Teensy 4.0 (Cortex-M7) cross build of the firmware core
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev
+  # ROS 1 adapter (src/ros, docs/ros.md): roscpp, tf2, the messages, and for its tests the ROS
+  # master and rosbag
+  libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  libvisualization-msgs-dev libdiagnostic-msgs-dev libstd-srvs-dev libros-rosgraph-msgs-dev
+  python3-rosmaster python3-rosbag
 )
 
 missing=()

@@ -3,7 +3,8 @@
 #  1. the firmware core cross-compiled for the Teensy 4.0 (Cortex-M7), with its size,
 #  2. the libFuzzer targets for a fixed budget each (RB5_FUZZ_SECONDS, default 30),
 #  3. all GoogleTest suites under AddressSanitizer + UndefinedBehaviorSanitizer,
-#  4. all GoogleTest suites in the Release build (the closing line is ctest's summary).
+#  4. all GoogleTest suites in the Release build, the ROS 1 graph tests included (label `ros`,
+#     on a real ROS master; the closing line is ctest's summary).
 # Set RB5_QUICK=1 to run only step 4.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,8 +34,10 @@ if [ "${RB5_QUICK:-0}" != "1" ]; then
   done
 
   echo "== tests under AddressSanitizer + UBSan"
+  # The ROS adapter's tests run in the Release build only (ROS's own libraries are not built
+  # with the sanitizers, and the graph test is timing-bound).
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB5_SANITIZE=ON -DRB5_BUILD_BENCH=OFF \
-    -DRB5_BUILD_FIRMWARE=OFF >/dev/null
+    -DRB5_BUILD_FIRMWARE=OFF -DRB5_ROS=OFF >/dev/null
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" \
@@ -42,5 +45,5 @@ if [ "${RB5_QUICK:-0}" != "1" ]; then
 fi
 
 echo "== tests (Release)"
-scripts/build.sh
+scripts/build.sh -DRB5_ROS=ON
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 300

@@ -1,0 +1,35 @@
+// The runtime's wheel command as geometry_msgs/Twist on /cmd_vel, for robots whose base is driven
+// by another controller (REP-105 base_link: linear.x forward, angular.z counter-clockwise). The
+// base controller must stop by itself when /cmd_vel stops coming (as ROS base drivers do with
+// their cmd_vel timeout); stop() publishes a zero twist at once.
+#pragma once
+#include <geometry_msgs/Twist.h>
+#include <ros/publisher.h>
+
+#include <limits>
+
+#include "robot/motor_output.hpp"
+
+namespace rb5::ros1 {
+
+inline geometry_msgs::Twist twist_of(const WheelCommand& c) {
+  geometry_msgs::Twist t;
+  t.linear.x = c.linear_mps;
+  t.angular.z = c.angular_radps;
+  return t;
+}
+
+class CmdVelOutput : public robot::MotorOutput {
+ public:
+  explicit CmdVelOutput(ros::Publisher publisher) : publisher_(std::move(publisher)) {}
+  void command(const WheelCommand& command) override { publisher_.publish(twist_of(command)); }
+  void stop() override { publisher_.publish(geometry_msgs::Twist()); }
+  void service(std::chrono::milliseconds) override {}
+  bool link_up() const override { return publisher_.getNumSubscribers() > 0; }
+  double battery_v() const override { return std::numeric_limits<double>::quiet_NaN(); }
+
+ private:
+  ros::Publisher publisher_;
+};
+
+}  // namespace rb5::ros1

@@ -1,0 +1,74 @@
+#include "ros/node_params.hpp"
+
+#include <stdexcept>
+
+namespace rb5::ros1 {
+namespace {
+
+void check_range(double value, double lo, double hi, const char* name) {
+  if (!(value >= lo && value <= hi)) {
+    throw std::invalid_argument(std::string("rb5 ROS node: ~") + name + " = " +
+                                std::to_string(value) + " is outside [" + std::to_string(lo) +
+                                ", " + std::to_string(hi) + "]");
+  }
+}
+
+}  // namespace
+
+NodeParams read_node_params(const ros::NodeHandle& nh) {
+  NodeParams p;
+  nh.param("config", p.config_path, p.config_path);
+  nh.param("depth_topic", p.depth_topic, p.depth_topic);
+  nh.param("camera_info_topic", p.camera_info_topic, p.camera_info_topic);
+  nh.param("cloud_topic", p.cloud_topic, p.cloud_topic);
+  nh.param("camera_mount", p.camera_mount, p.camera_mount);
+  nh.param("camera_mount_wait_s", p.camera_mount_wait_s, p.camera_mount_wait_s);
+  nh.param("map_frame", p.sources.map_frame, p.sources.map_frame);
+  nh.param("odom_frame", p.sources.odom_frame, p.sources.odom_frame);
+  nh.param("base_frame", p.sources.base_frame, p.sources.base_frame);
+  nh.param("frame_age_limit_s", p.sources.frame_age_limit_s, p.sources.frame_age_limit_s);
+  nh.param("tf_wait_s", p.sources.tf_wait_s, p.sources.tf_wait_s);
+  nh.param("depth_unit_m", p.sources.depth_unit_m, p.sources.depth_unit_m);
+  nh.param("loop_closure_jump_m", p.sources.jump.jump_m, p.sources.jump.jump_m);
+  nh.param("loop_closure_jump_rad", p.sources.jump.jump_rad, p.sources.jump.jump_rad);
+  nh.param("output", p.output, p.output);
+  nh.param("cmd_vel_topic", p.cmd_vel_topic, p.cmd_vel_topic);
+  nh.param("serial_device", p.serial_device, p.serial_device);
+  nh.param("serial_baud", p.serial_baud, p.serial_baud);
+  nh.param("control_rate_hz", p.control_rate_hz, p.control_rate_hz);
+  nh.param("grid_period_s", p.grid_period_s, p.grid_period_s);
+  nh.param("diagnostics_period_s", p.diagnostics_period_s, p.diagnostics_period_s);
+  nh.param("teleop_command_lifetime_s", p.teleop_command_lifetime_s, p.teleop_command_lifetime_s);
+  nh.param("min_planning_interval_s", p.min_planning_interval_s, p.min_planning_interval_s);
+  validate(p);
+  return p;
+}
+
+void validate(const NodeParams& p) {
+  validate(p.sources);
+  if (p.camera_mount != "auto" && p.camera_mount != "tf" && p.camera_mount != "config") {
+    throw std::invalid_argument("rb5 ROS node: ~camera_mount = '" + p.camera_mount +
+                                "' is not auto, tf or config");
+  }
+  if (p.output != "cmd_vel" && p.output != "motor_link") {
+    throw std::invalid_argument("rb5 ROS node: ~output = '" + p.output +
+                                "' is not cmd_vel or motor_link");
+  }
+  if (p.output == "motor_link" && p.serial_device.empty()) {
+    throw std::invalid_argument("rb5 ROS node: ~output = motor_link needs ~serial_device");
+  }
+  if (p.cloud_topic.empty() && (p.depth_topic.empty() || p.camera_info_topic.empty())) {
+    throw std::invalid_argument(
+        "rb5 ROS node: give ~depth_topic and ~camera_info_topic, or ~cloud_topic");
+  }
+  check_range(p.camera_mount_wait_s, 0.0, 60.0, "camera_mount_wait_s");
+  check_range(p.serial_baud, 9600, 4000000, "serial_baud");
+  check_range(p.control_rate_hz, 2.0, 200.0, "control_rate_hz");
+  check_range(p.grid_period_s, 0.1, 60.0, "grid_period_s");
+  check_range(p.diagnostics_period_s, 0.1, 60.0, "diagnostics_period_s");
+  if (p.min_planning_interval_s != 0.0) {
+    check_range(p.min_planning_interval_s, 0.01, 60.0, "min_planning_interval_s");
+  }
+}
+
+}  // namespace rb5::ros1

@@ -1,0 +1,41 @@
+// The rb5 node's ROS parameters (private namespace ~), their defaults (topic names as
+// realsense2_camera and rtabmap_ros publish them) and their checks. docs/ros.md lists them.
+#pragma once
+#include <ros/node_handle.h>
+
+#include <string>
+
+#include "ros/ros_sources.hpp"
+
+namespace rb5::ros1 {
+
+struct NodeParams {
+  std::string config_path;  ///< the core's YAML (docs/core.md); "" = the defaults
+  // Inputs.
+  std::string depth_topic = "/camera/depth/image_rect_raw";
+  std::string camera_info_topic = "/camera/depth/camera_info";
+  std::string cloud_topic;  ///< non-empty: plan on PointCloud2 (e.g. /camera/depth/color/points)
+  /// "auto": the camera mount from tf (base_link -> the camera's frame) when published within
+  /// camera_mount_wait_s, else the config's extrinsics; "tf": required from tf; "config".
+  std::string camera_mount = "auto";
+  double camera_mount_wait_s = 2.0;  ///< [s; 0 .. 60]
+  RosSourceConfig sources;
+  // Outputs.
+  std::string output = "cmd_vel";  ///< cmd_vel | motor_link
+  std::string cmd_vel_topic = "/cmd_vel";
+  std::string serial_device;  ///< output motor_link: the Teensy's serial port
+  int serial_baud = 115200;
+  double control_rate_hz = 20.0;      ///< [Hz; 2 .. 200]
+  double grid_period_s = 1.0;         ///< /rb5/explored every [s; 0.1 .. 60]
+  double diagnostics_period_s = 1.0;  ///< /diagnostics every [s; 0.1 .. 60]
+  double teleop_command_lifetime_s = 0.5;
+  /// Planning at most this often [s; 0.01 .. 60; 0 = the config's explorer.planning_period_s].
+  double min_planning_interval_s = 0.0;
+};
+
+/// Reads every parameter from `private_nh` (unset ones keep the defaults above); throws
+/// std::invalid_argument naming the parameter when a value is out of range or unknown.
+NodeParams read_node_params(const ros::NodeHandle& private_nh);
+void validate(const NodeParams& params);
+
+}  // namespace rb5::ros1

@@ -1,0 +1,358 @@
+// rb5_sim_node: the simulator (src/sim) as the sensors a real robot's ROS graph has. It publishes
+// the simulated D435 as realsense2_camera does (/camera/depth/image_rect_raw 16UC1 in mm,
+// /camera/depth/camera_info, frame camera_depth_optical_frame under camera_link), the pose as
+// RTAB-Map does (tf map -> odom -> base_link: odom follows the body, map -> odom carries the
+// SLAM error and jumps at loop closures), the simulated time on /clock (use_sim_time), and drives
+// the simulated body with /cmd_vel (zero when it is older than cmd_vel_timeout_s). The truth for
+// tests: /rb5_sim/coverage (std_msgs/Float64), /rb5_sim/collisions (std_msgs/Int32),
+// /rb5_sim/status (JSON, latched, at the end). Exits after max_time_s of simulated time.
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <std_msgs/Float64.h>
+#include <std_msgs/Int32.h>
+#include <std_msgs/String.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "config/config.hpp"
+#include "ros/tf_conversion.hpp"
+#include "sim/collision_map.hpp"
+#include "sim/coverage_tracker.hpp"
+#include "sim/depth_camera.hpp"
+#include "sim/pose_source.hpp"
+#include "sim/reachable_space.hpp"
+#include "sim/skid_steer_robot.hpp"
+#include "sim/world_loader.hpp"
+#include "sim/world_paths.hpp"
+
+namespace rb5::ros1 {
+namespace {
+
+struct SimParams {
+  std::string world = "hallway-loop";
+  std::string config_path;
+  std::string pose = "slam";  ///< slam | perfect
+  int seed = 1;
+  double max_time_s = 120.0;       ///< [s; 1 .. 1e6]
+  double realtime_factor = 1.0;    ///< simulated seconds per wall second [0.1 .. 50]
+  double frame_rate_hz = 2.0;      ///< depth frames [Hz; 0.5 .. 30]
+  double control_rate_hz = 20.0;   ///< tf, /clock and the body's command [Hz; 5 .. 200]
+  double cmd_vel_timeout_s = 0.5;  ///< [s; 0.05 .. 5]
+  double physics_dt_s = 0.01;
+  /// Before the first depth frame: /clock, tf and camera_info only, so that nodes (and a rosbag
+  /// replay into a fresh node) are up before the first frame [s of sim time; 0 .. 60].
+  double preroll_s = 2.0;
+  /// Hold the clock at its start until this many subscribers are on the depth topic and /tf
+  /// (the rb5 node and rosbag record: nothing is missed) [0 .. 100].
+  int wait_for_subscribers = 0;
+};
+
+/// ROS time 0 means "not set" (use_sim_time nodes wait for a valid time): start after it.
+constexpr double kStartTimeS = 1.0;
+
+void check_range(double value, double lo, double hi, const char* name) {
+  if (!(value >= lo && value <= hi)) {
+    throw std::invalid_argument(std::string("rb5_sim_node: ~") + name + " = " +
+                                std::to_string(value) + " is outside [" + std::to_string(lo) +
+                                ", " + std::to_string(hi) + "]");
+  }
+}
+
+SimParams read_params(const ros::NodeHandle& nh) {
+  SimParams p;
+  nh.param("world", p.world, p.world);
+  nh.param("config", p.config_path, p.config_path);
+  nh.param("pose", p.pose, p.pose);
+  nh.param("seed", p.seed, p.seed);
+  nh.param("max_time_s", p.max_time_s, p.max_time_s);
+  nh.param("realtime_factor", p.realtime_factor, p.realtime_factor);
+  nh.param("frame_rate_hz", p.frame_rate_hz, p.frame_rate_hz);
+  nh.param("control_rate_hz", p.control_rate_hz, p.control_rate_hz);
+  nh.param("cmd_vel_timeout_s", p.cmd_vel_timeout_s, p.cmd_vel_timeout_s);
+  nh.param("preroll_s", p.preroll_s, p.preroll_s);
+  nh.param("wait_for_subscribers", p.wait_for_subscribers, p.wait_for_subscribers);
+  if (p.pose != "slam" && p.pose != "perfect") {
+    throw std::invalid_argument("rb5_sim_node: ~pose = '" + p.pose + "' is not slam or perfect");
+  }
+  check_range(p.seed, 0, 2147483647, "seed");
+  check_range(p.max_time_s, 1.0, 1e6, "max_time_s");
+  check_range(p.realtime_factor, 0.1, 50.0, "realtime_factor");
+  check_range(p.frame_rate_hz, 0.5, 30.0, "frame_rate_hz");
+  check_range(p.control_rate_hz, 5.0, 200.0, "control_rate_hz");
+  check_range(p.cmd_vel_timeout_s, 0.05, 5.0, "cmd_vel_timeout_s");
+  check_range(p.preroll_s, 0.0, 60.0, "preroll_s");
+  check_range(p.wait_for_subscribers, 0, 100, "wait_for_subscribers");
+  return p;
+}
+
+geometry_msgs::TransformStamped stamped(const geometry_msgs::Transform& t,
+                                        const std::string& parent, const std::string& child,
+                                        const ros::Time& stamp) {
+  geometry_msgs::TransformStamped s;
+  s.header.frame_id = parent;
+  s.header.stamp = stamp;
+  s.child_frame_id = child;
+  s.transform = t;
+  return s;
+}
+
+// The RealSense driver's tree: base_link -> camera_link (the mount; x forward, z up) ->
+// camera_depth_frame (same axes) -> camera_depth_optical_frame (z forward, x right, y down).
+tf2_msgs::TFMessage camera_tree(const CameraExtrinsics& e) {
+  geometry_msgs::Transform optical = transform_from_extrinsics({0, 0, 0, 0, 0});
+  CameraExtrinsics level = e;  // camera_link: the mount's position, pitch and yaw
+  geometry_msgs::Transform link = transform_from_extrinsics(level);
+  // transform_from_extrinsics gives base -> optical; camera_link = base -> optical * optical^-1.
+  tf2::Quaternion q_link(link.rotation.x, link.rotation.y, link.rotation.z, link.rotation.w);
+  tf2::Quaternion q_opt(optical.rotation.x, optical.rotation.y, optical.rotation.z,
+                        optical.rotation.w);
+  const tf2::Quaternion q_mount = q_link * q_opt.inverse();
+  link.rotation.x = q_mount.x();
+  link.rotation.y = q_mount.y();
+  link.rotation.z = q_mount.z();
+  link.rotation.w = q_mount.w();
+  geometry_msgs::Transform identity;
+  identity.rotation.w = 1.0;
+  tf2_msgs::TFMessage tree;
+  const ros::Time t0(0);
+  tree.transforms.push_back(stamped(link, "base_link", "camera_link", t0));
+  tree.transforms.push_back(stamped(identity, "camera_link", "camera_depth_frame", t0));
+  tree.transforms.push_back(
+      stamped(optical, "camera_depth_frame", "camera_depth_optical_frame", t0));
+  return tree;
+}
+
+sensor_msgs::CameraInfo camera_info(const CameraConfig& camera) {
+  sensor_msgs::CameraInfo info;
+  info.header.frame_id = "camera_depth_optical_frame";
+  const auto& k = camera.intrinsics;
+  info.width = static_cast<std::uint32_t>(k.width_px);
+  info.height = static_cast<std::uint32_t>(k.height_px);
+  info.distortion_model = "plumb_bob";
+  info.D = {0, 0, 0, 0, 0};
+  info.K = {k.fx_px, 0, k.cx_px, 0, k.fy_px, k.cy_px, 0, 0, 1};
+  info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  info.P = {k.fx_px, 0, k.cx_px, 0, 0, k.fy_px, k.cy_px, 0, 0, 0, 1, 0};
+  return info;
+}
+
+class SimNode {
+ public:
+  SimNode(ros::NodeHandle& nh, const SimParams& p, const Config& core, const sim::World& world);
+  void run();
+
+ private:
+  void tick();
+  void publish_frame(const ros::Time& stamp);
+  void publish_pose(const ros::Time& stamp);
+  void publish_status(bool final_status);
+  void wait_for_subscribers();
+
+  SimParams p_;
+  Config core_;
+  const sim::World& world_;
+  sim::CollisionMap collision_;
+  sim::ReachableSpace reachable_;
+  sim::CoverageTracker coverage_;
+  sim::DepthCamera camera_;
+  sim::SkidSteerRobot robot_;
+  sim::PoseSource pose_;
+  ros::Publisher clock_pub_, tf_pub_, tf_static_pub_, image_pub_, info_pub_, coverage_pub_,
+      collisions_pub_, status_pub_;
+  ros::Subscriber cmd_sub_;
+  WheelCommand command_;
+  double command_t_s_ = -1e300;
+  double t_s_ = 0.0;
+  long tick_ = 0;
+  double next_frame_s_ = 0.0;
+  double distance_m_ = 0.0;
+  std::size_t frames_ = 0;
+};
+
+SimNode::SimNode(ros::NodeHandle& nh, const SimParams& p, const Config& core,
+                 const sim::World& world)
+    : p_(p),
+      core_(core),
+      world_(world),
+      collision_(world.grid, core.robot),
+      reachable_(sim::compute_reachable_space(
+          collision_, world.start_map.position(), world.boundary_map,
+          sim::camera_view_limits(core.camera, core.perception.range_limit_m))),
+      coverage_(world, reachable_, core.perception.range_limit_m,
+                sim::floor_blind_distance_m(core.camera)),
+      camera_(core.camera, sim::DepthNoiseConfig{}, static_cast<std::uint64_t>(p.seed) * 7919 + 1),
+      robot_(collision_, core.robot, sim::SlipConfig{}, world.start_map,
+             static_cast<std::uint64_t>(p.seed) * 104729 + 2),
+      pose_(p.pose == "perfect" ? sim::PoseMode::kPerfect : sim::PoseMode::kSlam,
+            sim::SlamDriftConfig{}, world.start_map,
+            static_cast<std::uint64_t>(p.seed) * 1299709 + 3) {
+  camera_.set_blocking_height(core.robot.clearance_m);
+  clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
+  tf_static_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, /*latch=*/true);
+  image_pub_ = nh.advertise<sensor_msgs::Image>("/camera/depth/image_rect_raw", 2);
+  info_pub_ = nh.advertise<sensor_msgs::CameraInfo>("/camera/depth/camera_info", 2, true);
+  coverage_pub_ = nh.advertise<std_msgs::Float64>("/rb5_sim/coverage", 10, true);
+  collisions_pub_ = nh.advertise<std_msgs::Int32>("/rb5_sim/collisions", 10, true);
+  status_pub_ = nh.advertise<std_msgs::String>("/rb5_sim/status", 1, true);
+  cmd_sub_ = nh.subscribe<geometry_msgs::Twist>(
+      "/cmd_vel", 10,
+      boost::function<void(const geometry_msgs::Twist::ConstPtr&)>(
+          [this](const geometry_msgs::Twist::ConstPtr& t) {
+            command_ = {t->linear.x, t->angular.z};
+            command_t_s_ = t_s_;  // on the simulated clock
+          }));
+  tf_static_pub_.publish(camera_tree(core.camera.extrinsics));
+  // Latched before the first frame: a node can set itself up from it (the driver does the same).
+  sensor_msgs::CameraInfo info = camera_info(core_.camera);
+  info.header.stamp = ros::Time(kStartTimeS);
+  info_pub_.publish(info);
+}
+
+void SimNode::publish_pose(const ros::Time& stamp) {
+  // odom -> base_link: the body's true motion (odometry drift is folded into map -> odom).
+  const Pose2& truth = robot_.pose_map();
+  const Pose2 map_to_odom = pose_.estimate_map().compose(truth.inverse());
+  tf2_msgs::TFMessage msg;
+  msg.transforms.push_back(stamped(transform_from_pose(map_to_odom), "map", "odom", stamp));
+  msg.transforms.push_back(stamped(transform_from_pose(truth), "odom", "base_link", stamp));
+  tf_pub_.publish(msg);
+}
+
+void SimNode::publish_frame(const ros::Time& stamp) {
+  const DepthImageView view = camera_.render(world_.grid, robot_.pose_map());
+  coverage_.observe(camera_);
+  sensor_msgs::Image img;
+  img.header.stamp = stamp;
+  img.header.frame_id = "camera_depth_optical_frame";
+  img.encoding = "16UC1";
+  img.width = static_cast<std::uint32_t>(view.width_px);
+  img.height = static_cast<std::uint32_t>(view.height_px);
+  img.step = img.width * 2;
+  img.data.resize(std::size_t{img.step} * img.height);
+  std::memcpy(img.data.data(), view.data, img.data.size());
+  sensor_msgs::CameraInfo info = camera_info(core_.camera);
+  info.header.stamp = stamp;
+  info_pub_.publish(info);
+  image_pub_.publish(img);
+  ++frames_;
+}
+
+void SimNode::publish_status(bool final_status) {
+  std_msgs::Float64 c;
+  c.data = coverage_.coverage();
+  coverage_pub_.publish(c);
+  std_msgs::Int32 n;
+  n.data = robot_.collisions();
+  collisions_pub_.publish(n);
+  if (!final_status) return;
+  std_msgs::String s;
+  s.data = nlohmann::json{{"world", world_.name},
+                          {"sim_time_s", t_s_ - p_.preroll_s},
+                          {"coverage", coverage_.coverage()},
+                          {"collisions", robot_.collisions()},
+                          {"loop_closures", pose_.loop_closures()},
+                          {"distance_m", distance_m_},
+                          {"frames", frames_}}
+               .dump();
+  status_pub_.publish(s);
+}
+
+void SimNode::tick() {
+  const double dt_control = 1.0 / p_.control_rate_hz;
+  const WheelCommand command =
+      t_s_ - command_t_s_ <= p_.cmd_vel_timeout_s ? command_ : WheelCommand{};
+  const int substeps = std::max(1, static_cast<int>(std::lround(dt_control / p_.physics_dt_s)));
+  for (int k = 0; k < substeps; ++k) {
+    const auto r = robot_.step(command, dt_control / substeps);
+    distance_m_ += r.distance_m;
+    if (r.new_collision) ROS_WARN("rb5_sim: collision at t = %.2f s", t_s_);
+    pose_.update(robot_.pose_map());
+  }
+  ++tick_;
+  t_s_ = static_cast<double>(tick_) * dt_control;
+  const ros::Time stamp(kStartTimeS + t_s_);
+  rosgraph_msgs::Clock clock;
+  clock.clock = stamp;
+  clock_pub_.publish(clock);
+  publish_pose(stamp);
+  if (t_s_ + 1e-9 >= p_.preroll_s + next_frame_s_) {
+    publish_frame(stamp);
+    next_frame_s_ += 1.0 / p_.frame_rate_hz;
+  }
+  if (tick_ % static_cast<long>(p_.control_rate_hz) == 0) publish_status(false);
+}
+
+void SimNode::wait_for_subscribers() {
+  const auto n = static_cast<std::uint32_t>(p_.wait_for_subscribers);
+  rosgraph_msgs::Clock clock;
+  clock.clock = ros::Time(kStartTimeS);
+  while (ros::ok() && (image_pub_.getNumSubscribers() < n || tf_pub_.getNumSubscribers() < n)) {
+    clock_pub_.publish(clock);
+    ros::spinOnce();
+    ros::WallDuration(0.05).sleep();
+  }
+}
+
+void SimNode::run() {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  wait_for_subscribers();
+  while (ros::ok() && t_s_ < p_.preroll_s + p_.max_time_s) {
+    tick();
+    ros::spinOnce();
+    const auto due = start + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(t_s_ / p_.realtime_factor));
+    std::this_thread::sleep_until(due);
+  }
+  publish_status(true);
+  ROS_INFO(
+      "rb5_sim: %s after %.1f s (after the preroll): coverage %.1f %%, collisions %d, loop "
+      "closures %d, "
+      "distance %.1f m",
+      world_.name.c_str(), t_s_ - p_.preroll_s, 100.0 * coverage_.coverage(), robot_.collisions(),
+      pose_.loop_closures(), distance_m_);
+  ros::WallDuration(0.5).sleep();  // latched status out before the node goes
+}
+
+int run_sim(int argc, char** argv) {
+  ros::init(argc, argv, "rb5_sim");
+  ros::NodeHandle nh, pnh("~");
+  const SimParams p = read_params(pnh);
+  Config core = p.config_path.empty() ? Config{} : load_config_yaml(p.config_path);
+  sim::WorldLoadOptions load;
+  load.robot = core.robot;
+  const sim::World world = sim::load_world(sim::resolve_world_path(p.world), load);
+  for (const std::string& w : world.warnings) ROS_WARN("rb5_sim: %s", w.c_str());
+  SimNode node(nh, p, core, world);
+  ROS_INFO("rb5_sim: %s, %.0f s at %.1fx real time, pose %s, seed %d", world.name.c_str(),
+           p.max_time_s, p.realtime_factor, p.pose.c_str(), p.seed);
+  node.run();
+  return 0;
+}
+
+}  // namespace
+}  // namespace rb5::ros1
+
+int main(int argc, char** argv) {
+  try {
+    return rb5::ros1::run_sim(argc, argv);
+  } catch (const std::exception& e) {
+    ROS_FATAL("rb5_sim: %s", e.what());
+    return 1;
+  }
+}

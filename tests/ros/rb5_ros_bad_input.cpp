@@ -1,0 +1,233 @@
+// rb5_ros_bad_input: feeds a running rb5 node (wall clock, no simulator) good frames, then each
+// kind of bad message, and checks from the node's own topics that every bad one was refused
+// (frames_refused grows, planning_steps does not, /diagnostics names the problem) and that the
+// node still plans on good frames afterwards. Prints one line per case; exit status 0 = all
+// passed. Used by ros_graph_test.sh.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <std_msgs/String.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "common/robot_config.hpp"
+#include "ros/tf_conversion.hpp"
+
+namespace rb5::ros1 {
+namespace {
+
+constexpr int kW = 64, kH = 48;
+
+struct Graph {
+  ros::NodeHandle nh;
+  ros::Publisher image = nh.advertise<sensor_msgs::Image>("/camera/depth/image_rect_raw", 10);
+  ros::Publisher info = nh.advertise<sensor_msgs::CameraInfo>("/camera/depth/camera_info", 1, true);
+  ros::Publisher tf = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
+  ros::Publisher tf_static = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
+  nlohmann::json state;
+  std::string diagnostics;  ///< the camera status's key=values, latest
+  bool publish_tf = true;
+  double map_odom_x_m = 0.0;
+  ros::Time last_good;  ///< stamp of the last good frame sent
+  int failures = 0;
+};
+
+sensor_msgs::CameraInfo info_msg(int w, int h) {
+  sensor_msgs::CameraInfo info;
+  info.header.frame_id = "camera_depth_optical_frame";
+  info.width = static_cast<std::uint32_t>(w);
+  info.height = static_cast<std::uint32_t>(h);
+  const double fx = 0.5 * w / std::tan(deg_to_rad(43.5)), fy = 0.5 * h / std::tan(deg_to_rad(29.0));
+  info.K = {fx, 0, 0.5 * (w - 1), 0, fy, 0.5 * (h - 1), 0, 0, 1};
+  return info;
+}
+
+// A flat floor as the default mount (0.45 m high, pitched 13 deg down) sees it, in mm.
+sensor_msgs::Image floor_image(const ros::Time& stamp) {
+  const auto info = info_msg(kW, kH);
+  const CameraExtrinsics e;
+  const double c = std::cos(e.pitch_down_rad), s = std::sin(e.pitch_down_rad);
+  sensor_msgs::Image img;
+  img.header.stamp = stamp;
+  img.header.frame_id = "camera_depth_optical_frame";
+  img.encoding = "16UC1";
+  img.width = kW;
+  img.height = kH;
+  img.step = 2 * kW;
+  img.data.assign(std::size_t{img.step} * kH, 0);
+  for (int v = 0; v < kH; ++v) {
+    const double yo = (v - info.K[5]) / info.K[4];
+    const double down = c * yo + s;  // -z of the ray per unit optical depth
+    const double z_m = down > 1e-3 ? e.z_m / down : 0.0;
+    const auto mm = static_cast<std::uint16_t>(z_m > 0.3 && z_m < 8.0 ? z_m * 1000.0 : 0.0);
+    for (int u = 0; u < kW; ++u) {
+      img.data[v * img.step + 2 * u] = static_cast<std::uint8_t>(mm & 0xFF);
+      img.data[v * img.step + 2 * u + 1] = static_cast<std::uint8_t>(mm >> 8);
+    }
+  }
+  return img;
+}
+
+geometry_msgs::TransformStamped stamped(const geometry_msgs::Transform& t, const char* parent,
+                                        const char* child, const ros::Time& stamp) {
+  geometry_msgs::TransformStamped s;
+  s.header.frame_id = parent;
+  s.header.stamp = stamp;
+  s.child_frame_id = child;
+  s.transform = t;
+  return s;
+}
+
+void spin_for(Graph& g, double seconds, const std::function<void(const ros::Time&)>& each = {}) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+  ros::WallTime next_tf = ros::WallTime::now();
+  while (ros::ok() && ros::WallTime::now() < end) {
+    const ros::Time now = ros::Time::now();
+    if (ros::WallTime::now() >= next_tf) {
+      next_tf += ros::WallDuration(0.02);
+      if (g.publish_tf) {
+        tf2_msgs::TFMessage m;
+        m.transforms.push_back(
+            stamped(transform_from_pose({g.map_odom_x_m, 0, 0}), "map", "odom", now));
+        m.transforms.push_back(stamped(transform_from_pose({0, 0, 0}), "odom", "base_link", now));
+        g.tf.publish(m);
+      }
+    }
+    if (each) each(now);
+    ros::spinOnce();
+    ros::WallDuration(0.01).sleep();
+  }
+}
+
+// Sends `bad` five times over a second (with tf running) and checks it was refused.
+void expect_refused(Graph& g, const std::string& name, const std::string& diag_text,
+                    const std::function<void(const ros::Time&)>& bad) {
+  spin_for(g, 0.5);
+  const int planned = g.state.value("planning_steps", -1);
+  const int refused = g.state.value("frames_refused", -1);
+  int sent = 0;
+  double next = 0.0;
+  spin_for(g, 1.5, [&](const ros::Time& now) {
+    if (sent < 5 && now.toSec() >= next) {
+      bad(now);
+      ++sent;
+      next = now.toSec() + 0.2;
+    }
+  });
+  spin_for(g, 1.2);  // the state and diagnostics come at 1 Hz
+  const int planned_after = g.state.value("planning_steps", -1);
+  const int refused_after = g.state.value("frames_refused", -1);
+  const bool named = g.diagnostics.find(diag_text) != std::string::npos;
+  const bool ok = planned_after == planned && refused_after >= refused + 1 && named;
+  std::printf("%s %s: planning_steps %d -> %d, frames_refused %d -> %d, diagnostics %s '%s'\n",
+              ok ? "PASS" : "FAIL", name.c_str(), planned, planned_after, refused, refused_after,
+              named ? "name" : "do not name", diag_text.c_str());
+  std::fflush(stdout);
+  if (!ok) ++g.failures;
+}
+
+void good_frames(Graph& g, double seconds) {
+  double next = 0.0;
+  spin_for(g, seconds, [&](const ros::Time& now) {
+    if (now.toSec() >= next) {
+      g.image.publish(floor_image(now));
+      g.last_good = now;
+      next = now.toSec() + 0.2;
+    }
+  });
+}
+
+int run(int argc, char** argv) {
+  ros::init(argc, argv, "rb5_ros_bad_input");
+  Graph g;
+  auto state_sub = g.nh.subscribe<std_msgs::String>(
+      "/rb5/state", 10,
+      boost::function<void(const std_msgs::String::ConstPtr&)>(
+          [&g](const std_msgs::String::ConstPtr& m) { g.state = nlohmann::json::parse(m->data); }));
+  auto diag_sub = g.nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 10,
+      boost::function<void(const diagnostic_msgs::DiagnosticArray::ConstPtr&)>(
+          [&g](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+            for (const auto& s : m->status) {
+              if (s.name != "rb5: camera") continue;
+              g.diagnostics.clear();
+              for (const auto& v : s.values) g.diagnostics += v.key + "=" + v.value + "\n";
+            }
+          }));
+  g.info.publish(info_msg(kW, kH));
+  CameraExtrinsics mount;
+  tf2_msgs::TFMessage tree;
+  tree.transforms.push_back(stamped(transform_from_extrinsics(mount), "base_link",
+                                    "camera_depth_optical_frame", ros::Time(0)));
+  g.tf_static.publish(tree);
+
+  good_frames(g, 4.0);
+  const int planned0 = g.state.value("planning_steps", 0);
+  std::printf("%s good frames: planning_steps %d\n", planned0 > 0 ? "PASS" : "FAIL", planned0);
+  if (planned0 == 0) ++g.failures;
+
+  expect_refused(g, "wrong encoding", "encoding 'rgb8'", [&](const ros::Time& t) {
+    auto img = floor_image(t);
+    img.encoding = "rgb8";
+    g.image.publish(img);
+  });
+  expect_refused(g, "empty image", "empty image", [&](const ros::Time& t) {
+    auto img = floor_image(t);
+    img.width = img.height = 0;
+    img.data.clear();
+    g.image.publish(img);
+  });
+  expect_refused(g, "wrong data size", "data holds", [&](const ros::Time& t) {
+    auto img = floor_image(t);
+    img.data.resize(img.data.size() / 2);
+    g.image.publish(img);
+  });
+  expect_refused(g, "camera_info of another size", "camera_info is 32x24", [&](const ros::Time& t) {
+    g.info.publish(info_msg(32, 24));
+    ros::WallDuration(0.05).sleep();
+    g.image.publish(floor_image(t));
+  });
+  g.info.publish(info_msg(kW, kH));
+  expect_refused(g, "old frame", "s old at",
+                 [&](const ros::Time& t) { g.image.publish(floor_image(t - ros::Duration(2.0))); });
+  // Before the last frame planned on (the refused ones in between do not count).
+  expect_refused(g, "stamp going backwards", "is not after the previous", [&](const ros::Time&) {
+    g.image.publish(floor_image(g.last_good - ros::Duration(0.1)));
+  });
+  g.publish_tf = false;
+  spin_for(g, 0.3);
+  expect_refused(g, "missing tf", "no tf map -> base_link",
+                 [&](const ros::Time& t) { g.image.publish(floor_image(t)); });
+  g.publish_tf = true;
+  // The good frames in between must not be counted as refused: wait for tf to be back.
+  spin_for(g, 0.5);
+
+  // A 5 m jump of map -> odom: a loop closure (warned, counted), then planning goes on.
+  const int closures = g.state.value("loop_closures", 0);
+  const int planned1 = g.state.value("planning_steps", 0);
+  g.map_odom_x_m = 5.0;
+  good_frames(g, 3.0);
+  spin_for(g, 1.2);
+  const int closures_after = g.state.value("loop_closures", 0);
+  const int planned2 = g.state.value("planning_steps", 0);
+  const bool jump_ok = closures_after == closures + 1 && planned2 > planned1 &&
+                       g.diagnostics.find("map -> odom jumped 5.00 m") != std::string::npos;
+  std::printf("%s 5 m map -> odom jump: loop_closures %d -> %d, planning_steps %d -> %d\n",
+              jump_ok ? "PASS" : "FAIL", closures, closures_after, planned1, planned2);
+  if (!jump_ok) ++g.failures;
+  std::printf("%d failures\n", g.failures);
+  return g.failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace rb5::ros1
+
+int main(int argc, char** argv) {
+  return rb5::ros1::run(argc, argv);
+}

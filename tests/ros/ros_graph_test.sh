@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# The ROS graph on a real ROS master (loopback, a free port): rosmaster, rb5_sim_node (the
+# simulated RealSense + RTAB-Map), rb5_ros_node and rb5_ros_checker (which records the topics).
+#  1. exploration: hallway-loop for RB5_ROS_TEST_TIME_S simulated seconds; the coverage truth
+#     and the collisions come from the simulator's topics; the coverage must be within 3 points of
+#     `rb5 explore` over the same time, with 0 collisions;
+#  2. replay: the run's inputs (and /clock), recorded with rosbag, played into a fresh rb5 node
+#     (no simulator): its first RB5_ROS_TEST_PHIS chosen path functions must be the live run's;
+#  3. bad messages: rb5_ros_bad_input against another fresh node (wall clock).
+# Usage: ros_graph_test.sh RB5 RB5_ROS_NODE RB5_SIM_NODE RB5_ROS_CHECKER RB5_ROS_BAD_INPUT
+set -euo pipefail
+RB5=$1 NODE=$2 SIM=$3 CHECKER=$4 BAD=$5
+SIM_TIME_S=${RB5_ROS_TEST_TIME_S:-60}
+FACTOR=${RB5_ROS_TEST_REALTIME_FACTOR:-2}
+PHIS=${RB5_ROS_TEST_PHIS:-20}
+WORLD=${RB5_ROS_TEST_WORLD:-hallway-loop}
+
+work=$(mktemp -d /tmp/rb5-ros-test.XXXXXX)
+pids=()
+cleanup() {
+  # Our own processes only, by pid: SIGINT (ROS nodes shut down cleanly), then SIGTERM.
+  for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
+  sleep 0.5
+  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  if [ "${KEEP_WORK:-0}" = 1 ]; then echo "work folder: $work"; else rm -rf "$work"; fi
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; for f in "$work"/*.log; do echo "--- $f"; tail -n 30 "$f"; done >&2; exit 1; }
+
+port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI=http://127.0.0.1:$port ROS_IP=127.0.0.1 ROS_HOME=$work/ros_home
+export ROS_LOG_DIR=$work/ros_log PYTHONPATH=${PYTHONPATH:-}
+rosmaster --core -p "$port" >"$work/master.log" 2>&1 &
+master=$!
+pids+=("$master")
+master_call() {
+  /usr/bin/python3 -c "import sys, xmlrpc.client as x; p = x.ServerProxy('$ROS_MASTER_URI'); $1"
+}
+for _ in $(seq 100); do master_call 'p.getSystemState("/t")' 2>/dev/null && break; sleep 0.1; done
+master_call 'p.getSystemState("/t")' >/dev/null || fail "rosmaster did not start on port $port"
+
+stop() {  # stop one process of ours by pid and wait for it
+  kill -INT "$1" 2>/dev/null || true
+  for _ in $(seq 50); do kill -0 "$1" 2>/dev/null || return 0; sleep 0.1; done
+  kill -TERM "$1" 2>/dev/null || true
+  wait "$1" 2>/dev/null || true
+}
+node_args=(_min_planning_interval_s:=0.3)
+inputs=(/camera/depth/image_rect_raw /camera/depth/camera_info /tf /tf_static)
+
+# 1. The live run. rosbag record runs on the wall clock (started before use_sim_time is set) and
+# records /clock too: its receive times then follow the graph closely (on the simulated clock
+# they lag behind under load and bunch frames together), and the replay takes its clock from the
+# recorded /clock.
+rosbag record -O "$work/run.bag" "${inputs[@]}" /clock __name:=record >"$work/record.log" 2>&1 &
+record=$!; pids+=("$record")
+sleep 1
+master_call 'p.setParam("/t", "/use_sim_time", True)' >/dev/null
+"$CHECKER" "$work/live.txt" __name:=checker_live >"$work/checker_live.log" 2>&1 &
+checker=$!; pids+=("$checker")
+"$NODE" "${node_args[@]}" __name:=rb5 >"$work/node_live.log" 2>&1 &
+node=$!; pids+=("$node")
+t0=$(date +%s.%N)
+"$SIM" _world:="$WORLD" _max_time_s:="$SIM_TIME_S" _realtime_factor:="$FACTOR" \
+  _wait_for_subscribers:=2 __name:=rb5_sim >"$work/sim.log" 2>&1 || fail "rb5_sim_node failed"
+t1=$(date +%s.%N)
+sleep 1
+stop "$node"; stop "$record"; stop "$checker"
+status=$(grep '^/rb5_sim/status ' "$work/live.txt" | tail -n 1 | cut -d' ' -f2-)
+[ -n "$status" ] || fail "no /rb5_sim/status from the simulator"
+ros_cov=$(/usr/bin/python3 -c "import json,sys; print(100*json.loads(sys.argv[1])['coverage'])" "$status")
+collisions=$(/usr/bin/python3 -c "import json,sys; print(json.loads(sys.argv[1])['collisions'])" "$status")
+phis_live=$(grep -c '^/rb5/chosen_phi ' "$work/live.txt" || true)
+grep -q 'rb5: per frame' "$work/node_live.log" && grep 'rb5: per frame' "$work/node_live.log" | sed 's/^.*rb5: /rb5 node: /'
+
+"$RB5" explore --world "$WORLD" --max-time "$SIM_TIME_S" --quiet --out "$work/explore" \
+  >"$work/explore.log" 2>&1 || fail "rb5 explore failed"
+explore_cov=$(sed -n 's/.*coverage \([0-9.]*\) %.*/\1/p' "$work/explore.log" | head -n 1)
+printf 'live ROS graph: %s, %s s simulated in %.1f s wall: coverage %.1f %% (rb5 explore: %s %%), collisions %s, %s phis chosen\n' \
+  "$WORLD" "$SIM_TIME_S" "$(/usr/bin/python3 -c "print($t1 - $t0)")" "$ros_cov" "$explore_cov" "$collisions" "$phis_live"
+[ "$collisions" = 0 ] || fail "$collisions collisions in the ROS graph"
+/usr/bin/python3 -c "import sys; sys.exit(0 if abs($ros_cov - $explore_cov) <= 3.0 else 1)" ||
+  fail "ROS coverage $ros_cov % is not within 3 points of rb5 explore's $explore_cov %"
+[ "$phis_live" -ge "$PHIS" ] || fail "only $phis_live chosen path functions in the live run"
+
+# 2. The replay: the bag into a fresh node, no simulator.
+"$CHECKER" "$work/replay.txt" __name:=checker_replay >"$work/checker_replay.log" 2>&1 &
+checker=$!; pids+=("$checker")
+"$NODE" "${node_args[@]}" __name:=rb5 >"$work/node_replay.log" 2>&1 &
+node=$!; pids+=("$node")
+sleep 1
+rosbag play -q "$work/run.bag" >"$work/play.log" 2>&1 || fail "rosbag play failed"
+sleep 1
+stop "$node"; stop "$checker"
+grep '^/rb5/chosen_phi ' "$work/live.txt" | head -n "$PHIS" >"$work/phis_live.txt"
+grep '^/rb5/chosen_phi ' "$work/replay.txt" | head -n "$PHIS" >"$work/phis_replay.txt"
+if ! diff "$work/phis_live.txt" "$work/phis_replay.txt" >"$work/phis.diff"; then
+  cat "$work/phis.diff" >&2
+  fail "the replay's first $PHIS chosen path functions differ from the live run's"
+fi
+echo "replay: the first $PHIS chosen path functions are the live run's (stamps and parameters)"
+
+# 3. Bad messages into a fresh node on the wall clock.
+master_call 'p.setParam("/t", "/use_sim_time", False)' >/dev/null
+"$NODE" _frame_age_limit_s:=0.5 __name:=rb5 >"$work/node_bad.log" 2>&1 &
+node=$!; pids+=("$node")
+"$BAD" >"$work/bad.txt" 2>"$work/bad.log" || { cat "$work/bad.txt"; fail "bad-message cases"; }
+cat "$work/bad.txt"
+kill -0 "$node" 2>/dev/null || fail "the rb5 node died on bad messages"
+for text in "encoding 'rgb8'" "empty image" "camera_info is 32x24" "no tf map -> base_link" \
+  "is not after the previous" "map -> odom jumped 5.00 m"; do
+  grep -q "$text" "$work/node_bad.log" || fail "no ROS warning naming '$text' in the node's log"
+done
+stop "$node"
+echo "PASS"
