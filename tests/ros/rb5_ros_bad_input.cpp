@@ -4,10 +4,12 @@
 // node still plans on good frames afterwards. Prints one line per case; exit status 0 = all
 // passed. Used by ros_graph_test.sh.
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <std_msgs/String.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <cmath>
@@ -34,7 +36,9 @@ struct Graph {
   std::string diagnostics;  ///< the camera status's key=values, latest
   bool publish_tf = true;
   double map_odom_x_m = 0.0;
-  ros::Time last_good;  ///< stamp of the last good frame sent
+  ros::Time last_good;           ///< stamp of the last good frame sent
+  geometry_msgs::Twist cmd_vel;  ///< the last /cmd_vel the node sent
+  std::size_t cmd_vels = 0;
   int failures = 0;
 };
 
@@ -143,6 +147,73 @@ void good_frames(Graph& g, double seconds) {
   });
 }
 
+bool call(Graph& g, const std::string& service, std::string* message = nullptr) {
+  std_srvs::Trigger srv;
+  if (!ros::service::waitForService("/rb5/" + service, ros::Duration(2.0)) ||
+      !ros::service::call("/rb5/" + service, srv)) {
+    std::printf("FAIL service /rb5/%s not callable\n", service.c_str());
+    ++g.failures;
+    return false;
+  }
+  if (message) *message = srv.response.message;
+  return srv.response.success;
+}
+
+// The node's /cmd_vel over `seconds` is all `linear`, `angular` (after a settling time).
+void expect_cmd_vel(Graph& g, const std::string& name, double linear, double angular,
+                    const std::function<void(const ros::Time&)>& each = {}, double settle_s = 0.3) {
+  spin_for(g, settle_s, each);
+  bool all = true;
+  const std::size_t before = g.cmd_vels;
+  spin_for(g, 0.7, [&](const ros::Time& now) {
+    if (each) each(now);
+    all = all && std::fabs(g.cmd_vel.linear.x - linear) < 1e-9 &&
+          std::fabs(g.cmd_vel.angular.z - angular) < 1e-9;
+  });
+  const bool ok = all && g.cmd_vels > before + 5;
+  std::printf("%s %s: /cmd_vel (%.3f, %.3f) over 0.7 s, %zu messages\n", ok ? "PASS" : "FAIL",
+              name.c_str(), g.cmd_vel.linear.x, g.cmd_vel.angular.z, g.cmd_vels - before);
+  if (!ok) ++g.failures;
+}
+
+// ROS-side take-over / hold / e-stop through the node's services.
+void check_teleop(Graph& g) {
+  auto good = [&](const ros::Time& now) {
+    if (now.toSec() >= g.last_good.toSec() + 0.2) {
+      g.image.publish(floor_image(now));
+      g.last_good = now;
+    }
+  };
+  call(g, "hold");
+  expect_cmd_vel(g, "hold", 0.0, 0.0, good);
+  std::string message;
+  const bool estop = call(g, "estop");
+  const bool refused = !call(g, "hand_back", &message);
+  std::printf("%s estop latched: hand_back refused ('%s')\n", estop && refused ? "PASS" : "FAIL",
+              message.c_str());
+  if (!(estop && refused)) ++g.failures;
+  call(g, "release_estop");
+  call(g, "take_over");
+  geometry_msgs::Twist teleop;
+  teleop.linear.x = 0.2;
+  teleop.angular.z = -0.1;
+  ros::Publisher teleop_pub = g.nh.advertise<geometry_msgs::Twist>("/rb5/teleop/cmd_vel", 1);
+  spin_for(g, 0.5);
+  expect_cmd_vel(g, "take_over drives with the teleop's command", 0.2, -0.1,
+                 [&](const ros::Time& now) {
+                   good(now);
+                   teleop_pub.publish(teleop);
+                 });
+  // The node's teleop_command_lifetime_s is 0.5 s.
+  expect_cmd_vel(g, "teleop command expired", 0.0, 0.0, good, 0.7);
+  call(g, "hand_back");
+  spin_for(g, 1.2, good);
+  const bool back = g.state.value("ros_teleop", "") == "autonomous";
+  std::printf("%s hand_back: state ros_teleop '%s'\n", back ? "PASS" : "FAIL",
+              g.state.value("ros_teleop", "").c_str());
+  if (!back) ++g.failures;
+}
+
 int run(int argc, char** argv) {
   ros::init(argc, argv, "rb5_ros_bad_input");
   Graph g;
@@ -159,6 +230,13 @@ int run(int argc, char** argv) {
               g.diagnostics.clear();
               for (const auto& v : s.values) g.diagnostics += v.key + "=" + v.value + "\n";
             }
+          }));
+  auto cmd_sub = g.nh.subscribe<geometry_msgs::Twist>(
+      "/cmd_vel", 100,
+      boost::function<void(const geometry_msgs::Twist::ConstPtr&)>(
+          [&g](const geometry_msgs::Twist::ConstPtr& m) {
+            g.cmd_vel = *m;
+            ++g.cmd_vels;
           }));
   g.info.publish(info_msg(kW, kH));
   CameraExtrinsics mount;
@@ -221,6 +299,7 @@ int run(int argc, char** argv) {
   std::printf("%s 5 m map -> odom jump: loop_closures %d -> %d, planning_steps %d -> %d\n",
               jump_ok ? "PASS" : "FAIL", closures, closures_after, planned1, planned2);
   if (!jump_ok) ++g.failures;
+  check_teleop(g);
   std::printf("%d failures\n", g.failures);
   return g.failures == 0 ? 0 : 1;
 }

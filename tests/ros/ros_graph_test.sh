@@ -67,16 +67,16 @@ t0=$(date +%s.%N)
 t1=$(date +%s.%N)
 sleep 1
 stop "$node"; stop "$record"; stop "$checker"
-status=$(grep '^/rb5_sim/status ' "$work/live.txt" | tail -n 1 | cut -d' ' -f2-)
+status=$(grep '^/rb5_sim/status ' "$work/live.txt" | tail -n 1 | cut -d' ' -f2- || true)
 [ -n "$status" ] || fail "no /rb5_sim/status from the simulator"
 ros_cov=$(/usr/bin/python3 -c "import json,sys; print(100*json.loads(sys.argv[1])['coverage'])" "$status")
 collisions=$(/usr/bin/python3 -c "import json,sys; print(json.loads(sys.argv[1])['collisions'])" "$status")
 phis_live=$(grep -c '^/rb5/chosen_phi ' "$work/live.txt" || true)
-grep -q 'rb5: per frame' "$work/node_live.log" && grep 'rb5: per frame' "$work/node_live.log" | sed 's/^.*rb5: /rb5 node: /'
+grep -q 'rb5: per frame' "$work/node_live.log" && grep 'rb5: per frame' "$work/node_live.log" | sed 's/^.*rb5: /rb5 node: /; s/\x1b\[[0-9;]*m//g'
 
 "$RB5" explore --world "$WORLD" --max-time "$SIM_TIME_S" --quiet --out "$work/explore" \
   >"$work/explore.log" 2>&1 || fail "rb5 explore failed"
-explore_cov=$(sed -n 's/.*coverage \([0-9.]*\) %.*/\1/p' "$work/explore.log" | head -n 1)
+explore_cov=$(sed -n 's/.*coverage \([0-9.]*\) %.*/\1/p;T;q' "$work/explore.log")
 printf 'live ROS graph: %s, %s s simulated in %.1f s wall: coverage %.1f %% (rb5 explore: %s %%), collisions %s, %s phis chosen\n' \
   "$WORLD" "$SIM_TIME_S" "$(/usr/bin/python3 -c "print($t1 - $t0)")" "$ros_cov" "$explore_cov" "$collisions" "$phis_live"
 [ "$collisions" = 0 ] || fail "$collisions collisions in the ROS graph"
@@ -93,8 +93,9 @@ sleep 1
 rosbag play -q "$work/run.bag" >"$work/play.log" 2>&1 || fail "rosbag play failed"
 sleep 1
 stop "$node"; stop "$checker"
-grep '^/rb5/chosen_phi ' "$work/live.txt" | head -n "$PHIS" >"$work/phis_live.txt"
-grep '^/rb5/chosen_phi ' "$work/replay.txt" | head -n "$PHIS" >"$work/phis_replay.txt"
+# grep -m, not a pipe into head: head's early exit would fail the pipeline (set -o pipefail).
+grep -m "$PHIS" '^/rb5/chosen_phi ' "$work/live.txt" >"$work/phis_live.txt" || true
+grep -m "$PHIS" '^/rb5/chosen_phi ' "$work/replay.txt" >"$work/phis_replay.txt" || true
 if ! diff "$work/phis_live.txt" "$work/phis_replay.txt" >"$work/phis.diff"; then
   cat "$work/phis.diff" >&2
   fail "the replay's first $PHIS chosen path functions differ from the live run's"
