@@ -4,17 +4,13 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "ros/param_range.hpp"
+
 namespace rb5::ros1 {
 
 void validate(const MapOdomJumpConfig& c) {
-  if (!(c.jump_m >= 0.001 && c.jump_m <= 100.0)) {
-    throw std::invalid_argument("loop_closure_jump_m = " + std::to_string(c.jump_m) +
-                                " is outside [0.001, 100]");
-  }
-  if (!(c.jump_rad >= 0.001 && c.jump_rad <= 3.14)) {
-    throw std::invalid_argument("loop_closure_jump_rad = " + std::to_string(c.jump_rad) +
-                                " is outside [0.001, 3.14]");
-  }
+  check_param_range("rb5 ROS node", "loop_closure_jump_m", c.jump_m, 0.001, 100.0);
+  check_param_range("rb5 ROS node", "loop_closure_jump_rad", c.jump_rad, 0.001, 3.14);
 }
 
 MapOdomJumpDetector::MapOdomJumpDetector(const MapOdomJumpConfig& config) : config_(config) {

@@ -58,6 +58,7 @@ diagnostic_msgs::DiagnosticArray node_diagnostics(const robot::RobotRuntime& run
                                                   const SourceCounters& sources,
                                                   const ProblemLog& problems,
                                                   const NodeTimings& timings, GateMode gate,
+                                                  const robot::MotorOutput& motors,
                                                   const ros::Time& stamp) {
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = stamp;
@@ -70,10 +71,15 @@ diagnostic_msgs::DiagnosticArray node_diagnostics(const robot::RobotRuntime& run
   add(p, "loop_closures", std::to_string(runtime.counters().loop_closures));
   array.status.push_back(p);
 
-  DiagnosticStatus m = status("motor output", DiagnosticStatus::OK, to_string(gate));
+  const bool up = motors.link_up();
+  DiagnosticStatus m = status("motor output", up ? DiagnosticStatus::OK : DiagnosticStatus::ERROR,
+                              up ? to_string(gate)
+                                 : "link down (no listener on /cmd_vel, or the "
+                                   "motor link lost)");
   add(m, "driver", robot::to_string(runtime.driver()));
   add(m, "ros_teleop", to_string(gate));
-  add(m, "link_up", gate == GateMode::kEstop ? "estop" : "ok");
+  add(m, "link_up", up ? "true" : "false");
+  add(m, "battery_v", std::isfinite(motors.battery_v()) ? num(motors.battery_v()) : "unknown");
   add(m, "linear_mps", num(runtime.last_command().linear_mps));
   add(m, "angular_radps", num(runtime.last_command().angular_radps));
   array.status.push_back(m);

@@ -34,10 +34,12 @@ struct NodeTimings {
   RunningMean planning_step;
 };
 
+/// `motors`: the output behind the teleop gate (its link state and battery).
 diagnostic_msgs::DiagnosticArray node_diagnostics(const robot::RobotRuntime& runtime,
                                                   const SourceCounters& sources,
                                                   const ProblemLog& problems,
                                                   const NodeTimings& timings, GateMode gate,
+                                                  const robot::MotorOutput& motors,
                                                   const ros::Time& stamp);
 
 /// {"t_s", "driver", "ros_teleop", "explorer_state", "stuck_reason", "planning_steps",

@@ -2,18 +2,9 @@
 
 #include <stdexcept>
 
+#include "ros/param_range.hpp"
+
 namespace rb5::ros1 {
-namespace {
-
-void check_range(double value, double lo, double hi, const char* name) {
-  if (!(value >= lo && value <= hi)) {
-    throw std::invalid_argument(std::string("rb5 ROS node: ~") + name + " = " +
-                                std::to_string(value) + " is outside [" + std::to_string(lo) +
-                                ", " + std::to_string(hi) + "]");
-  }
-}
-
-}  // namespace
 
 NodeParams read_node_params(const ros::NodeHandle& nh) {
   NodeParams p;
@@ -61,13 +52,14 @@ void validate(const NodeParams& p) {
     throw std::invalid_argument(
         "rb5 ROS node: give ~depth_topic and ~camera_info_topic, or ~cloud_topic");
   }
-  check_range(p.camera_mount_wait_s, 0.0, 60.0, "camera_mount_wait_s");
-  check_range(p.serial_baud, 9600, 4000000, "serial_baud");
-  check_range(p.control_rate_hz, 2.0, 200.0, "control_rate_hz");
-  check_range(p.grid_period_s, 0.1, 60.0, "grid_period_s");
-  check_range(p.diagnostics_period_s, 0.1, 60.0, "diagnostics_period_s");
+  check_param_range("rb5 ROS node", "camera_mount_wait_s", p.camera_mount_wait_s, 0.0, 60.0);
+  check_param_range("rb5 ROS node", "serial_baud", p.serial_baud, 9600, 4000000);
+  check_param_range("rb5 ROS node", "control_rate_hz", p.control_rate_hz, 2.0, 200.0);
+  check_param_range("rb5 ROS node", "grid_period_s", p.grid_period_s, 0.1, 60.0);
+  check_param_range("rb5 ROS node", "diagnostics_period_s", p.diagnostics_period_s, 0.1, 60.0);
   if (p.min_planning_interval_s != 0.0) {
-    check_range(p.min_planning_interval_s, 0.01, 60.0, "min_planning_interval_s");
+    check_param_range("rb5 ROS node", "min_planning_interval_s", p.min_planning_interval_s, 0.01,
+                      60.0);
   }
 }
 

@@ -260,7 +260,7 @@ void Rb5Node::step(double now_s) {
   if (now_s >= next_state_s_) publish_state(now_s);
   if (now_s >= next_diag_s_) {
     diag_pub_.publish(node_diagnostics(*runtime_, sensor_.counters(), problems_, timings_,
-                                       gate_->mode(), ros::Time(now_s)));
+                                       gate_->mode(), *gate_, ros::Time(now_s)));
     next_diag_s_ = now_s + params_.diagnostics_period_s;
   }
   publish_events();

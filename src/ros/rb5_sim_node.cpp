@@ -29,6 +29,7 @@
 #include <thread>
 
 #include "config/config.hpp"
+#include "ros/param_range.hpp"
 #include "ros/tf_conversion.hpp"
 #include "sim/collision_map.hpp"
 #include "sim/coverage_tracker.hpp"
@@ -64,14 +65,6 @@ struct SimParams {
 /// ROS time 0 means "not set" (use_sim_time nodes wait for a valid time): start after it.
 constexpr double kStartTimeS = 1.0;
 
-void check_range(double value, double lo, double hi, const char* name) {
-  if (!(value >= lo && value <= hi)) {
-    throw std::invalid_argument(std::string("rb5_sim_node: ~") + name + " = " +
-                                std::to_string(value) + " is outside [" + std::to_string(lo) +
-                                ", " + std::to_string(hi) + "]");
-  }
-}
-
 SimParams read_params(const ros::NodeHandle& nh) {
   SimParams p;
   nh.param("world", p.world, p.world);
@@ -88,14 +81,14 @@ SimParams read_params(const ros::NodeHandle& nh) {
   if (p.pose != "slam" && p.pose != "perfect") {
     throw std::invalid_argument("rb5_sim_node: ~pose = '" + p.pose + "' is not slam or perfect");
   }
-  check_range(p.seed, 0, 2147483647, "seed");
-  check_range(p.max_time_s, 1.0, 1e6, "max_time_s");
-  check_range(p.realtime_factor, 0.1, 50.0, "realtime_factor");
-  check_range(p.frame_rate_hz, 0.5, 30.0, "frame_rate_hz");
-  check_range(p.control_rate_hz, 5.0, 200.0, "control_rate_hz");
-  check_range(p.cmd_vel_timeout_s, 0.05, 5.0, "cmd_vel_timeout_s");
-  check_range(p.preroll_s, 0.0, 60.0, "preroll_s");
-  check_range(p.wait_for_subscribers, 0, 100, "wait_for_subscribers");
+  check_param_range("rb5_sim_node", "seed", p.seed, 0, 2147483647);
+  check_param_range("rb5_sim_node", "max_time_s", p.max_time_s, 1.0, 1e6);
+  check_param_range("rb5_sim_node", "realtime_factor", p.realtime_factor, 0.1, 50.0);
+  check_param_range("rb5_sim_node", "frame_rate_hz", p.frame_rate_hz, 0.5, 30.0);
+  check_param_range("rb5_sim_node", "control_rate_hz", p.control_rate_hz, 5.0, 200.0);
+  check_param_range("rb5_sim_node", "cmd_vel_timeout_s", p.cmd_vel_timeout_s, 0.05, 5.0);
+  check_param_range("rb5_sim_node", "preroll_s", p.preroll_s, 0.0, 60.0);
+  check_param_range("rb5_sim_node", "wait_for_subscribers", p.wait_for_subscribers, 0, 100);
   return p;
 }
 

@@ -5,19 +5,12 @@
 #include <stdexcept>
 
 #include "ros/depth_image_conversion.hpp"
+#include "ros/param_range.hpp"
 #include "ros/point_cloud_conversion.hpp"
 #include "ros/tf_conversion.hpp"
 
 namespace rb5::ros1 {
 namespace {
-
-void check_range(double value, double lo, double hi, const char* name) {
-  if (!(value >= lo && value <= hi)) {
-    throw std::invalid_argument(std::string("rb5 ROS node: ") + name + " = " +
-                                std::to_string(value) + " is outside [" + std::to_string(lo) +
-                                ", " + std::to_string(hi) + "]");
-  }
-}
 
 std::string seconds(double s) {
   char text[32];
@@ -31,9 +24,9 @@ void validate(const RosSourceConfig& c) {
   if (c.map_frame.empty() || c.base_frame.empty()) {
     throw std::invalid_argument("rb5 ROS node: map_frame and base_frame must not be empty");
   }
-  check_range(c.frame_age_limit_s, 0.01, 10.0, "frame_age_limit_s");
-  check_range(c.tf_wait_s, 0.0, 5.0, "tf_wait_s");
-  check_range(c.depth_unit_m, 0.0001, 0.01, "depth_unit_m");
+  check_param_range("rb5 ROS node", "frame_age_limit_s", c.frame_age_limit_s, 0.01, 10.0);
+  check_param_range("rb5 ROS node", "tf_wait_s", c.tf_wait_s, 0.0, 5.0);
+  check_param_range("rb5 ROS node", "depth_unit_m", c.depth_unit_m, 0.0001, 0.01);
   validate(c.jump);
 }
 

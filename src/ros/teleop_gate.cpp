@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "ros/param_range.hpp"
+
 namespace rb5::ros1 {
 
 const char* to_string(GateMode mode) {
@@ -22,10 +24,7 @@ const char* to_string(GateMode mode) {
 
 TeleopGate::TeleopGate(robot::MotorOutput& inner, double command_lifetime_s)
     : inner_(inner), lifetime_s_(command_lifetime_s) {
-  if (!(command_lifetime_s >= 0.05 && command_lifetime_s <= 5.0)) {
-    throw std::invalid_argument("rb5 ROS node: teleop_command_lifetime_s = " +
-                                std::to_string(command_lifetime_s) + " is outside [0.05, 5]");
-  }
+  check_param_range("rb5 ROS node", "teleop_command_lifetime_s", command_lifetime_s, 0.05, 5.0);
 }
 
 bool TeleopGate::set_mode(GateMode mode) {
