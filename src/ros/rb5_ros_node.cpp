@@ -149,6 +149,8 @@ class Rb5Node {
   std::vector<ros::Subscriber> subs_;
   std::vector<ros::ServiceServer> services_;
   std::size_t planned_ = 0;
+  double planning_period_s_ = 0.0;  ///< the runtime's RuntimeOptions::planning_period_s
+  double last_plan_s_ = -1e300;     ///< when the runtime last planned (its own rule)
   std::size_t events_published_ = 0;
   double next_grid_s_ = 0.0, next_diag_s_ = 0.0, next_state_s_ = 0.0;
 };
@@ -175,6 +177,7 @@ Rb5Node::Rb5Node(ros::NodeHandle& nh, ros::NodeHandle& pnh, const NodeParams& pa
   options.planning_period_s = params_.min_planning_interval_s > 0.0
                                   ? params_.min_planning_interval_s
                                   : core_.explorer.planning_period_s;
+  planning_period_s_ = options.planning_period_s;
   runtime_ = std::make_unique<robot::RobotRuntime>(core_, sensor_, pose_, *gate_, log_, options);
 
   grid_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("rb5/explored", 1, /*latch=*/true);
@@ -242,13 +245,19 @@ bool Rb5Node::on_mode(GateMode mode, std_srvs::Trigger::Response& res) {
 void Rb5Node::step(double now_s) {
   gate_->set_time(now_s);
   const auto t0 = std::chrono::steady_clock::now();
-  if (auto p = sensor_.resolve(now_s)) pose_.push_frame_pose(*p);
+  // A frame is handed over only when the runtime will plan on it in this step, so that it is
+  // planned with the pose at its own stamp (a frame kept waiting in the runtime would be planned
+  // with a later pose, and a replay of the same messages could decide differently).
+  if (now_s - last_plan_s_ >= planning_period_s_) {
+    if (auto p = sensor_.resolve(now_s)) pose_.push_frame_pose(*p);
+  }
   timings_.resolve.add(wall_ms_since(t0));
   const auto t1 = std::chrono::steady_clock::now();
   runtime_->step(now_s);
   const double step_ms = wall_ms_since(t1);
   if (runtime_->counters().planning_steps != planned_) {
     planned_ = runtime_->counters().planning_steps;
+    last_plan_s_ = now_s;
     timings_.planning_step.add(step_ms);
     publish_plan(now_s);
   }
