@@ -1,5 +1,6 @@
 #include "ros/node_params.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "ros/param_range.hpp"
@@ -9,6 +10,7 @@ namespace rb5::ros1 {
 NodeParams read_node_params(const ros::NodeHandle& nh) {
   NodeParams p;
   nh.param("config", p.config_path, p.config_path);
+  nh.param("boundary", p.boundary_m, p.boundary_m);
   nh.param("depth_topic", p.depth_topic, p.depth_topic);
   nh.param("camera_info_topic", p.camera_info_topic, p.camera_info_topic);
   nh.param("cloud_topic", p.cloud_topic, p.cloud_topic);
@@ -51,6 +53,14 @@ void validate(const NodeParams& p) {
   if (p.cloud_topic.empty() && (p.depth_topic.empty() || p.camera_info_topic.empty())) {
     throw std::invalid_argument(
         "rb5 ROS node: give ~depth_topic and ~camera_info_topic, or ~cloud_topic");
+  }
+  if (!p.boundary_m.empty() && (p.boundary_m.size() < 6 || p.boundary_m.size() % 2 != 0)) {
+    throw std::invalid_argument("rb5 ROS node: ~boundary has " +
+                                std::to_string(p.boundary_m.size()) +
+                                " numbers; give x1, y1, x2, y2, ... for at least 3 points");
+  }
+  for (double v : p.boundary_m) {
+    if (!std::isfinite(v)) throw std::invalid_argument("rb5 ROS node: ~boundary is not finite");
   }
   check_param_range("rb5 ROS node", "camera_mount_wait_s", p.camera_mount_wait_s, 0.0, 60.0);
   check_param_range("rb5 ROS node", "serial_baud", p.serial_baud, 9600, 4000000);

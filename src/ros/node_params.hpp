@@ -4,6 +4,7 @@
 #include <ros/node_handle.h>
 
 #include <string>
+#include <vector>
 
 #include "ros/ros_sources.hpp"
 
@@ -11,6 +12,9 @@ namespace rb5::ros1 {
 
 struct NodeParams {
   std::string config_path;  ///< the core's YAML (docs/core.md); "" = the defaults
+  /// The exploration boundary V in map, x1, y1, x2, y2, ... [m] (at least 3 points; empty =
+  /// the config's explorer.boundary_map).
+  std::vector<double> boundary_m;
   // Inputs.
   std::string depth_topic = "/camera/depth/image_rect_raw";
   std::string camera_info_topic = "/camera/depth/camera_info";

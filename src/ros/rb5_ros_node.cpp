@@ -337,6 +337,12 @@ int run_node(int argc, char** argv) {
   ros::NodeHandle nh, pnh("~");
   const NodeParams params = read_node_params(pnh);
   Config core = params.config_path.empty() ? Config{} : load_config_yaml(params.config_path);
+  if (!params.boundary_m.empty()) {
+    core.explorer.boundary_map.clear();
+    for (std::size_t i = 0; i + 1 < params.boundary_m.size(); i += 2) {
+      core.explorer.boundary_map.emplace_back(params.boundary_m[i], params.boundary_m[i + 1]);
+    }
+  }
   // Under use_sim_time, ROS time is 0 until the first /clock.
   while (!ros::Time::isValid() && !g_stop_signal && ros::ok()) ros::WallDuration(0.01).sleep();
   tf2_ros::Buffer tf(ros::Duration(30.0));

@@ -46,7 +46,12 @@ stop() {  # stop one process of ours by pid and wait for it
   kill -TERM "$1" 2>/dev/null || true
   wait "$1" 2>/dev/null || true
 }
+# The world's boundary V, as `rb5 explore` gives it to the explorer.
+world_file="$(dirname "$0")/../../worlds/$WORLD.yaml"
+[ -f "$world_file" ] || world_file=$WORLD
+boundary=$(/usr/bin/python3 -c "import sys, yaml; b = yaml.safe_load(open(sys.argv[1])).get('boundary') or []; print('[' + ','.join(str(float(v)) for p in b for v in p) + ']')" "$world_file")
 node_args=(_min_planning_interval_s:=0.3)
+if [ "$boundary" != "[]" ]; then node_args+=(_boundary:="$boundary"); fi
 inputs=(/camera/depth/image_rect_raw /camera/depth/camera_info /tf /tf_static)
 
 # 1. The live run. rosbag record runs on the wall clock (started before use_sim_time is set) and
