@@ -1,16 +1,54 @@
 #include "ros/node_params.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "ros/param_range.hpp"
 
 namespace rb5::ros1 {
+namespace {
+
+// A list of numbers from a YAML list parameter (launch files, rosparam) or from a string such as
+// "[0, 0, 26.2, 0, ...]" (roscpp passes `_boundary:=[...]` on the command line as a string).
+std::vector<double> read_number_list(const ros::NodeHandle& nh, const std::string& name) {
+  XmlRpc::XmlRpcValue value;
+  if (!nh.getParam(name, value)) return {};
+  std::vector<double> out;
+  auto bad = [&](const std::string& why) {
+    return std::invalid_argument("rb5 ROS node: ~" + name + ": " + why);
+  };
+  if (value.getType() == XmlRpc::XmlRpcValue::TypeString) {
+    std::string text = static_cast<std::string>(value);
+    for (char& c : text) {
+      if (c == '[' || c == ']' || c == ',') c = ' ';
+    }
+    std::istringstream in(text);
+    double v = 0.0;
+    while (in >> v) out.push_back(v);
+    if (!in.eof()) throw bad("'" + static_cast<std::string>(value) + "' is not a list of numbers");
+    return out;
+  }
+  if (value.getType() != XmlRpc::XmlRpcValue::TypeArray) throw bad("not a list of numbers");
+  for (int i = 0; i < value.size(); ++i) {
+    XmlRpc::XmlRpcValue& v = value[i];
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+      out.push_back(static_cast<double>(v));
+    } else if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) {
+      out.push_back(static_cast<int>(v));
+    } else {
+      throw bad("element " + std::to_string(i) + " is not a number");
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 NodeParams read_node_params(const ros::NodeHandle& nh) {
   NodeParams p;
   nh.param("config", p.config_path, p.config_path);
-  nh.param("boundary", p.boundary_m, p.boundary_m);
+  p.boundary_m = read_number_list(nh, "boundary");
   nh.param("depth_topic", p.depth_topic, p.depth_topic);
   nh.param("camera_info_topic", p.camera_info_topic, p.camera_info_topic);
   nh.param("cloud_topic", p.cloud_topic, p.cloud_topic);

@@ -338,6 +338,7 @@ int run_node(int argc, char** argv) {
   const NodeParams params = read_node_params(pnh);
   Config core = params.config_path.empty() ? Config{} : load_config_yaml(params.config_path);
   if (!params.boundary_m.empty()) {
+    ROS_INFO("rb5: exploration boundary from ~boundary: %zu points", params.boundary_m.size() / 2);
     core.explorer.boundary_map.clear();
     for (std::size_t i = 0; i + 1 < params.boundary_m.size(); i += 2) {
       core.explorer.boundary_map.emplace_back(params.boundary_m[i], params.boundary_m[i + 1]);

@@ -74,11 +74,17 @@ sleep 1
 stop "$node"; stop "$record"; stop "$checker"
 status=$(grep '^/rb5_sim/status ' "$work/live.txt" | tail -n 1 | cut -d' ' -f2- || true)
 [ -n "$status" ] || fail "no /rb5_sim/status from the simulator"
+if [ "$boundary" != "[]" ]; then
+  grep -q 'exploration boundary from ~boundary' "$work/node_live.log" || fail "the node did not take ~boundary"
+fi
 ros_cov=$(/usr/bin/python3 -c "import json,sys; print(100*json.loads(sys.argv[1])['coverage'])" "$status")
 collisions=$(/usr/bin/python3 -c "import json,sys; print(json.loads(sys.argv[1])['collisions'])" "$status")
 phis_live=$(grep -c '^/rb5/chosen_phi ' "$work/live.txt" || true)
 grep -q 'rb5: per frame' "$work/node_live.log" && grep 'rb5: per frame' "$work/node_live.log" | sed 's/^.*rb5: /rb5 node: /; s/\x1b\[[0-9;]*m//g'
 
+# The same world, seed (camera noise, slip and SLAM drift streams) and time. Over 60 s the
+# coverage depends on early choices: rb5 explore gives 29.5 to 36.1 % over seeds 1-3 and --busy
+# 0.05 / 0; the graph gave 32.2 to 36.6 % in seven runs (docs/ros.md).
 "$RB5" explore --world "$WORLD" --max-time "$SIM_TIME_S" --quiet --out "$work/explore" \
   >"$work/explore.log" 2>&1 || fail "rb5 explore failed"
 explore_cov=$(sed -n 's/.*coverage \([0-9.]*\) %.*/\1/p;T;q' "$work/explore.log")
