@@ -15,6 +15,11 @@ PACKAGES=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev
   # the base station's browser test (headless Chromium; docs/station.md)
   chromium
+  # ROS 1 adapter (src/ros, docs/ros.md): roscpp, tf2, the messages, and for its tests the ROS
+  # master and rosbag
+  libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  libvisualization-msgs-dev libdiagnostic-msgs-dev libstd-srvs-dev libros-rosgraph-msgs-dev
+  python3-rosmaster python3-rosbag
 )
 # Node.js and npm for the station page's npm packages; a Node.js that brings its own npm (e.g.
 # NodeSource's) is kept: Debian's npm package would conflict with it.
