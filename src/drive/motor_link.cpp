@@ -37,7 +37,8 @@ std::uint16_t next_session(std::uint16_t s) {
 
 }  // namespace
 
-MotorLink::MotorLink(MotorLinkOptions options) : options_(std::move(options)) {
+MotorLink::MotorLink(MotorLinkOptions options, const Clock& clock)
+    : options_(std::move(options)), clock_(clock) {
   check_range("command_period", options_.command_period, milliseconds(1), milliseconds(1000));
   check_range("heartbeat_period", options_.heartbeat_period, milliseconds(1), milliseconds(1000));
   check_range("command_lifetime", options_.command_lifetime, milliseconds(1), milliseconds(5000));
@@ -65,7 +66,7 @@ void MotorLink::set_command(const WheelCommand& command) {
   }
   intent_ = Intent::kVelocity;
   velocity_ = *v;
-  command_set_at_ = Clock::now();
+  command_set_at_ = clock_.now();
 }
 
 void MotorLink::set_sides(double left, double right) {
@@ -79,7 +80,7 @@ void MotorLink::set_sides(double left, double right) {
   }
   intent_ = Intent::kSides;
   sides_ = *s;
-  command_set_at_ = Clock::now();
+  command_set_at_ = clock_.now();
 }
 
 void MotorLink::stop(bool immediate) {
@@ -143,10 +144,10 @@ void MotorLink::check_session(const motor::Status& status) {
 }
 
 bool MotorLink::link_up() const {
-  return latest_status_.has_value() && Clock::now() - last_status_time_ <= options_.status_timeout;
+  return latest_status_.has_value() && clock_.now() - last_status_time_ <= options_.status_timeout;
 }
 
-void MotorLink::try_open(Clock::time_point now) {
+void MotorLink::try_open(TimePoint now) {
   if (now < next_open_) return;
   next_open_ = now + options_.reconnect_period;
   try {
@@ -175,7 +176,7 @@ void MotorLink::try_open(Clock::time_point now) {
   }
 }
 
-void MotorLink::lost(const SerialError& e, Clock::time_point now) {
+void MotorLink::lost(const SerialError& e, TimePoint now) {
   ++stats_.disconnects;
   stats_.last_error = e.what();
   spdlog::warn("motor link: {} (retrying every {} ms)", e.what(),
@@ -197,7 +198,7 @@ void MotorLink::send(motor::Message message) {
   }
 }
 
-void MotorLink::send_config_due(Clock::time_point now) {
+void MotorLink::send_config_due(TimePoint now) {
   if (config_confirmed_) return;
   if (!config_dirty_ && now - last_config_sent_ < options_.config_retry_period) return;
   motor::Message m;
@@ -209,7 +210,7 @@ void MotorLink::send_config_due(Clock::time_point now) {
   last_config_sent_ = now;
 }
 
-void MotorLink::expire_command(Clock::time_point now) {
+void MotorLink::expire_command(TimePoint now) {
   const bool driving = intent_ == Intent::kVelocity || intent_ == Intent::kSides;
   if (!driving || now - command_set_at_ <= options_.command_lifetime) return;
   // The caller stopped refreshing its command (a hung planner): stop rather than drive on it.
@@ -250,7 +251,7 @@ motor::Message MotorLink::command_message() const {
   return m;
 }
 
-void MotorLink::send_due(Clock::time_point now) {
+void MotorLink::send_due(TimePoint now) {
   if (!port_.is_open()) return;
   try {
     send_config_due(now);
@@ -266,7 +267,7 @@ void MotorLink::send_due(Clock::time_point now) {
   }
 }
 
-void MotorLink::receive(std::span<const std::uint8_t> bytes, Clock::time_point now) {
+void MotorLink::receive(std::span<const std::uint8_t> bytes, TimePoint now) {
   motor::Message m;
   for (const std::uint8_t byte : bytes) {
     if (parser_.feed(byte, m) != motor::FrameParser::Result::kMessage) continue;
@@ -288,15 +289,32 @@ void MotorLink::receive(std::span<const std::uint8_t> bytes, Clock::time_point n
   stats_.rx = parser_.counters();
 }
 
+void MotorLink::read_available(std::span<std::uint8_t> buffer, milliseconds wait) {
+  try {
+    const std::size_t n = port_.read_some(buffer, wait);
+    receive({buffer.data(), n}, clock_.now());
+  } catch (const SerialError& e) {
+    lost(e, clock_.now());
+  }
+}
+
 void MotorLink::update(milliseconds max_wait) {
-  const auto deadline = Clock::now() + max_wait;
+  // Ends at max_wait on the link's clock or on the wall, whichever comes first: on a simulated
+  // clock that stands still meanwhile, the wall bounds the call.
+  const auto deadline = clock_.now() + max_wait;
+  const auto wall_deadline = std::chrono::steady_clock::now() + max_wait;
   std::array<std::uint8_t, 256> buffer{};
   for (;;) {
-    auto now = Clock::now();
+    auto now = clock_.now();
     if (!port_.is_open()) try_open(now);
     send_due(now);
-    now = Clock::now();
-    if (now >= deadline) return;
+    now = clock_.now();
+    const auto wall_now = std::chrono::steady_clock::now();
+    if (now >= deadline || wall_now >= wall_deadline) {
+      // What has arrived is read even by update(0 ms): STATUS keeps link_up() current.
+      if (port_.is_open()) read_available(buffer, milliseconds(0));
+      return;
+    }
     // Wake up for the next frame that is due, the next re-open attempt, or the deadline.
     const auto period =
         intent_ == Intent::kNone ? options_.heartbeat_period : options_.command_period;
@@ -307,17 +325,15 @@ void MotorLink::update(milliseconds max_wait) {
     if (!config_confirmed_) wake = std::min(wake, last_config_sent_ + options_.config_retry_period);
     if (!port_.is_open()) wake = std::min(deadline, next_open_);
     const auto wait =
-        std::max(milliseconds(0), std::chrono::duration_cast<milliseconds>(wake - now));
+        std::max(milliseconds(0),
+                 std::min(std::chrono::duration_cast<milliseconds>(wake - now),
+                          std::min(std::chrono::ceil<milliseconds>(wall_deadline - wall_now),
+                                   clock_.wait_slice())));
     if (!port_.is_open()) {
       std::this_thread::sleep_for(wait);
       continue;
     }
-    try {
-      const std::size_t n = port_.read_some(buffer, std::max(wait, milliseconds(1)));
-      receive({buffer.data(), n}, Clock::now());
-    } catch (const SerialError& e) {
-      lost(e, Clock::now());
-    }
+    read_available(buffer, std::max(wait, milliseconds(1)));
   }
 }
 

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "common/clock.hpp"
 #include "common/wheel_command.hpp"
 #include "core/frame_parser.hpp"
 #include "core/protocol.hpp"
@@ -59,9 +60,10 @@ struct MotorLinkStats {
 
 class MotorLink {
  public:
-  using Clock = std::chrono::steady_clock;
-  /// Throws std::invalid_argument naming an option out of its range.
-  explicit MotorLink(MotorLinkOptions options);
+  using TimePoint = Clock::time_point;
+  /// Throws std::invalid_argument naming an option out of its range. Every period and lifetime
+  /// is measured on `clock` (a simulation's clock in a simulation); it must outlive the link.
+  explicit MotorLink(MotorLinkOptions options, const Clock& clock = wall_clock());
 
   /// Body velocity (the explorer's output), valid for command_lifetime from this call: call it
   /// every control cycle. Non-finite values mean stop.
@@ -76,7 +78,9 @@ class MotorLink {
   void set_config(const motor::Config& config);
 
   /// One cycle: re-open if due, send what is due, read and parse for `max_wait` (sending on
-  /// schedule meanwhile). Never throws on a device problem: that is counted and retried.
+  /// schedule meanwhile; bytes already arrived are read even with 0 ms). `max_wait` ends on the
+  /// link's clock or the wall, whichever is first. Never throws on a device problem: that is
+  /// counted and retried.
   void update(std::chrono::milliseconds max_wait);
 
   bool connected() const { return port_.is_open(); }
@@ -93,19 +97,21 @@ class MotorLink {
 
  private:
   enum class Intent { kNone, kVelocity, kSides, kStop };
-  void try_open(Clock::time_point now);
-  void send_due(Clock::time_point now);
-  void send_config_due(Clock::time_point now);
-  void expire_command(Clock::time_point now);
+  void try_open(TimePoint now);
+  void send_due(TimePoint now);
+  void send_config_due(TimePoint now);
+  void expire_command(TimePoint now);
   motor::Message command_message() const;
   void send(motor::Message message);
-  void receive(std::span<const std::uint8_t> bytes, Clock::time_point now);
+  void receive(std::span<const std::uint8_t> bytes, TimePoint now);
+  void read_available(std::span<std::uint8_t> buffer, std::chrono::milliseconds wait);
   void check_session(const motor::Status& status);
   bool hold_drive() const;
   motor::Config wanted_config() const;
-  void lost(const SerialError& e, Clock::time_point now);
+  void lost(const SerialError& e, TimePoint now);
 
   MotorLinkOptions options_;
+  const Clock& clock_;
   SerialPort port_;
   motor::FrameParser parser_;
   MotorLinkStats stats_;
@@ -115,20 +121,20 @@ class MotorLink {
   motor::DriveSides sides_;
   bool stop_immediate_ = false;
   bool intent_dirty_ = false;
-  Clock::time_point command_set_at_{};
+  TimePoint command_set_at_{};
   bool config_dirty_ = false;
   bool config_confirmed_ = false;
   std::uint16_t session_ = 1;  ///< of the CONFIG we want in force; never 0
   /// What the board has, as far as we know (reset on open and on a detected board reset).
   std::optional<motor::Config> board_config_;
-  Clock::time_point last_config_sent_{};
+  TimePoint last_config_sent_{};
   std::optional<std::uint8_t> last_configs_rejected_;  ///< the board's count, last STATUS
   std::uint16_t next_seq_ = 0;
   std::uint16_t last_command_seq_ = 0;
 
-  Clock::time_point next_open_{};
-  Clock::time_point last_send_{};
-  Clock::time_point last_status_time_{};
+  TimePoint next_open_{};
+  TimePoint last_send_{};
+  TimePoint last_status_time_{};
   std::optional<motor::Status> latest_status_;
   std::optional<std::uint16_t> last_status_seq_;
   std::function<void(const motor::Status&)> status_callback_;

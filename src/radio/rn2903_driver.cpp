@@ -67,8 +67,8 @@ std::string printable(std::string_view text) {
 
 }  // namespace
 
-Rn2903Driver::Rn2903Driver(SerialPort& port, Rn2903DriverConfig config)
-    : port_(port), config_(std::move(config)) {
+Rn2903Driver::Rn2903Driver(SerialPort& port, Rn2903DriverConfig config, const Clock& clock)
+    : port_(port), config_(std::move(config)), clock_(clock) {
   if (auto error = validate(config_); !error.empty()) throw Rn2903Error(error);
 }
 
@@ -77,12 +77,13 @@ void Rn2903Driver::send_line(const std::string& line) {
   port_.write(std::span(reinterpret_cast<const std::uint8_t*>(framed.data()), framed.size()));
 }
 
-std::optional<std::string> Rn2903Driver::next_line(Clock::time_point deadline) {
+std::optional<std::string> Rn2903Driver::next_line(TimePoint deadline) {
   std::array<std::uint8_t, 600> buffer{};
   while (lines_.empty()) {
-    const auto now = Clock::now();
+    const auto now = clock_.now();
     if (now >= deadline) return std::nullopt;
-    const auto wait = std::chrono::ceil<std::chrono::milliseconds>(deadline - now);
+    const auto wait =
+        std::min(std::chrono::ceil<std::chrono::milliseconds>(deadline - now), clock_.wait_slice());
     const std::size_t n = port_.read_some(buffer, wait);
     for (auto& line :
          assembler_.feed(std::string_view(reinterpret_cast<const char*>(buffer.data()), n)))
@@ -142,7 +143,7 @@ void Rn2903Driver::drain() {
   }
 }
 
-std::optional<Rn2903Reply> Rn2903Driver::next_reply(Clock::time_point deadline) {
+std::optional<Rn2903Reply> Rn2903Driver::next_reply(TimePoint deadline) {
   for (;;) {
     const auto line = next_line(deadline);
     if (!line) return std::nullopt;
@@ -156,7 +157,7 @@ std::optional<Rn2903Reply> Rn2903Driver::next_reply(Clock::time_point deadline) 
 Rn2903Reply Rn2903Driver::command(const std::string& line) {
   drain();
   send_line(line);
-  const auto reply = next_reply(Clock::now() + config_.reply_timeout);
+  const auto reply = next_reply(clock_.now() + config_.reply_timeout);
   if (!reply) {
     ++stats_.timeouts;
     Rn2903Reply timeout;
@@ -186,8 +187,8 @@ bool Rn2903Driver::wake_and_reset(std::string& what_happened) {
   port_.write(kWake);
   std::array<std::uint8_t, 600> buffer{};
   std::size_t dropped = 0;
-  const auto drain_end = Clock::now() + 20 * config_.wake_quiet;
-  while (Clock::now() < drain_end) {
+  const auto drain_end = clock_.now() + 20 * config_.wake_quiet;
+  while (clock_.now() < drain_end) {
     const std::size_t n = port_.read_some(buffer, config_.wake_quiet);
     if (n == 0) break;
     dropped += n;
@@ -196,7 +197,7 @@ bool Rn2903Driver::wake_and_reset(std::string& what_happened) {
   assembler_.clear();
   send_line("sys reset");
   // The module reboots (about 0.2-0.3 s, bytes sent meanwhile are lost) and prints its banner.
-  const auto deadline = Clock::now() + config_.reset_timeout;
+  const auto deadline = clock_.now() + config_.reset_timeout;
   std::string seen;
   for (;;) {
     const auto line = next_line(deadline);
@@ -318,7 +319,7 @@ bool Rn2903Driver::stop_listening() {
   }
   // Below 1.0.5: wait for the watchdog's radio_err (or a frame) that ends the receive.
   const auto deadline =
-      Clock::now() + std::chrono::milliseconds(effective_watchdog_ms()) + config_.reply_timeout;
+      clock_.now() + std::chrono::milliseconds(effective_watchdog_ms()) + config_.reply_timeout;
   while (listening_) {
     const auto line = next_line(deadline);
     if (!line) {
@@ -375,7 +376,7 @@ TxStatus Rn2903Driver::transmit(std::span<const std::uint8_t> payload) {
   transmitting_ = true;
   tx_result_.reset();
   const double airtime = airtime_ms(config_.lora, payload.size());
-  const auto deadline = Clock::now() +
+  const auto deadline = clock_.now() +
                         std::chrono::milliseconds(static_cast<int>(std::ceil(airtime))) +
                         config_.tx_margin;
   while (transmitting_) {
@@ -403,7 +404,7 @@ void Rn2903Driver::fill_signal(ReceivedFrame& frame) {
 }
 
 std::optional<ReceivedFrame> Rn2903Driver::receive(std::chrono::milliseconds timeout) {
-  const auto deadline = Clock::now() + timeout;
+  const auto deadline = clock_.now() + timeout;
   if (!ready_ && !recover()) return std::nullopt;
   while (pending_.empty()) {
     if (!ensure_paused() || !start_listening()) {

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/clock.hpp"
 #include "radio/frame_transport.hpp"
 #include "radio/lora_params.hpp"
 #include "radio/rn2903_reply.hpp"
@@ -67,8 +68,9 @@ struct Rn2903Stats {
 class Rn2903Driver : public FrameTransport {
  public:
   /// `port` must be open at 57600 baud (checked by start()) and outlive the driver. Throws
-  /// Rn2903Error naming the bad setting.
-  Rn2903Driver(SerialPort& port, Rn2903DriverConfig config);
+  /// Rn2903Error naming the bad setting. Reply, reset and airtime timeouts are measured on
+  /// `clock` (a simulation's clock in a simulation; it must outlive the driver).
+  Rn2903Driver(SerialPort& port, Rn2903DriverConfig config, const Clock& clock = wall_clock());
 
   /// Wakes, resets and configures the module. Throws Rn2903Error (or SerialError).
   void start();
@@ -88,7 +90,7 @@ class Rn2903Driver : public FrameTransport {
   const Rn2903DriverConfig& config() const { return config_; }
 
  private:
-  using Clock = std::chrono::steady_clock;
+  using TimePoint = Clock::time_point;
   void reset_module();
   bool wake_and_reset(std::string& what_happened);
   void read_firmware();
@@ -100,8 +102,8 @@ class Rn2903Driver : public FrameTransport {
   /// radio_rx / radio_err / radio_tx_ok: the module's own lines, never a command's reply.
   bool take_async(const Rn2903Reply& reply);
   /// The next command reply before `deadline`; asynchronous lines are taken on the way.
-  std::optional<Rn2903Reply> next_reply(Clock::time_point deadline);
-  std::optional<std::string> next_line(Clock::time_point deadline);
+  std::optional<Rn2903Reply> next_reply(TimePoint deadline);
+  std::optional<std::string> next_line(TimePoint deadline);
   Rn2903Reply command(const std::string& line);
   void expect_ok(const std::string& line);
   bool ensure_paused();
@@ -113,6 +115,7 @@ class Rn2903Driver : public FrameTransport {
 
   SerialPort& port_;
   Rn2903DriverConfig config_;
+  const Clock& clock_;
   LineAssembler assembler_;
   std::deque<std::string> lines_;
   std::deque<ReceivedFrame> pending_;

@@ -7,8 +7,8 @@
 namespace rb5::radio {
 
 Rn2903EmulatorHost::Rn2903EmulatorHost(int node_count, ChannelConfig channel,
-                                       Rn2903EmulatorConfig module)
-    : channel_(channel, node_count), epoch_(std::chrono::steady_clock::now()) {
+                                       Rn2903EmulatorConfig module, const Clock& clock)
+    : channel_(channel, node_count), clock_(clock), epoch_(clock.now()) {
   for (int i = 0; i < node_count; ++i) {
     auto node = std::make_unique<Node>();
     node->pty = std::make_unique<PseudoTerminal>();
@@ -50,8 +50,7 @@ void Rn2903EmulatorHost::with_channel(const std::function<void(SimulatedChannel&
 }
 
 double Rn2903EmulatorHost::now_ms() const {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - epoch_)
-      .count();
+  return std::chrono::duration<double, std::milli>(clock_.now() - epoch_).count();
 }
 
 void Rn2903EmulatorHost::write_lines(Node& node, const std::vector<std::string>& lines) {

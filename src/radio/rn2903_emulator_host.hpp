@@ -1,6 +1,7 @@
 // Runs emulated RN2903s behind pseudo-terminals, joined by a SimulatedChannel, on a background
-// thread in real (steady-clock) time: client code opens slave_path(i) as a serial port and talks
-// to it as to the module. Used by the tests and by the rb5-radio-emulator program.
+// thread in real (steady-clock) time, or on a simulation's clock: client code opens slave_path(i)
+// as a serial port and talks to it as to the module. Used by the tests and by the
+// rb5-radio-emulator program.
 #pragma once
 
 #include <atomic>
@@ -11,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/clock.hpp"
 #include "radio/rn2903_emulator.hpp"
 #include "radio/rn2903_reply.hpp"
 #include "radio/simulated_channel.hpp"
@@ -20,8 +22,10 @@ namespace rb5::radio {
 
 class Rn2903EmulatorHost {
  public:
-  /// `node_count` modules (2: robot and base station), sharing one channel.
-  Rn2903EmulatorHost(int node_count, ChannelConfig channel, Rn2903EmulatorConfig module = {});
+  /// `node_count` modules (2: robot and base station), sharing one channel. The modules' time
+  /// (airtime, receive windows, reboot) is `clock`'s, which must outlive the host.
+  Rn2903EmulatorHost(int node_count, ChannelConfig channel, Rn2903EmulatorConfig module = {},
+                     const Clock& clock = wall_clock());
   ~Rn2903EmulatorHost();
   Rn2903EmulatorHost(const Rn2903EmulatorHost&) = delete;
   Rn2903EmulatorHost& operator=(const Rn2903EmulatorHost&) = delete;
@@ -51,7 +55,8 @@ class Rn2903EmulatorHost {
   std::mutex mutex_;
   std::atomic<bool> running_{false};
   std::thread thread_;
-  std::chrono::steady_clock::time_point epoch_;
+  const Clock& clock_;
+  Clock::time_point epoch_;
 };
 
 }  // namespace rb5::radio

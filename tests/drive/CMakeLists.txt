@@ -10,6 +10,9 @@ rb5_add_test(NAME rb5_motor_link_test LABEL drive
   LIBS rb5::drive rb5::serial nlohmann_json::nlohmann_json)
 rb5_add_test(NAME rb5_motor_link_safety_test LABEL drive safety
   SOURCES motor_link_safety_test.cpp LIBS rb5::drive rb5::serial nlohmann_json::nlohmann_json)
+# MotorLink on a simulated clock against the firmware core behind a pty (issue 12).
+rb5_add_test(NAME rb5_motor_link_clock_test LABEL drive
+  SOURCES motor_link_clock_test.cpp LIBS rb5::drive rb5::serial rb5::motor_core)
 # The link tests run the real emulator binary over a pseudo-terminal.
 foreach(t rb5_motor_link_test rb5_motor_link_safety_test)
   add_dependencies(${t} rb5-motor-emulator)
