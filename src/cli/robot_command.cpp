@@ -1,6 +1,8 @@
 // `rb5 robot`: the robot-side program (docs/robot.md). Opens the motor controller, the radio
 // (RN2903 or UDP) and the sources, then runs RobotRuntime on the wall clock until SIGINT/SIGTERM
 // (or --duration, or the end of a --replay recording): motors stopped first on the way out.
+#include <stdlib.h>
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -23,7 +25,11 @@
 #include "robot/recorded_source.hpp"
 #include "robot/robot_io_config.hpp"
 #include "robot/robot_runtime.hpp"
+#include "robot/sim_robot_run.hpp"
 #include "serial/serial_port.hpp"
+#include "sim/run_report.hpp"
+#include "sim/world_loader.hpp"
+#include "sim/world_paths.hpp"
 
 namespace rb5::cli {
 namespace {
@@ -39,6 +45,11 @@ struct RobotArgs {
   std::string replay_dir;
   std::string out_dir;
   double duration_s = 0.0;
+  std::string sim_world;
+  bool realtime = false;
+  bool no_radio = false;
+  std::uint64_t seed = 1;
+  double speed = 25.0;
 };
 
 struct RadioPorts {
@@ -75,12 +86,76 @@ void print_status(double now_s, const robot::RobotRuntime& runtime, const MotorL
   std::fprintf(stderr,
                "\r[%7.1f s] driver %-8s explorer %-10s explored %7.1f m2  motor link %-4s"
                "  battery %5.2f V ",
-               now_s, robot::to_string(runtime.driver()), to_string(runtime.explorer().state()),
-               runtime.explorer().output().explored_area_m2, motors.link_up() ? "up" : "DOWN",
+               now_s, robot::to_string(runtime.driver()),
+               to_string(runtime.explorer_status().state),
+               runtime.explorer_status().explored_area_m2, motors.link_up() ? "up" : "DOWN",
                status ? status->battery_mv / 1000.0 : 0.0);
 }
 
+// `--sim WORLD`: the same runtime with the simulator as its world, the firmware core on a pty as
+// its Teensy and the RN2903 emulator pair as its radios (robot/sim_robot_run.hpp).
+void run_sim(const RobotArgs& a) {
+  Config core;
+  if (!a.config_path.empty()) core = robot::load_robot_config_yaml(a.config_path).core;
+  std::string work_dir = a.out_dir;
+  if (work_dir.empty()) {
+    char tmpl[] = "/tmp/rb5-robot-sim-XXXXXX";
+    if (::mkdtemp(tmpl) == nullptr) throw std::runtime_error("cannot make a folder in /tmp");
+    work_dir = tmpl;
+  } else {
+    sim::prepare_output_folder(work_dir);
+  }
+  sim::WorldLoadOptions load;
+  load.robot = core.robot;
+  const std::string world_path = sim::resolve_world_path(a.sim_world);
+  const sim::World world = sim::load_world(world_path, load);
+  std::ofstream log_file;
+  std::ostream* log_out = &std::cout;
+  if (!a.out_dir.empty()) {
+    const auto path = std::filesystem::path(a.out_dir) / "events.jsonl";
+    log_file.open(path);
+    if (!log_file) throw std::runtime_error(path.string() + ": cannot open for writing");
+    log_out = &log_file;
+  }
+  robot::EventLog log(log_out, 0);
+  robot::SimRunOptions options;
+  options.max_time_s = a.duration_s > 0.0 ? a.duration_s : 1200.0;
+  options.seed = a.seed;
+  options.max_speed = a.realtime ? 1.0 : a.speed;
+  options.radio = !a.no_radio;
+  options.work_dir = work_dir;
+  std::fprintf(stderr, "rb5 robot --sim %s (%s), seed %llu, %s, pty links in %s\n",
+               world.name.c_str(), world_path.c_str(), static_cast<unsigned long long>(a.seed),
+               a.realtime ? "real time" : "simulated clock", work_dir.c_str());
+  robot::SimRobotRun run(world, core, options, log);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  auto next_status = std::chrono::steady_clock::now();
+  while (!g_stop_signal && run.step()) {
+    if (std::chrono::steady_clock::now() >= next_status) {
+      next_status += std::chrono::seconds(1);
+      print_status(run.time_s(), run.runtime(), run.motor_link());
+      std::fprintf(stderr, " coverage %5.1f %%", 100.0 * run.world().coverage());
+    }
+  }
+  if (g_stop_signal) log.write(run.time_s(), "signal", {{"signal", int(g_stop_signal)}});
+  run.shutdown();
+  if (!a.out_dir.empty()) run.write_report(a.out_dir);
+  const nlohmann::json m = run.metrics();
+  std::fprintf(stderr,
+               "\nrb5 robot --sim: %s after %.1f s simulated (%.1f s wall): coverage %.1f %%, "
+               "%d collisions, %d interventions over LoRa\n",
+               m["end_reason"].get<std::string>().c_str(), run.time_s(),
+               m["wall_time_s"].get<double>(), 100.0 * m["coverage"].get<double>(),
+               m["collisions"].get<int>(), m["interventions"].get<int>());
+}
+
 void run(const RobotArgs& a) {
+  if (!a.sim_world.empty()) {
+    run_sim(a);
+    return;
+  }
+  if (a.config_path.empty()) throw std::runtime_error("rb5 robot: --config is required");
   const robot::RobotFileConfig file = robot::load_robot_config_yaml(a.config_path);
   if (a.print_config) {
     std::printf("%s", robot::to_yaml(file).c_str());
@@ -139,6 +214,7 @@ void run(const RobotArgs& a) {
   robot::RuntimeOptions options;
   options.control_period_s = 1.0 / file.io.control_rate_hz;
   options.planning_period_s = file.core.explorer.planning_period_s;
+  options.planning_thread = true;
   robot::RecordedSensorSource camera(recording);
   robot::RecordedPoseSource pose(recording);
   robot::RobotRuntime runtime(core, camera, pose, motor_output, log, options, teleop);
@@ -184,18 +260,28 @@ void run(const RobotArgs& a) {
 void add_robot_command(CLI::App& app) {
   auto args = std::make_shared<RobotArgs>();
   auto* cmd = app.add_subcommand("robot", "run the robot: explorer, motor link and teleop link");
-  cmd->add_option("--config", args->config_path, "robot YAML (core keys + robot_io)")
-      ->required()
+  cmd->add_option("--config", args->config_path,
+                  "robot YAML (core keys + robot_io); required except with --sim")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--sim", args->sim_world,
+                  "run against the simulator (a world name or YAML): the firmware core on a pty "
+                  "as the Teensy, the RN2903 emulator pair as the radios, a scripted person at "
+                  "the base station; on the simulation's clock");
+  cmd->add_flag("--realtime", args->realtime, "--sim on the wall clock (1x)");
+  cmd->add_option("--speed", args->speed, "--sim: simulated seconds per wall second at most")
+      ->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--seed", args->seed, "--sim: random seed (world noise, drift, radio key)");
+  cmd->add_flag("--no-radio", args->no_radio, "--sim: no radios (autonomy only, no help)");
   cmd->add_flag("--print-config", args->print_config, "print every key (defaults too) and exit");
   cmd->add_option("--replay", args->replay_dir,
                   "sensor and pose source: a recording folder (frames.csv, poses.csv, "
                   "intrinsics.json, depth PNGs)");
   cmd->add_option("--out", args->out_dir,
-                  "run folder: events.jsonl (else the events go to stdout)");
+                  "run folder: events.jsonl (else the events go to stdout); with --sim also "
+                  "metrics.json, trajectory.csv, coverage_stack.json");
   cmd->add_option("--duration", args->duration_s,
-                  "stop after this many seconds (0: until the "
-                  "recording ends or SIGINT/SIGTERM)")
+                  "stop after this many seconds (0: until the recording ends or "
+                  "SIGINT/SIGTERM; --sim: simulated, default 1200)")
       ->check(CLI::Range(0.0, 1e7));
   cmd->callback([args] { run(*args); });
 }

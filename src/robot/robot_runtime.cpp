@@ -62,6 +62,7 @@ void validate(const RuntimeOptions& options) {
   check_range(options.control_period_s, 0.005, 0.5, "control_period_s");
   check_range(options.planning_period_s, 0.01, 60.0, "planning_period_s");
   check_range(options.max_radio_frames_per_step, 1, 1000, "max_radio_frames_per_step");
+  check_range(options.planning_hold_s, 0.0, 1.0, "planning_hold_s");
 }
 
 RobotRuntime::RobotRuntime(const Config& config, SensorSource& sensor, PoseSource& pose,
@@ -73,9 +74,68 @@ RobotRuntime::RobotRuntime(const Config& config, SensorSource& sensor, PoseSourc
       motors_(motors),
       log_(log),
       options_(options),
-      teleop_(teleop) {
+      teleop_(teleop),
+      planning_period_s_(config.explorer.planning_period_s),
+      frame_age_margin_s_(config.explorer.frame_age_margin_s) {
   validate(options_);
   driver_ = decide_driver();
+  if (options_.planning_thread) planner_ = std::thread([this] { planning_loop(); });
+}
+
+RobotRuntime::~RobotRuntime() {
+  {
+    std::lock_guard lock(job_mutex_);
+    planner_stop_ = true;
+  }
+  job_cv_.notify_all();
+  if (planner_.joinable()) planner_.join();
+}
+
+bool RobotRuntime::planning_idle() const {
+  std::lock_guard lock(job_mutex_);
+  return !job_running_;
+}
+
+void RobotRuntime::wait_planning_idle() const {
+  std::unique_lock lock(job_mutex_);
+  job_cv_.wait(lock, [&] { return !job_running_; });
+}
+
+void RobotRuntime::planning_loop() {
+  std::unique_lock lock(job_mutex_);
+  for (;;) {
+    job_cv_.wait(lock, [&] { return planner_stop_ || job_frame_.has_value(); });
+    if (planner_stop_) return;
+    SensorFrame frame = std::move(*job_frame_);
+    job_frame_.reset();
+    const Pose2 pose_map = job_pose_map_;
+    lock.unlock();
+    run_update(frame, pose_map);
+    lock.lock();
+    job_running_ = false;
+    job_done_ = true;
+    job_cv_.notify_all();
+  }
+}
+
+void RobotRuntime::run_update(const SensorFrame& frame, const Pose2& pose_map) {
+  std::string error;
+  {
+    std::lock_guard explorer_lock(explorer_mutex_);
+    if (before_update_) before_update_();  // inside: it stands for a slow update()
+    try {
+      // The frame is planned at its capture time: control() then sees its true age.
+      if (frame.is_cloud) {
+        explorer_.update(frame.cloud_view(), pose_map, frame.stamp_s);
+      } else {
+        explorer_.update(frame.depth_view(), pose_map, frame.stamp_s);
+      }
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  std::lock_guard lock(job_mutex_);
+  job_error_ = error;
 }
 
 Driver RobotRuntime::decide_driver() {
@@ -102,6 +162,7 @@ void RobotRuntime::step(double now_s) {
   if (!started_) {
     started_ = true;
     next_control_s_ = now_s;
+    last_frame_received_s_ = now_s;
     log_.write(now_s, "start", {{"driver", to_string(driver_)}});
   }
   poll_pose(now_s);
@@ -121,7 +182,11 @@ void RobotRuntime::poll_pose(double now_s) {
   if (!sample) return;
   if (sample->loop_closure) {
     ++counters_.loop_closures;
-    explorer_.notify_pose_jump();
+    if (planning_idle()) {
+      explorer_.notify_pose_jump();
+    } else {
+      pending_pose_jump_ = true;  // told at the next control tick that has the explorer
+    }
     log_.write(now_s, "loop_closure", {{"pose_map", pose_json(sample->pose_map)}});
   }
   if (!sample->pose_map.is_finite() || !std::isfinite(sample->stamp_s)) {
@@ -167,8 +232,8 @@ radio::Telemetry RobotRuntime::telemetry() const {
     t.y_m = pose_->pose_map.y_m;
     t.yaw_rad = pose_->pose_map.yaw_rad;
   }
-  t.activity = activity_of(explorer_.state());
-  const double coverage = explorer_.output().coverage;
+  t.activity = activity_of(status_.state);
+  const double coverage = status_.coverage;
   t.coverage_percent = std::isfinite(coverage) ? std::clamp(coverage * 100.0, 0.0, 100.0) : 0.0;
   const double battery_v = motors_.battery_v();
   if (std::isfinite(battery_v)) t.battery_v = std::clamp(battery_v, 0.0, 51.0);
@@ -176,12 +241,15 @@ radio::Telemetry RobotRuntime::telemetry() const {
 }
 
 void RobotRuntime::plan(double now_s) {
+  finish_plan(now_s);
   if (auto frame = sensor_.poll(now_s)) {
     ++counters_.frames_received;
+    last_frame_received_s_ = now_s;
     if (pending_frame_) ++counters_.frames_skipped;
     pending_frame_ = std::move(frame);
   }
   if (!pending_frame_ || now_s - last_plan_s_ < options_.planning_period_s) return;
+  if (!planning_idle()) return;  // the planning thread is busy: the newest frame waits
   SensorFrame frame = std::move(*pending_frame_);
   pending_frame_.reset();
   if (!(frame.stamp_s > last_frame_stamp_s_) || !std::isfinite(frame.stamp_s)) {
@@ -194,27 +262,61 @@ void RobotRuntime::plan(double now_s) {
     ++counters_.frames_without_pose;
     return;
   }
-  try {
-    // The frame is planned at its capture time: control() then sees its true age.
-    if (frame.is_cloud) {
-      explorer_.update(frame.cloud_view(), pose_->pose_map, frame.stamp_s);
-    } else {
-      explorer_.update(frame.depth_view(), pose_->pose_map, frame.stamp_s);
-    }
-  } catch (const std::exception& e) {
-    ++counters_.explorer_errors;
-    motors_.stop();
-    log_.write(now_s, "fault", {{"what", "explorer_update"}, {"error", e.what()}});
-    return;
-  }
   last_frame_stamp_s_ = frame.stamp_s;
   last_plan_s_ = now_s;
+  {
+    std::lock_guard lock(job_mutex_);
+    job_running_ = true;
+    job_started_s_ = now_s;
+    job_stamp_s_ = frame.stamp_s;
+    job_pose_map_ = pose_->pose_map;
+    if (options_.planning_thread) {
+      job_frame_ = std::move(frame);
+      job_cv_.notify_all();
+      return;
+    }
+  }
+  run_update(frame, pose_->pose_map);
+  {
+    std::lock_guard lock(job_mutex_);
+    job_running_ = false;
+    job_done_ = true;
+  }
+  finish_plan(now_s);
+}
+
+void RobotRuntime::finish_plan(double now_s) {
+  std::string error;
+  double started_s = 0.0;
+  double stamp_s = 0.0;
+  {
+    std::lock_guard lock(job_mutex_);
+    if (!job_done_) return;
+    job_done_ = false;
+    error = job_error_;
+    started_s = job_started_s_;
+    stamp_s = job_stamp_s_;
+  }
+  // The explorer is idle now (only this thread starts a job): read without its lock.
+  counters_.longest_planning_s = std::max(counters_.longest_planning_s, now_s - started_s);
+  if (!error.empty()) {
+    ++counters_.explorer_errors;
+    motors_.stop();
+    log_.write(now_s, "fault", {{"what", "explorer_update"}, {"error", error}});
+    return;
+  }
   ++counters_.planning_steps;
-  if (explorer_.output().blind) log_.write(now_s, "blind_frame", {{"stamp_s", frame.stamp_s}});
+  if (explorer_.output().blind) log_.write(now_s, "blind_frame", {{"stamp_s", stamp_s}});
+  if (now_s - started_s > 1.0) {
+    log_.write(now_s, "slow_planning", {{"planning_s", now_s - started_s}});
+  }
   note_explorer_state(now_s);
 }
 
 void RobotRuntime::note_explorer_state(double now_s) {
+  status_.state = explorer_.state();
+  status_.explored_area_m2 = explorer_.output().explored_area_m2;
+  status_.coverage = explorer_.output().coverage;
   const ExplorerState state = explorer_.state();
   if (state == explorer_state_) return;
   log_.write(now_s, "explorer_state",
@@ -234,16 +336,18 @@ void RobotRuntime::note_explorer_state(double now_s) {
   }
 }
 
-void RobotRuntime::control_tick(double now_s) {
-  ++counters_.control_ticks;
-  const Driver driver = decide_driver();
-  if (driver != driver_) {
-    log_.write(now_s, "driver", {{"from", to_string(driver_)}, {"to", to_string(driver)}});
-    driver_ = driver;
+WheelCommand RobotRuntime::explorer_command(double now_s) {
+  std::unique_lock lock(explorer_mutex_, std::try_to_lock);
+  if (!lock.owns_lock()) {
+    // update() is running on the planning thread: the last command briefly, then stand still.
+    ++counters_.ticks_while_planning;
+    if (now_s - last_explorer_command_s_ <= options_.planning_hold_s) return last_explorer_command_;
+    ++counters_.ticks_stopped_for_planning;
+    return {};
   }
-  if (teleop_ && teleop_->link.output().goal && !goal_logged_) {
-    goal_logged_ = true;
-    log_.write(now_s, "unsupported", {{"what", "position_command"}, {"action", "hold"}});
+  if (pending_pose_jump_) {
+    pending_pose_jump_ = false;
+    explorer_.notify_pose_jump();
   }
   // The explorer is Manual whenever a person (or the link's hold) is in charge, and resumes
   // from the new pose on hand-back.
@@ -254,15 +358,48 @@ void RobotRuntime::control_tick(double now_s) {
     explorer_.hand_back();
   }
   note_explorer_state(now_s);
+  WheelCommand command;
+  if (pose_) command = explorer_.control(pose_->pose_map, pose_->stamp_s, now_s);
+  // no pose yet: stand still
+  last_explorer_command_ = command;
+  last_explorer_command_s_ = now_s;
+  return command;
+}
 
-  WheelCommand explorer_command;
-  if (pose_) {
-    explorer_command = explorer_.control(pose_->pose_map, pose_->stamp_s, now_s);
-  }  // no pose yet: stand still
+void RobotRuntime::note_faults(double now_s) {
+  // What the loop sees of its inputs and outputs, logged on change so that no fault goes
+  // unnoticed in the log: the camera's frames aging past the explorer's limit, the motor link.
+  const double limit_s = planning_period_s_ + frame_age_margin_s_;
+  const bool camera_stale = started_ && now_s - last_frame_received_s_ > limit_s;
+  if (camera_stale != camera_stale_) {
+    camera_stale_ = camera_stale;
+    log_.write(now_s, camera_stale ? "fault" : "recovered",
+               {{"what", "camera_frames"}, {"last_frame_s", last_frame_received_s_}});
+  }
+  const bool link_up = motors_.link_up();
+  if (link_up != motor_link_up_) {
+    motor_link_up_ = link_up;
+    log_.write(now_s, link_up ? "recovered" : "fault", {{"what", "motor_link"}});
+  }
+}
+
+void RobotRuntime::control_tick(double now_s) {
+  ++counters_.control_ticks;
+  note_faults(now_s);
+  const Driver driver = decide_driver();
+  if (driver != driver_) {
+    log_.write(now_s, "driver", {{"from", to_string(driver_)}, {"to", to_string(driver)}});
+    driver_ = driver;
+  }
+  if (teleop_ && teleop_->link.output().goal && !goal_logged_) {
+    goal_logged_ = true;
+    log_.write(now_s, "unsupported", {{"what", "position_command"}, {"action", "hold"}});
+  }
+  const WheelCommand from_explorer = explorer_command(now_s);
   WheelCommand command;
   switch (driver_) {
     case Driver::kAutonomy:
-      command = explorer_command;
+      command = from_explorer;
       break;
     case Driver::kManual:
       command = teleop_->link.output().command;
@@ -291,6 +428,13 @@ void RobotRuntime::shutdown(double now_s) {
   motors_.stop();
   last_command_ = {};
   motors_.service(0ms);
+  // Then the planning thread (a running update() is waited for: the motors are stopped).
+  {
+    std::lock_guard lock(job_mutex_);
+    planner_stop_ = true;
+  }
+  job_cv_.notify_all();
+  if (planner_.joinable()) planner_.join();
   log_.write(now_s, "shutdown",
              {{"planning_steps", counters_.planning_steps},
               {"control_ticks", counters_.control_ticks},
@@ -298,6 +442,9 @@ void RobotRuntime::shutdown(double now_s) {
               {"explorer_errors", counters_.explorer_errors},
               {"help_requests", counters_.help_requests},
               {"loop_closures", counters_.loop_closures},
+              {"ticks_while_planning", counters_.ticks_while_planning},
+              {"ticks_stopped_for_planning", counters_.ticks_stopped_for_planning},
+              {"longest_planning_s", counters_.longest_planning_s},
               {"radio_frames_in", counters_.radio_frames_in},
               {"radio_frames_rejected", counters_.radio_frames_rejected},
               {"explored_area_m2", explorer_.output().explored_area_m2},

@@ -15,8 +15,13 @@
 // the motor output expires it on its own (MotorLink command_lifetime, then the board watchdog).
 #pragma once
 #include <chrono>
+#include <condition_variable>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <string>
+#include <thread>
 
 #include "config/config.hpp"
 #include "explorer/explorer.hpp"
@@ -34,6 +39,13 @@ struct RuntimeOptions {
   double planning_period_s = 0.5;
   /// Radio frames read per step at most (a flood cannot starve the control loop) [1 .. 1000].
   int max_radio_frames_per_step = 16;
+  /// Explorer::update() on its own thread, so that a slow planning step does not pause control
+  /// and the motor link. Off: update() runs inside step() (deterministic, for unit tests).
+  bool planning_thread = false;
+  /// While an update() runs on the planning thread, control repeats the explorer's last
+  /// command for at most this long after it was computed, then commands zero: the robot never
+  /// drives on an old phi for longer [s; 0 .. 1].
+  double planning_hold_s = 0.25;
 };
 
 /// Throws std::invalid_argument naming the option out of range.
@@ -62,6 +74,17 @@ struct RuntimeCounters {
   std::size_t radio_frames_out = 0;
   std::size_t radio_send_failures = 0;
   std::size_t nonzero_commands = 0;  ///< control ticks that sent motion
+  /// Control ticks while update() ran on the planning thread (held or zero).
+  std::size_t ticks_while_planning = 0;
+  std::size_t ticks_stopped_for_planning = 0;  ///< of those, past planning_hold_s: zero
+  double longest_planning_s = 0.0;             ///< runtime clock, handed over to collected
+};
+
+/// What the explorer did, copied on the runtime's thread (safe to read any time).
+struct ExplorerStatus {
+  ExplorerState state = ExplorerState::kExploring;
+  double explored_area_m2 = 0.0;
+  double coverage = 0.0;
 };
 
 class RobotRuntime {
@@ -71,6 +94,9 @@ class RobotRuntime {
   RobotRuntime(const Config& config, SensorSource& sensor, PoseSource& pose, MotorOutput& motors,
                EventLog& log, RuntimeOptions options = {},
                std::optional<TeleopPorts> teleop = std::nullopt);
+  ~RobotRuntime();
+  RobotRuntime(const RobotRuntime&) = delete;
+  RobotRuntime& operator=(const RobotRuntime&) = delete;
 
   /// One loop iteration at `now_s` (must not decrease; a backwards step is logged and ignored).
   /// Explorer errors are logged and stop the motors; an exception from a source (e.g. an
@@ -81,9 +107,20 @@ class RobotRuntime {
 
   Driver driver() const { return driver_; }
   const WheelCommand& last_command() const { return last_command_; }
+  /// The explorer itself: with planning_thread, read it only while planning_idle().
   const Explorer& explorer() const { return explorer_; }
+  const ExplorerStatus& explorer_status() const { return status_; }
+  /// No update() is running or waiting to be collected (always true without planning_thread).
+  bool planning_idle() const;
+  /// Blocks until the planning thread has finished its step (a simulation in lock-step calls
+  /// this before advancing its clock, so planning takes no simulated time).
+  void wait_planning_idle() const;
+  /// Called on the planning thread before each update() (fault injection: a slow computer).
+  void set_before_update(std::function<void()> hook) { before_update_ = std::move(hook); }
   const RuntimeCounters& counters() const { return counters_; }
   const std::optional<PoseSample>& latest_pose() const { return pose_; }
+  /// The capture stamp of the newest frame handed to planning.
+  double last_frame_stamp_s() const { return last_frame_stamp_s_; }
   /// The time of the next control tick (a loop can sleep until then).
   double next_control_s() const { return next_control_s_; }
 
@@ -91,7 +128,12 @@ class RobotRuntime {
   void poll_pose(double now_s);
   void service_radio(double now_s);
   void plan(double now_s);
+  void run_update(const SensorFrame& frame, const Pose2& pose_map);
+  void finish_plan(double now_s);
+  void planning_loop();
+  WheelCommand explorer_command(double now_s);
   void control_tick(double now_s);
+  void note_faults(double now_s);
   Driver decide_driver();
   void note_explorer_state(double now_s);
   radio::Telemetry telemetry() const;
@@ -117,6 +159,31 @@ class RobotRuntime {
   bool goal_logged_ = false;
   WheelCommand last_command_;
   RuntimeCounters counters_;
+  ExplorerStatus status_;
+
+  // Planning thread: one job at a time. explorer_mutex_ guards explorer_ while a job runs; the
+  // other fields are guarded by job_mutex_.
+  std::mutex explorer_mutex_;
+  mutable std::mutex job_mutex_;
+  mutable std::condition_variable job_cv_;
+  std::optional<SensorFrame> job_frame_;
+  Pose2 job_pose_map_;
+  bool job_running_ = false;
+  bool job_done_ = false;
+  bool planner_stop_ = false;
+  std::string job_error_;
+  double job_started_s_ = 0.0;
+  double job_stamp_s_ = 0.0;
+  std::function<void()> before_update_;
+  std::thread planner_;
+  bool pending_pose_jump_ = false;
+  double planning_period_s_;
+  double frame_age_margin_s_;
+  double last_frame_received_s_ = 0.0;
+  bool camera_stale_ = false;
+  bool motor_link_up_ = false;
+  WheelCommand last_explorer_command_;
+  double last_explorer_command_s_ = -1e300;
 };
 
 }  // namespace rb5::robot

@@ -19,9 +19,11 @@ nlohmann::json pose_json(const Pose2& p) {
   return {p.x_m, p.y_m, p.yaw_rad};
 }
 
+}  // namespace
+
 // Writes `text` to `path` and checks every step, the final flush and close included (a full
 // disk shows only there).
-void write_text_file(const std::filesystem::path& path, const std::string& text) {
+void write_checked_file(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error(path.string() + ": cannot open the file for writing");
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
@@ -33,7 +35,18 @@ void write_text_file(const std::filesystem::path& path, const std::string& text)
   }
 }
 
-}  // namespace
+std::string trajectory_csv(const std::vector<TrajectorySample>& samples) {
+  std::ostringstream out;
+  out << "time_s,true_x_m,true_y_m,true_yaw_rad,slam_x_m,slam_y_m,slam_yaw_rad,coverage,state,"
+         "manual,distance_m\n";
+  for (const TrajectorySample& s : samples) {
+    out << s.time_s << ',' << s.true_map.x_m << ',' << s.true_map.y_m << ',' << s.true_map.yaw_rad
+        << ',' << s.slam_map.x_m << ',' << s.slam_map.y_m << ',' << s.slam_map.yaw_rad << ','
+        << s.coverage << ',' << to_string(s.state) << ',' << (s.manual ? 1 : 0) << ','
+        << s.distance_m << '\n';
+  }
+  return out.str();
+}
 
 nlohmann::json path_json(const PathFunction& phi) {
   if (const auto* line = std::get_if<LinePath>(&phi)) {
@@ -140,20 +153,9 @@ void prepare_output_folder(const std::string& out_dir) {
 void write_run_report(const Simulation& sim, const std::string& out_dir) {
   prepare_output_folder(out_dir);
   const std::filesystem::path dir(out_dir);
-  write_text_file(dir / "metrics.json", metrics_json(sim).dump(2) + "\n");
-  write_text_file(dir / "coverage_stack.json", coverage_stack_json(sim).dump(1) + "\n");
-  {
-    std::ostringstream out;
-    out << "time_s,true_x_m,true_y_m,true_yaw_rad,slam_x_m,slam_y_m,slam_yaw_rad,coverage,state,"
-           "manual,distance_m\n";
-    for (const TrajectorySample& s : sim.trajectory()) {
-      out << s.time_s << ',' << s.true_map.x_m << ',' << s.true_map.y_m << ',' << s.true_map.yaw_rad
-          << ',' << s.slam_map.x_m << ',' << s.slam_map.y_m << ',' << s.slam_map.yaw_rad << ','
-          << s.coverage << ',' << to_string(s.state) << ',' << (s.manual ? 1 : 0) << ','
-          << s.distance_m << '\n';
-    }
-    write_text_file(dir / "trajectory.csv", out.str());
-  }
+  write_checked_file(dir / "metrics.json", metrics_json(sim).dump(2) + "\n");
+  write_checked_file(dir / "coverage_stack.json", coverage_stack_json(sim).dump(1) + "\n");
+  write_checked_file(dir / "trajectory.csv", trajectory_csv(sim.trajectory()));
   write_exploration_figure(sim, (dir / "exploration.svg").string(),
                            (dir / "exploration.png").string());
 }

@@ -8,8 +8,10 @@
 //  - exploration.svg and exploration.png (see exploration_figure.hpp).
 #pragma once
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "sim/simulation.hpp"
 
@@ -19,6 +21,12 @@ nlohmann::json metrics_json(const Simulation& sim);
 nlohmann::json coverage_stack_json(const Simulation& sim);
 /// A path function as JSON: {"type": "line"|"circle"|"cubic", parameters in the map frame}.
 nlohmann::json path_json(const PathFunction& phi);
+
+/// Writes `text` to `path`, checking every step (the final flush included: a full disk shows
+/// only there). Throws std::runtime_error naming the file.
+void write_checked_file(const std::filesystem::path& path, const std::string& text);
+/// trajectory.csv's text (header + one row per sample).
+std::string trajectory_csv(const std::vector<TrajectorySample>& samples);
 
 /// Checks before a run that `out_dir` is a folder (created if missing) that can be written into.
 /// Throws std::runtime_error naming it (an existing file, no permission).

@@ -1,0 +1,327 @@
+#include "robot/sim_robot_run.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+#include "radio/airtime.hpp"
+#include "radio/tx_scheduler.hpp"
+#include "sim/run_report.hpp"
+
+namespace rb5::robot {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr double kTickS = 0.01;  ///< the board's control tick and the body's step
+
+double wall_now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The drivers' reply timeouts in simulated time: at max_speed x the wall, 1 s simulated is a
+// few tens of ms of wall, enough for a thread switch on a loaded machine (300 ms, the real
+// module's setting, would be 12 ms at 25x).
+radio::Rn2903DriverConfig sim_driver_config() {
+  radio::Rn2903DriverConfig c;
+  c.reply_timeout = 1000ms;
+  c.reset_timeout = 3000ms;
+  c.tx_margin = 1000ms;
+  return c;
+}
+
+radio::Key128 sim_key(std::uint64_t seed) {
+  radio::Key128 key{};
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    key[i] = static_cast<std::uint8_t>((seed * 2654435761u + i * 40503u) >> (i % 8));
+  }
+  return key;
+}
+
+sim::PoseMode checked(const SimRunOptions& o) {
+  if (!(o.max_time_s > 0.0 && o.max_time_s <= 1e6)) {
+    throw std::invalid_argument("rb5 robot --sim: max_time_s must be in (0, 1e6] s");
+  }
+  if (!(o.max_speed >= 1.0 && o.max_speed <= 1000.0)) {
+    throw std::invalid_argument("rb5 robot --sim: max_speed must be in [1, 1000]");
+  }
+  if (!std::filesystem::is_directory(o.work_dir)) {
+    throw std::invalid_argument("rb5 robot --sim: work folder '" + o.work_dir +
+                                "' is not a folder");
+  }
+  return o.pose_mode;
+}
+
+SimWorldOptions world_options(const Config& core, const SimRunOptions& o) {
+  SimWorldOptions w;
+  w.frame_period_s = core.explorer.planning_period_s;
+  w.physics_dt_s = kTickS;
+  w.pose_mode = checked(o);
+  w.seed = o.seed;
+  return w;
+}
+
+// As sim::Simulation does: the world's boundary is the explorer's.
+Config core_for(const Config& core, const sim::World& world) {
+  Config c = core;
+  if (!world.boundary_map.empty()) c.explorer.boundary_map = world.boundary_map;
+  return c;
+}
+
+MotorLinkOptions motor_options(const std::string& device) {
+  MotorLinkOptions o;
+  o.serial.device = device;
+  o.reconnect_period = 250ms;
+  return o;
+}
+
+}  // namespace
+
+SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOptions options,
+                         EventLog& log)
+    : world_ref_(world),
+      core_(core_for(core, world)),
+      options_(std::move(options)),
+      log_(log),
+      clock_start_(clock_.now()),
+      world_(world, core_, world_options(core_, options_)),
+      teensy_((std::filesystem::path(options_.work_dir) / "ttyTEENSY").string()),
+      motor_link_(motor_options(teensy_.link_path()), clock_),
+      motor_output_(motor_link_) {
+  if (options_.radio) open_radio(core_);
+  RuntimeOptions ro;
+  ro.planning_period_s = core_.explorer.planning_period_s;
+  ro.planning_thread = true;
+  std::optional<TeleopPorts> teleop;
+  if (robot_link_) teleop.emplace(TeleopPorts{*robot_link_, *robot_radio_});
+  runtime_ = std::make_unique<RobotRuntime>(core_, world_.camera(), world_.pose(), motor_output_,
+                                            log_, ro, teleop);
+  wall_start_s_ = wall_now_s();
+  record_sample();
+}
+
+SimRobotRun::~SimRobotRun() {
+  shutdown();
+}
+
+void SimRobotRun::open_radio(const Config& core) {
+  host_ = std::make_unique<radio::Rn2903EmulatorHost>(2, options_.channel,
+                                                      radio::Rn2903EmulatorConfig{}, clock_);
+  host_->start();
+  robot_port_.open({host_->slave_path(0), radio::kRn2903Baud});
+  base_port_.open({host_->slave_path(1), radio::kRn2903Baud});
+  robot_driver_ = std::make_unique<radio::Rn2903Driver>(robot_port_, sim_driver_config(), clock_);
+  base_driver_ = std::make_unique<radio::Rn2903Driver>(base_port_, sim_driver_config(), clock_);
+  {
+    // The modules reboot in simulated time: the clock moves while the drivers start them.
+    std::atomic<bool> starting{true};
+    std::thread pacer([&] {
+      while (starting) {
+        clock_.advance(std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double>(0.001 * options_.max_speed)));
+        std::this_thread::sleep_for(1ms);
+      }
+    });
+    try {
+      robot_driver_->start();
+      base_driver_->start();
+    } catch (...) {
+      starting = false;
+      pacer.join();
+      throw;
+    }
+    starting = false;
+    pacer.join();
+  }
+  clock_start_ = clock_.now();
+  robot_radio_ = std::make_unique<RadioWorker>(*robot_driver_);
+  base_radio_ = std::make_unique<RadioWorker>(*base_driver_);
+  robot_radio_->start();
+  base_radio_->start();
+
+  const radio::LoraParams lora = robot_driver_->config().lora;
+  const radio::Key128 key = sim_key(options_.seed);
+  radio::RobotLinkConfig rl;
+  rl.robot_id = 1;
+  rl.teleop.robot = core.robot;
+  rl.lora = radio::LoraAirtime{lora, radio::TxPolicy{}};
+  robot_link_ = std::make_unique<radio::RobotLink>(key, rl);
+  radio::BaseLinkConfig bl;
+  bl.robot_id = 1;
+  bl.timing = radio::lora_link_timing(lora, radio::TxPolicy{});
+  bl.lora = radio::LoraAirtime{lora, radio::TxPolicy{}};
+  base_link_ = std::make_unique<radio::BaseLink>(key, bl);
+  base_ =
+      std::make_unique<SimBaseStation>(*base_link_, *base_radio_, world_, sim::OperatorConfig{});
+}
+
+void SimRobotRun::pace() {
+  // Simulated time may run at most max_speed x the wall (the radio threads work in wall time).
+  const double wall_due_s = wall_start_s_ + time_s_ / options_.max_speed;
+  const double ahead_s = wall_due_s - wall_now_s();
+  if (ahead_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead_s));
+}
+
+bool SimRobotRun::step() {
+  if (finished() || shut_down_) return false;
+  clock_.set(clock_start_ +
+             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_s_)));
+  runtime_->step(time_s_);
+  if (lockstep_planning_) runtime_->wait_planning_idle();
+  teensy_.step(static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0)));
+  world_.advance(teensy_.wheel_motion(), time_s_, kTickS);
+  if (base_) base_->step(time_s_);
+  ++tick_;
+  time_s_ = static_cast<double>(tick_) * kTickS;
+  const double c = world_.coverage();
+  if (!t90_s_ && c >= 0.90) {
+    t90_s_ = time_s_;
+    distance_to_90_m_ = world_.distance_m();
+  }
+  if (!t99_s_ && c >= 0.99) t99_s_ = time_s_;
+  if (time_s_ + 1e-9 >= next_sample_s_) {
+    record_sample();
+    next_sample_s_ += options_.trajectory_period_s;
+  }
+  if (runtime_->explorer_status().state == ExplorerState::kDone) {
+    end_reason_ = "done";
+  } else if (base_ && base_->nothing_left()) {
+    end_reason_ = "nothing_left";
+  } else if (!base_ && runtime_->explorer_status().state == ExplorerState::kStuck) {
+    end_reason_ = "stuck_without_radio";  // nobody to ask for help
+  } else if (time_s_ >= options_.max_time_s) {
+    end_reason_ = "max_time";
+  }
+  pace();
+  if (finished()) {
+    wall_end_s_ = wall_now_s();
+    record_sample();
+  }
+  return !finished();
+}
+
+void SimRobotRun::shutdown() {
+  if (shut_down_) return;
+  shut_down_ = true;
+  if (wall_end_s_ == 0.0) wall_end_s_ = wall_now_s();
+  runtime_->shutdown(time_s_);
+  // The STOP reaches the board (and the board drives it) before the radios go.
+  for (int i = 0; i < 5; ++i) {
+    time_s_ += kTickS;
+    clock_.set(clock_start_ +
+               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_s_)));
+    motor_link_.update(0ms);
+    teensy_.step(static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0)));
+  }
+  if (robot_radio_) robot_radio_->stop();
+  if (base_radio_) base_radio_->stop();
+  if (host_) host_->stop();
+}
+
+void SimRobotRun::record_sample() {
+  sim::TrajectorySample s;
+  s.time_s = time_s_;
+  s.true_map = world_.true_pose();
+  s.slam_map = world_.slam_pose();
+  s.coverage = world_.coverage();
+  s.distance_m = world_.distance_m();
+  s.state = runtime_ ? runtime_->explorer_status().state : ExplorerState::kExploring;
+  s.manual = runtime_ && runtime_->driver() == Driver::kManual;
+  trajectory_.push_back(s);
+}
+
+nlohmann::json SimRobotRun::metrics() const {
+  auto opt = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  const RuntimeCounters& rc = runtime_->counters();
+  nlohmann::json collisions = nlohmann::json::array();
+  for (const SimCollision& c : world_.collision_log()) {
+    collisions.push_back({{"time_s", c.t_s},
+                          {"true_map", {c.true_map.x_m, c.true_map.y_m, c.true_map.yaw_rad}},
+                          {"motion", {c.motion.linear_mps, c.motion.angular_radps}}});
+  }
+  nlohmann::json interventions = nlohmann::json::array();
+  int count = 0;
+  if (base_) {
+    for (const SimIntervention& iv : base_->interventions()) {
+      ++count;
+      interventions.push_back({{"start_s", iv.start_s},
+                               {"end_s", iv.end_s},
+                               {"driven_m", iv.driven_m},
+                               {"gave_up", iv.gave_up},
+                               {"over", "lora"}});
+    }
+  }
+  const auto& ms = motor_link_.stats();
+  nlohmann::json m = {
+      {"world", world_ref_.name},
+      {"planner", "rb5"},
+      {"program", "rb5 robot --sim"},
+      {"end_reason", end_reason_.empty() ? "stopped" : end_reason_},
+      {"coverage", world_.coverage()},
+      {"reachable_free_cells", world_.reachable().free_cells},
+      {"collisions", world_.collisions()},
+      {"collision_log", collisions},
+      {"interventions", count},
+      {"intervention_log", interventions},
+      {"stuck_events", rc.help_requests},
+      {"loop_closures", world_.loop_closures()},
+      {"distance_m", world_.distance_m()},
+      {"sim_time_s", time_s_},
+      {"wall_time_s", wall_end_s_ - wall_start_s_},
+      {"t90_s", opt(t90_s_)},
+      {"t99_s", opt(t99_s_)},
+      {"distance_to_90_m", opt(distance_to_90_m_)},
+      {"interventions_per_hour", time_s_ > 0.0 ? count * 3600.0 / time_s_ : 0.0},
+      {"planning_steps", rc.planning_steps},
+      {"final_pose_error_m", world_.pose_error_m()},
+      {"explored_area_m2", runtime_->explorer_status().explored_area_m2},
+      {"runtime",
+       {{"control_ticks", rc.control_ticks},
+        {"frames_received", rc.frames_received},
+        {"explorer_errors", rc.explorer_errors},
+        {"ticks_while_planning", rc.ticks_while_planning},
+        {"ticks_stopped_for_planning", rc.ticks_stopped_for_planning},
+        {"longest_planning_s", rc.longest_planning_s},
+        {"radio_frames_in", rc.radio_frames_in},
+        {"radio_frames_rejected", rc.radio_frames_rejected},
+        {"radio_frames_out", rc.radio_frames_out}}},
+      {"motor_link",
+       {{"frames_sent", ms.frames_sent},
+        {"status_received", ms.status_received},
+        {"opens", ms.opens},
+        {"disconnects", ms.disconnects},
+        {"commands_expired", ms.commands_expired},
+        {"board_watchdog_trips", teensy_.watchdog_trips()}}},
+  };
+  if (robot_link_) {
+    m["radio"] = {{"robot_sessions", robot_link_->stats().sessions},
+                  {"robot_accepted", robot_link_->stats().accepted},
+                  {"robot_rejected", robot_link_->stats().rejected},
+                  {"base_drive_frames", base_link_->drive_frames_sent()},
+                  {"help_requests_heard", base_->help_requests()}};
+  }
+  return m;
+}
+
+void SimRobotRun::write_report(const std::string& out_dir) const {
+  sim::prepare_output_folder(out_dir);
+  const std::filesystem::path dir(out_dir);
+  sim::write_checked_file(dir / "metrics.json", metrics().dump(2) + "\n");
+  sim::write_checked_file(dir / "trajectory.csv", sim::trajectory_csv(trajectory_));
+  nlohmann::json stack = nlohmann::json::array();
+  if (runtime_->planning_idle()) {
+    for (const auto& e : runtime_->explorer().coverage_stack()) {
+      stack.push_back({{"time_s", e.time_s},
+                       {"pose_map", {e.pose_map.x_m, e.pose_map.y_m, e.pose_map.yaw_rad}},
+                       {"phi", sim::path_json(e.phi)}});
+    }
+  }
+  sim::write_checked_file(dir / "coverage_stack.json", stack.dump(1) + "\n");
+}
+
+}  // namespace rb5::robot

@@ -1,0 +1,129 @@
+// `rb5 robot --sim WORLD`: the whole robot program against the simulator, with every real
+// protocol on the wire and only the hardware simulated. One simulation thread owns the clock
+// (a ManualClock) and steps, every 10 ms of simulated time: the RobotRuntime (its MotorLink on a
+// pseudo-terminal), the motor firmware core on the other end of that pty (EmulatedTeensy), the
+// body (moved by the board's wheel duties), and the base station's person. The radios are the
+// RN2903 emulator pair (their own thread) with a real Rn2903Driver at each end, each on a
+// RadioWorker thread; all of them read the simulation's clock. Planning runs on the runtime's
+// planning thread; the simulation waits for each step to finish before advancing its clock
+// (planning takes no simulated time, as `rb5 explore --latency 0`) unless a fault holds it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/clock.hpp"
+#include "config/config.hpp"
+#include "drive/motor_link.hpp"
+#include "radio/base_link.hpp"
+#include "radio/rn2903_driver.hpp"
+#include "radio/rn2903_emulator_host.hpp"
+#include "radio/robot_link.hpp"
+#include "robot/emulated_teensy.hpp"
+#include "robot/event_log.hpp"
+#include "robot/motor_output.hpp"
+#include "robot/radio_worker.hpp"
+#include "robot/robot_runtime.hpp"
+#include "robot/sim_base_station.hpp"
+#include "robot/sim_world.hpp"
+#include "serial/serial_port.hpp"
+#include "sim/simulation.hpp"
+#include "sim/world.hpp"
+
+namespace rb5::robot {
+
+struct SimRunOptions {
+  double max_time_s = 1200.0;  ///< simulated time limit [s]
+  std::uint64_t seed = 1;
+  /// Simulated seconds per wall second at most (the radio threads need wall time to answer);
+  /// 1: --realtime. [1 .. 1000]
+  double max_speed = 25.0;
+  bool radio = true;  ///< the RN2903 pair and the base station's person; false: autonomy only
+  /// Where the pty links (ttyTEENSY) are made; must exist.
+  std::string work_dir = ".";
+  sim::PoseMode pose_mode = sim::PoseMode::kSlam;
+  radio::ChannelConfig channel;
+  double trajectory_period_s = 0.25;
+};
+
+class SimRobotRun {
+ public:
+  /// Opens everything (ptys, radios, the link join starts). Throws on a bad configuration.
+  SimRobotRun(const sim::World& world, const Config& core, SimRunOptions options, EventLog& log);
+  ~SimRobotRun();
+  SimRobotRun(const SimRobotRun&) = delete;
+  SimRobotRun& operator=(const SimRobotRun&) = delete;
+
+  /// One 10 ms tick. False once the run has ended (done, max time, nothing left).
+  bool step();
+  /// Motors stopped first, then the runtime's counters logged; radios stopped.
+  void shutdown();
+  /// metrics.json, trajectory.csv, coverage_stack.json into `out_dir` (created).
+  void write_report(const std::string& out_dir) const;
+
+  double time_s() const { return time_s_; }
+  bool finished() const { return !end_reason_.empty(); }
+  const std::string& end_reason() const { return end_reason_; }
+
+  RobotRuntime& runtime() { return *runtime_; }
+  SimWorld& world() { return world_; }
+  EmulatedTeensy& teensy() { return teensy_; }
+  MotorLink& motor_link() { return motor_link_; }
+  SimBaseStation* base_station() { return base_.get(); }
+  radio::Rn2903EmulatorHost* radio_host() { return host_.get(); }
+  const radio::RobotLink* robot_link() const { return robot_link_.get(); }
+  /// The command the board has in force now (for checks: never NaN, zero when it should be).
+  WheelCommand wheel_motion() const { return teensy_.wheel_motion(); }
+  const std::vector<sim::TrajectorySample>& trajectory() const { return trajectory_; }
+  /// True while the simulation waits for each planning step (false: planning runs freely,
+  /// e.g. while a fault makes one step slow).
+  void set_lockstep_planning(bool on) { lockstep_planning_ = on; }
+  const ManualClock& clock() const { return clock_; }
+  nlohmann::json metrics() const;
+
+ private:
+  void open_radio(const Config& core);
+  void record_sample();
+  void pace();
+
+  const sim::World& world_ref_;
+  Config core_;
+  SimRunOptions options_;
+  EventLog& log_;
+  ManualClock clock_;
+  Clock::time_point clock_start_;
+  SimWorld world_;
+  EmulatedTeensy teensy_;
+  MotorLink motor_link_;
+  MotorLinkOutput motor_output_;
+
+  std::unique_ptr<radio::Rn2903EmulatorHost> host_;
+  SerialPort robot_port_;
+  SerialPort base_port_;
+  std::unique_ptr<radio::Rn2903Driver> robot_driver_;
+  std::unique_ptr<radio::Rn2903Driver> base_driver_;
+  std::unique_ptr<RadioWorker> robot_radio_;
+  std::unique_ptr<RadioWorker> base_radio_;
+  std::unique_ptr<radio::RobotLink> robot_link_;
+  std::unique_ptr<radio::BaseLink> base_link_;
+  std::unique_ptr<SimBaseStation> base_;
+
+  std::unique_ptr<RobotRuntime> runtime_;
+  long tick_ = 0;
+  double time_s_ = 0.0;
+  double next_sample_s_ = 0.0;
+  bool lockstep_planning_ = true;
+  bool shut_down_ = false;
+  std::string end_reason_;
+  double wall_start_s_ = 0.0;
+  double wall_end_s_ = 0.0;
+  std::optional<double> t90_s_;
+  std::optional<double> t99_s_;
+  std::optional<double> distance_to_90_m_;
+  std::vector<sim::TrajectorySample> trajectory_;
+};
+
+}  // namespace rb5::robot

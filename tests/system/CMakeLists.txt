@@ -1,0 +1,10 @@
+# Tests labelled 'system': `rb5 robot --sim` as a whole (issue 12): the runtime, the motor
+# firmware core on a pty, the RN2903 emulator pair and the scripted person, on the simulation's
+# clock. The fault tests also carry 'safety'.
+rb5_add_test(NAME rb5_system_tests LABEL system
+  SOURCES robot_sim_system_test.cpp LIBS rb5::robot_sim rb5::sim)
+rb5_add_test(NAME rb5_system_fault_tests LABEL system safety
+  SOURCES robot_sim_fault_test.cpp LIBS rb5::robot_sim)
+# The short soak (10 simulated minutes, seeded random faults); scripts/soak.sh runs the 2-hour one.
+rb5_add_test(NAME rb5_system_soak_test LABEL system safety soak
+  SOURCES robot_sim_soak_test.cpp LIBS rb5::robot_sim)
