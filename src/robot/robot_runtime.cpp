@@ -307,9 +307,6 @@ void RobotRuntime::finish_plan(double now_s) {
   }
   ++counters_.planning_steps;
   if (explorer_.output().blind) log_.write(now_s, "blind_frame", {{"stamp_s", stamp_s}});
-  if (now_s - started_s > 1.0) {
-    log_.write(now_s, "slow_planning", {{"planning_s", now_s - started_s}});
-  }
   note_explorer_state(now_s);
 }
 
@@ -341,6 +338,15 @@ WheelCommand RobotRuntime::explorer_command(double now_s) {
   if (!lock.owns_lock()) {
     // update() is running on the planning thread: the last command briefly, then stand still.
     ++counters_.ticks_while_planning;
+    double started_s = 0.0;
+    {
+      std::lock_guard job_lock(job_mutex_);
+      started_s = job_started_s_;
+    }
+    if (now_s - started_s > 1.0 && slow_logged_for_s_ != started_s) {
+      slow_logged_for_s_ = started_s;  // noticed while it happens, once per step
+      log_.write(now_s, "slow_planning", {{"running_s", now_s - started_s}});
+    }
     if (now_s - last_explorer_command_s_ <= options_.planning_hold_s) return last_explorer_command_;
     ++counters_.ticks_stopped_for_planning;
     return {};

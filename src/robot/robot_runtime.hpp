@@ -177,6 +177,7 @@ class RobotRuntime {
   std::function<void()> before_update_;
   std::thread planner_;
   bool pending_pose_jump_ = false;
+  double slow_logged_for_s_ = -1.0;
   double planning_period_s_;
   double frame_age_margin_s_;
   double last_frame_received_s_ = 0.0;

@@ -21,10 +21,16 @@ void SimBaseStation::step(double now_s) {
     if (in.result.frame) transport_.frame_authenticated();
     if (in.reply) transport_.send(*in.reply);
   }
-  if (!autonomy_sent_) {
-    // Waits in the link until there is a session: then the robot may explore.
+  // The robot boots holding: once there is a session the person lets it explore, and again
+  // whenever it reports anything else while nobody drives and nothing is on its way (a command
+  // expires in the link after command_lifetime_s, so it is sent only with a session).
+  const auto& telemetry = link_.telemetry();
+  const bool robot_autonomous = telemetry && telemetry->mode == radio::TeleopMode::autonomous;
+  if (link_.has_session() && !driving_ && !fixed_drive_ && !link_.commands_pending() &&
+      (!autonomy_sent_ || (telemetry && !robot_autonomous && now_s >= next_autonomy_s_))) {
     link_.send_command(radio::ModeCommand{radio::TeleopMode::autonomous});
     autonomy_sent_ = true;
+    next_autonomy_s_ = now_s + 5.0;  // telemetry needs time to show the new mode
   }
   for (const radio::HelpRequest& request : link_.take_help_requests()) {
     (void)request;

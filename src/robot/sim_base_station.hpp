@@ -54,6 +54,7 @@ class SimBaseStation {
   const SimWorld& world_;
   sim::ScriptedOperator person_;
   bool autonomy_sent_ = false;
+  double next_autonomy_s_ = 0.0;
   bool driving_ = false;
   bool nothing_left_ = false;
   bool silent_ = false;

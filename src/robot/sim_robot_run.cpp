@@ -190,7 +190,8 @@ bool SimRobotRun::step() {
     end_reason_ = "done";
   } else if (base_ && base_->nothing_left()) {
     end_reason_ = "nothing_left";
-  } else if (!base_ && runtime_->explorer_status().state == ExplorerState::kStuck) {
+  } else if (!base_ && options_.end_when_stuck &&
+             runtime_->explorer_status().state == ExplorerState::kStuck) {
     end_reason_ = "stuck_without_radio";  // nobody to ask for help
   } else if (time_s_ >= options_.max_time_s) {
     end_reason_ = "max_time";
@@ -216,9 +217,19 @@ void SimRobotRun::shutdown() {
     motor_link_.update(0ms);
     teensy_.step(static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0)));
   }
+  // A radio thread may wait for a reply in simulated time: the clock keeps moving until they end.
+  std::atomic<bool> stopping{true};
+  std::thread pacer([&] {
+    while (stopping) {
+      clock_.advance(std::chrono::milliseconds(10));
+      std::this_thread::sleep_for(1ms);
+    }
+  });
   if (robot_radio_) robot_radio_->stop();
   if (base_radio_) base_radio_->stop();
   if (host_) host_->stop();
+  stopping = false;
+  pacer.join();
 }
 
 void SimRobotRun::record_sample() {
@@ -303,7 +314,14 @@ nlohmann::json SimRobotRun::metrics() const {
                   {"robot_accepted", robot_link_->stats().accepted},
                   {"robot_rejected", robot_link_->stats().rejected},
                   {"base_drive_frames", base_link_->drive_frames_sent()},
-                  {"help_requests_heard", base_->help_requests()}};
+                  {"help_requests_heard", base_->help_requests()},
+                  {"robot_radio_sent", robot_radio_->stats().sent},
+                  {"robot_radio_send_failures", robot_radio_->stats().send_failures},
+                  {"robot_radio_received", robot_radio_->stats().received},
+                  {"base_radio_sent", base_radio_->stats().sent},
+                  {"base_radio_send_failures", base_radio_->stats().send_failures},
+                  {"base_radio_received", base_radio_->stats().received},
+                  {"base_radio_dropped_outgoing", base_radio_->stats().dropped_outgoing}};
   }
   return m;
 }

@@ -47,6 +47,8 @@ struct SimRunOptions {
   sim::PoseMode pose_mode = sim::PoseMode::kSlam;
   radio::ChannelConfig channel;
   double trajectory_period_s = 0.25;
+  /// Without a radio nobody can help a stuck robot: end the run then (false: keep standing).
+  bool end_when_stuck = true;
 };
 
 class SimRobotRun {

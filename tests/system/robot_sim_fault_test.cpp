@@ -157,16 +157,34 @@ TEST_F(SystemTest, AThreeSecondPlanningStepKeepsControlSafe) {
   EXPECT_EQ(run_->world().collisions(), 0);
 }
 
-// Disabled: the join completes over the emulated LoRa pair, but the base station's commands
-// after it do not reach the robot yet (being investigated; see docs/robot.md).
+// Disabled: the join completes over the emulated LoRa pair, but the hand-over to autonomy and
+// the person's commands do not reach the robot reliably yet (see docs/robot.md).
 TEST_F(SystemTest, DISABLED_RadioQuietWhileAPersonDrivesHoldsWithinOneSecond) {
   SimRunOptions o;
   o.max_time_s = 600.0;
   start("hallway-loop", o);
-  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() == Driver::kAutonomy; }, 30.0))
-      << "the base station never handed over to autonomy: " << run_->metrics()["radio"].dump()
-      << " runtime " << run_->metrics()["runtime"].dump() << "\n"
-      << events();
+  const bool autonomy =
+      run_until([&] { return run_->runtime().driver() == Driver::kAutonomy; }, 30.0);
+  if (!autonomy) {
+    const auto& b = run_->base_station()->link();
+    std::printf("base: accepted %d rejected %d bad_mic %d sessions %d has_session %d pending %d\n",
+                b.stats().accepted, b.stats().rejected, b.stats().rejected_bad_mic,
+                b.stats().sessions, int(b.has_session()), int(b.commands_pending()));
+    for (int node = 0; node < 2; ++node) {
+      run_->radio_host()->with_module(node, [&](radio::Rn2903Emulator& m) {
+        std::printf("module %d: sent %d received %d missed %d busy %d invalid %d crc %d\n", node,
+                    m.stats().frames_sent, m.stats().frames_received, m.stats().frames_missed,
+                    m.stats().busy_replies, m.stats().invalid_param_replies, m.stats().crc_errors);
+      });
+    }
+    run_->radio_host()->with_channel([&](radio::SimulatedChannel& c) {
+      std::printf("channel: sent %d lost %d weak %d delivered %d\n", c.stats().frames_sent,
+                  c.stats().frames_lost, c.stats().frames_too_weak, c.stats().frames_delivered);
+    });
+  }
+  ASSERT_TRUE(autonomy) << "the base station never handed over to autonomy: "
+                        << run_->metrics()["radio"].dump() << "\n"
+                        << events();
   // The person takes over and drives slowly ahead, over the radio.
   run_->base_station()->drive_manually(radio::DriveCommand{0, 20});
   ASSERT_TRUE(

@@ -72,7 +72,8 @@ TEST_F(SystemTest, SoakWithSeededRandomFaults) {
   SimRunOptions options;
   options.max_time_s = duration_s;
   options.seed = seed;
-  options.radio = false;  // until the radio path passes its system test (docs/robot.md)
+  options.radio = false;           // until the radio path passes its system test (docs/robot.md)
+  options.end_when_stuck = false;  // nobody helps: it stands, and the faults go on
   // A soak keeps going: the explorer finishing the world early ends the run (checked below).
   start(world, options);
   std::mt19937_64 rng(seed);
