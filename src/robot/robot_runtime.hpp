@@ -1,9 +1,10 @@
 // The whole robot in one loop: sensor and pose sources in, the explorer at the planning rate,
 // control() at the control rate, the teleoperation link deciding who drives, the wheel command
 // out to the motors, and an event log. One thread calls step() repeatedly with the time of the
-// runtime's clock (the wall clock on the robot, the simulation's clock in a simulation); there is
-// no shared mutable state, so no locks. Every adapter (sources, motor output, radio transport)
-// is polled without blocking.
+// runtime's clock (the wall clock on the robot, the simulation's clock in a simulation). With
+// RuntimeOptions::planning_thread, Explorer::update() runs on its own thread (the explorer under
+// a mutex, control holds the last command briefly then stops while it runs). Every adapter
+// (sources, motor output, radio transport) is polled without blocking.
 //
 // Who drives (the TeleopStateMachine of the radio link decides; without a link, autonomy):
 //  - autonomous: the explorer's command;

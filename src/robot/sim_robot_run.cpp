@@ -307,7 +307,8 @@ nlohmann::json SimRobotRun::metrics() const {
         {"opens", ms.opens},
         {"disconnects", ms.disconnects},
         {"commands_expired", ms.commands_expired},
-        {"board_watchdog_trips", teensy_.watchdog_trips()}}},
+        {"board_watchdog_trips", teensy_.watchdog_trips()},
+        {"wheels_driven_now", teensy_.moving()}}},
   };
   if (robot_link_) {
     m["radio"] = {{"robot_sessions", robot_link_->stats().sessions},

@@ -8,3 +8,7 @@ rb5_add_test(NAME rb5_system_fault_tests LABEL system safety
 # The short soak (10 simulated minutes, seeded random faults); scripts/soak.sh runs the 2-hour one.
 rb5_add_test(NAME rb5_system_soak_test LABEL system safety soak
   SOURCES robot_sim_soak_test.cpp LIBS rb5::robot_sim)
+# SIGTERM during `rb5 robot --sim`: exit 0, motors stopped first, files complete.
+add_test(NAME robot_sim_sigterm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_sim_sigterm_test.sh
+  $<TARGET_FILE:rb5>)
+set_tests_properties(robot_sim_sigterm PROPERTIES LABELS "system;safety" TIMEOUT 60)

@@ -191,6 +191,8 @@ TEST_F(SystemTest, DISABLED_RadioQuietWhileAPersonDrivesHoldsWithinOneSecond) {
       run_until([&] { return run_->runtime().driver() == Driver::kManual && moving(); }, 10.0))
       << "manual drive never arrived over LoRa";
   run_for(1.0);
+  // Measured from a moment the person's command is in force.
+  ASSERT_TRUE(run_until([&] { return run_->runtime().last_command().linear_mps > 0.0; }, 5.0));
   run_->base_station()->set_silent(true);
   const double quiet_s = run_->time_s();
   ASSERT_TRUE(run_until([&] { return run_->runtime().last_command() == WheelCommand{}; }, 3.0));
