@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "config/config.hpp"
+#include "config/config_yaml.hpp"
 
 int main() {
   const rb5::Config config = rb5::load_config_yaml_string(R"(

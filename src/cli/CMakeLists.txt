@@ -1,7 +1,7 @@
 add_executable(rb5 main.cpp demo_command.cpp explore_command.cpp drive_command.cpp radio_command.cpp
   bench_command.cpp robot_command.cpp)
 target_link_libraries(rb5 PRIVATE rb5::options rb5::common rb5::perception rb5::path rb5::planning
-  rb5::control rb5::explorer rb5::config rb5::io rb5::sim rb5::drive rb5::radio rb5::bench
+  rb5::control rb5::explorer rb5::config rb5::config_yaml rb5::io rb5::sim rb5::drive rb5::radio rb5::bench
   rb5::robot rb5::robot_config CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
 # The program sits at the top of the build folder: build/rb5.
 set_target_properties(rb5 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

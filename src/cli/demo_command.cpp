@@ -10,6 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "config/config.hpp"
+#include "config/config_yaml.hpp"
 #include "explorer/explorer.hpp"
 #include "io/depth_png.hpp"
 #include "io/realsense_intrinsics.hpp"

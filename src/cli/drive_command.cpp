@@ -16,6 +16,7 @@
 #include "cli/commands.hpp"
 #include "cli/option_checks.hpp"
 #include "config/config.hpp"
+#include "config/config_yaml.hpp"
 #include "drive/motor_link.hpp"
 
 namespace rb5::cli {

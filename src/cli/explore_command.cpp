@@ -12,6 +12,7 @@
 #include "cli/commands.hpp"
 #include "cli/option_checks.hpp"
 #include "config/config.hpp"
+#include "config/config_yaml.hpp"
 #include "sim/map_outside.hpp"
 #include "sim/run_report.hpp"
 #include "sim/simulation.hpp"

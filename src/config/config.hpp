@@ -1,10 +1,14 @@
-// The aggregate configuration of the exploration core, with the SPEC's defaults, loadable from
-// YAML. Every key is optional; an unknown key or an out-of-range value is an error naming the key
-// path (e.g. `planning.safety_margin_m`) and the file. The keys are documented in docs/core.md.
+// The aggregate configuration of the exploration core, with the SPEC's defaults, and its one key
+// table: every key's path (e.g. `planning.safety_margin_m`), field and range, from which the
+// validation and its error text come. Plain structs only: YAML loading is in config_yaml.hpp
+// (library rb5::config_yaml), so the explorer does not link yaml-cpp. The keys are documented in
+// the README's Configuration section and docs/core.md.
 #pragma once
 
 #include <stdexcept>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "common/robot_config.hpp"
 #include "control/control_config.hpp"
@@ -34,15 +38,32 @@ class ConfigError : public std::invalid_argument {
   std::string key_;
 };
 
-/// Loads YAML over the defaults. Throws ConfigError (missing file, syntax, unknown key, wrong type,
-/// out-of-range value).
-Config load_config_yaml(const std::string& path);
-Config load_config_yaml_string(const std::string& yaml, const std::string& source = "<string>");
+/// A key's allowed values: [min, max], either end open; the lower end may be another key's value
+/// (`min_key`, e.g. robot.height_m above robot.clearance_m). Booleans and lists have none.
+struct KeyRange {
+  double min = 0.0;
+  double max = 0.0;
+  bool min_open = false;
+  bool max_open = false;
+  const char* min_key = nullptr;
+  const char* note = nullptr;   ///< appended to the rule in the error text
+  const char* shown = nullptr;  ///< the bounds as written in the rule, when not the numbers
+  bool none = false;            ///< no range (bool, list)
+};
 
-/// Checks every value; throws ConfigError naming the first bad key path.
+using KeyField = std::variant<double*, int*, std::size_t*, bool*, std::vector<Vec2>*>;
+struct KeyEntry {
+  std::string key;  ///< path, e.g. "planning.safety_margin_m"
+  KeyField field;
+  KeyRange range;
+};
+
+/// The key table: every key of `config` (pointing into it) with its range.
+std::vector<KeyEntry> key_table(Config& config);
+/// "must be in [0.05, 10]" etc.: the rule a key's range states.
+std::string range_text(const KeyRange& range);
+
+/// Checks every value against the key table; throws ConfigError naming the first bad key path.
 void validate(const Config& config, const std::string& source = "<config>");
-
-/// The configuration as YAML (every key, the current values): `rb5 demo --print-config`.
-std::string to_yaml(const Config& config);
 
 }  // namespace rb5

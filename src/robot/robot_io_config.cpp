@@ -5,6 +5,7 @@
 #include <charconv>
 #include <sstream>
 
+#include "config/config_yaml.hpp"
 #include "io/file_bytes.hpp"
 
 namespace rb5::robot {

@@ -11,4 +11,4 @@ rb5_add_test(NAME rb5_perception_alloc_tests LABEL core
 # Issue 9 fault injection: file readers and sizes bounded before they are trusted.
 find_package(ZLIB REQUIRED)
 rb5_add_test(NAME rb5_core_input_bounds_tests LABEL core safety
-  SOURCES input_bounds_test.cpp LIBS rb5::io rb5::config PNG::PNG ZLIB::ZLIB)
+  SOURCES input_bounds_test.cpp LIBS rb5::io rb5::config rb5::config_yaml PNG::PNG ZLIB::ZLIB)

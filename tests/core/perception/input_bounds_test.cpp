@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/config_yaml.hpp"
 #include "io/depth_png.hpp"
 #include "io/file_bytes.hpp"
 #include "io/pcd.hpp"

@@ -5,7 +5,7 @@ rb5_add_test(NAME test_core_planning LABEL core
 rb5_add_test(NAME test_core_explorer LABEL core
   SOURCES explorer_test.cpp explored_grid_test.cpp LIBS rb5::explorer rb5::config rb5::perception)
 rb5_add_test(NAME test_core_explorer_stale LABEL core safety
-  SOURCES explorer_stale_test.cpp LIBS rb5::explorer rb5::config)
-rb5_add_test(NAME test_core_config LABEL core SOURCES config_test.cpp LIBS rb5::config)
+  SOURCES explorer_stale_test.cpp LIBS rb5::explorer rb5::config rb5::config_yaml)
+rb5_add_test(NAME test_core_config LABEL core SOURCES config_test.cpp LIBS rb5::config rb5::config_yaml)
 rb5_add_test(NAME test_core_explorer_alloc LABEL core SOURCES explorer_alloc_test.cpp
   LIBS rb5::explorer rb5::config rb5::allocation_counter)

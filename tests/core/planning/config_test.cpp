@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "config/config_yaml.hpp"
+
 namespace rb5 {
 namespace {
 
@@ -112,6 +114,42 @@ TEST(Config, YamlRoundTrip) {
   EXPECT_DOUBLE_EQ(back.planning.safety_margin_m, 0.25);
   EXPECT_EQ(back.explorer.boundary_map.size(), 3u);
   EXPECT_DOUBLE_EQ(back.camera.extrinsics.pitch_down_rad, c.camera.extrinsics.pitch_down_rad);
+}
+
+TEST(Config, EveryKeyHasItsRangeInTheTableAndTheErrorStatesIt) {
+  Config c;
+  const std::vector<KeyEntry> table = key_table(c);
+  EXPECT_GT(table.size(), 100u);
+  for (const KeyEntry& k : table) {
+    if (k.range.none) continue;
+    EXPECT_EQ(range_text(k.range).rfind("must be in ", 0), 0u) << k.key;
+  }
+  // The error text comes from the range: a new explorer key, an open bound, a key as a bound.
+  EXPECT_NE(error_of("explorer:\n  travel_progress_m: 0\n").find("must be in [0.01, 10]"),
+            std::string::npos);
+  EXPECT_NE(error_of("robot:\n  max_speed_mps: 0\n").find("must be in (0, 20]"), std::string::npos);
+  EXPECT_NE(error_of("robot:\n  max_speed_mps: 20.5\n").find("robot.max_speed_mps"),
+            std::string::npos);
+  EXPECT_NO_THROW(load_config_yaml_string("robot:\n  max_speed_mps: 20\n"));
+  EXPECT_NE(error_of("robot:\n  clearance_m: 0.5\n  height_m: 0.5\n")
+                .find("must be in (robot.clearance_m, 10]"),
+            std::string::npos);
+  EXPECT_EQ(error_of("explorer:\n  blocked_recovery_s: .inf\n").substr(0, 30),
+            "explorer.blocked_recovery_s | ");
+  EXPECT_NE(error_of("explorer: {grid_cell_m: 0.01, grid_size_m: 1000}").find("20000 cells"),
+            std::string::npos);
+}
+
+TEST(Config, ValidateChecksAConfigBuiltInCode) {
+  Config c;
+  c.explorer.safety_memory_radius_m = 0.1;
+  try {
+    validate(c, "code");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "explorer.safety_memory_radius_m");
+    EXPECT_NE(std::string(e.what()).find("code: "), std::string::npos);
+  }
 }
 
 }  // namespace

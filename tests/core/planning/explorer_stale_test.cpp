@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "config/config.hpp"
+#include "config/config_yaml.hpp"
 #include "explorer/explorer.hpp"
 #include "synthetic_scan.hpp"
 
