@@ -1,7 +1,8 @@
 // The last part of approaching a frontier: turn in place to face it from where the robot stands
 // (the camera sees the floor only from about 0.5 m ahead of it, so the frontier is looked at, not
-// driven onto). Succeeded when the heading error is under `facing_tolerance_rad`, or when the
-// caller says the safety filter has refused the turn long enough (the look ends there).
+// driven onto). Succeeded when the heading error is under `facing_tolerance_rad`. A turn the
+// safety filter refuses for `refused_turn_s` is tried the other way round; refused that way too,
+// the look ends (succeeded: the robot has looked as far as it safely can).
 #pragma once
 
 #include "common/geometry.hpp"
@@ -13,6 +14,7 @@ namespace rb5 {
 struct ApproachParams {
   double turn_rate_radps = 0.5;       ///< explorer.recovery_turn_rate_radps
   double facing_tolerance_rad = 0.3;  ///< explorer.facing_tolerance_rad
+  double refused_turn_s = 1.0;        ///< explorer.approach_refused_turn_s
 };
 
 class ApproachBehaviour {
@@ -21,8 +23,10 @@ class ApproachBehaviour {
 
   /// Starts facing `point_map`.
   void start(const Vec2& point_map);
-  /// One control tick; `refused` = the safety filter has held the turn too long: give up facing.
-  WheelCommand step(const Pose2& pose_map, bool refused);
+  /// One control tick: the wanted turn (zero when facing or given up).
+  WheelCommand step(const Pose2& pose_map);
+  /// After the safety filter: whether it cut this tick's command.
+  void filtered(bool safety_stop, double time_s);
   BehaviourStatus status() const { return status_; }
   const Vec2& point_map() const { return point_map_; }
 
@@ -30,6 +34,9 @@ class ApproachBehaviour {
   ApproachParams params_;
   Vec2 point_map_ = Vec2::Zero();
   BehaviourStatus status_ = BehaviourStatus::kRunning;
+  bool other_way_ = false;  // turning the long way round (the short way was refused)
+  bool given_up_ = false;   // refused both ways
+  double refused_since_s_ = -1.0;
 };
 
 }  // namespace rb5

@@ -118,9 +118,8 @@ TravelParams travel_params(const Config& c) {
   p.progress_m = e.travel_progress_m;
   p.progress_timeout_s = e.travel_progress_timeout_s;
   p.safety_stop_timeout_s = e.travel_safety_stop_timeout_s;
-  p.refused_turn_s = e.approach_refused_turn_s;
   p.k_e = c.control.k_e_sharp;
-  p.face = {e.recovery_turn_rate_radps, e.facing_tolerance_rad};
+  p.face = {e.recovery_turn_rate_radps, e.facing_tolerance_rad, e.approach_refused_turn_s};
   return p;
 }
 
@@ -496,7 +495,9 @@ void Explorer::step_travelling(const PlanResult& plan, const Pose2& pose_map, do
   const bool at_approach_cell =
       travel.approaching() && !timed_out &&
       (out.target_map - pose_map.position()).norm() < e.approach_arrival_m;
-  if (at_approach_cell && travel.facing()) {
+  // At the approach cell, looking at the frontier, or the trip there failed (held, no progress):
+  // decide now rather than wait for a look that will not come.
+  if (at_approach_cell && (travel.facing() || travel.status() == BehaviourStatus::kFailed)) {
     // As near as the planner's clearance allows to the frontier it cannot reach, and looking
     // at it: if it is still unseen, ask for help; if this view saw it, carry on.
     const auto f = grid_.index_of(travel.frontier_map());

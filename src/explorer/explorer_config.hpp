@@ -94,8 +94,11 @@ struct ExplorerConfig {
   /// Occupied cells of P within this of the robot are given to the local planner as obstacles
   /// (a door leaf that has left the view beside the robot) [m].
   double planner_memory_radius_m = 3.5;
-  /// Occupied cells of P within this of the robot are obstacles for the safety filter [m].
+  /// Occupied cells of P within this of the robot are obstacles for the safety filter [m], each
+  /// counted this many cells nearer than its centre (a cell is a square, and the wall it holds
+  /// may reach into the free cell beside it: a free cell is free by its centre) [cells].
   double safety_memory_radius_m = 2.0;
+  double safety_memory_inflation_cells = 1.0;
   /// Frontier search (frontier_search.hpp): a target at least this far from the robot [m]; none
   /// within blacklist_radius_m of a given-up target [m]; a first pass keeps the planning
   /// clearance plus path_comfort_margin_m [m]; each step costs 1 + path_wall_penalty x (1 -

@@ -33,6 +33,7 @@ void TravelBehaviour::reanchor(const Pose2& correction) {
 
 WheelCommand TravelBehaviour::step(const Pose2& pose_map, double time_s, double dt_s,
                                    double obstacle_ahead_m, PathController& controller) {
+  facing_now_ = false;
   const Vec2 p = pose_map.position();
   while (waypoint_ < path_.size() && (path_[waypoint_] - p).norm() < params_.waypoint_tolerance_m) {
     ++waypoint_;
@@ -49,16 +50,16 @@ WheelCommand TravelBehaviour::step(const Pose2& pose_map, double time_s, double 
   if (waypoint_ >= path_.size()) {
     if (approach_ && !facing()) {
       // At the approach cell: look at the frontier before asking for help.
-      const bool refused = safety_stopped_since_s_ >= 0.0 &&
-                           time_s - safety_stopped_since_s_ > params_.refused_turn_s;
-      return face_.step(pose_map, refused);
+      facing_now_ = true;
+      return face_.step(pose_map);
     }
     return {};
   }
   if (!approach_ && (target_map_ - p).norm() < params_.face_distance_m) {
     // Near enough to see the frontier: face it (the next planning step marks it seen; if it is
     // still a frontier then, it cannot be seen from here and is given up).
-    return face_.step(pose_map, false);
+    facing_now_ = true;
+    return face_.step(pose_map);
   }
   std::size_t aim = waypoint_;
   while (aim + 1 < path_.size() && (path_[aim + 1] - p).norm() <= params_.aim_distance_m) ++aim;
@@ -67,6 +68,13 @@ WheelCommand TravelBehaviour::step(const Pose2& pose_map, double time_s, double 
 }
 
 void TravelBehaviour::filtered(bool safety_stop, double time_s) {
+  // A refused turn to face the frontier is the approach behaviour's to handle (the other way
+  // round, then the look ends), not a reason to wait for the trip's timeout.
+  if (facing_now_) {
+    face_.filtered(safety_stop, time_s);
+    safety_stopped_since_s_ = -1.0;
+    return;
+  }
   if (!safety_stop) {
     safety_stopped_since_s_ = -1.0;
     return;

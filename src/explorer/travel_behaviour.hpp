@@ -3,8 +3,8 @@
 // `aim_distance_m`, tracked as the guiding field of the line from the robot to it. Within
 // `face_distance_m` of the frontier it faces it (ApproachBehaviour) instead of driving onto it;
 // in approach mode (a frontier the robot cannot reach) it follows the path to the approach cell
-// and faces the frontier from there (a turn the safety filter holds for `refused_turn_s` ends
-// the look).
+// and faces the frontier from there. A refused turn to face is the ApproachBehaviour's (the other
+// way round, then the look ends), not a wait for the safety-stop timeout.
 //
 // Succeeded: arrived (path done, or facing the frontier). Failed: no `progress_m` of progress
 // for `progress_timeout_s`, or the safety filter stopped it for `safety_stop_timeout_s` (the
@@ -29,7 +29,6 @@ struct TravelParams {
   double progress_m = 0.3;              ///< explorer.travel_progress_m
   double progress_timeout_s = 15.0;     ///< explorer.travel_progress_timeout_s
   double safety_stop_timeout_s = 10.0;  ///< explorer.travel_safety_stop_timeout_s
-  double refused_turn_s = 1.0;          ///< explorer.approach_refused_turn_s
   double k_e = 0.4;                     ///< control.k_e_sharp
   ApproachParams face;
 };
@@ -70,6 +69,7 @@ class TravelBehaviour {
   Vec2 progress_map_ = Vec2::Zero();  // where the robot was when it last made progress
   double progress_s_ = 0.0;
   double safety_stopped_since_s_ = -1.0;
+  bool facing_now_ = false;  // this tick's command is the approach behaviour's turn
 };
 
 }  // namespace rb5

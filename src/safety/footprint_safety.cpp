@@ -33,6 +33,7 @@ FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,
   p.horizon_s = control.safety_horizon_s;
   p.unknown_blocks_sweep = explorer.unknown_blocks_sweep;
   p.memory_radius_m = explorer.safety_memory_radius_m;
+  p.memory_inflation_cells = explorer.safety_memory_inflation_cells;
   return p;
 }
 
@@ -54,8 +55,10 @@ void FootprintSafety::reanchor(const Pose2& correction) {
 void FootprintSafety::gather(const Pose2& pose_map, const ExploredGrid& grid) {
   const double half_length = params_.half_length_m, half_width = params_.half_width_m;
   nearby_map_.assign(scan_map_.begin(), scan_map_.end());
+  memory_from_ = nearby_map_.size();
   unknown_map_.clear();
   if (grid.empty()) return;
+  memory_inflation_m_ = params_.memory_inflation_cells * grid.cell_m();
   const auto c = grid.index_of(pose_map.position());
   if (!c) return;
   const int r = static_cast<int>(params_.memory_radius_m / grid.cell_m());
@@ -102,7 +105,8 @@ double FootprintSafety::obstacle_ahead_m(const Pose2& pose_map, double side_marg
 }
 
 double FootprintSafety::min_clearance(const WheelCommand& c, const Pose2& pose_map,
-                                      const std::vector<Vec2>& points) const {
+                                      const std::vector<Vec2>& points, std::size_t inflated_from,
+                                      double inflation_m) const {
   double worst = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= kHorizonSteps; ++k) {
     const double t = params_.horizon_s * k / kHorizonSteps;
@@ -117,21 +121,26 @@ double FootprintSafety::min_clearance(const WheelCommand& c, const Pose2& pose_m
       p.y_m -= r * (std::cos(yaw) - std::cos(pose_map.yaw_rad));
     }
     p.yaw_rad = yaw;
-    for (const Vec2& o : points) {
-      worst = std::min(
-          worst, footprint_distance(p.to_child(o), params_.half_length_m, params_.half_width_m));
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double d =
+          footprint_distance(p.to_child(points[i]), params_.half_length_m, params_.half_width_m);
+      worst = std::min(worst, i >= inflated_from ? d - inflation_m : d);
     }
   }
   return worst;
 }
 
+double FootprintSafety::obstacle_clearance(const WheelCommand& c, const Pose2& pose_map) const {
+  return min_clearance(c, pose_map, nearby_map_, memory_from_, memory_inflation_m_);
+}
+
 double FootprintSafety::clearance_m(const WheelCommand& command, const Pose2& pose_map) const {
-  return min_clearance(command, pose_map, nearby_map_);
+  return obstacle_clearance(command, pose_map);
 }
 
 bool FootprintSafety::safe(const WheelCommand& c, const Pose2& pose_map, double now,
                            double now_unknown, double& d) const {
-  d = min_clearance(c, pose_map, nearby_map_);
+  d = obstacle_clearance(c, pose_map);
   // Turning in place sweeps the corners beside the robot, mostly outside the camera's view:
   // keep more room for it.
   const bool turn_in_place = c.linear_mps == 0.0 && c.angular_radps != 0.0;
@@ -147,7 +156,7 @@ bool FootprintSafety::safe(const WheelCommand& c, const Pose2& pose_map, double 
 
 bool FootprintSafety::is_safe(const WheelCommand& command, const Pose2& pose_map) const {
   if (command.linear_mps == 0.0 && command.angular_radps == 0.0) return true;
-  const double now = min_clearance(WheelCommand{}, pose_map, nearby_map_);
+  const double now = obstacle_clearance(WheelCommand{}, pose_map);
   const double now_unknown =
       unknown_map_.empty() ? 0.0 : min_clearance(WheelCommand{}, pose_map, unknown_map_);
   double d = 0.0;
@@ -158,7 +167,7 @@ SafetyVerdict FootprintSafety::filter(const WheelCommand& wanted, const Pose2& p
                                       bool substitute) const {
   SafetyVerdict v{wanted, false, std::numeric_limits<double>::infinity()};
   if (wanted.linear_mps == 0.0 && wanted.angular_radps == 0.0) return v;  // standing is safe
-  const double now = min_clearance(WheelCommand{}, pose_map, nearby_map_);
+  const double now = obstacle_clearance(WheelCommand{}, pose_map);
   const double now_unknown =
       unknown_map_.empty() ? 0.0 : min_clearance(WheelCommand{}, pose_map, unknown_map_);
   if (safe(wanted, pose_map, now, now_unknown, v.clearance_m)) return v;

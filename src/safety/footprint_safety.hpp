@@ -4,10 +4,13 @@
 // The robot's footprint rectangle, predicted under a command over `horizon_s`, must keep
 // `margin_m` from every obstacle seen (the last scan's points, kept in the map frame, and the
 // occupied cells of the explored grid within `memory_radius_m`) or not get closer than it is
-// now; a point under the footprint now (pose drift) counts by its depth, so a command may make
-// it shallower, never deeper. Turning in place keeps `turn_margin_m`. Turning and backing up
-// sweep ground beside and behind the robot the camera does not see now: there, cells never seen
-// and free cells from before the last SLAM correction count as obstacles too
+// now. A grid cell is a square, not its centre, and the wall it stands for may reach into the
+// free cell next to it (a free cell is free by its centre): a cell counts
+// `memory_inflation_cells` cells nearer than its centre; a point under the footprint now (pose
+// drift) counts by its depth, so a command may make it shallower, never deeper. Turning in place
+// keeps `turn_margin_m`. Turning and backing up sweep ground beside and behind the robot the camera
+// does not see now: there, cells never seen and free cells from before the last SLAM correction
+// count as obstacles too
 // (`unknown_blocks_sweep`), except under the footprint itself; driving straight on is checked
 // against seen obstacles only. An unsafe command is replaced by the nearest safe one (half, a
 // quarter of the turn rate, none; then half the speed; then turning in place) or by standing
@@ -17,6 +20,8 @@
 // for scans up to a few thousand points.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "common/geometry.hpp"
@@ -36,7 +41,8 @@ struct FootprintSafetyParams {
   double turn_margin_m = 0.15;  ///< max(margin_m, explorer.turn_in_place_margin_m)
   double horizon_s = 0.6;       ///< control.safety_horizon_s
   bool unknown_blocks_sweep = true;
-  double memory_radius_m = 2.0;  ///< explorer.safety_memory_radius_m
+  double memory_radius_m = 2.0;         ///< explorer.safety_memory_radius_m
+  double memory_inflation_cells = 1.0;  ///< explorer.safety_memory_inflation_cells
 };
 FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,
                                               const ControlConfig& control,
@@ -78,13 +84,17 @@ class FootprintSafety {
 
  private:
   double min_clearance(const WheelCommand& c, const Pose2& pose_map,
-                       const std::vector<Vec2>& points) const;
+                       const std::vector<Vec2>& points, std::size_t inflated_from = SIZE_MAX,
+                       double inflation_m = 0.0) const;
+  double obstacle_clearance(const WheelCommand& c, const Pose2& pose_map) const;
   bool safe(const WheelCommand& c, const Pose2& pose_map, double now, double now_unknown,
             double& clearance_m) const;
 
   FootprintSafetyParams params_;
   std::vector<Vec2> scan_map_;
-  std::vector<Vec2> nearby_map_;
+  std::vector<Vec2> nearby_map_;  // the scan points, then (from memory_from_) grid cells
+  std::size_t memory_from_ = 0;
+  double memory_inflation_m_ = 0.0;
   std::vector<Vec2> unknown_map_;
 };
 

@@ -49,17 +49,30 @@ TEST(RecoverBehaviour, ARefusedTurnBacksOffAtOnceAndARefusedBackOffFails) {
 }
 
 TEST(ApproachBehaviour, TurnsTowardsThePointAndSucceedsFacingIt) {
-  ApproachBehaviour a({0.5, 0.3});
+  ApproachBehaviour a({0.5, 0.3, 1.0});
   a.start(Vec2(0.0, 3.0));  // to the left
   Pose2 pose{0.0, 0.0, 0.0};
-  EXPECT_EQ(a.step(pose, false), (WheelCommand{0.0, 0.5}));
+  EXPECT_EQ(a.step(pose), (WheelCommand{0.0, 0.5}));
   EXPECT_EQ(a.status(), BehaviourStatus::kRunning);
   pose.yaw_rad = 1.4;
-  EXPECT_EQ(a.step(pose, false), WheelCommand{});
+  EXPECT_EQ(a.step(pose), WheelCommand{});
   EXPECT_EQ(a.status(), BehaviourStatus::kSucceeded);
-  a.start(Vec2(0.0, -3.0));  // to the right, but the turn is refused: the look ends
-  pose.yaw_rad = 0.0;
-  EXPECT_EQ(a.step(pose, true), WheelCommand{});
+}
+
+TEST(ApproachBehaviour, ARefusedTurnTriesTheOtherWayThenEndsTheLook) {
+  ApproachBehaviour a({0.5, 0.3, 1.0});
+  a.start(Vec2(0.0, -3.0));  // to the right
+  const Pose2 pose{0.0, 0.0, 0.0};
+  EXPECT_EQ(a.step(pose), (WheelCommand{0.0, -0.5}));
+  a.filtered(true, 10.0);
+  a.filtered(true, 10.9);  // refused, but not for long yet
+  EXPECT_EQ(a.step(pose), (WheelCommand{0.0, -0.5}));
+  a.filtered(true, 11.1);  // refused for over a second: the long way round
+  EXPECT_EQ(a.step(pose), (WheelCommand{0.0, 0.5}));
+  EXPECT_EQ(a.status(), BehaviourStatus::kRunning);
+  a.filtered(true, 11.2);
+  a.filtered(true, 12.3);  // refused that way too: the look ends
+  EXPECT_EQ(a.step(pose), WheelCommand{});
   EXPECT_EQ(a.status(), BehaviourStatus::kSucceeded);
 }
 
@@ -125,12 +138,19 @@ TEST_F(TravelTest, ApproachFacesTheFrontierAtThePathsEnd) {
   const WheelCommand turn = t.step(Pose2{0.45, 0.0, 0.0}, 1.0, 0.05, 10.0, controller);
   EXPECT_EQ(turn, (WheelCommand{0.0, params.face.turn_rate_radps}));
   EXPECT_FALSE(t.facing());
-  // The filter refuses that turn for longer than refused_turn_s: the look ends.
+  // The filter refuses that turn, then the other way round, each for longer than
+  // refused_turn_s: the look ends after about two seconds, not the trip's safety-stop timeout.
+  const double r = params.face.refused_turn_s;
   t.filtered(true, 1.0);
-  t.filtered(true, 1.0 + params.refused_turn_s + 0.1);
-  t.step(Pose2{0.45, 0.0, 0.0}, 1.0 + params.refused_turn_s + 0.2, 0.05, 10.0, controller);
+  t.filtered(true, 1.0 + r + 0.1);
+  EXPECT_EQ(t.step(Pose2{0.45, 0.0, 0.0}, 1.0 + r + 0.2, 0.05, 10.0, controller),
+            (WheelCommand{0.0, -params.face.turn_rate_radps}));
+  t.filtered(true, 1.0 + r + 0.2);
+  t.filtered(true, 1.0 + 2 * r + 0.4);
+  t.step(Pose2{0.45, 0.0, 0.0}, 1.0 + 2 * r + 0.5, 0.05, 10.0, controller);
   EXPECT_TRUE(t.facing());
   EXPECT_EQ(t.status(), BehaviourStatus::kSucceeded);
+  EXPECT_LT(1.0 + 2 * r + 0.5, params.safety_stop_timeout_s);
 }
 
 TEST_F(TravelTest, PathFollowsASlamCorrection) {

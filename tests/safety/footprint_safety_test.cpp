@@ -122,6 +122,35 @@ TEST(FootprintSafety, BackOffBlockedByUnseenGroundBehind) {
   EXPECT_FALSE(check.filter({-0.15, 0.0}, kOrigin, false).stopped);
 }
 
+// A wall behind the robot known only from the grid (outside the view): its cell's centre is
+// 0.15 m behind the rear, its near edge 0.1 m. Backing off 0.09 m over the horizon keeps 0.06 m
+// to the centre (over the 0.05 m margin) but leaves 1 cm to the cell's edge; a cell counts a
+// cell nearer than its centre, so the back-off is refused (braincorp_waples_9401 seed 2: the
+// recovery backed into a wall beside the rear corner that the grid held a cell further out).
+TEST(FootprintSafety, AWallKnownOnlyFromTheGridCountsByItsCellNotItsCentre) {
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -3.0, -3.0, 3.0, 3.0);
+  Scan wall;
+  for (double y = -1.0; y <= 1.0; y += 0.05) wall.points.push_back(ScanPoint{Vec2(-0.65, y), 0, 0});
+  wall.free_space.bearing_min_rad = 0.0;
+  wall.free_space.bearing_step_rad = 0.01;
+  wall.free_space.range_m.assign(1, 0.01);
+  wall.free_space.observed.assign(1, true);
+  wall.range_limit_m = 0.01;
+  grid.mark_scan(wall, kOrigin);  // occupied cells centred at x = -0.65 m
+  ASSERT_EQ(grid.at(Vec2(-0.65, 0.0)), CellState::kOccupied);
+  const WheelCommand back{-0.15, 0.0};
+  FootprintSafety check(params());
+  check.gather(kOrigin, grid);
+  EXPECT_TRUE(check.filter(back, kOrigin, false).stopped);
+  EXPECT_NEAR(check.clearance_m(WheelCommand{}, kOrigin), 0.65 - 0.4955 - 0.1, 1e-9);
+  FootprintSafetyParams centres = params();
+  centres.memory_inflation_cells = 0.0;  // the old rule: a cell is its centre point
+  FootprintSafety old_rule(centres);
+  old_rule.gather(kOrigin, grid);
+  EXPECT_FALSE(old_rule.filter(back, kOrigin, false).stopped);
+}
+
 TEST(FootprintSafety, ClearCaseKeepsEveryCommand) {
   ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
   paint_free(grid, -3.0, -3.0, 3.0, 3.0);
