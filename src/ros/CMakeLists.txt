@@ -44,10 +44,10 @@ target_link_libraries(rb5_ros PUBLIC rb5::robot rb5::explorer rb5::config rb5::r
   PRIVATE rb5::options nlohmann_json::nlohmann_json)
 
 add_executable(rb5_ros_node rb5_ros_node.cpp)
-target_link_libraries(rb5_ros_node PRIVATE rb5::ros rb5::robot rb5::drive rb5::options)
+target_link_libraries(rb5_ros_node PRIVATE rb5::ros rb5::robot rb5::drive rb5::config_yaml rb5::options)
 
 add_executable(rb5_sim_node rb5_sim_node.cpp)
-target_link_libraries(rb5_sim_node PRIVATE rb5::ros rb5::sim rb5::options nlohmann_json::nlohmann_json)
+target_link_libraries(rb5_sim_node PRIVATE rb5::ros rb5::sim rb5::config_yaml rb5::options nlohmann_json::nlohmann_json)
 
 # The layout roslaunch looks in: lib/<package>/ for the nodes, share/<package>/ for the rest.
 install(TARGETS rb5_ros_node rb5_sim_node RUNTIME DESTINATION lib/rb5)

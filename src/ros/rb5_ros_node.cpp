@@ -25,6 +25,7 @@
 #include <string>
 
 #include "config/config.hpp"
+#include "config/config_yaml.hpp"
 #include "drive/motor_link.hpp"
 #include "robot/robot_runtime.hpp"
 #include "ros/cmd_vel_output.hpp"

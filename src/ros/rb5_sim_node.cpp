@@ -29,6 +29,7 @@
 #include <thread>
 
 #include "config/config.hpp"
+#include "config/config_yaml.hpp"
 #include "ros/param_range.hpp"
 #include "ros/tf_conversion.hpp"
 #include "sim/collision_map.hpp"
