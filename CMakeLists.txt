@@ -15,11 +15,15 @@ option(RB5_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(RB5_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(RB5_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(RB5_BUILD_FIRMWARE "Cross-compile the Teensy 4.0 firmware core with arm-none-eabi-gcc" ON)
+option(RB5_STATIC "Link every program statically (the aarch64 cross build, docs/robot.md)" OFF)
 
 # The shared data folder (real maps and depth frames) sits beside the checkout.
 set(RB5_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder with real maps and depth frames")
 
 include(cmake/rb5_options.cmake)
+if(RB5_STATIC)
+  include(cmake/rb5_static_deps.cmake)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -30,3 +30,25 @@ function(rb5_add_test)
                             "endforeach()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endfunction()
+
+# rb5_program_path(VAR target): the path by which a test starts the program `target` (posix_spawn,
+# a test script). Natively the program's file; in a cross build with an emulator (the aarch64 one
+# under qemu-user) a wrapper script that runs it through the emulator, since the build machine's
+# kernel cannot start a foreign binary by itself.
+function(rb5_program_path var target)
+  if(NOT CMAKE_CROSSCOMPILING_EMULATOR)
+    set(${var} "$<TARGET_FILE:${target}>" PARENT_SCOPE)
+    return()
+  endif()
+  set(wrapper ${CMAKE_BINARY_DIR}/emulated/${target})
+  get_property(done GLOBAL PROPERTY rb5_program_path_${target})
+  if(NOT done)
+    list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " emulator)
+    file(GENERATE OUTPUT ${wrapper}
+      CONTENT "#!/bin/sh\nexec ${emulator} \"$<TARGET_FILE:${target}>\" \"$@\"\n"
+      FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ
+                       WORLD_EXECUTE)
+    set_property(GLOBAL PROPERTY rb5_program_path_${target} TRUE)
+  endif()
+  set(${var} ${wrapper} PARENT_SCOPE)
+endfunction()

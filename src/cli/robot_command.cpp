@@ -1,6 +1,8 @@
 // `rb5 robot`: the robot-side program (docs/robot.md). Opens the motor controller, the radio
 // (RN2903 or UDP) and the sources, then runs RobotRuntime on the wall clock until SIGINT/SIGTERM
 // (or --duration, or the end of a --replay recording): motors stopped first on the way out.
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -153,6 +155,9 @@ void run(const RobotArgs& a) {
       std::max(recording.frames.back().t_s, recording.poses.back().stamp_s) + 2.0;
   const double end_s = a.duration_s > 0.0 ? a.duration_s : replay_end_s;
   double next_status_s = 0.0;
+  // The status line (rewritten in place with \r) only on a terminal: under systemd stderr is the
+  // journal, where it would pile up into one endless line; the events log has the same facts.
+  const bool status_line = ::isatty(STDERR_FILENO) == 1;
   double now_s = 0.0;
   while (!g_stop_signal && (now_s = since_start()) < end_s) {
     try {
@@ -163,7 +168,7 @@ void run(const RobotArgs& a) {
       runtime.shutdown(now_s);
       throw;
     }
-    if (now_s >= next_status_s) {
+    if (status_line && now_s >= next_status_s) {
       print_status(now_s, runtime, motors);
       next_status_s = now_s + 1.0;
     }

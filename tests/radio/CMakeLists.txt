@@ -13,14 +13,16 @@ rb5_add_test(NAME rb5_radio_safety_tests LABEL radio safety
   LIBS rb5::radio)
 
 # The `rb5 radio` commands, through the real program.
-add_test(NAME radio_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/radio_cli_test.sh $<TARGET_FILE:rb5>)
+rb5_program_path(rb5_program rb5)
+add_test(NAME radio_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/radio_cli_test.sh ${rb5_program})
 set_tests_properties(radio_cli PROPERTIES LABELS radio TIMEOUT 60)
 
 # The emulator program, started as a process.
 rb5_add_test(NAME rb5_radio_emulator_program_test LABEL radio
   SOURCES emulator_program_test.cpp LIBS rb5::radio)
+rb5_program_path(radio_emulator rb5-radio-emulator)
 target_compile_definitions(rb5_radio_emulator_program_test PRIVATE
-  RB5_RADIO_EMULATOR="$<TARGET_FILE:rb5-radio-emulator>")
+  RB5_RADIO_EMULATOR="${radio_emulator}")
 add_dependencies(rb5_radio_emulator_program_test rb5-radio-emulator)
 
 # Issue 9 fault injection: a FIFO as the key file.
