@@ -40,6 +40,10 @@ echo "build-aarch64: $out/rb5 ($(du -h "$out/rb5" | cut -f1), aarch64, static)"
 
 if [ "$run_tests" = 1 ]; then
   # Every test binary and every program the tests start runs through qemu-aarch64
-  # (CMAKE_CROSSCOMPILING_EMULATOR and the wrappers of rb5_program_path).
-  ctest --test-dir "$out" -L 'core|drive|radio' --output-on-failure -j"$jobs" --timeout 300
+  # (CMAKE_CROSSCOMPILING_EMULATOR and the wrappers of rb5_program_path). A failed test runs once
+  # more: the radio link tests run emulators on the wall clock, and under qemu on a loaded
+  # machine a join with 30 % loss once missed its 8 s bound (it passed on every rerun); a real
+  # difference on ARM fails both times.
+  ctest --test-dir "$out" -L 'core|drive|radio' --output-on-failure -j"$jobs" --timeout 300 \
+    --repeat until-pass:2
 fi

@@ -3,8 +3,10 @@
 #  1. the firmware core cross-compiled for the Teensy 4.0 (Cortex-M7), with its size,
 #  2. the libFuzzer targets for a fixed budget each (RB5_FUZZ_SECONDS, default 30),
 #  3. all GoogleTest suites under AddressSanitizer + UndefinedBehaviorSanitizer,
-#  4. all GoogleTest suites in the Release build (the closing line is ctest's summary).
-# Set RB5_QUICK=1 to run only step 4.
+#  4. the aarch64 (Jetson) cross build, static, with the core, drive and radio suites under
+#     qemu-user (scripts/build-aarch64.sh; RB5_SKIP_AARCH64=1 skips it),
+#  5. all GoogleTest suites in the Release build (the closing line is ctest's summary).
+# Set RB5_QUICK=1 to run only step 5.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -39,6 +41,11 @@ if [ "${RB5_QUICK:-0}" != "1" ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" \
     ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 300
+
+  if [ "${RB5_SKIP_AARCH64:-0}" != "1" ]; then
+    echo "== aarch64 (Jetson): static cross build, core/drive/radio suites under qemu-user"
+    scripts/build-aarch64.sh
+  fi
 fi
 
 echo "== tests (Release)"
