@@ -26,14 +26,16 @@ foreach(target spdlog::spdlog spdlog::spdlog_header_only)
     INTERFACE_LINK_LIBRARIES "Threads::Threads;fmt::fmt")
 endforeach()
 
-# liblzf: no .a, but liblzf-dev ships its two sources for embedding (Debian's liblzf::embed).
+# liblzf: no .a, but liblzf-dev ships its two sources for embedding (/usr/src/liblzf): built
+# here as a static library of its own (without rb5's warning flags: it is Debian's code).
 find_path(RB5_LZF_INCLUDE_DIR lzf.h PATH_SUFFIXES liblzf REQUIRED)
 find_file(RB5_LZF_C lzf_c.c PATHS /usr/src/liblzf NO_DEFAULT_PATH REQUIRED)
 find_file(RB5_LZF_D lzf_d.c PATHS /usr/src/liblzf NO_DEFAULT_PATH REQUIRED)
+add_library(rb5_lzf_static STATIC ${RB5_LZF_C} ${RB5_LZF_D})
+target_include_directories(rb5_lzf_static PUBLIC ${RB5_LZF_INCLUDE_DIR})
 foreach(target liblzf::liblzf liblzf::embed)
   add_library(${target} INTERFACE IMPORTED GLOBAL)
-  set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES ${RB5_LZF_INCLUDE_DIR}
-                                             INTERFACE_SOURCES "${RB5_LZF_C};${RB5_LZF_D}")
+  set_target_properties(${target} PROPERTIES INTERFACE_LINK_LIBRARIES rb5_lzf_static)
 endforeach()
 
 # yaml-cpp: Debian 12's libyaml-cpp-dev is not Multi-Arch: same (installing the :arm64 one removes

@@ -32,6 +32,9 @@ set(RB5_STATIC ON CACHE BOOL "Link every program statically (cross build)")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "-static")
 set(OPENSSL_USE_STATIC_LIBS TRUE)
 set(ZLIB_USE_STATIC_LIBS TRUE)
+# Boost is used header-only: FindBoost's own search takes the native (arch-independent)
+# headers, so libboost-dev:arm64 (138 MB of the same headers) is not needed.
+set(Boost_NO_BOOST_CMAKE ON)
 
 find_program(RB5_QEMU_AARCH64 NAMES qemu-aarch64 qemu-aarch64-static)
 if(RB5_QEMU_AARCH64)

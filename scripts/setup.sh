@@ -20,11 +20,11 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 if [ "${1:-}" = "aarch64" ]; then
   # The static Jetson build (scripts/build-aarch64.sh). The header-only packages (Eigen,
-  # nlohmann-json, CLI11) are arch-independent: the native ones serve. libyaml-cpp-dev is not
-  # Multi-Arch: same in Debian 12, so build-aarch64.sh unpacks its arm64 .deb instead.
+  # nlohmann-json, CLI11, Boost) are arch-independent: the native ones serve. libyaml-cpp-dev is
+  # not Multi-Arch: same in Debian 12, so build-aarch64.sh unpacks its arm64 .deb instead.
   PACKAGES=(
     g++-aarch64-linux-gnu qemu-user pkg-config
-    libspdlog-dev:arm64 libfmt-dev:arm64 libboost-dev:arm64 libssl-dev:arm64 libpng-dev:arm64
+    libspdlog-dev:arm64 libfmt-dev:arm64 libssl-dev:arm64 libpng-dev:arm64
     zlib1g-dev:arm64 liblzf-dev:arm64 libcairo2-dev:arm64 libgtest-dev:arm64 libgmock-dev:arm64
   )
   # A new architecture: the apt-get update below (the :arm64 packages are missing) fetches its lists.
