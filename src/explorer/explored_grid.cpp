@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "common/polygon.hpp"
 
@@ -20,6 +21,7 @@ ExploredGrid::ExploredGrid(const Vec2& centre_map, double size_m, double cell_m)
   cells_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_),
                 CellState::kUnknown);
   cell_epoch_.assign(cells_.size(), 0);
+  changed_.reserve(kMaxChangedCells);
 }
 
 std::optional<GridIndex> ExploredGrid::index_of(const Vec2& p_map) const {
@@ -65,6 +67,7 @@ double ExploredGrid::set_free(const GridIndex& i) {
   if (c != CellState::kUnknown) return 0.0;
   c = CellState::kFree;
   ++free_cells_;
+  log_change(i);
   if (in_boundary_.empty()) {
     last_gain_in_boundary_m2_ += cell_m_ * cell_m_;
   } else if (in_boundary_[flat(i)] == kInsideV) {
@@ -80,6 +83,7 @@ void ExploredGrid::clear_occupied(const GridIndex& i) {
   if (c != CellState::kOccupied) return;
   c = CellState::kFree;
   ++free_cells_;
+  log_change(i);
   if (!in_boundary_.empty() && in_boundary_[flat(i)] == kInsideV) {
     --occupied_in_boundary_;
     ++free_in_boundary_;
@@ -177,6 +181,7 @@ double ExploredGrid::mark_scan(const Scan& scan, const Pose2& pose_map) {
       c = CellState::kOccupied;
       if (!in_boundary_.empty() && in_boundary_[flat(*i)] == kInsideV) ++occupied_in_boundary_;
       touch(*i);
+      log_change(*i);
     }
   }
   return gained;
@@ -189,6 +194,7 @@ void ExploredGrid::set_boundary(const std::vector<Vec2>& polygon_map, double fro
   }
   boundary_ = polygon_map;
   in_boundary_.clear();
+  changed_overflow_ = true;  // the frontier zone moved: incremental consumers rebuild
   boundary_cells_ = free_in_boundary_ = occupied_in_boundary_ = 0;
   if (polygon_map.empty() || empty()) return;
   if (polygon_map.size() < 3) {
@@ -223,6 +229,25 @@ void ExploredGrid::set_boundary(const std::vector<Vec2>& polygon_map, double fro
       }
     }
   }
+}
+
+void ExploredGrid::set_cell(const GridIndex& i, CellState state) {
+  if (!inside_bounds(i)) {
+    throw std::out_of_range("ExploredGrid::set_cell: cell (" + std::to_string(i.ix) + ", " +
+                            std::to_string(i.iy) + ") is outside the " + std::to_string(width_) +
+                            " x " + std::to_string(height_) + " grid");
+  }
+  CellState& c = cells_[flat(i)];
+  if (c == state) return;
+  const bool in_v = !in_boundary_.empty() && in_boundary_[flat(i)] == kInsideV;
+  if (c == CellState::kFree) --free_cells_, free_in_boundary_ -= in_v ? 1 : 0;
+  if (c == CellState::kOccupied && in_v) --occupied_in_boundary_;
+  c = state;
+  if (c == CellState::kFree) ++free_cells_, free_in_boundary_ += in_v ? 1 : 0;
+  if (c == CellState::kOccupied && in_v) ++occupied_in_boundary_;
+  cell_epoch_[flat(i)] = epoch_;
+  touch(i);
+  log_change(i);
 }
 
 double ExploredGrid::explored_area_m2() const {

@@ -55,6 +55,10 @@ class ExploredGrid {
   /// `pose_map`, rectangle +-half_length x +-half_width) free: the robot stands there. Occupied
   /// cells stay occupied (with pose drift the believed footprint can overlap a wall).
   void mark_footprint_free(const Pose2& pose_map, double half_length_m, double half_width_m);
+  /// Sets one cell's state directly, keeping the counts, the touched area and the change log
+  /// right: for hand-drawn grids (tests) and for replaying a recorded grid (benchmarks). Throws
+  /// std::out_of_range for a cell outside the grid.
+  void set_cell(const GridIndex& index, CellState state);
   /// Of the area the last mark_scan() newly saw, the part inside the boundary [m^2] (all of it
   /// without a boundary).
   double last_gain_in_boundary_m2() const { return last_gain_in_boundary_m2_; }
@@ -87,12 +91,33 @@ class ExploredGrid {
   /// A free cell with an unknown 4-neighbour (both in the frontier zone when there is a boundary).
   bool is_frontier(const GridIndex& index) const;
 
+  /// Change log for incremental consumers (the global layer's frontier and clearance maps): every
+  /// cell whose state changed (mark_scan, mark_footprint_free, ray clearing) since the last
+  /// clear_changed(), in order, a cell possibly more than once. It holds at most
+  /// kMaxChangedCells entries (reserved once: logging never allocates); past that, or after
+  /// set_boundary() (which moves the frontier zone), changed_overflow() is true and a consumer
+  /// must rebuild from the whole grid instead.
+  static constexpr std::size_t kMaxChangedCells = std::size_t{1} << 17;
+  const std::vector<GridIndex>& changed_cells() const { return changed_; }
+  bool changed_overflow() const { return changed_overflow_; }
+  void clear_changed() {
+    changed_.clear();
+    changed_overflow_ = false;
+  }
+
  private:
   std::size_t flat(const GridIndex& i) const {
     return static_cast<std::size_t>(i.iy) * static_cast<std::size_t>(width_) +
            static_cast<std::size_t>(i.ix);
   }
   void touch(const GridIndex& i);
+  void log_change(const GridIndex& i) {
+    if (changed_.size() < kMaxChangedCells) {
+      changed_.push_back(i);
+    } else {
+      changed_overflow_ = true;
+    }
+  }
   double set_free(const GridIndex& i);
   void clear_occupied(const GridIndex& i);
 
@@ -115,6 +140,8 @@ class ExploredGrid {
   std::size_t occupied_in_boundary_ = 0;
   GridIndex touched_min_{1, 1};
   GridIndex touched_max_{0, 0};
+  std::vector<GridIndex> changed_;
+  bool changed_overflow_ = false;
 };
 
 }  // namespace rb5

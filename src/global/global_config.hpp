@@ -1,0 +1,75 @@
+// Parameters of the global layer (frontier map, target choice, global path, failure memory).
+// Each key's range is next to it; validate_global_config() checks them all in one place.
+#pragma once
+
+#include <string>
+
+namespace rb5 {
+
+struct GlobalConfig {
+  // --- frontier map ---
+  /// Frontier clusters (8-connected frontier cells) smaller than this are ignored: speckle at
+  /// the foot of a wall [cells; 1-1000].
+  int min_cluster_cells = 5;
+
+  // --- global path (Dijkstra over the explored grid's free cells) ---
+  /// A cell is passable when its distance to the nearest occupied cell is at least the robot's
+  /// half width plus this [m; -0.3-1]. The explored grid marks a cell occupied when any point
+  /// falls in it, so a gap it shows is up to a cell narrower than it is.
+  double path_margin_m = 0.1;
+  /// Paths prefer cells at least this far from walls (the middle of a corridor); nearer, each
+  /// step costs up to 1 + centre_weight times its length [m; 0-5].
+  double prefer_clearance_m = 1.0;
+  double centre_weight = 4.0;  ///< [-; 0-100]
+  /// Cells within this of the robot are passable whatever their clearance: the robot has to
+  /// be able to leave where it stands (pose drift can put a wall cell next to it) [m; 0-3].
+  double start_free_radius_m = 0.6;
+
+  /// The path handed to the tracker keeps a cell centre every this [m; 0.05-5].
+  double waypoint_spacing_m = 0.5;
+
+  // --- target choice ---
+  /// Utility of a frontier cluster = gain_weight * min(size, gain_cap_m) - travel cost (the
+  /// path's clearance-weighted length) - failure penalty; the highest wins [-; 0-100, m; 0.1-1000].
+  double gain_weight = 1.0;
+  double gain_cap_m = 8.0;
+  /// Hysteresis: the current target is kept unless another beats its utility by this much
+  /// (a target does not flip mid-route when a slightly better one appears) [m; 0-1000].
+  double switch_margin_m = 4.0;
+  /// The current target follows its frontier: the best frontier cell within this of it stands
+  /// for it at the next choice (the frontier recedes as the robot sees it) [m; 0.1-20].
+  double follow_radius_m = 2.0;
+  /// A frontier nearer the robot than this is not a target: it is in view or under the robot
+  /// and the local planner sees it [m; 0-10].
+  double min_target_distance_m = 1.0;
+
+  /// With no reachable frontier, a person is asked for help only for a cluster at least this
+  /// long (about the robot's width: a way on the robot fits through has a frontier that long);
+  /// with only smaller leftovers, exploration is done [m; 0-100].
+  double help_min_size_m = 0.7;
+
+  // --- failure memory ---
+  /// A target whose approach failed adds `failure_penalty_m`, a place where a person helped
+  /// `help_penalty_m`, to the travel cost of frontiers within `memory_radius_m` of it; each
+  /// penalty halves every `memory_half_life_s` (not a permanent blacklist) [m; 0-1e4, m; 0.1-50,
+  /// s; 1-1e6].
+  double failure_penalty_m = 30.0;
+  double help_penalty_m = 60.0;
+  double memory_radius_m = 1.5;
+  double memory_half_life_s = 300.0;
+  /// A help request for the same place (within memory_radius_m) and reason is not repeated
+  /// within this time [s; 0-1e6].
+  double help_repeat_after_s = 1800.0;
+  /// A frontier whose decayed count of failed approaches (each counting 1, halving every
+  /// memory_half_life_s) reaches this is not a target until the count decays: the robot went
+  /// there and could not see it, several times [-; 1-100].
+  double give_up_failures = 2.5;
+  /// Entries kept at most (the oldest is dropped) [-; 1-100000].
+  int memory_capacity = 256;
+};
+
+/// Throws std::invalid_argument naming the first key out of its range, e.g.
+/// "global.switch_margin_m = -1: must be in [0, 1000]".
+void validate_global_config(const GlobalConfig& config, const std::string& prefix = "global.");
+
+}  // namespace rb5
