@@ -1,3 +1,4 @@
 # Google Benchmark programs (run by hand or by scripts/bench.sh, never as timed unit tests).
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(global)

@@ -67,7 +67,7 @@ bool ClearanceMap::same_geometry(const ExploredGrid& grid) const {
 
 double ClearanceMap::clearance_m(const GridIndex& i) const {
   if (i.ix < 0 || i.iy < 0 || i.ix >= width_ || i.iy >= height_) return cap_m_;
-  return static_cast<double>(clearance_m_[flat(i)]);
+  return cap_m_ - static_cast<double>(closeness_m_[flat(i)]);
 }
 
 void ClearanceMap::update(const ExploredGrid& grid) {
@@ -80,8 +80,7 @@ void ClearanceMap::update(const ExploredGrid& grid) {
     cell_m_ = grid.cell_m();
     origin_map_ = grid.origin_map();
     cap_cells_ = static_cast<int>(std::ceil(cap_m_ / cell_m_)) + 1;
-    clearance_m_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_),
-                        static_cast<float>(cap_m_));
+    closeness_m_.reset(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
   }
   GridIndex lo{width_, height_}, hi{-1, -1};
   if (fresh || rebuild_pending_ || grid.changed_overflow()) {
@@ -92,7 +91,7 @@ void ClearanceMap::update(const ExploredGrid& grid) {
   } else {
     // Only cells whose occupancy flipped move distances (a newly seen free cell does not).
     for (const GridIndex& c : grid.changed_cells()) {
-      const bool was_occupied = clearance_m_[flat(c)] == 0.0F;
+      const bool was_occupied = closeness_m_[flat(c)] == static_cast<float>(cap_m_);
       const bool occupied = grid.at(c) == CellState::kOccupied;
       if (was_occupied == occupied) continue;
       lo = {std::min(lo.ix, c.ix), std::min(lo.iy, c.iy)};
@@ -147,7 +146,7 @@ void ClearanceMap::recompute(const ExploredGrid& grid, GridIndex lo, GridIndex h
     for (int x = lo.ix - elo.ix; x <= hi.ix - elo.ix; ++x) {
       const double d2 = line_d_[static_cast<std::size_t>(x)];
       const double d_m = d2 >= cap2 ? cap_m_ : std::sqrt(d2) * cell_m_;
-      clearance_m_[flat(GridIndex{elo.ix + x, elo.iy + y})] = static_cast<float>(d_m);
+      closeness_m_[flat(GridIndex{elo.ix + x, elo.iy + y})] = static_cast<float>(cap_m_ - d_m);
     }
   }
 }

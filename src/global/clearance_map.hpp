@@ -11,6 +11,7 @@
 
 #include "common/geometry.hpp"
 #include "explorer/explored_grid.hpp"
+#include "global/zeroed_cells.hpp"
 
 namespace rb5 {
 
@@ -48,7 +49,8 @@ class ClearanceMap {
   int height_ = 0;
   double cell_m_ = 0.0;
   Vec2 origin_map_ = Vec2::Zero();
-  std::vector<float> clearance_m_;  ///< per grid cell
+  /// Per grid cell: cap_m - clearance (zero pages = at the cap: nothing near).
+  ZeroedCells<float> closeness_m_;
   bool rebuild_pending_ = true;
   std::size_t last_window_cells_ = 0;
   // Distance transform buffers (window-sized, reused).

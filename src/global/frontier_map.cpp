@@ -20,13 +20,13 @@ bool FrontierMap::same_geometry(const ExploredGrid& grid) const {
 
 bool FrontierMap::is_frontier(const GridIndex& i) const {
   if (i.ix < 0 || i.iy < 0 || i.ix >= width_ || i.iy >= height_) return false;
-  return slot_[flat(i)] >= 0;
+  return slot_[flat(i)] > 0;
 }
 
 void FrontierMap::add(const GridIndex& i) {
   std::int32_t& s = slot_[flat(i)];
-  if (s >= 0) return;
-  s = static_cast<std::int32_t>(cells_.size());
+  if (s > 0) return;
+  s = static_cast<std::int32_t>(cells_.size()) + 1;
   cells_.push_back(i);
   label_.push_back(-1);
   clusters_dirty_ = true;
@@ -34,16 +34,16 @@ void FrontierMap::add(const GridIndex& i) {
 
 void FrontierMap::remove(const GridIndex& i) {
   std::int32_t& s = slot_[flat(i)];
-  if (s < 0) return;
+  if (s == 0) return;
   // Swap with the last entry: O(1), order does not matter.
-  const auto k = static_cast<std::size_t>(s);
+  const auto k = static_cast<std::size_t>(s - 1);
   const GridIndex last = cells_.back();
   cells_[k] = last;
   label_[k] = label_.back();
   slot_[flat(last)] = s;
   cells_.pop_back();
   label_.pop_back();
-  s = -1;
+  s = 0;
   clusters_dirty_ = true;
 }
 
@@ -62,13 +62,13 @@ void FrontierMap::rebuild(const ExploredGrid& grid) {
     height_ = grid.height();
     cell_m_ = grid.cell_m();
     origin_map_ = grid.origin_map();
-    slot_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_), -1);
+    slot_.reset(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
     cells_.reserve(kReservedFrontierCells);
     label_.reserve(kReservedFrontierCells);
     clusters_.reserve(kReservedClusters);
     stack_.reserve(kReservedFrontierCells);
   } else {
-    for (const GridIndex& c : cells_) slot_[flat(c)] = -1;
+    for (const GridIndex& c : cells_) slot_[flat(c)] = 0;
   }
   cells_.clear();
   label_.clear();
@@ -120,7 +120,7 @@ const std::vector<FrontierCluster>& FrontierMap::clusters(int min_cells) {
         for (int dx = -1; dx <= 1; ++dx) {
           const GridIndex j{c.ix + dx, c.iy + dy};
           if (!is_frontier(j)) continue;
-          const std::int32_t s = slot_[flat(j)];
+          const std::int32_t s = slot_[flat(j)] - 1;
           if (label_[static_cast<std::size_t>(s)] != -1) continue;
           label_[static_cast<std::size_t>(s)] = kVisiting;
           stack_.push_back(s);
@@ -149,7 +149,7 @@ const std::vector<FrontierCluster>& FrontierMap::clusters(int min_cells) {
 
 int FrontierMap::cluster_of(const GridIndex& i) const {
   if (clusters_dirty_ || !is_frontier(i)) return -1;
-  const std::int32_t l = label_[static_cast<std::size_t>(slot_[flat(i)])];
+  const std::int32_t l = label_[static_cast<std::size_t>(slot_[flat(i)] - 1)];
   return l >= 0 ? l : -1;
 }
 

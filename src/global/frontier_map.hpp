@@ -10,6 +10,7 @@
 
 #include "common/geometry.hpp"
 #include "explorer/explored_grid.hpp"
+#include "global/zeroed_cells.hpp"
 
 namespace rb5 {
 
@@ -59,7 +60,7 @@ class FrontierMap {
   int height_ = 0;
   double cell_m_ = 0.0;
   Vec2 origin_map_ = Vec2::Zero();
-  std::vector<std::int32_t> slot_;   ///< per grid cell: its index in cells_, or -1
+  ZeroedCells<std::int32_t> slot_;   ///< per grid cell: its index in cells_ + 1, 0 = none
   std::vector<GridIndex> cells_;     ///< the frontier cells
   std::vector<std::int32_t> label_;  ///< per entry of cells_: its cluster, or -1
   std::vector<FrontierCluster> clusters_;

@@ -43,12 +43,12 @@ bool TravelCostField::begin(const ExploredGrid& grid, const ClearanceMap& cleara
   if (grid.width() != width_ || grid.height() != height_ || stamp_.size() != n) {
     width_ = grid.width();
     height_ = grid.height();
-    stamp_.assign(n, 0);
-    cost_.assign(n, 0.0F);
+    stamp_.reset(n);
+    cost_.reset(n);
     base_ = 0;
   }
   if (base_ >= std::numeric_limits<std::uint32_t>::max() - 4) {
-    std::fill(stamp_.begin(), stamp_.end(), 0U);
+    stamp_.reset(n);
     base_ = 0;
   }
   base_ += 2;

@@ -13,6 +13,7 @@
 #include "common/geometry.hpp"
 #include "explorer/explored_grid.hpp"
 #include "global/clearance_map.hpp"
+#include "global/zeroed_cells.hpp"
 
 namespace rb5 {
 
@@ -67,8 +68,8 @@ class TravelCostField {
   // Per cell: base_ = reached in this search, base_ + 1 = settled; anything else = not reached
   // (no per-search reset of the whole grid).
   std::uint32_t base_ = 0;
-  std::vector<std::uint32_t> stamp_;
-  std::vector<float> cost_;  ///< per cell, valid when stamped
+  ZeroedCells<std::uint32_t> stamp_;
+  ZeroedCells<float> cost_;  ///< per cell, valid when stamped
   std::vector<std::pair<float, std::int32_t>> heap_;
   std::vector<GridIndex> settled_;
   double frontier_cost_ = 0.0;
