@@ -39,6 +39,7 @@ std::vector<Entry> registry(Config& c) {
   PlanningConfig& g = c.planning;
   ControlConfig& o = c.control;
   ExplorerConfig& e = c.explorer;
+  GlobalConfig& gl = c.global;
   return {
       {"robot.length_m", &r.length_m},
       {"robot.width_m", &r.width_m},
@@ -145,6 +146,20 @@ std::vector<Entry> registry(Config& c) {
       {"explorer.planning_period_s", &e.planning_period_s},
       {"explorer.frame_age_margin_s", &e.frame_age_margin_s},
       {"explorer.max_pose_age_s", &e.max_pose_age_s},
+      // The global layer's own keys (the fields it shares with the explorer come from there).
+      {"global.start_free_radius_m", &gl.start_free_radius_m},
+      {"global.gain_weight", &gl.gain_weight},
+      {"global.gain_cap_m", &gl.gain_cap_m},
+      {"global.switch_margin_m", &gl.switch_margin_m},
+      {"global.follow_radius_m", &gl.follow_radius_m},
+      {"global.give_up_failures", &gl.give_up_failures},
+      {"global.failure_penalty_m", &gl.failure_penalty_m},
+      {"global.help_penalty_m", &gl.help_penalty_m},
+      {"global.memory_half_life_s", &gl.memory_half_life_s},
+      {"global.help_repeat_after_s", &gl.help_repeat_after_s},
+      {"global.memory_capacity", &gl.memory_capacity},
+      {"global.stale_view_radius_m", &gl.stale_view_radius_m},
+      {"global.stale_view_s", &gl.stale_view_s},
   };
 }
 
@@ -232,6 +247,11 @@ void validate(const Config& c, const std::string& source) {
   const auto in = [](double v, double lo, double hi) {
     return std::isfinite(v) && v >= lo && v <= hi;
   };
+  try {
+    validate_global_config(c.global);  // its ranges sit next to its keys
+  } catch (const GlobalConfigError& e) {
+    throw ConfigError(source, e.key(), e.what());
+  }
   const RobotConfig& r = c.robot;
   require(in(r.length_m, 0.05, 10.0), "robot.length_m", r.length_m, "must be in [0.05, 10]");
   require(in(r.width_m, 0.05, 10.0), "robot.width_m", r.width_m, "must be in [0.05, 10]");

@@ -2,6 +2,7 @@
 #include "global/frontier_map.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace rb5 {
@@ -21,6 +22,21 @@ bool FrontierMap::same_geometry(const ExploredGrid& grid) const {
 bool FrontierMap::is_frontier(const GridIndex& i) const {
   if (i.ix < 0 || i.iy < 0 || i.ix >= width_ || i.iy >= height_) return false;
   return slot_[flat(i)] > 0;
+}
+
+bool FrontierMap::any_within(const Vec2& p_map, double radius_m) const {
+  if (width_ == 0 || !p_map.allFinite() || !(radius_m >= 0.0)) return false;
+  const Vec2 q = (p_map - origin_map_) / cell_m_;
+  const int r = static_cast<int>(std::ceil(radius_m / cell_m_));
+  const int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y()));
+  const double r2 = (radius_m / cell_m_) * (radius_m / cell_m_);
+  for (int iy = cy - r; iy <= cy + r; ++iy) {
+    for (int ix = cx - r; ix <= cx + r; ++ix) {
+      const double dx = ix + 0.5 - q.x(), dy = iy + 0.5 - q.y();
+      if (dx * dx + dy * dy <= r2 && is_frontier(GridIndex{ix, iy})) return true;
+    }
+  }
+  return false;
 }
 
 void FrontierMap::add(const GridIndex& i) {

@@ -36,6 +36,8 @@ class FrontierMap {
   std::size_t frontier_cells() const { return cells_.size(); }
   /// The frontier cells, in no particular order.
   const std::vector<GridIndex>& cells() const { return cells_; }
+  /// A frontier cell lies within `radius_m` of `p_map` (looks at the cells of that disc only).
+  bool any_within(const Vec2& p_map, double radius_m) const;
   /// The 8-connected clusters of at least `min_cells` cells (recomputed over the frontier cells
   /// only, when the frontier changed since the last call or min_cells differs).
   const std::vector<FrontierCluster>& clusters(int min_cells);

@@ -195,3 +195,22 @@ TEST(FrontierMap, BoundaryChangeRebuilds) {
 
 }  // namespace
 }  // namespace rb5
+
+namespace rb5 {
+namespace {
+
+TEST(FrontierMap, AnyWithinLooksAtTheDiscOnly) {
+  // A seen room with one unseen cell at (20, 20): frontier cells around it only.
+  ExploredGrid grid = test::draw_grid({}, 0.1, 40);
+  test::fill(grid, 0, 0, 39, 39, CellState::kFree);
+  grid.set_cell(GridIndex{20, 20}, CellState::kUnknown);
+  FrontierMap map;
+  map.update(grid);
+  EXPECT_TRUE(map.any_within(Vec2(2.05, 2.05), 0.15));
+  EXPECT_TRUE(map.any_within(Vec2(2.55, 2.05), 0.45));
+  EXPECT_FALSE(map.any_within(Vec2(2.55, 2.05), 0.35));
+  EXPECT_FALSE(map.any_within(Vec2(0.5, 0.5), 1.0));
+}
+
+}  // namespace
+}  // namespace rb5
