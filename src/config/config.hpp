@@ -13,7 +13,6 @@
 #include "common/robot_config.hpp"
 #include "control/control_config.hpp"
 #include "explorer/explorer_config.hpp"
-#include "global/global_config.hpp"
 #include "perception/perception_config.hpp"
 #include "planning/planning_config.hpp"
 
@@ -26,7 +25,6 @@ struct Config {
   PlanningConfig planning;
   ControlConfig control;
   ExplorerConfig explorer;
-  GlobalConfig global;  ///< the global layer (docs/core.md, "The global layer")
 };
 
 /// A configuration error: `key()` is the key path ("planning.safety_margin_m"), what() is the full

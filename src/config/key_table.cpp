@@ -67,7 +67,6 @@ std::vector<KeyEntry> key_table(Config& c) {
   PlanningConfig& g = c.planning;
   ControlConfig& o = c.control;
   ExplorerConfig& e = c.explorer;
-  GlobalConfig& gl = c.global;
   const double side_px = kMaxDepthImageSidePx;
   KeyRange bearing = closed(deg_to_rad(0.01), deg_to_rad(10.0));
   bearing.shown = "[0.01 deg, 10 deg]";
@@ -186,21 +185,6 @@ std::vector<KeyEntry> key_table(Config& c) {
       {"explorer.planning_period_s", &e.planning_period_s, closed(0.01, 60)},
       {"explorer.frame_age_margin_s", &e.frame_age_margin_s, closed(0.05, 10)},
       {"explorer.max_pose_age_s", &e.max_pose_age_s, closed(0.01, 10)},
-      // The global layer's own keys (the fields it shares with the explorer come from there;
-      // a GlobalLayer built alone checks the same ranges in validate_global_config()).
-      {"global.start_free_radius_m", &gl.start_free_radius_m, closed(0, 3)},
-      {"global.gain_weight", &gl.gain_weight, closed(0, 100)},
-      {"global.gain_cap_m", &gl.gain_cap_m, closed(0.1, 1000)},
-      {"global.switch_margin_m", &gl.switch_margin_m, closed(0, 1000)},
-      {"global.follow_radius_m", &gl.follow_radius_m, closed(0.1, 20)},
-      {"global.give_up_failures", &gl.give_up_failures, closed(1, 100)},
-      {"global.failure_penalty_m", &gl.failure_penalty_m, closed(0, 1e4)},
-      {"global.help_penalty_m", &gl.help_penalty_m, closed(0, 1e4)},
-      {"global.memory_half_life_s", &gl.memory_half_life_s, closed(1, 1e6)},
-      {"global.help_repeat_after_s", &gl.help_repeat_after_s, closed(0, 1e6)},
-      {"global.memory_capacity", &gl.memory_capacity, closed(1, 100000)},
-      {"global.stale_view_radius_m", &gl.stale_view_radius_m, closed(0.1, 10)},
-      {"global.stale_view_s", &gl.stale_view_s, closed(0.5, 600)},
   };
 }
 
