@@ -98,7 +98,10 @@ struct ExplorerConfig {
   /// counted this many cells nearer than its centre (a cell is a square, and the wall it holds
   /// may reach into the free cell beside it: a free cell is free by its centre) [cells].
   double safety_memory_radius_m = 2.0;
-  double safety_memory_inflation_cells = 1.0;
+  /// 0 by default for now: 1 (which stops braincorp_waples_9401 seed 2's ten back-off contacts)
+  /// also keeps hallway-tunnel's robot from the 0.9 m entrance (55 % instead of 97 %, seed 1) and
+  /// leaves `rb5 robot --sim` stuck at 33 % on hallway-loop; see docs/core.md.
+  double safety_memory_inflation_cells = 0.0;
   /// Frontier search (frontier_search.hpp): a target at least this far from the robot [m]; none
   /// within blacklist_radius_m of a given-up target [m]; a first pass keeps the planning
   /// clearance plus path_comfort_margin_m [m]; each step costs 1 + path_wall_penalty x (1 -
