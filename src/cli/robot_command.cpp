@@ -129,8 +129,6 @@ void run_sim(const RobotArgs& a) {
                world.name.c_str(), world_path.c_str(), static_cast<unsigned long long>(a.seed),
                a.realtime ? "real time" : "simulated clock", work_dir.c_str());
   robot::SimRobotRun run(world, core, options, log);
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
   auto next_status = std::chrono::steady_clock::now();
   while (!g_stop_signal && run.step()) {
     if (std::chrono::steady_clock::now() >= next_status) {
@@ -152,6 +150,11 @@ void run_sim(const RobotArgs& a) {
 }
 
 void run(const RobotArgs& a) {
+  // Installed before any setup: a SIGTERM while the links open (slow on a loaded computer) ends
+  // the run cleanly at its first step, with motors stopped and files written, instead of killing
+  // the process mid-setup.
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
   if (!a.sim_world.empty()) {
     run_sim(a);
     return;
@@ -220,8 +223,6 @@ void run(const RobotArgs& a) {
   robot::RecordedPoseSource pose(recording);
   robot::RobotRuntime runtime(core, camera, pose, motor_output, log, options, teleop);
 
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto since_start = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };

@@ -273,8 +273,14 @@ void RobotRuntime::plan(double now_s) {
     if (options_.planning_thread) {
       job_frame_ = std::move(frame);
       job_cv_.notify_all();
-      return;
     }
+  }
+  if (options_.planning_thread) {
+    if (lockstep_planning_) {
+      wait_planning_idle();
+      finish_plan(now_s);
+    }
+    return;
   }
   run_update(frame, pose_->pose_map);
   {

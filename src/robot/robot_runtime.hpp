@@ -113,9 +113,12 @@ class RobotRuntime {
   const ExplorerStatus& explorer_status() const { return status_; }
   /// No update() is running or waiting to be collected (always true without planning_thread).
   bool planning_idle() const;
-  /// Blocks until the planning thread has finished its step (a simulation in lock-step calls
-  /// this before advancing its clock, so planning takes no simulated time).
+  /// Blocks until the planning thread has finished its step.
   void wait_planning_idle() const;
+  /// Lock-step (a simulation): each planning job handed to the thread is waited for inside
+  /// step(), before that step's control tick, so planning takes no simulated time and a control
+  /// tick never races the job's start (runs repeat exactly). Off: planning runs freely.
+  void set_lockstep_planning(bool on) { lockstep_planning_ = on; }
   /// Called on the planning thread before each update() (fault injection: a slow computer).
   void set_before_update(std::function<void()> hook) { before_update_ = std::move(hook); }
   const RuntimeCounters& counters() const { return counters_; }
@@ -128,6 +131,7 @@ class RobotRuntime {
  private:
   void poll_pose(double now_s);
   void service_radio(double now_s);
+  bool lockstep_planning_ = false;
   void plan(double now_s);
   void run_update(const SensorFrame& frame, const Pose2& pose_map);
   void finish_plan(double now_s);

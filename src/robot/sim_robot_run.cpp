@@ -99,8 +99,14 @@ SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOpti
   if (robot_link_) teleop.emplace(TeleopPorts{*robot_link_, *robot_radio_});
   runtime_ = std::make_unique<RobotRuntime>(core_, world_.camera(), world_.pose(), motor_output_,
                                             log_, ro, teleop);
+  runtime_->set_lockstep_planning(lockstep_planning_);
   wall_start_s_ = wall_now_s();
   record_sample();
+}
+
+void SimRobotRun::set_lockstep_planning(bool on) {
+  lockstep_planning_ = on;
+  runtime_->set_lockstep_planning(on);
 }
 
 SimRobotRun::~SimRobotRun() {
@@ -170,7 +176,6 @@ bool SimRobotRun::step() {
   clock_.set(clock_start_ +
              std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_s_)));
   runtime_->step(time_s_);
-  if (lockstep_planning_) runtime_->wait_planning_idle();
   teensy_.step(static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0)));
   world_.advance(teensy_.wheel_motion(), time_s_, kTickS);
   if (base_) base_->step(time_s_);

@@ -82,7 +82,7 @@ class SimRobotRun {
   const std::vector<sim::TrajectorySample>& trajectory() const { return trajectory_; }
   /// True while the simulation waits for each planning step (false: planning runs freely,
   /// e.g. while a fault makes one step slow).
-  void set_lockstep_planning(bool on) { lockstep_planning_ = on; }
+  void set_lockstep_planning(bool on);
   const ManualClock& clock() const { return clock_; }
   nlohmann::json metrics() const;
 

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 #include "radio/base_link.hpp"
 #include "runtime_harness.hpp"
@@ -45,6 +48,28 @@ TEST(RobotRuntime, WithoutRadioAutonomyExploresTheCorridor) {
   EXPECT_GE(runtime.counters().planning_steps, 17u);
   EXPECT_LE(runtime.counters().planning_steps, 21u);
   EXPECT_LE(loop.max_abs_speed, loop.world.config.robot.max_speed_mps + 1e-9);
+}
+
+// A simulation runs the planning thread in lock-step: no control tick may find a job running
+// (it raced the job's start before, so the same run could drive differently, and a fault test
+// measured from a tick that was not the fault's). Each update() sleeps 2 ms of wall time to
+// widen the window (with the wait after step(), as before, the ticks did see the jobs).
+TEST(RobotRuntime, LockStepPlanningNeverRacesTheControlTickAndRepeatsExactly) {
+  std::vector<double> end_x;
+  for (int run = 0; run < 2; ++run) {
+    Loop loop;
+    RuntimeOptions options;
+    options.planning_thread = true;
+    RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log, options);
+    runtime.set_lockstep_planning(true);
+    runtime.set_before_update([] { std::this_thread::sleep_for(std::chrono::milliseconds(2)); });
+    loop.run(runtime, 5.0);
+    EXPECT_EQ(runtime.counters().ticks_while_planning, 0u);
+    EXPECT_GE(runtime.counters().planning_steps, 8u);
+    end_x.push_back(loop.world.pose.x_m);
+  }
+  ASSERT_EQ(end_x.size(), 2u);
+  EXPECT_EQ(end_x[0], end_x[1]) << "a lock-step run must repeat exactly";
 }
 
 TEST(RobotRuntime, CameraStopsThenTheRobotStopsWithinOneTickOfTheFrameAgeLimitAndResumes) {

@@ -144,7 +144,11 @@ TEST_F(SystemTest, AThreeSecondPlanningStepKeepsControlSafe) {
   });
   run_->set_lockstep_planning(false);
   const auto stopped0 = run_->runtime().counters().ticks_stopped_for_planning;
-  ASSERT_TRUE(run_until([&] { return run_->runtime().counters().ticks_while_planning > 0; }, 2.0));
+  // Measured from the first control tick that finds the slow step running (lock-step so far
+  // means none has yet; the baseline keeps the check honest either way).
+  const auto while0 = run_->runtime().counters().ticks_while_planning;
+  ASSERT_TRUE(
+      run_until([&] { return run_->runtime().counters().ticks_while_planning > while0; }, 2.0));
   const double slow_start_s = run_->time_s();
   ASSERT_TRUE(run_until([&] { return !moving(); }, 1.0)) << "drove on during the slow step";
   std::printf("3 s planning step: wheels at zero %.2f s into it (hold %.2f s + ramp)\n",
