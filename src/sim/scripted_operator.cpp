@@ -37,6 +37,7 @@ ScriptedOperator::ScriptedOperator(const CollisionMap& collision, const Reachabl
 bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_t>& seen) {
   const HeightGrid& g = collision_.grid();
   const double need = collision_.robot().half_width_m() + config_.clearance_margin_m;
+  const double fits = collision_.robot().half_width_m();  // the reachable space's own rule
   const GridIndex s = g.cell_of(true_map.position());
   if (!g.contains(s.ix, s.iy)) return false;
   std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());
@@ -79,12 +80,16 @@ bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_
         const int nx = ix + dx, ny = iy + dy;
         if (!g.contains(nx, ny) || collision_.blocked(nx, ny)) continue;
         // The start cell may be tight (the robot is stuck in a tight spot): let it leave.
-        if (collision_.clearance_m(nx, ny) < need && d > 0.5f) continue;
+        const double clearance_m = collision_.clearance_m(nx, ny);
+        if (clearance_m < fits && d > 0.5f) continue;
         const int j = static_cast<int>(g.index(nx, ny));
-        // Prefer the middle of passages (as a person does): steps near walls cost more.
-        const double room = std::max(0.0, 0.8 - collision_.clearance_m(nx, ny)) / 0.8;
+        // Prefer the middle of passages (as a person does): steps near walls cost more, and a
+        // passage the robot only just fits (it may have driven itself in there) costs much more
+        // but is not refused: a careful person takes the robot out the way it came.
+        const double room = std::max(0.0, 0.8 - clearance_m) / 0.8;
+        const double tight = clearance_m < need ? config_.tight_passage_cost_factor : 1.0;
         const float nd = d + res * ((dx != 0 && dy != 0) ? 1.41421356f : 1.0f) *
-                                 static_cast<float>(1.0 + 3.0 * room);
+                                 static_cast<float>((1.0 + 3.0 * room) * tight);
         if (nd < dist[static_cast<std::size_t>(j)]) {
           dist[static_cast<std::size_t>(j)] = nd;
           parent[static_cast<std::size_t>(j)] = i;

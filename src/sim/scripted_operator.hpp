@@ -30,9 +30,12 @@ WheelCommand to_wheel_command(const JoystickCommand& command, const RobotConfig&
 
 struct OperatorConfig {
   double clearance_margin_m = 0.03;  ///< the path keeps half width + this from blocking cells
-  double safety_margin_m = 0.02;     ///< commands are checked with the footprint grown by this [m]
-  int cruise_forward = 35;           ///< careful: 35 % of top speed
-  int turn_in_place = 45;            ///< percent of the top turn rate when turning in place
+  /// Cost per metre of path through a passage with less than that (but at least half the
+  /// robot's width: where it fits) relative to a roomy one, >= 1.
+  double tight_passage_cost_factor = 20.0;
+  double safety_margin_m = 0.02;  ///< commands are checked with the footprint grown by this [m]
+  int cruise_forward = 35;        ///< careful: 35 % of top speed
+  int turn_in_place = 45;         ///< percent of the top turn rate when turning in place
   double turn_in_place_above_rad = 0.45;  ///< heading error above which it turns in place
   double cross_track_gain_per_m = 3.0;    ///< steering toward the path: atan(gain * offset)
   double goal_tolerance_m = 0.2;

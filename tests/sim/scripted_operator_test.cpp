@@ -79,6 +79,39 @@ TEST(ScriptedOperator, NothingLeftToSeeMeansNoTakeOver) {
   EXPECT_TRUE(human.done());
 }
 
+// willow_garage_full (0.1 m/px): the robot drove itself through a doorway whose centre lies
+// 0.40 m from the jambs (8 cells: the robot's half width 0.381 m fits; the person's path
+// margin, half width + 0.03 m, does not). Asked for help there, the person refused the doorway,
+// found nothing unseen on this side and the run ended "nothing_left" at 6 % coverage. The person
+// takes the robot out the way it came: a tight passage costs more, it is not refused.
+TEST(ScriptedOperator, TakesTheRobotBackThroughADoorwayItOnlyJustFits) {
+  HeightGrid grid;
+  grid.resolution_m = 0.1;
+  grid.origin_map = {0.0, 0.0};
+  grid.resize(120, 60);  // 12 m x 6 m: two rooms split by a wall at x = 6 m
+  const int wall_ix = 60, door_iy = 26, door_cells = 8;
+  for (int iy = 0; iy < grid.height; ++iy) {
+    if (iy < door_iy || iy >= door_iy + door_cells) grid.height_m[grid.index(wall_ix, iy)] = 2.0f;
+  }
+  const RobotConfig robot;
+  const CollisionMap collision(grid, robot);
+  const OperatorConfig config;
+  const double door_clearance_m = collision.clearance_m(wall_ix, door_iy + door_cells / 2);
+  ASSERT_GE(door_clearance_m, robot.half_width_m()) << "the robot must fit the doorway";
+  ASSERT_LT(door_clearance_m, robot.half_width_m() + config.clearance_margin_m)
+      << "the doorway must be tighter than the person's margin";
+  const Pose2 start{3.0, 3.0, 0.0};
+  const ReachableSpace reachable = compute_reachable_space(collision, start.position());
+  ASSERT_TRUE(reachable.centre[grid.index(90, 30)]) << "the far room is reachable";
+  std::vector<std::uint8_t> seen(grid.size(), 0);
+  for (int iy = 0; iy < grid.height; ++iy) {
+    for (int ix = 0; ix < wall_ix; ++ix) seen[grid.index(ix, iy)] = 1;
+  }
+  ScriptedOperator human(collision, reachable, config);
+  ASSERT_TRUE(human.begin(start, seen, 0.0)) << "the person found nowhere to go";
+  EXPECT_GT(human.path_map().back().x(), 6.0) << "the target is in the far room";
+}
+
 // intel_lab, where the person drove into a wall twice per run (issue 10): the robot stuck at
 // (26.38, 26.77) facing -y with a wall close behind. Backing off was checked 0.8 s ahead and then
 // held for 1 s unchecked. Each take-over from there must end without a contact.
