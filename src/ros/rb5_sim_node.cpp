@@ -6,6 +6,12 @@
 // the simulated body with /cmd_vel (zero when it is older than cmd_vel_timeout_s). The truth for
 // tests: /rb5_sim/coverage (std_msgs/Float64), /rb5_sim/collisions (std_msgs/Int32),
 // /rb5_sim/status (JSON, latched, at the end). Exits after max_time_s of simulated time.
+//
+// The robot's planning computer is simulated as `rb5 explore` simulates it (sim::ComputeModel,
+// the same seed): a frame the busy computer would not plan on is not published (nor counted by
+// the coverage truth, as in sim::Simulation), and a published frame arrives its latency after
+// its stamp (the capture time). So the graph runs the world `rb5 explore` runs; busy_probability
+// and latency_s 0 leave the timing to the real computer alone.
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
@@ -24,6 +30,7 @@
 #include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -33,6 +40,7 @@
 #include "ros/param_range.hpp"
 #include "ros/tf_conversion.hpp"
 #include "sim/collision_map.hpp"
+#include "sim/compute_model.hpp"
 #include "sim/coverage_tracker.hpp"
 #include "sim/depth_camera.hpp"
 #include "sim/pose_source.hpp"
@@ -49,9 +57,10 @@ struct SimParams {
   std::string config_path;
   std::string pose = "slam";  ///< slam | perfect
   int seed = 1;
-  double max_time_s = 120.0;       ///< [s; 1 .. 1e6]
-  double realtime_factor = 1.0;    ///< simulated seconds per wall second [0.1 .. 50]
-  double frame_rate_hz = 2.0;      ///< depth frames [Hz; 0.5 .. 30]
+  double max_time_s = 120.0;     ///< [s; 1 .. 1e6]
+  double realtime_factor = 1.0;  ///< simulated seconds per wall second [0.1 .. 50]
+  /// Depth frames, one planning step each (the compute model's planning rate) [Hz; 0.5 .. 10].
+  double frame_rate_hz = 2.0;
   double control_rate_hz = 20.0;   ///< tf, /clock and the body's command [Hz; 5 .. 200]
   double cmd_vel_timeout_s = 0.5;  ///< [s; 0.05 .. 5]
   double physics_dt_s = 0.01;
@@ -61,6 +70,12 @@ struct SimParams {
   /// Hold the clock at its start until this many subscribers are on the depth topic and /tf
   /// (the rb5 node and rosbag record: nothing is missed) [0 .. 100].
   int wait_for_subscribers = 0;
+  /// The simulated planning computer, as `rb5 explore --busy --latency` (the same defaults): the
+  /// chance per frame that a busy period (mean 1 s) starts, in which no frame is published
+  /// [0 .. 1]; a frame's mean delay from its stamp to its publication [s; 0 .. 0.25], jitter
+  /// +- 0.6 of it (rb5 explore's): at most 0.4 s, inside the rb5 node's frame age limit (0.5 s).
+  double busy_probability = sim::ComputeModelConfig{}.busy_probability;
+  double latency_s = sim::ComputeModelConfig{}.latency_mean_s;
 };
 
 /// ROS time 0 means "not set" (use_sim_time nodes wait for a valid time): start after it.
@@ -79,18 +94,32 @@ SimParams read_params(const ros::NodeHandle& nh) {
   nh.param("cmd_vel_timeout_s", p.cmd_vel_timeout_s, p.cmd_vel_timeout_s);
   nh.param("preroll_s", p.preroll_s, p.preroll_s);
   nh.param("wait_for_subscribers", p.wait_for_subscribers, p.wait_for_subscribers);
+  nh.param("busy_probability", p.busy_probability, p.busy_probability);
+  nh.param("latency_s", p.latency_s, p.latency_s);
   if (p.pose != "slam" && p.pose != "perfect") {
     throw std::invalid_argument("rb5_sim_node: ~pose = '" + p.pose + "' is not slam or perfect");
   }
   check_param_range("rb5_sim_node", "seed", p.seed, 0, 2147483647);
   check_param_range("rb5_sim_node", "max_time_s", p.max_time_s, 1.0, 1e6);
   check_param_range("rb5_sim_node", "realtime_factor", p.realtime_factor, 0.1, 50.0);
-  check_param_range("rb5_sim_node", "frame_rate_hz", p.frame_rate_hz, 0.5, 30.0);
+  check_param_range("rb5_sim_node", "frame_rate_hz", p.frame_rate_hz, 0.5, 10.0);
   check_param_range("rb5_sim_node", "control_rate_hz", p.control_rate_hz, 5.0, 200.0);
   check_param_range("rb5_sim_node", "cmd_vel_timeout_s", p.cmd_vel_timeout_s, 0.05, 5.0);
   check_param_range("rb5_sim_node", "preroll_s", p.preroll_s, 0.0, 60.0);
   check_param_range("rb5_sim_node", "wait_for_subscribers", p.wait_for_subscribers, 0, 100);
+  check_param_range("rb5_sim_node", "busy_probability", p.busy_probability, 0.0, 1.0);
+  check_param_range("rb5_sim_node", "latency_s", p.latency_s, 0.0, 0.25);
   return p;
+}
+
+// rb5 explore's planning computer (src/cli/explore_command.cpp: jitter 0.6 x the latency).
+sim::ComputeModelConfig compute_config(const SimParams& p) {
+  sim::ComputeModelConfig c;
+  c.planning_rate_hz = p.frame_rate_hz;
+  c.latency_mean_s = p.latency_s;
+  c.latency_jitter_s = 0.6 * p.latency_s;
+  c.busy_probability = p.busy_probability;
+  return c;
 }
 
 geometry_msgs::TransformStamped stamped(const geometry_msgs::Transform& t,
@@ -151,7 +180,8 @@ class SimNode {
 
  private:
   void tick();
-  void publish_frame(const ros::Time& stamp);
+  void capture_frame(const ros::Time& stamp);
+  void publish_frame();
   void publish_pose(const ros::Time& stamp);
   void publish_status(bool final_status);
   void wait_for_subscribers();
@@ -165,6 +195,8 @@ class SimNode {
   sim::DepthCamera camera_;
   sim::SkidSteerRobot robot_;
   sim::PoseSource pose_;
+  sim::ComputeModel compute_;
+  std::optional<sensor_msgs::Image> pending_image_;  ///< captured, out at compute_.ready_at_s()
   ros::Publisher clock_pub_, tf_pub_, tf_static_pub_, image_pub_, info_pub_, coverage_pub_,
       collisions_pub_, status_pub_;
   ros::Subscriber cmd_sub_;
@@ -193,7 +225,8 @@ SimNode::SimNode(ros::NodeHandle& nh, const SimParams& p, const Config& core,
              static_cast<std::uint64_t>(p.seed) * 104729 + 2),
       pose_(p.pose == "perfect" ? sim::PoseMode::kPerfect : sim::PoseMode::kSlam,
             sim::SlamDriftConfig{}, world.start_map,
-            static_cast<std::uint64_t>(p.seed) * 1299709 + 3) {
+            static_cast<std::uint64_t>(p.seed) * 1299709 + 3),
+      compute_(compute_config(p), static_cast<std::uint64_t>(p.seed) * 15485863 + 4) {
   camera_.set_blocking_height(core.robot.clearance_m);
   clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
   tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
@@ -227,10 +260,13 @@ void SimNode::publish_pose(const ros::Time& stamp) {
   tf_pub_.publish(msg);
 }
 
-void SimNode::publish_frame(const ros::Time& stamp) {
+// A frame the simulated computer takes (sim::Simulation::planning_tick): rendered and counted by
+// the coverage truth now, published when its latency has passed.
+void SimNode::capture_frame(const ros::Time& stamp) {
+  if (!compute_.start_step(t_s_)) return;  // busy: not taken
   const DepthImageView view = camera_.render(world_.grid, robot_.pose_map());
   coverage_.observe(camera_);
-  sensor_msgs::Image img;
+  sensor_msgs::Image& img = pending_image_.emplace();
   img.header.stamp = stamp;
   img.header.frame_id = "camera_depth_optical_frame";
   img.encoding = "16UC1";
@@ -239,10 +275,15 @@ void SimNode::publish_frame(const ros::Time& stamp) {
   img.step = img.width * 2;
   img.data.resize(std::size_t{img.step} * img.height);
   std::memcpy(img.data.data(), view.data, img.data.size());
+}
+
+void SimNode::publish_frame() {
+  compute_.finish_step();
   sensor_msgs::CameraInfo info = camera_info(core_.camera);
-  info.header.stamp = stamp;
+  info.header.stamp = pending_image_->header.stamp;
   info_pub_.publish(info);
-  image_pub_.publish(img);
+  image_pub_.publish(*pending_image_);
+  pending_image_.reset();
   ++frames_;
 }
 
@@ -261,7 +302,8 @@ void SimNode::publish_status(bool final_status) {
                           {"collisions", robot_.collisions()},
                           {"loop_closures", pose_.loop_closures()},
                           {"distance_m", distance_m_},
-                          {"frames", frames_}}
+                          {"frames", frames_},
+                          {"frames_not_taken", compute_.skipped_steps()}}
                .dump();
   status_pub_.publish(s);
 }
@@ -284,9 +326,15 @@ void SimNode::tick() {
   clock.clock = stamp;
   clock_pub_.publish(clock);
   publish_pose(stamp);
-  if (t_s_ + 1e-9 >= p_.preroll_s + next_frame_s_) {
-    publish_frame(stamp);
+  // As sim::Simulation::step(): a finished frame out, then a new one at the frame rate (out in
+  // the same tick when its latency is 0).
+  if (pending_image_ && t_s_ + 1e-9 >= compute_.ready_at_s()) publish_frame();
+  // Not at the end: sim::Simulation stops at max_time before its planning tick there.
+  const bool running = t_s_ + 1e-9 < p_.preroll_s + p_.max_time_s;
+  if (running && t_s_ + 1e-9 >= p_.preroll_s + next_frame_s_) {
+    capture_frame(stamp);
     next_frame_s_ += 1.0 / p_.frame_rate_hz;
+    if (pending_image_ && t_s_ + 1e-9 >= compute_.ready_at_s()) publish_frame();
   }
   if (tick_ % static_cast<long>(p_.control_rate_hz) == 0) publish_status(false);
 }
@@ -333,8 +381,11 @@ int run_sim(int argc, char** argv) {
   const sim::World world = sim::load_world(sim::resolve_world_path(p.world), load);
   for (const std::string& w : world.warnings) ROS_WARN("rb5_sim: %s", w.c_str());
   SimNode node(nh, p, core, world);
-  ROS_INFO("rb5_sim: %s, %.0f s at %.1fx real time, pose %s, seed %d", world.name.c_str(),
-           p.max_time_s, p.realtime_factor, p.pose.c_str(), p.seed);
+  ROS_INFO(
+      "rb5_sim: %s, %.0f s at %.1fx real time, pose %s, seed %d, computer busy %.2f per frame, "
+      "latency %.3f s",
+      world.name.c_str(), p.max_time_s, p.realtime_factor, p.pose.c_str(), p.seed,
+      p.busy_probability, p.latency_s);
   node.run();
   return 0;
 }

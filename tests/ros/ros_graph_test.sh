@@ -3,7 +3,7 @@
 # simulated RealSense + RTAB-Map), rb5_ros_node and rb5_ros_checker (which records the topics).
 #  1. exploration: hallway-loop for RB5_ROS_TEST_TIME_S simulated seconds; the coverage truth
 #     and the collisions come from the simulator's topics; the coverage must be within 3 points of
-#     `rb5 explore` over the same time, with 0 collisions;
+#     `rb5 explore` over the same time (the range of seeds 1-3), with 0 collisions;
 #  2. replay: the run's inputs (and /clock), recorded with rosbag, played into a fresh rb5 node
 #     (no simulator): its first RB5_ROS_TEST_PHIS chosen path functions must be the live run's;
 #  3. bad messages: rb5_ros_bad_input against another fresh node (wall clock).
@@ -67,8 +67,10 @@ checker=$!; pids+=("$checker")
 "$NODE" "${node_args[@]}" __name:=rb5 >"$work/node_live.log" 2>&1 &
 node=$!; pids+=("$node")
 t0=$(date +%s.%N)
-"$SIM" _world:="$WORLD" _max_time_s:="$SIM_TIME_S" _realtime_factor:="$FACTOR" \
-  _wait_for_subscribers:=2 __name:=rb5_sim >"$work/sim.log" 2>&1 || fail "rb5_sim_node failed"
+"$SIM" _world:="$WORLD" _seed:=1 _max_time_s:="$SIM_TIME_S" _realtime_factor:="$FACTOR" \
+  _wait_for_subscribers:=2 __name:=rb5_sim >"$work/sim.log" 2>&1 &
+sim=$!; pids+=("$sim")
+wait "$sim" || fail "rb5_sim_node failed"
 t1=$(date +%s.%N)
 sleep 1
 stop "$node"; stop "$record"; stop "$checker"
@@ -79,31 +81,36 @@ if [ "$boundary" != "[]" ]; then
 fi
 ros_cov=$(/usr/bin/python3 -c "import json,sys; print(100*json.loads(sys.argv[1])['coverage'])" "$status")
 collisions=$(/usr/bin/python3 -c "import json,sys; print(json.loads(sys.argv[1])['collisions'])" "$status")
+sim_frames=$(/usr/bin/python3 -c "import json,sys; print(json.loads(sys.argv[1])['frames'])" "$status")
 phis_live=$(grep -c '^/rb5/chosen_phi ' "$work/live.txt" || true)
 grep -q 'rb5: per frame' "$work/node_live.log" && grep 'rb5: per frame' "$work/node_live.log" | sed 's/^.*rb5: /rb5 node: /; s/\x1b\[[0-9;]*m//g'
 
-# The same world and time. Over 60 s the coverage depends on early choices, and the graph's
-# timing (ROS scheduling on the wall clock) is one more source of them: rb5 explore gives 29.5 to
-# 36.1 % over seeds 1-3 and the graph gave 32.2 to 36.6 % in seven runs (docs/ros.md). So the
-# graph is compared with the range rb5 explore spans over seeds 1-3.
+# The same world, time and simulated planning computer (the simulator node drops and delays
+# frames as rb5 explore's compute model does, with the same seed). Over 60 s the coverage depends
+# on early choices, and the graph's timing (ROS scheduling on the wall clock) is one more source
+# of them, so the graph is compared with the range rb5 explore spans over seeds 1-3.
 explore_min=1000 explore_max=-1
 for seed in 1 2 3; do
   "$RB5" explore --world "$WORLD" --seed "$seed" --max-time "$SIM_TIME_S" --quiet \
     --out "$work/explore$seed" >"$work/explore$seed.log" 2>&1 || fail "rb5 explore (seed $seed) failed"
   c=$(sed -n 's/.*coverage \([0-9.]*\) %.*/\1/p;T;q' "$work/explore$seed.log")
   [ -n "$c" ] || fail "no coverage in rb5 explore's output (seed $seed)"
+  if [ "$seed" = 1 ]; then
+    explore_steps=$(sed -n 's/.*planning \([0-9]*\) steps.*/\1/p;T;q' "$work/explore1.log")
+  fi
   explore_min=$(/usr/bin/python3 -c "print(min($explore_min, $c))")
   explore_max=$(/usr/bin/python3 -c "print(max($explore_max, $c))")
 done
 printf 'live ROS graph: %s, %s s simulated in %.1f s wall: coverage %.1f %% (rb5 explore seeds 1-3: %s-%s %%), collisions %s, %s phis chosen\n' \
   "$WORLD" "$SIM_TIME_S" "$(/usr/bin/python3 -c "print($t1 - $t0)")" "$ros_cov" "$explore_min" "$explore_max" "$collisions" "$phis_live"
 [ "$collisions" = 0 ] || fail "$collisions collisions in the ROS graph"
-# One-sided for now: the graph must not explore worse than rb5 explore (3 points under the
-# lowest of seeds 1-3). It explores better since the explorer changes of 2026-12-16 (60 s: 38.9 %
-# against 29.4-31.9 %; 300 s: 98.5 % against 69.9-90.2 %), a difference between the two set-ups
-# not yet explained (docs/ros.md), so "within 3 points" is not met.
-/usr/bin/python3 -c "import sys; sys.exit(0 if $ros_cov >= $explore_min - 3.0 else 1)" ||
-  fail "ROS coverage $ros_cov % is more than 3 points below rb5 explore's $explore_min-$explore_max % (seeds 1-3)"
+# The simulated planning computer is rb5 explore's, seed for seed: the simulator (seed 1)
+# publishes exactly the frames rb5 explore --seed 1 plans on (the rest fall in busy periods).
+[ "$sim_frames" = "$explore_steps" ] ||
+  fail "the simulator published $sim_frames frames; rb5 explore --seed 1 planned on $explore_steps"
+# Within 3 points of that range, both ways: better is as wrong as worse (a set-up that differs).
+/usr/bin/python3 -c "import sys; sys.exit(0 if $explore_min - 3.0 <= $ros_cov <= $explore_max + 3.0 else 1)" ||
+  fail "ROS coverage $ros_cov % is more than 3 points outside rb5 explore's $explore_min-$explore_max % (seeds 1-3)"
 [ "$phis_live" -ge "$PHIS" ] || fail "only $phis_live chosen path functions in the live run"
 
 # 2. The replay: the bag into a fresh node, no simulator.
