@@ -4,6 +4,7 @@
   <arg name="world" default="hallway-loop"/>
   <arg name="max_time_s" default="600"/>
   <arg name="realtime_factor" default="1.0"/>
+  <arg name="rviz" default="false" doc="also start RViz with launch/rb5.rviz"/>
   <param name="/use_sim_time" value="true"/>
   <node pkg="rb5" type="rb5_sim_node" name="rb5_sim" output="screen" required="true">
     <param name="world" value="$(arg world)"/>
@@ -12,5 +13,6 @@
   </node>
   <include file="$(dirname)/rb5.launch">
     <arg name="use_sim_time" value="true"/>
+    <arg name="rviz" value="$(arg rviz)"/>
   </include>
 </launch>

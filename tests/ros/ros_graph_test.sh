@@ -54,6 +54,30 @@ node_args=(_min_planning_interval_s:=0.3)
 if [ "$boundary" != "[]" ]; then node_args+=(_boundary:="$boundary"); fi
 inputs=(/camera/depth/image_rect_raw /camera/depth/camera_info /tf /tf_static)
 
+# launch/rb5.rviz shows only what the graph publishes: each topic it names has a publisher, and the
+# rb5/ ones are the rb5 node's (asked of the master while the graph runs, up to 60 s wall).
+rviz_topics_check() {
+  /usr/bin/python3 - "$(dirname "$0")/../../launch/rb5.rviz" <<'PY'
+import os, sys, time, xmlrpc.client, yaml
+def topics(node):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            if k in ("Topic", "Marker Topic", "Image Topic") and isinstance(v, str): yield v
+            else: yield from topics(v)
+    elif isinstance(node, list):
+        for v in node: yield from topics(v)
+names = sorted(set(topics(yaml.safe_load(open(sys.argv[1])))))
+master = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"])
+for _ in range(120):
+    pubs = dict(master.getSystemState("/t")[2][0])
+    bad = [t for t in names if not pubs.get(t) or (t.startswith("/rb5/") and "/rb5" not in pubs[t])]
+    if names and not bad: break
+    time.sleep(0.5)
+print(("rviz: topics without a publisher (or not the rb5 node's): " + " ".join(bad)) if bad or not names
+      else "rviz: every topic in launch/rb5.rviz is published: " + " ".join(names))
+PY
+}
+
 # 1. The live run. rosbag record runs on the wall clock (started before use_sim_time is set) and
 # records /clock too: its receive times then follow the graph closely (on the simulated clock
 # they lag behind under load and bunch frames together), and the replay takes its clock from the
@@ -70,8 +94,11 @@ t0=$(date +%s.%N)
 "$SIM" _world:="$WORLD" _seed:=1 _max_time_s:="$SIM_TIME_S" _realtime_factor:="$FACTOR" \
   _wait_for_subscribers:=2 __name:=rb5_sim >"$work/sim.log" 2>&1 &
 sim=$!; pids+=("$sim")
+rviz_check=$(rviz_topics_check)
 wait "$sim" || fail "rb5_sim_node failed"
 t1=$(date +%s.%N)
+echo "$rviz_check"
+case "$rviz_check" in "rviz: every"*) ;; *) fail "$rviz_check" ;; esac
 sleep 1
 stop "$node"; stop "$record"; stop "$checker"
 status=$(grep '^/rb5_sim/status ' "$work/live.txt" | tail -n 1 | cut -d' ' -f2- || true)
