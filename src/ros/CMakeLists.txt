@@ -34,6 +34,7 @@ add_library(rb5_ros STATIC
   map_odom_jump.cpp
   explorer_messages.cpp
   problem_log.cpp
+  rtabmap_info.cpp
   ros_sources.cpp
   teleop_gate.cpp
   node_params.cpp

@@ -62,6 +62,8 @@ NodeParams read_node_params(const ros::NodeHandle& nh) {
   nh.param("depth_unit_m", p.sources.depth_unit_m, p.sources.depth_unit_m);
   nh.param("loop_closure_jump_m", p.sources.jump.jump_m, p.sources.jump.jump_m);
   nh.param("loop_closure_jump_rad", p.sources.jump.jump_rad, p.sources.jump.jump_rad);
+  nh.param("rtabmap_info_topic", p.rtabmap_info_topic, p.rtabmap_info_topic);
+  nh.param("closure_merge_s", p.sources.closure_merge_s, p.sources.closure_merge_s);
   nh.param("output", p.output, p.output);
   nh.param("cmd_vel_topic", p.cmd_vel_topic, p.cmd_vel_topic);
   nh.param("serial_device", p.serial_device, p.serial_device);

@@ -19,6 +19,7 @@ struct NodeParams {
   std::string depth_topic = "/camera/depth/image_rect_raw";
   std::string camera_info_topic = "/camera/depth/camera_info";
   std::string cloud_topic;  ///< non-empty: plan on PointCloud2 (e.g. /camera/depth/color/points)
+  std::string rtabmap_info_topic = "/rtabmap/info";  ///< loop closures from it ("" = not read)
   /// "auto": the camera mount from tf (base_link -> the camera's frame) when published within
   /// camera_mount_wait_s, else the config's extrinsics; "tf": required from tf; "config".
   std::string camera_mount = "auto";

@@ -209,6 +209,10 @@ Rb5Node::Rb5Node(ros::NodeHandle& nh, ros::NodeHandle& pnh, const NodeParams& pa
         boost::function<void(const sensor_msgs::PointCloud2::ConstPtr&)>(
             timed(&RosSensorSource::on_point_cloud))));
   }
+  if (!params_.rtabmap_info_topic.empty()) {
+    subs_.push_back(nh.subscribe<RawMessage>(params_.rtabmap_info_topic, 10,
+                                             &RosPoseSource::on_rtabmap_info, &pose_));
+  }
   subs_.push_back(nh.subscribe<geometry_msgs::Twist>(
       "rb5/teleop/cmd_vel", 1,
       boost::function<void(const geometry_msgs::Twist::ConstPtr&)>(

@@ -7,6 +7,7 @@
 #include "ros/depth_image_conversion.hpp"
 #include "ros/param_range.hpp"
 #include "ros/point_cloud_conversion.hpp"
+#include "ros/rtabmap_info.hpp"
 #include "ros/tf_conversion.hpp"
 
 namespace rb5::ros1 {
@@ -27,6 +28,7 @@ void validate(const RosSourceConfig& c) {
   check_param_range("rb5 ROS node", "frame_age_limit_s", c.frame_age_limit_s, 0.01, 10.0);
   check_param_range("rb5 ROS node", "tf_wait_s", c.tf_wait_s, 0.0, 5.0);
   check_param_range("rb5 ROS node", "depth_unit_m", c.depth_unit_m, 0.0001, 0.01);
+  check_param_range("rb5 ROS node", "closure_merge_s", c.closure_merge_s, 0.0, 10.0);
   validate(c.jump);
 }
 
@@ -161,14 +163,37 @@ void RosPoseSource::check_map_odom() {
     if (stamp_s == 0.0 && last_map_odom_stamp_s_ == 0.0) return;
     last_map_odom_stamp_s_ = stamp_s;
     if (auto jump = jump_.update(pose_from_transform(t.transform))) {
-      closure_pending_ = true;
-      ++loop_closures_;
+      if (!new_closure(stamp_s)) return;  // /rtabmap/info has told it
       problems_.report("loop_closure", describe(*jump) + " at " + seconds(stamp_s) +
                                            " s: a loop closure, the explorer re-anchors");
     }
   } catch (const tf2::TransformException&) {
     // No map -> odom (yet): RTAB-Map not running or no odom frame; nothing to detect.
   }
+}
+
+bool RosPoseSource::new_closure(double stamp_s) {
+  const bool fresh = std::abs(stamp_s - last_closure_stamp_s_) > config_.closure_merge_s;
+  last_closure_stamp_s_ = stamp_s;
+  if (!fresh) return false;
+  closure_pending_ = true;
+  ++loop_closures_;
+  return true;
+}
+
+void RosPoseSource::on_rtabmap_info(const RawMessage::ConstPtr& message) {
+  const RtabmapInfoDecoding d = decode_rtabmap_info(message->type, message->definition,
+                                                    {message->bytes.data(), message->bytes.size()});
+  if (!d.info) {
+    problems_.report("rtabmap_info", "/rtabmap/info: " + d.error + ": not used");
+    return;
+  }
+  ++rtabmap_infos_;
+  if (!d.info->loop_closure() || !new_closure(d.info->stamp_s)) return;
+  problems_.report("loop_closure", "rtabmap/info: loop closure (loop closure id " +
+                                       std::to_string(d.info->loop_closure_id) + ", proximity id " +
+                                       std::to_string(d.info->proximity_id) + ") at " +
+                                       seconds(d.info->stamp_s) + " s, the explorer re-anchors");
 }
 
 std::optional<robot::PoseSample> RosPoseSource::poll(double now_s) {

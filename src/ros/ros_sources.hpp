@@ -19,6 +19,7 @@
 #include "robot/sensor_source.hpp"
 #include "ros/map_odom_jump.hpp"
 #include "ros/problem_log.hpp"
+#include "ros/raw_message.hpp"
 
 namespace rb5::ros1 {
 
@@ -33,6 +34,9 @@ struct RosSourceConfig {
   double tf_wait_s = 0.2;          ///< how long a frame waits for its tf [s; 0 .. 5]
   double depth_unit_m = 0.001;     ///< 16-bit depth unit [m]
   MapOdomJumpConfig jump;
+  /// A loop closure from /rtabmap/info and a map -> odom jump less than this apart (ROS time) are
+  /// one correction: told to the explorer and counted once [s; 0 .. 10].
+  double closure_merge_s = 1.0;
 };
 /// Throws std::invalid_argument naming the parameter out of range.
 void validate(const RosSourceConfig& config);
@@ -87,10 +91,17 @@ class RosPoseSource : public robot::PoseSource {
   void push_frame_pose(const robot::PoseSample& sample) { frame_pose_ = sample; }
   std::optional<robot::PoseSample> poll(double now_s) override;
 
+  /// RTAB-Map's Info (rtabmap_ros/Info or rtabmap_msgs/Info, kept serialized): a loop closure or
+  /// proximity detection in it is a loop closure; an undecodable one is reported, not used.
+  void on_rtabmap_info(const RawMessage::ConstPtr& info);
+
   std::size_t loop_closures() const { return loop_closures_; }
+  std::size_t rtabmap_infos() const { return rtabmap_infos_; }
 
  private:
   void check_map_odom();
+  /// True when this correction at `stamp_s` is a new one (not within closure_merge_s of the last).
+  bool new_closure(double stamp_s);
 
   const tf2_ros::Buffer& tf_;
   RosSourceConfig config_;
@@ -100,7 +111,9 @@ class RosPoseSource : public robot::PoseSource {
   double last_tf_stamp_s_ = -1e300;
   double last_map_odom_stamp_s_ = -1e300;
   bool closure_pending_ = false;
+  double last_closure_stamp_s_ = -1e300;
   std::size_t loop_closures_ = 0;
+  std::size_t rtabmap_infos_ = 0;
 };
 
 /// base_link in map at `stamp_s` (0 = the latest), or nothing when tf cannot say.

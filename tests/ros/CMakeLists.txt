@@ -2,7 +2,7 @@
 # graph tests start a real rosmaster on loopback (ros_graph_test.sh).
 rb5_add_test(NAME rb5_ros_tests LABEL ros
   SOURCES depth_image_conversion_test.cpp point_cloud_conversion_test.cpp tf_conversion_test.cpp
-    map_odom_jump_test.cpp explorer_messages_test.cpp
+    map_odom_jump_test.cpp explorer_messages_test.cpp rtabmap_info_test.cpp
   LIBS rb5::ros)
 
 # The graph test: a real rosmaster on loopback, the simulator node, the rb5 node and a roscpp

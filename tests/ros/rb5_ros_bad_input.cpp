@@ -19,7 +19,9 @@
 #include <string>
 
 #include "common/robot_config.hpp"
+#include "ros/raw_message.hpp"
 #include "ros/tf_conversion.hpp"
+#include "rtabmap_info_bytes.hpp"
 
 namespace rb5::ros1 {
 namespace {
@@ -145,6 +147,62 @@ void good_frames(Graph& g, double seconds) {
       next = now.toSec() + 0.2;
     }
   });
+}
+
+// RTAB-Map's /rtabmap/info (its message package is not in Debian: the Info is sent serialized with
+// its type and definition, as rtabmap_ros's publisher sends it): one that cannot be decoded is
+// named and not used; ids 0 are no loop closure; a loop closure id is one (no map -> odom jump).
+void check_rtabmap_info(Graph& g) {
+  auto publisher = [&](const char* definition) {
+    ros::AdvertiseOptions options("/rtabmap/info", 10, "c8f2f5a9b3d1e7a6c4b2d0e9f8a7b6c5",
+                                  "rtabmap_msgs/Info", definition);
+    return g.nh.advertise(options);
+  };
+  auto message = [](const char* definition, const std::vector<std::int32_t>& ids) {
+    rb5::ros1::RawMessage m;
+    m.type = "rtabmap_msgs/Info";
+    m.md5sum = "c8f2f5a9b3d1e7a6c4b2d0e9f8a7b6c5";
+    m.definition = definition;
+    m.bytes = test::info_bytes(ros::Time::now().toSec(), ids);
+    return m;
+  };
+  auto send = [&](ros::Publisher& pub, const char* definition,
+                  const std::vector<std::int32_t>& ids) {
+    for (int i = 0; i < 50 && pub.getNumSubscribers() == 0; ++i) spin_for(g, 0.1);
+    for (int i = 0; i < 3; ++i) {
+      pub.publish(message(definition, ids));
+      spin_for(g, 0.3);
+    }
+    spin_for(g, 1.2);  // the state and diagnostics come at 1 Hz
+  };
+  const char* broken = "std_msgs/Header header\nint32 ref_id\n";
+  const int closures0 = g.state.value("loop_closures", 0);
+  {
+    ros::Publisher pub = publisher(broken);
+    send(pub, broken, {1});
+  }
+  const int closures1 = g.state.value("loop_closures", 0);
+  const bool named = g.diagnostics.find("no loopClosureId / loop_closure_id") != std::string::npos;
+  const bool broken_ok = named && closures1 == closures0;
+  std::printf("%s undecodable /rtabmap/info: loop_closures %d -> %d, diagnostics %s it\n",
+              broken_ok ? "PASS" : "FAIL", closures0, closures1, named ? "name" : "do not name");
+  if (!broken_ok) ++g.failures;
+  spin_for(g, 1.5);  // the broken publisher gone before the next one comes up
+  ros::Publisher pub = publisher(test::kInfoDefinitionSnakeCase);
+  send(pub, test::kInfoDefinitionSnakeCase, {12, 0, 0, 0});
+  const int closures2 = g.state.value("loop_closures", 0);
+  // Three messages 0.3 s apart: one correction (closure_merge_s 1 s), counted once.
+  send(pub, test::kInfoDefinitionSnakeCase, {13, 4, 0, 0});
+  const int closures3 = g.state.value("loop_closures", 0);
+  const bool told =
+      g.diagnostics.find("rtabmap/info: loop closure (loop closure id 4") != std::string::npos;
+  const bool info_ok = closures2 == closures1 && closures3 == closures2 + 1 && told;
+  std::printf(
+      "%s /rtabmap/info: no ids: loop_closures %d -> %d; loop closure id 4: %d -> %d, "
+      "diagnostics %s it\n",
+      info_ok ? "PASS" : "FAIL", closures1, closures2, closures2, closures3,
+      told ? "name" : "do not name");
+  if (!info_ok) ++g.failures;
 }
 
 bool call(Graph& g, const std::string& service, std::string* message = nullptr) {
@@ -299,6 +357,7 @@ int run(int argc, char** argv) {
   std::printf("%s 5 m map -> odom jump: loop_closures %d -> %d, planning_steps %d -> %d\n",
               jump_ok ? "PASS" : "FAIL", closures, closures_after, planned1, planned2);
   if (!jump_ok) ++g.failures;
+  check_rtabmap_info(g);
   check_teleop(g);
   std::printf("%d failures\n", g.failures);
   return g.failures == 0 ? 0 : 1;

@@ -166,7 +166,8 @@ node=$!; pids+=("$node")
 cat "$work/bad.txt"
 kill -0 "$node" 2>/dev/null || fail "the rb5 node died on bad messages"
 for text in "encoding 'rgb8'" "empty image" "camera_info is 32x24" "no tf map -> base_link" \
-  "is not after the previous" "map -> odom jumped 5.00 m"; do
+  "is not after the previous" "map -> odom jumped 5.00 m" "rtabmap/info: loop closure (loop closure id 4" \
+  "no loopClosureId / loop_closure_id"; do
   grep -q "$text" "$work/node_bad.log" || fail "no ROS warning naming '$text' in the node's log"
 done
 stop "$node"
