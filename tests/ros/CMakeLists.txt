@@ -15,4 +15,5 @@ add_test(NAME ros_graph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros_graph_test.sh $<
   $<TARGET_FILE:rb5_ros_node> $<TARGET_FILE:rb5_sim_node> $<TARGET_FILE:rb5_ros_checker>
   $<TARGET_FILE:rb5_ros_bad_input>)
 # Alone: it runs on the wall clock (2x real time) and must not share the 2 cores with others.
-set_tests_properties(ros_graph PROPERTIES LABELS "ros" TIMEOUT 240 RUN_SERIAL TRUE)
+# About 170 s on 2 busy cores; the timeout only guards against a hang.
+set_tests_properties(ros_graph PROPERTIES LABELS "ros" TIMEOUT 360 RUN_SERIAL TRUE)

@@ -82,6 +82,19 @@ TEST(RtabmapInfo, RefusesATruncatedMessageNamingTheField) {
   EXPECT_FALSE(decode_rtabmap_info("rtabmap_msgs/Info", kInfoDefinitionSnakeCase, {}).info);
 }
 
+// Every prefix of a message: decoded only when the ids are inside it, refused otherwise (and
+// never read past the end: the sanitizer build would see it).
+TEST(RtabmapInfo, EveryTruncationIsRefusedUntilTheIdsAreIn) {
+  const auto bytes = info_bytes(1.0, {1, 2, 3, 4});
+  const std::size_t ids_end = 4 + 8 + 4 + 3 + 3 * 4;  // header, ref, loop closure, proximity
+  for (std::size_t n = 0; n <= bytes.size(); ++n) {
+    const auto d = decode_rtabmap_info("rtabmap_msgs/Info", kInfoDefinitionSnakeCase,
+                                       std::span(bytes.data(), n));
+    EXPECT_EQ(d.info.has_value(), n >= ids_end) << n << " bytes: " << d.error;
+    if (d.info) EXPECT_EQ(d.info->proximity_id, 3);
+  }
+}
+
 TEST(RtabmapInfo, RefusesADefinitionWithoutTheId) {
   const auto d = decode_rtabmap_info("rtabmap_msgs/Info", "std_msgs/Header header\nint32 ref_id\n",
                                      info_bytes(1.0, {1}));
