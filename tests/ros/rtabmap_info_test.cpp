@@ -91,7 +91,9 @@ TEST(RtabmapInfo, EveryTruncationIsRefusedUntilTheIdsAreIn) {
     const auto d = decode_rtabmap_info("rtabmap_msgs/Info", kInfoDefinitionSnakeCase,
                                        std::span(bytes.data(), n));
     EXPECT_EQ(d.info.has_value(), n >= ids_end) << n << " bytes: " << d.error;
-    if (d.info) EXPECT_EQ(d.info->proximity_id, 3);
+    if (d.info) {
+      EXPECT_EQ(d.info->proximity_id, 3);
+    }
   }
 }
 
