@@ -188,7 +188,6 @@ void RosPoseSource::on_rtabmap_info(const RawMessage::ConstPtr& message) {
     problems_.report("rtabmap_info", "/rtabmap/info: " + d.error + ": not used");
     return;
   }
-  ++rtabmap_infos_;
   if (!d.info->loop_closure() || !new_closure(d.info->stamp_s)) return;
   problems_.report("loop_closure", "rtabmap/info: loop closure (loop closure id " +
                                        std::to_string(d.info->loop_closure_id) + ", proximity id " +

@@ -96,7 +96,6 @@ class RosPoseSource : public robot::PoseSource {
   void on_rtabmap_info(const RawMessage::ConstPtr& info);
 
   std::size_t loop_closures() const { return loop_closures_; }
-  std::size_t rtabmap_infos() const { return rtabmap_infos_; }
 
  private:
   void check_map_odom();
@@ -113,7 +112,6 @@ class RosPoseSource : public robot::PoseSource {
   bool closure_pending_ = false;
   double last_closure_stamp_s_ = -1e300;
   std::size_t loop_closures_ = 0;
-  std::size_t rtabmap_infos_ = 0;
 };
 
 /// base_link in map at `stamp_s` (0 = the latest), or nothing when tf cannot say.
