@@ -13,6 +13,7 @@
 #include "common/robot_config.hpp"
 #include "control/control_config.hpp"
 #include "explorer/explorer_config.hpp"
+#include "global/global_config.hpp"
 #include "perception/perception_config.hpp"
 #include "planning/planning_config.hpp"
 
@@ -25,6 +26,7 @@ struct Config {
   PlanningConfig planning;
   ControlConfig control;
   ExplorerConfig explorer;
+  GlobalConfig global;  ///< the global layer (docs/core.md, "The global layer")
 };
 
 /// A configuration error: `key()` is the key path ("planning.safety_margin_m"), what() is the full
@@ -65,5 +67,8 @@ std::string range_text(const KeyRange& range);
 
 /// Checks every value against the key table; throws ConfigError naming the first bad key path.
 void validate(const Config& config, const std::string& source = "<config>");
+/// The same for the keys in `keys` only (a path, or a prefix ending in '.', e.g. "global.").
+void validate_keys(const Config& config, const std::vector<std::string>& keys,
+                   const std::string& source);
 
 }  // namespace rb5

@@ -67,6 +67,7 @@ std::vector<KeyEntry> key_table(Config& c) {
   PlanningConfig& g = c.planning;
   ControlConfig& o = c.control;
   ExplorerConfig& e = c.explorer;
+  GlobalConfig& gl = c.global;
   const double side_px = kMaxDepthImageSidePx;
   KeyRange bearing = closed(deg_to_rad(0.01), deg_to_rad(10.0));
   bearing.shown = "[0.01 deg, 10 deg]";
@@ -185,6 +186,22 @@ std::vector<KeyEntry> key_table(Config& c) {
       {"explorer.planning_period_s", &e.planning_period_s, closed(0.01, 60)},
       {"explorer.frame_age_margin_s", &e.frame_age_margin_s, closed(0.05, 10)},
       {"explorer.max_pose_age_s", &e.max_pose_age_s, closed(0.01, 10)},
+      // The global layer's own keys (the fields it shares with the explorer come from there,
+      // global_config_of()); validate_global_config() checks a GlobalConfig by these rows.
+      {"global.enabled", &gl.enabled, none()},
+      {"global.start_free_radius_m", &gl.start_free_radius_m, closed(0, 3)},
+      {"global.gain_weight", &gl.gain_weight, closed(0, 100)},
+      {"global.gain_cap_m", &gl.gain_cap_m, closed(0.1, 1000)},
+      {"global.switch_margin_m", &gl.switch_margin_m, closed(0, 1000)},
+      {"global.follow_radius_m", &gl.follow_radius_m, closed(0.1, 20)},
+      {"global.give_up_failures", &gl.give_up_failures, closed(1, 100)},
+      {"global.failure_penalty_m", &gl.failure_penalty_m, closed(0, 1e4)},
+      {"global.help_penalty_m", &gl.help_penalty_m, closed(0, 1e4)},
+      {"global.memory_half_life_s", &gl.memory_half_life_s, closed(1, 1e6)},
+      {"global.help_repeat_after_s", &gl.help_repeat_after_s, closed(0, 1e6)},
+      {"global.memory_capacity", &gl.memory_capacity, closed(1, 100000)},
+      {"global.stale_view_radius_m", &gl.stale_view_radius_m, closed(0.1, 10)},
+      {"global.stale_view_s", &gl.stale_view_s, closed(0.5, 600)},
   };
 }
 
@@ -219,21 +236,51 @@ bool in_range(double v, double lo, const KeyRange& r) {
 
 }  // namespace
 
+namespace {
+
+const KeyEntry& entry_of(const std::vector<KeyEntry>& table, const std::string& key) {
+  for (const KeyEntry& k : table) {
+    if (k.key == key) return k;
+  }
+  throw std::logic_error("key table: no key " + key);
+}
+
+// A key is selected by its full path, or by a prefix ending in '.' ("global.").
+bool selected(const std::string& key, const std::vector<std::string>& keys) {
+  for (const std::string& k : keys) {
+    if (key == k || (!k.empty() && k.back() == '.' && key.rfind(k, 0) == 0)) return true;
+  }
+  return false;
+}
+
+void check_ranges(const std::vector<KeyEntry>& table, const std::vector<std::string>* keys,
+                  const std::string& source) {
+  for (const KeyEntry& k : table) {
+    if (k.range.none || (keys != nullptr && !selected(k.key, *keys))) continue;
+    const double v = value_of(k.field);
+    const double lo =
+        k.range.min_key ? value_of(entry_of(table, k.range.min_key).field) : k.range.min;
+    if (!in_range(v, lo, k.range)) fail(source, k.key, v, range_text(k.range));
+  }
+}
+
+}  // namespace
+
+void validate_keys(const Config& config, const std::vector<std::string>& keys,
+                   const std::string& source) {
+  Config copy = config;  // the table points into a Config it may not change
+  for (const std::string& k : keys) {
+    if (k.empty() || k.back() == '.') continue;
+    entry_of(key_table(copy), k);  // a misspelt key is a programming error, not a pass
+  }
+  check_ranges(key_table(copy), &keys, source);
+}
+
 void validate(const Config& config, const std::string& source) {
   Config copy = config;  // the table points into a Config it may not change
   const std::vector<KeyEntry> table = key_table(copy);
-  const auto entry = [&](const char* key) -> const KeyEntry& {
-    for (const KeyEntry& k : table) {
-      if (k.key == key) return k;
-    }
-    throw std::logic_error(std::string("key table: no key ") + key);
-  };
-  for (const KeyEntry& k : table) {
-    if (k.range.none) continue;
-    const double v = value_of(k.field);
-    const double lo = k.range.min_key ? value_of(entry(k.range.min_key).field) : k.range.min;
-    if (!in_range(v, lo, k.range)) fail(source, k.key, v, range_text(k.range));
-  }
+  const auto entry = [&](const char* key) -> const KeyEntry& { return entry_of(table, key); };
+  check_ranges(table, nullptr, source);
   // What a range alone does not say.
   const ExplorerConfig& e = config.explorer;
   if (e.grid_size_m / e.grid_cell_m > 20000.0) {

@@ -9,4 +9,4 @@ add_library(rb5_explorer explorer.cpp frontier_search.cpp recover_behaviour.cpp
   travel_behaviour.cpp approach_behaviour.cpp)
 add_library(rb5::explorer ALIAS rb5_explorer)
 target_link_libraries(rb5_explorer PUBLIC rb5::common rb5::explored_grid rb5::safety rb5::path
-  rb5::planning rb5::control rb5::perception rb5::config PRIVATE rb5::options)
+  rb5::planning rb5::control rb5::perception rb5::config rb5::global PRIVATE rb5::options)

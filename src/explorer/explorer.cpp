@@ -12,6 +12,7 @@
 #include "explorer/frontier_search.hpp"
 #include "explorer/recover_behaviour.hpp"
 #include "explorer/travel_behaviour.hpp"
+#include "global/global_layer.hpp"
 #include "path/path_factory.hpp"
 #include "perception/perception.hpp"
 #include "planning/candidate_planner.hpp"
@@ -123,6 +124,14 @@ TravelParams travel_params(const Config& c) {
   return p;
 }
 
+RobotBody robot_body(const Config& c) {
+  RobotBody b;
+  b.half_width_m = c.robot.half_width_m();
+  b.stand_clearance_m = 0.5 * c.robot.length_m + c.control.stop_distance_m;
+  b.body_clearance_m = c.robot.half_width_m() + c.explorer.body_clearance_margin_m;
+  return b;
+}
+
 // A jump between two consecutive poses larger than the robot can drive in dt.
 bool is_jump(const Pose2& a, const Pose2& b, double dt_s, const RobotConfig& robot,
              const ExplorerConfig& e) {
@@ -140,7 +149,10 @@ struct Explorer::Impl {
   CandidatePlanner planner;
   PathController controller;
   FootprintSafety safety;  // the last scan's obstacles in the map frame, the tick's view
+  GlobalLayer global;      // frontier map, target choice, global path, failure memory
+  // global.enabled off: the nearest reachable frontier and a permanent blacklist, as before.
   FrontierSearchBuffers frontier_buffers;
+  std::vector<Vec2> blacklist;
   RecoverBehaviour recover;
   TravelBehaviour travel;
 
@@ -163,10 +175,12 @@ struct Explorer::Impl {
   int blind_frames = 0;
   double help_area_m2 = 0.0;  // explored area when the livelock watchdog last saw progress
   double help_since_s = -1.0;
+  Vec2 help_from_map = Vec2::Zero();  // where the robot stood when that window started
 
   // Travelling.
   double travel_since_s = 0.0;
-  std::vector<Vec2> blacklist;  // frontiers given up
+  bool recover_fully = false;   // the last trip failed (held): the next recovery is not cut short
+  double stale_since_s = -1.0;  // Exploring: since when the chosen ends lead into seen space
 
   explicit Impl(const Config& c)
       : config(c),
@@ -174,6 +188,7 @@ struct Explorer::Impl {
         planner(c.robot, c.planning),
         controller(c.robot, c.control),
         safety(footprint_safety_params(c.robot, c.control, c.explorer)),
+        global(global_config_of(c), robot_body(c)),
         recover(recover_params(c.explorer)),
         travel(travel_params(c)) {
     memory_base.reserve(8192);
@@ -243,12 +258,39 @@ void Explorer::hand_back() {
   impl_->blind_frames = 0;
   impl_->exploring_since_s = impl_->last_time_s;
   impl_->help_since_s = -1.0;
+  impl_->stale_since_s = -1.0;
   impl_->travel.stop();
+  impl_->global.chooser().clear_target();  // from the new pose, choose afresh
 }
 
 void Explorer::notify_pose_jump() {
   impl_->hold = true;
   grid_.new_epoch();  // what P holds was placed with the error SLAM just removed
+  impl_->global.on_pose_correction(Pose2{});  // the frontier map is rebuilt from P
+}
+
+// A target the robot set out for and did not reach or see: not chosen again at once.
+void Explorer::remember_failure(const Vec2& target_map, double time_s) {
+  if (!impl_->config.global.enabled) {
+    impl_->blacklist.push_back(target_map);
+    return;
+  }
+  impl_->global.memory().record(target_map, FailureKind::kApproachFailed, 0, time_s);
+  impl_->global.chooser().clear_target();
+}
+
+// Line 6: a person is asked for help, remembered by place and reason (not asked again for the
+// same thing: the target choice skips it, and the penalty keeps the robot from going back).
+void Explorer::ask_for_help(StuckReason reason, const Vec2& place_map, double time_s,
+                            StuckReason remembered_as) {
+  Impl& m = *impl_;
+  output_.state = ExplorerState::kStuck;
+  output_.stuck_reason = reason;
+  m.hold = true;
+  m.travel.stop();
+  const StuckReason key = remembered_as == StuckReason::kNone ? reason : remembered_as;
+  m.global.memory().record(place_map, FailureKind::kHelpRequested, static_cast<int>(key), time_s);
+  m.global.chooser().clear_target();
 }
 
 void Explorer::check_update_input(const Scan& scan, const Pose2& pose_map, double time_s) const {
@@ -275,6 +317,7 @@ void Explorer::take_frame(const Scan& scan, const Pose2& pose_map, double time_s
     const Pose2 correction = pose_map.compose(m.last_pose.inverse());
     m.safety.reanchor(correction);
     m.travel.reanchor(correction);
+    m.global.on_pose_correction(correction);
     grid_.new_epoch();
   }
   if (grid_.empty()) grid_ = make_grid(pose_map.position(), e.grid_size_m, e);
@@ -306,6 +349,12 @@ void Explorer::take_frame(const Scan& scan, const Pose2& pose_map, double time_s
     return g.first >= time_s - e.exhausted_window_s;
   });
   m.gains.erase(m.gains.begin(), stale);
+  // Frontier and clearance upkeep from the cells this frame (and the ticks since) changed.
+  if (m.config.global.enabled) {
+    m.global.update(grid_);
+    out.frontier_cells = m.global.frontier().frontier_cells();
+  }
+  grid_.clear_changed();
   out.explored_area_m2 = grid_.explored_area_m2();
   out.coverage = grid_.boundary_coverage();
 }
@@ -372,21 +421,29 @@ bool Explorer::watchdog(const Pose2& pose_map, double time_s) {
   if (out.explored_area_m2 > m.help_area_m2 + e.exhausted_min_gain_m2 || m.help_since_s < 0.0) {
     m.help_area_m2 = out.explored_area_m2;
     m.help_since_s = time_s;
+    m.help_from_map = pose_map.position();
     return false;
   }
   if (time_s - m.help_since_s <= e.help_after_s) return false;
-  if (out.state == ExplorerState::kTravelling && !m.travel.approaching()) {
-    // A long trip to a remembered frontier that has not paid off: give that frontier up and
-    // choose again (another one, done, or help) rather than ask for help straight away.
-    m.blacklist.push_back(out.target_map);
+  const bool global = m.config.global.enabled;
+  const bool asked_here =
+      global && m.global.memory().help_requested(
+                    pose_map.position(), static_cast<int>(StuckReason::kNoFeasiblePath), time_s);
+  // Held in place the whole window (every command refused, e.g. by the safety filter): choosing
+  // another target changes nothing, only a person can get the robot out.
+  const bool held = global && (pose_map.position() - m.help_from_map).norm() < e.travel_progress_m;
+  if (!held &&
+      ((out.state == ExplorerState::kTravelling && !m.travel.approaching()) || asked_here)) {
+    // A long trip to a remembered frontier that has not paid off (or a person already helped
+    // here for this): give that frontier up and choose again (another one, done, or help)
+    // rather than ask for help straight away.
+    remember_failure(out.target_map, time_s);
     m.help_since_s = time_s;
+    m.help_from_map = pose_map.position();
     start_travel(pose_map, time_s, true);
     return true;
   }
-  out.state = ExplorerState::kStuck;
-  out.stuck_reason = StuckReason::kNoFeasiblePath;
-  m.hold = true;
-  m.travel.stop();
+  ask_for_help(StuckReason::kNoFeasiblePath, pose_map.position(), time_s);
   return true;
 }
 
@@ -421,7 +478,7 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
   // is not tried again.
   if (output_.state == ExplorerState::kTravelling &&
       m.travel.status() == BehaviourStatus::kFailed) {
-    m.blacklist.push_back(output_.target_map);
+    remember_failure(output_.target_map, time_s);
   }
   if (watchdog(pose_map, time_s)) return output_;
   switch (output_.state) {
@@ -446,8 +503,12 @@ void Explorer::step_exploring(const PlanResult& plan, const Scan& scan, const Po
   const bool blocked =
       m.blocked_since_s >= 0.0 && time_s - m.blocked_since_s > m.config.explorer.blocked_recovery_s;
   if (!plan.stuck && !blocked) {
+    m.recover_fully = false;
     adopt(plan.phi, pose_map, time_s);
-    if (local_view_exhausted(time_s)) start_travel(pose_map, time_s, false);
+    if (local_view_exhausted(time_s) ||
+        (m.config.global.enabled && heading_into_seen_space(plan, pose_map, time_s))) {
+      start_travel(pose_map, time_s, false);
+    }
     return;
   }
   // Line 6: no feasible candidate (or the safety check has held the robot for a while).
@@ -466,14 +527,37 @@ void Explorer::step_recovering(const PlanResult& plan, const Pose2& pose_map, do
   if (!plan.stuck && !plan.fallback && !local_view_exhausted(time_s)) {
     output_.state = ExplorerState::kExploring;
     adopt(plan.phi, pose_map, time_s);
-  } else if (m.recover.status() != BehaviourStatus::kRunning || local_view_exhausted(time_s)) {
+  } else if (m.recover.status() != BehaviourStatus::kRunning ||
+             (local_view_exhausted(time_s) && !m.recover_fully)) {
+    // An exhausted view usually hands over at once; after a trip that could not move the robot
+    // the recovery runs to its end (its back-off is then the only way out: hallway-loop's door
+    // leaf held the robot 80 s, recovery cut short and travel failing in turn, until it asked).
+    m.recover_fully = false;
     start_travel(pose_map, time_s, true);
   }
+}
+
+// Stuck in the open: the local planner's chosen ends have led into space already seen (no
+// frontier of P near them) for global.stale_view_s: hand over to the global layer now, not after
+// help_after_s.
+bool Explorer::heading_into_seen_space(const PlanResult& plan, const Pose2& pose_map,
+                                       double time_s) {
+  Impl& m = *impl_;
+  const GlobalConfig& g = m.config.global;
+  if (plan.stuck || plan.chosen_index >= plan.candidates.size()) return false;
+  const Vec2 end_map = pose_map.to_parent(plan.candidates[plan.chosen_index].end_base);
+  if (m.global.frontier().any_within(end_map, g.stale_view_radius_m)) {
+    m.stale_since_s = -1.0;
+    return false;
+  }
+  if (m.stale_since_s < 0.0) m.stale_since_s = time_s;
+  return time_s - m.stale_since_s >= g.stale_view_s;
 }
 
 // Back to the local planner after a trip (a new exhaustion window).
 void Explorer::resume_exploring(const PlanResult& plan, const Pose2& pose_map, double time_s) {
   Impl& m = *impl_;
+  m.stale_since_s = -1.0;
   m.travel.stop();
   output_.state = ExplorerState::kExploring;
   m.exploring_since_s = time_s;
@@ -489,8 +573,7 @@ void Explorer::step_travelling(const PlanResult& plan, const Pose2& pose_map, do
   const bool timed_out = time_s - m.travel_since_s > e.travel_timeout_s;
   const auto target = grid_.index_of(out.target_map);
   const bool seen = !target || !grid_.is_frontier(*target);
-  if (timed_out) m.blacklist.push_back(out.target_map);
-  if (travel.facing() && !seen) m.blacklist.push_back(out.target_map);
+  if (timed_out || (travel.facing() && !seen)) remember_failure(out.target_map, time_s);
   const bool arrived = travel.status() != BehaviourStatus::kRunning;
   const bool at_approach_cell =
       travel.approaching() && !timed_out &&
@@ -502,10 +585,10 @@ void Explorer::step_travelling(const PlanResult& plan, const Pose2& pose_map, do
     // at it: if it is still unseen, ask for help; if this view saw it, carry on.
     const auto f = grid_.index_of(travel.frontier_map());
     if (f && grid_.is_frontier(*f)) {
-      travel.stop();
-      out.state = ExplorerState::kStuck;
-      out.stuck_reason = StuckReason::kNoFeasiblePath;
-      m.hold = true;
+      // Shown as before (no feasible path on from here), remembered as the frontier that no
+      // path reaches: the target choice does not ask for it again.
+      ask_for_help(StuckReason::kNoFeasiblePath, travel.frontier_map(), time_s,
+                   StuckReason::kNoReachableFrontier);
     } else {
       resume_exploring(plan, pose_map, time_s);
     }
@@ -513,11 +596,50 @@ void Explorer::step_travelling(const PlanResult& plan, const Pose2& pose_map, do
   }
   m.hold = false;  // keep following the (re-anchored) path after a pose jump
   if (at_approach_cell && arrived) return;  // still turning to look at the frontier (control())
-  if (timed_out || (seen && !travel.approaching()) || arrived)
+  if (timed_out || (seen && !travel.approaching()) || arrived) {
+    m.recover_fully = m.config.global.enabled && travel.status() == BehaviourStatus::kFailed;
     resume_exploring(plan, pose_map, time_s);
+  }
 }
 
+// Hand-over to the global layer: the next frontier by information against travel along the grid
+// path (with hysteresis and the failure memory), the path there, or help, or done (Line 2).
 void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_recovery) {
+  Impl& m = *impl_;
+  ExplorerOutput& out = output_;
+  if (!m.config.global.enabled) {
+    start_travel_nearest(pose_map, time_s, after_recovery);
+    return;
+  }
+  m.stale_since_s = -1.0;
+  const TargetChoice& choice = m.global.choose(grid_, pose_map.position(), time_s,
+                                               static_cast<int>(StuckReason::kNoReachableFrontier));
+  const std::vector<Vec2>& path = m.global.path_map();
+  const bool approaching = choice.kind == ChoiceKind::kHelpNeeded && choice.has_approach;
+  // kRetry: only given-up frontiers are left within reach (and a person was asked for them, or
+  // they are too small to ask for): not done, go again; each failure is remembered again.
+  const bool go = choice.kind == ChoiceKind::kTarget || choice.kind == ChoiceKind::kRetry;
+  if (go || approaching) {
+    out.target_map = approaching ? choice.approach_map : choice.target_map;
+    begin_trip(path, approaching, choice.target_map, pose_map, time_s);
+    return;
+  }
+  m.travel.start(path, out.target_map, false, choice.target_map, pose_map, time_s);
+  m.hold = true;
+  if (choice.kind == ChoiceKind::kNothingLeft) {
+    // Line 2: no frontier within reach, fresh or given up, and none a person could help with.
+    out.state = ExplorerState::kDone;
+    return;
+  }
+  // Line 6: a frontier only a person can get the robot to (no cell to look at it from), or no
+  // way on after recovery.
+  ask_for_help(after_recovery ? StuckReason::kNoFeasiblePath : StuckReason::kNoReachableFrontier,
+               choice.target_map, time_s, StuckReason::kNoReachableFrontier);
+}
+
+// global.enabled off: the nearest reachable frontier (find_frontier) with the blacklist, or help,
+// or done when no frontier is left at all.
+void Explorer::start_travel_nearest(const Pose2& pose_map, double time_s, bool after_recovery) {
   Impl& m = *impl_;
   ExplorerOutput& out = output_;
   const FrontierTarget found =
@@ -525,19 +647,8 @@ void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_rec
   out.frontier_cells = found.reachable_frontier_cells;
   const bool approaching = !found.found && found.approach_found;
   if (found.found || approaching) {
-    out.state = ExplorerState::kTravelling;
     out.target_map = found.found ? found.target_map : found.approach_map;
-    m.travel.start(found.path_map, out.target_map, approaching, found.frontier_map, pose_map,
-                   time_s);
-    m.travel_since_s = time_s;
-    m.hold = false;
-    if (!found.path_map.empty()) {
-      const PathFunction line = make_line(pose_map.position(), found.path_map.front());
-      m.controller.set_path(line, 1.0, m.config.control.k_e_normal);
-      out.phi = line;
-      out.direction_sign = 1.0;
-      out.k_e = m.config.control.k_e_normal;
-    }
+    begin_trip(found.path_map, approaching, found.frontier_map, pose_map, time_s);
     return;
   }
   m.travel.start({}, out.target_map, false, found.frontier_map, pose_map, time_s);
@@ -546,11 +657,27 @@ void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_rec
     out.state = ExplorerState::kDone;  // Line 2: nothing left to see that is within reach
     return;
   }
-  // Line 6: ask a person for help: no way on after recovery, or frontiers remain but none is
-  // reachable by the planner's clearance.
   out.state = ExplorerState::kStuck;
   out.stuck_reason =
       after_recovery ? StuckReason::kNoFeasiblePath : StuckReason::kNoReachableFrontier;
+}
+
+// Travelling to out.target_map along `path_map` (the first leg a line from the robot).
+void Explorer::begin_trip(const std::vector<Vec2>& path_map, bool approaching,
+                          const Vec2& frontier_map, const Pose2& pose_map, double time_s) {
+  Impl& m = *impl_;
+  ExplorerOutput& out = output_;
+  out.state = ExplorerState::kTravelling;
+  m.travel.start(path_map, out.target_map, approaching, frontier_map, pose_map, time_s);
+  m.travel_since_s = time_s;
+  m.hold = false;
+  if (!path_map.empty()) {
+    const PathFunction line = make_line(pose_map.position(), path_map.front());
+    m.controller.set_path(line, 1.0, m.config.control.k_e_normal);
+    out.phi = line;
+    out.direction_sign = 1.0;
+    out.k_e = m.config.control.k_e_normal;
+  }
 }
 
 WheelCommand Explorer::control(const Pose2& pose_map, double time_s) {
@@ -568,6 +695,7 @@ double Explorer::begin_tick(const Pose2& pose_map, double time_s) {
     const Pose2 correction = pose_map.compose(m.last_pose.inverse());
     m.safety.reanchor(correction);
     m.travel.reanchor(correction);
+    m.global.on_pose_correction(correction);
     grid_.new_epoch();
     if (m.controller.has_path()) {
       m.controller.set_path(transformed(m.controller.path(), correction),

@@ -87,7 +87,7 @@ struct ExplorerOutput {
   double new_area_m2 = 0.0;     ///< free area first seen in this frame
   double explored_area_m2 = 0.0;
   double coverage = 0.0;           ///< of the boundary V when given, NaN otherwise
-  std::size_t frontier_cells = 0;  ///< reachable frontier cells remembered (last search)
+  std::size_t frontier_cells = 0;  ///< frontier cells of P (the global layer's frontier map)
   Vec2 target_map = Vec2::Zero();  ///< Travelling: the frontier headed for
 };
 
@@ -168,7 +168,14 @@ class Explorer {
   void step_recovering(const PlanResult& plan, const Pose2& pose_map, double time_s);
   void step_travelling(const PlanResult& plan, const Pose2& pose_map, double time_s);
   void resume_exploring(const PlanResult& plan, const Pose2& pose_map, double time_s);
+  bool heading_into_seen_space(const PlanResult& plan, const Pose2& pose_map, double time_s);
+  void remember_failure(const Vec2& target_map, double time_s);
+  void ask_for_help(StuckReason reason, const Vec2& place_map, double time_s,
+                    StuckReason remembered_as = StuckReason::kNone);
   void start_travel(const Pose2& pose_map, double time_s, bool after_recovery);
+  void start_travel_nearest(const Pose2& pose_map, double time_s, bool after_recovery);
+  void begin_trip(const std::vector<Vec2>& path_map, bool approaching, const Vec2& frontier_map,
+                  const Pose2& pose_map, double time_s);
   // control() in parts: the tick's bookkeeping (jump, recovery turn), the safety filter's view,
   // the behaviour's wanted command, the filter and the stale-information scaling.
   double begin_tick(const Pose2& pose_map, double time_s);

@@ -1,46 +1,48 @@
-// One place that checks every global-layer key against its range.
+// The global layer's configuration: taken from the aggregate configuration, and checked by the
+// key table's ranges (one range per key, one place).
 #include "global/global_config.hpp"
 
-#include <cmath>
-#include <sstream>
-#include <stdexcept>
+#include <algorithm>
+
+#include "config/config.hpp"
 
 namespace rb5 {
 
-namespace {
-
-template <typename T>
-void require_range(const std::string& prefix, const char* key, T value, T lo, T hi) {
-  if (std::isfinite(static_cast<double>(value)) && value >= lo && value <= hi) return;
-  std::ostringstream s;
-  s << prefix << key << " = " << value << ": must be in [" << lo << ", " << hi << "]";
-  throw GlobalConfigError(prefix + key, s.str());
+GlobalConfig global_config_of(const Config& c) {
+  const ExplorerConfig& e = c.explorer;
+  GlobalConfig g = c.global;
+  g.min_cluster_cells = e.frontier_min_cells;
+  g.help_min_size_m = e.help_frontier_min_m;
+  g.prefer_clearance_m = e.path_wall_distance_m;
+  g.centre_weight = e.path_wall_penalty;
+  g.waypoint_spacing_m = e.path_waypoint_spacing_m;
+  // Nearer than the face distance the travel would only turn to look: the local planner's
+  // business (a turn the safety filter refuses there held the robot for good).
+  g.min_target_distance_m = std::max(e.frontier_min_distance_m, e.travel_face_distance_m);
+  g.path_margin_m = c.planning.safety_margin_m;
+  g.memory_radius_m = e.blacklist_radius_m;
+  return g;
 }
 
-}  // namespace
-
-void validate_global_config(const GlobalConfig& c, const std::string& p) {
-  require_range(p, "min_cluster_cells", c.min_cluster_cells, 1, 1000);
-  require_range(p, "path_margin_m", c.path_margin_m, -0.3, 1.0);
-  require_range(p, "prefer_clearance_m", c.prefer_clearance_m, 0.0, 10.0);
-  require_range(p, "centre_weight", c.centre_weight, 0.0, 100.0);
-  require_range(p, "start_free_radius_m", c.start_free_radius_m, 0.0, 3.0);
-  require_range(p, "waypoint_spacing_m", c.waypoint_spacing_m, 0.05, 10.0);
-  require_range(p, "gain_weight", c.gain_weight, 0.0, 100.0);
-  require_range(p, "gain_cap_m", c.gain_cap_m, 0.1, 1000.0);
-  require_range(p, "switch_margin_m", c.switch_margin_m, 0.0, 1000.0);
-  require_range(p, "follow_radius_m", c.follow_radius_m, 0.1, 20.0);
-  require_range(p, "min_target_distance_m", c.min_target_distance_m, 0.0, 20.0);
-  require_range(p, "help_min_size_m", c.help_min_size_m, 0.0, 100.0);
-  require_range(p, "give_up_failures", c.give_up_failures, 1.0, 100.0);
-  require_range(p, "failure_penalty_m", c.failure_penalty_m, 0.0, 1e4);
-  require_range(p, "help_penalty_m", c.help_penalty_m, 0.0, 1e4);
-  require_range(p, "memory_radius_m", c.memory_radius_m, 0.0, 50.0);
-  require_range(p, "memory_half_life_s", c.memory_half_life_s, 1.0, 1e6);
-  require_range(p, "help_repeat_after_s", c.help_repeat_after_s, 0.0, 1e6);
-  require_range(p, "memory_capacity", c.memory_capacity, 1, 100000);
-  require_range(p, "stale_view_radius_m", c.stale_view_radius_m, 0.1, 10.0);
-  require_range(p, "stale_view_s", c.stale_view_s, 0.5, 600.0);
+void validate_global_config(const GlobalConfig& g, const std::string& source) {
+  // The inverse of global_config_of(): each [explorer] field where its key would hold it.
+  Config c;
+  c.global = g;
+  ExplorerConfig& e = c.explorer;
+  e.frontier_min_cells = g.min_cluster_cells;
+  e.help_frontier_min_m = g.help_min_size_m;
+  e.path_wall_distance_m = g.prefer_clearance_m;
+  e.path_wall_penalty = g.centre_weight;
+  e.path_waypoint_spacing_m = g.waypoint_spacing_m;
+  e.frontier_min_distance_m = g.min_target_distance_m;
+  c.planning.safety_margin_m = g.path_margin_m;
+  e.blacklist_radius_m = g.memory_radius_m;
+  validate_keys(c,
+                {"global.", "explorer.frontier_min_cells", "explorer.help_frontier_min_m",
+                 "explorer.path_wall_distance_m", "explorer.path_wall_penalty",
+                 "explorer.path_waypoint_spacing_m", "explorer.frontier_min_distance_m",
+                 "planning.safety_margin_m", "explorer.blacklist_radius_m"},
+                source);
 }
 
 }  // namespace rb5

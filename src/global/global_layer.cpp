@@ -63,7 +63,7 @@ const TargetChoice& GlobalLayer::choose(const ExploredGrid& grid, const Vec2& ro
   field_.begin(grid, clearance_, robot_map, params_);
   const TargetChoice& choice =
       chooser_.choose(frontier_, field_, clearance_, grid, memory_, request);
-  if (choice.kind == ChoiceKind::kTarget) {
+  if (choice.kind == ChoiceKind::kTarget || choice.kind == ChoiceKind::kRetry) {
     field_.path_to(choice.target_cell, path_map_);
   } else if (choice.kind == ChoiceKind::kHelpNeeded && choice.has_approach) {
     field_.path_to(choice.approach_cell, path_map_);

@@ -13,6 +13,8 @@ const char* to_string(ChoiceKind kind) {
       return "target";
     case ChoiceKind::kHelpNeeded:
       return "help needed";
+    case ChoiceKind::kRetry:
+      return "retry";
     case ChoiceKind::kNothingLeft:
       return "nothing left";
   }
@@ -53,6 +55,7 @@ const TargetChoice& TargetChooser::choose(FrontierMap& frontier, TravelCostField
   const double min_d2 = config_.min_target_distance_m * config_.min_target_distance_m;
   const double follow2 = config_.follow_radius_m * config_.follow_radius_m;
   double current_d2 = std::numeric_limits<double>::infinity();
+  Retry retry;
   GridIndex cell;
   double cost = 0.0;
   while (field.next(cell, cost)) {
@@ -65,9 +68,15 @@ const TargetChoice& TargetChooser::choose(FrontierMap& frontier, TravelCostField
     const int k = frontier.cluster_of(cell);
     if (k < 0) continue;
     const Vec2 c_map = grid.centre_of(cell);
-    if (memory.failures_near(c_map, request.time_s) >= config_.give_up_failures) continue;
     const double u =
         gain_[static_cast<std::size_t>(k)] - cost - memory.penalty_m(c_map, request.time_s);
+    const double failures = memory.failures_near(c_map, request.time_s);
+    if (failures >= config_.give_up_failures) {
+      // Given up for now, not gone: kept for a retry when nothing fresh is left (a search with
+      // no fresh target runs to the end, so the best one is found).
+      if (u > retry.utility) retry = {u, cell, static_cast<std::size_t>(k), cost, failures};
+      continue;
+    }
     if ((c_map - request.robot_map).squaredNorm() < min_d2) {
       // In view or under the robot: the local planner's business, a target only if nothing
       // else is left.
@@ -94,6 +103,9 @@ const TargetChoice& TargetChooser::choose(FrontierMap& frontier, TravelCostField
   if (best_u == kNone) {
     has_target_ = false;
     choose_help(frontier, field, clearance, grid, memory, request);
+    if (choice_.kind == ChoiceKind::kNothingLeft && retry.utility != kNone) {
+      choose_retry(retry, clusters, grid, request);
+    }
     return choice_;
   }
   // Hysteresis: keep following the current target's frontier unless the best beats it by the
@@ -114,11 +126,25 @@ const TargetChoice& TargetChooser::choose(FrontierMap& frontier, TravelCostField
   return choice_;
 }
 
+void TargetChooser::choose_retry(const Retry& retry, const std::vector<FrontierCluster>& clusters,
+                                 const ExploredGrid& grid, const ChoiceRequest& request) {
+  choice_.kind = ChoiceKind::kRetry;
+  choice_.target_cell = retry.cell;
+  choice_.target_map = grid.centre_of(retry.cell);
+  choice_.utility = retry.utility;
+  choice_.travel_cost_m = retry.cost_m;
+  choice_.cluster_size_m = clusters[retry.cluster].size_m;
+  // Every remembered failure halves with the same half-life, so their sum does too.
+  choice_.retry_at_s = request.time_s + config_.memory_half_life_s *
+                                            std::log2(retry.failures / config_.give_up_failures);
+}
+
 void TargetChooser::choose_help(FrontierMap& frontier, TravelCostField& field,
                                 const ClearanceMap& clearance, const ExploredGrid& grid,
                                 const FailureMemory& memory, const ChoiceRequest& request) {
-  // Nothing reachable: the nearest (straight line) frontier cell of a cluster worth a person's
-  // help, not asked for already and not given up on, is what help is needed for.
+  // Nothing fresh reachable: the nearest (straight line) frontier cell of a cluster worth a
+  // person's help and not asked for already is what help is needed for. A frontier given up
+  // (failed approaches) is one a person can help with too: given up is not done.
   field.run_to_end();
   choice_.settled_cells = field.settled().size();
   const std::vector<FrontierCluster>& clusters = frontier.clusters(config_.min_cluster_cells);
@@ -130,10 +156,7 @@ void TargetChooser::choose_help(FrontierMap& frontier, TravelCostField& field,
     const Vec2 c_map = grid.centre_of(c);
     const double d2 = (c_map - request.robot_map).squaredNorm();
     if (d2 >= best_d2 || clearance.clearance_m(c) < request.body_clearance_m) continue;
-    if (memory.help_requested(c_map, request.help_reason, request.time_s) ||
-        memory.failures_near(c_map, request.time_s) >= config_.give_up_failures) {
-      continue;
-    }
+    if (memory.help_requested(c_map, request.help_reason, request.time_s)) continue;
     best_d2 = d2;
     choice_.target_cell = c;
     choice_.target_map = c_map;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "common/geometry.hpp"
@@ -18,15 +19,19 @@
 namespace rb5 {
 
 enum class ChoiceKind {
-  kTarget,       ///< a reachable frontier: go there
-  kHelpNeeded,   ///< frontiers are left but none is reachable: a person is needed
-  kNothingLeft,  ///< no frontier worth going to or asking for: exploration is done
+  kTarget,      ///< a reachable frontier: go there
+  kHelpNeeded,  ///< frontiers are left but none is reachable: a person is needed
+  /// Only frontiers that were given up (failure memory) are reachable, and help for them was
+  /// already asked or they are too small to ask for: not done; go again (the memory decays).
+  kRetry,
+  kNothingLeft,  ///< no frontier reachable (fresh or given up) nor worth asking for: done
 };
 const char* to_string(ChoiceKind kind);
 
 struct TargetChoice {
   ChoiceKind kind = ChoiceKind::kNothingLeft;
-  Vec2 target_map = Vec2::Zero();  ///< kTarget: the frontier cell; kHelpNeeded: the frontier
+  Vec2 target_map =
+      Vec2::Zero();  ///< kTarget, kRetry: the frontier cell; kHelpNeeded: the frontier
   GridIndex target_cell;
   double utility = 0.0;  ///< of the target (kTarget)
   double travel_cost_m = 0.0;
@@ -37,6 +42,9 @@ struct TargetChoice {
   bool has_approach = false;
   Vec2 approach_map = Vec2::Zero();
   GridIndex approach_cell;
+  /// kRetry: when the decayed failure count near the target falls under give_up_failures (it is
+  /// then a target again by itself) [s, the request's clock].
+  double retry_at_s = 0.0;
   std::size_t clusters = 0;       ///< clusters considered
   std::size_t settled_cells = 0;  ///< cells the travel search settled (work done)
 };
@@ -73,6 +81,16 @@ class TargetChooser {
   const TargetChoice& last() const { return choice_; }
 
  private:
+  /// The best reachable frontier cell skipped because it was given up (kNone: none).
+  struct Retry {
+    double utility = -std::numeric_limits<double>::infinity();
+    GridIndex cell;
+    std::size_t cluster = 0;
+    double cost_m = 0.0;
+    double failures = 0.0;
+  };
+  void choose_retry(const Retry& retry, const std::vector<FrontierCluster>& clusters,
+                    const ExploredGrid& grid, const ChoiceRequest& request);
   void choose_help(FrontierMap& frontier, TravelCostField& field, const ClearanceMap& clearance,
                    const ExploredGrid& grid, const FailureMemory& memory,
                    const ChoiceRequest& request);

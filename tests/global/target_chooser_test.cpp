@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "config/config.hpp"
 #include "global/global_layer.hpp"
 #include "grid_drawing.hpp"
 
@@ -131,12 +132,23 @@ TEST_F(TargetChoiceTest, RepeatedFailuresGiveATargetUpForAWhile) {
     layer.memory().record(first.target_map, FailureKind::kApproachFailed, 0, 1.0 * k);
   }
   layer.chooser().clear_target();
-  const TargetChoice given_up = layer.choose(grid, robot, 3.0, 1);
-  // The pocket (0.5 m) lies within memory_radius_m of the failures: given up, nothing else left,
-  // and no person is asked for it either.
-  EXPECT_EQ(given_up.kind, ChoiceKind::kNothingLeft) << to_string(given_up.kind);
-  // Five half-lives later the count has decayed under give_up_failures: tried again.
-  const TargetChoice retried = layer.choose(grid, robot, 3.0 + 5.0 * config.memory_half_life_s, 1);
+  // The pocket lies within memory_radius_m of the failures: given up, but still there, so not
+  // "nothing left" (that ended hallway-loop at 33 %): a person is asked for it.
+  const TargetChoice help = layer.choose(grid, robot, 3.0, 1);
+  ASSERT_EQ(help.kind, ChoiceKind::kHelpNeeded) << to_string(help.kind);
+  EXPECT_LT((help.target_map - first.target_map).norm(), 0.5);
+  // Asked for already (reason 1): the robot goes again rather than ask twice or stop.
+  layer.memory().record(help.target_map, FailureKind::kHelpRequested, 1, 3.0);
+  const TargetChoice given_up = layer.choose(grid, robot, 4.0, 1);
+  ASSERT_EQ(given_up.kind, ChoiceKind::kRetry) << to_string(given_up.kind);
+  EXPECT_LT((given_up.target_map - first.target_map).norm(), 0.5);
+  ASSERT_FALSE(layer.path_map().empty());
+  EXPECT_LT((layer.path_map().back() - given_up.target_map).norm(), 1e-9);
+  // The count decays under give_up_failures at retry_at_s: a plain target again from then on.
+  EXPECT_GT(given_up.retry_at_s, 4.0);
+  const double at_s = given_up.retry_at_s;
+  EXPECT_EQ(layer.choose(grid, robot, at_s - 1.0, 1).kind, ChoiceKind::kRetry);
+  const TargetChoice retried = layer.choose(grid, robot, at_s + 1.0, 1);
   EXPECT_EQ(retried.kind, ChoiceKind::kTarget) << to_string(retried.kind);
 }
 
@@ -195,15 +207,28 @@ TEST_F(TargetChoiceTest, SearchStopsOnceNoFartherFrontierCanWin) {
       << "settled " << c.settled_cells << " of " << free_cells;
 }
 
-TEST(GlobalConfig, OutOfRangeKeysAreNamed) {
+TEST(GlobalConfig, OutOfRangeKeysAreNamedByTheKeyTable) {
   GlobalConfig c;
   c.switch_margin_m = -1.0;
   try {
     validate_global_config(c);
     FAIL() << "accepted a negative switch margin";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("global.switch_margin_m"), std::string::npos) << e.what();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "global.switch_margin_m");
     EXPECT_NE(std::string(e.what()).find("[0, 1000]"), std::string::npos) << e.what();
+  }
+  // The same range as the full configuration's check (one range per key).
+  Config all;
+  all.global.switch_margin_m = -1.0;
+  EXPECT_THROW(validate(all), ConfigError);
+  // A field the Explorer takes from an explorer key is checked by that key's range.
+  c = GlobalConfig{};
+  c.min_cluster_cells = 0;
+  try {
+    validate_global_config(c);
+    FAIL() << "accepted min_cluster_cells = 0";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "explorer.frontier_min_cells");
   }
   c = GlobalConfig{};
   c.memory_half_life_s = std::nan("");
