@@ -200,6 +200,7 @@ std::vector<KeyEntry> key_table(Config& c) {
       {"global.memory_half_life_s", &gl.memory_half_life_s, closed(1, 1e6)},
       {"global.help_repeat_after_s", &gl.help_repeat_after_s, closed(0, 1e6)},
       {"global.memory_capacity", &gl.memory_capacity, closed(1, 100000)},
+      {"global.stuck_avoid_weight", &gl.stuck_avoid_weight, closed(0, 1000)},
       {"global.stale_view_radius_m", &gl.stale_view_radius_m, closed(0.1, 10)},
       {"global.stale_view_s", &gl.stale_view_s, closed(0.5, 600)},
   };

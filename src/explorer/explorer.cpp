@@ -443,6 +443,12 @@ bool Explorer::watchdog(const Pose2& pose_map, double time_s) {
     start_travel(pose_map, time_s, true);
     return true;
   }
+  if (global) {
+    // Where the robot could not go on, and the target that led it there: after the person's
+    // help neither is the first choice again (no second request for the same thing).
+    m.global.memory().record(pose_map.position(), FailureKind::kStuckHere, 0, time_s);
+    if (out.state == ExplorerState::kTravelling) remember_failure(out.target_map, time_s);
+  }
   ask_for_help(StuckReason::kNoFeasiblePath, pose_map.position(), time_s);
   return true;
 }

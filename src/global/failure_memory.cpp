@@ -23,7 +23,10 @@ double FailureMemory::penalty_m(const Vec2& place_map, double time_s) const {
   const double r2 = config_.memory_radius_m * config_.memory_radius_m;
   double penalty = 0.0;
   for (const FailureEntry& e : entries_) {
-    if ((e.place_map - place_map).squaredNorm() > r2) continue;
+    // A stuck place costs the routes through it (stuck_places()), not the frontiers near it.
+    if (e.kind == FailureKind::kStuckHere || (e.place_map - place_map).squaredNorm() > r2) {
+      continue;
+    }
     const double base =
         e.kind == FailureKind::kHelpRequested ? config_.help_penalty_m : config_.failure_penalty_m;
     const double age_s = std::max(0.0, time_s - e.time_s);
@@ -63,6 +66,16 @@ std::size_t FailureMemory::help_requests_near(const Vec2& place_map) const {
     n += e.kind == FailureKind::kHelpRequested && (e.place_map - place_map).squaredNorm() <= r2;
   }
   return n;
+}
+
+void FailureMemory::stuck_places(double time_s, double weight,
+                                 std::vector<std::pair<Vec2, double>>& out) const {
+  out.clear();
+  for (const FailureEntry& e : entries_) {
+    if (e.kind != FailureKind::kStuckHere) continue;
+    const double age_s = std::max(0.0, time_s - e.time_s);
+    out.emplace_back(e.place_map, weight * std::exp2(-age_s / config_.memory_half_life_s));
+  }
 }
 
 void FailureMemory::reanchor(const Pose2& correction) {

@@ -16,6 +16,11 @@ namespace rb5 {
 enum class FailureKind {
   kApproachFailed,  ///< the robot set out for a target and did not get there
   kHelpRequested,   ///< the robot asked a person for help (for a place and a reason)
+  /// The robot could not go on from this place (held or no progress) and asked for help there:
+  /// routes through it cost more for a while (TravelCostParams::avoid_map), so that after the
+  /// person drove it out it does not drive straight back (intel_lab: 13 of 14 requests at one
+  /// spot).
+  kStuckHere,
 };
 
 struct FailureEntry {
@@ -43,6 +48,9 @@ class FailureMemory {
   bool help_requested(const Vec2& place_map, int reason, double time_s) const;
   /// Help requests made so far for places within memory_radius_m, any reason.
   std::size_t help_requests_near(const Vec2& place_map) const;
+  /// The kStuckHere places with their weights at `time_s` (`weight` halving every half-life)
+  /// into `out` (cleared first).
+  void stuck_places(double time_s, double weight, std::vector<std::pair<Vec2, double>>& out) const;
   /// SLAM corrected the map: the remembered places move with it (`correction` maps the old
   /// map frame to the new one).
   void reanchor(const Pose2& correction);

@@ -73,6 +73,10 @@ struct GlobalConfig {
   /// A help request for the same place (within memory_radius_m) and reason is not repeated
   /// within this time [s].
   double help_repeat_after_s = 1800.0;
+  /// Where the robot could not go on and asked for help, a path step within memory_radius_m
+  /// costs up to 1 + this times its length more (halving every memory_half_life_s): after the
+  /// person drove it out, routes back through that spot lose to others [-].
+  double stuck_avoid_weight = 20.0;
   /// A frontier whose decayed count of failed approaches (each counting 1, halving every
   /// memory_half_life_s) reaches this is not a target until the count decays: the robot went
   /// there and could not see it, several times [-].

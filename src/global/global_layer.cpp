@@ -42,6 +42,8 @@ GlobalLayer::GlobalLayer(const GlobalConfig& config, const RobotBody& body)
   params_.prefer_clearance_m = config_.prefer_clearance_m;
   params_.centre_weight = config_.centre_weight;
   params_.start_free_radius_m = config_.start_free_radius_m;
+  params_.avoid_radius_m = config_.memory_radius_m;
+  params_.avoid_map.reserve(static_cast<std::size_t>(config_.memory_capacity));
   path_map_.reserve(4096);
 }
 
@@ -60,6 +62,7 @@ const TargetChoice& GlobalLayer::choose(const ExploredGrid& grid, const Vec2& ro
   request.stand_clearance_m = body_.stand_clearance_m;
   request.body_clearance_m = body_.body_clearance_m;
   request.help_reason = help_reason;
+  memory_.stuck_places(time_s, config_.stuck_avoid_weight, params_.avoid_map);
   field_.begin(grid, clearance_, robot_map, params_);
   const TargetChoice& choice =
       chooser_.choose(frontier_, field_, clearance_, grid, memory_, request);

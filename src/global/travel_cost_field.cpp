@@ -23,6 +23,17 @@ TravelCostField::TravelCostField() {
   settled_.reserve(kReservedSettled);
 }
 
+double TravelCostField::avoid_weight(const GridIndex& i) const {
+  if (params_.avoid_map.empty()) return 0.0;
+  const Vec2 c = grid_->centre_of(i);
+  const double r2 = params_.avoid_radius_m * params_.avoid_radius_m;
+  double w = 0.0;
+  for (const auto& [place, weight] : params_.avoid_map) {
+    if ((place - c).squaredNorm() <= r2) w += weight;
+  }
+  return w;
+}
+
 bool TravelCostField::passable(const GridIndex& i) const {
   if (!grid_->inside_bounds(i) || grid_->at(i) != CellState::kFree) return false;
   if (clearance_->clearance_m(i) >= params_.min_clearance_m) return true;
@@ -84,8 +95,8 @@ bool TravelCostField::next(GridIndex& cell, double& cost_out) {
       const double shortfall = params_.prefer_clearance_m > 0.0
                                    ? std::max(0.0, 1.0 - clear / params_.prefer_clearance_m)
                                    : 0.0;
-      const double step =
-          grid_->cell_m() * kStepLength[d] * (1.0 + params_.centre_weight * shortfall);
+      const double step = grid_->cell_m() * kStepLength[d] *
+                          (1.0 + params_.centre_weight * shortfall + avoid_weight(j));
       const auto next_cost = static_cast<float>(static_cast<double>(c) + step);
       if (stamp_[jk] == base_ && next_cost >= cost_[jk]) continue;
       stamp_[jk] = base_;

@@ -25,6 +25,11 @@ struct TravelCostParams {
   double centre_weight = 4.0;
   /// Cells within this of the start are passable whatever their clearance [m].
   double start_free_radius_m = 0.6;
+  /// Places to keep away from (where the robot could not go on and a person had to help) with
+  /// their weights: a step within avoid_radius_m of one costs 1 + its weight times more (the
+  /// weights of all near places add up) [m, -].
+  std::vector<std::pair<Vec2, double>> avoid_map;
+  double avoid_radius_m = 1.5;
 };
 
 class TravelCostField {
@@ -58,6 +63,7 @@ class TravelCostField {
            static_cast<std::size_t>(i.ix);
   }
   bool passable(const GridIndex& i) const;
+  double avoid_weight(const GridIndex& i) const;
 
   const ExploredGrid* grid_ = nullptr;
   const ClearanceMap* clearance_ = nullptr;

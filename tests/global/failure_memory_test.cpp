@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace rb5 {
 namespace {
@@ -49,6 +51,24 @@ TEST(FailureMemory, FollowsASlamCorrectionAndKeepsItsCapacity) {
   EXPECT_EQ(m.penalty_m(Vec2(3.0, 0.0), 4.0), 0.0);
   m.record(Vec2(std::nan(""), 0.0), FailureKind::kApproachFailed, 0, 5.0);
   EXPECT_EQ(m.entries().back().time_s, 4.0) << "a non-finite place is not remembered";
+}
+
+TEST(FailureMemory, StuckPlacesDecayAndCostNoFrontierPenalty) {
+  GlobalConfig c;
+  FailureMemory m(c);
+  m.record(Vec2(2.0, 3.0), FailureKind::kStuckHere, 0, 10.0);
+  m.record(Vec2(9.0, 9.0), FailureKind::kApproachFailed, 0, 10.0);
+  std::vector<std::pair<Vec2, double>> places;
+  m.stuck_places(10.0 + c.memory_half_life_s, 20.0, places);
+  ASSERT_EQ(places.size(), 1U);
+  EXPECT_EQ(places[0].first, Vec2(2.0, 3.0));
+  EXPECT_NEAR(places[0].second, 10.0, 1e-9);  // one half-life: half the weight
+  // Not a frontier penalty nor a failed approach: only routes through it cost more.
+  EXPECT_EQ(m.penalty_m(Vec2(2.0, 3.0), 10.0), 0.0);
+  EXPECT_EQ(m.failures_near(Vec2(2.0, 3.0), 10.0), 0.0);
+  m.reanchor(Pose2{1.0, 0.0, 0.0});
+  m.stuck_places(10.0, 20.0, places);
+  EXPECT_EQ(places[0].first, Vec2(3.0, 3.0));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,40 @@ TEST(TravelCostField, StartOnAnOccupiedCellReachesNothing) {
   GridIndex c;
   double cost = 0.0;
   EXPECT_FALSE(field.next(c, cost));
+}
+
+// Where the robot got stuck and needed help is routed round while there is another way: two
+// 1.2 m gaps in a wall; the lower one is shorter, unless it is a remembered stuck place.
+TEST(TravelCostField, AStuckPlaceIsRoutedRound) {
+  ExploredGrid grid = test::draw_grid({}, 0.1, 64);
+  test::fill(grid, 0, 0, 61, 31, CellState::kOccupied);
+  test::fill(grid, 1, 1, 60, 30, CellState::kFree);
+  for (int iy = 1; iy <= 30; ++iy) {
+    if (iy == 1 || (iy >= 14 && iy <= 17) || iy == 30) {
+      grid.set_cell(GridIndex{30, iy}, CellState::kOccupied);
+    }
+  }
+  ClearanceMap clearance(1.2);
+  clearance.update(grid);
+  const Vec2 start(1.0, 0.8), goal(5.0, 0.8);
+  const auto highest_y = [&](const TravelCostParams& params) {
+    TravelCostField field;
+    EXPECT_TRUE(field.begin(grid, clearance, start, params));
+    field.run_to_end();
+    std::vector<Vec2> path;
+    EXPECT_TRUE(field.path_to(*grid.index_of(goal), path));
+    double y = 0.0;
+    for (const Vec2& p : path) y = std::max(y, p.y());
+    return y;
+  };
+  TravelCostParams params = robot_params();
+  EXPECT_LT(highest_y(params), 1.5) << "through the lower gap";
+  params.avoid_map = {{Vec2(3.05, 0.8), 20.0}};
+  params.avoid_radius_m = 1.0;
+  EXPECT_GT(highest_y(params), 1.8) << "round by the upper gap";
+  // With the place weighed as nothing, the short way again.
+  params.avoid_map = {{Vec2(3.05, 0.8), 0.0}};
+  EXPECT_LT(highest_y(params), 1.5);
 }
 
 }  // namespace
