@@ -102,6 +102,10 @@ struct ExplorerConfig {
   /// also keeps hallway-tunnel's robot from the 0.9 m entrance (55 % instead of 97 %, seed 1) and
   /// leaves `rb5 robot --sim` stuck at 33 % on hallway-loop; see docs/core.md.
   double safety_memory_inflation_cells = 0.0;
+  /// The safety filter keeps the obstacle points of the recent scans taken within this distance
+  /// of the robot; an occupied cell of P holding one counts by that point, exactly, instead of
+  /// by its (inflated) centre (0: the last scan's points only) [m].
+  double safety_scan_memory_m = 2.0;
   /// Frontier search (frontier_search.hpp): a target at least this far from the robot [m]; none
   /// within blacklist_radius_m of a given-up target [m]; a first pass keeps the planning
   /// clearance plus path_comfort_margin_m [m]; each step costs 1 + path_wall_penalty x (1 -

@@ -2,18 +2,27 @@
 #include "safety/footprint_safety.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 namespace rb5 {
 
 namespace {
-constexpr int kHorizonSteps = 6;  // footprint poses checked along the horizon
 // Never-seen cells are collected a little beyond what the corners can sweep (a cell's centre
 // may lie that far from the part of it the footprint touches).
 constexpr double kUnknownReachExtraM = 0.1;
 // Clearances equal within this count as "not closer than now" (rounding along the horizon).
 constexpr double kNotCloserTolM = 1e-4;
+// A new scan is kept beside the previous one when the robot moved or turned this much since it;
+// otherwise it replaces it (24 kept scans cover about 2.4 m of driving).
+constexpr double kKeptScanSpacingM = 0.1;
+constexpr double kKeptScanTurnRad = 0.2;
+// The trail of footprints: one pose kept per this much driving or turning; a trail footprint
+// counts this much smaller (the odometry's drift over the trail's few metres).
+constexpr double kTrailSpacingM = 0.05;
+constexpr double kTrailTurnRad = 0.1;
+constexpr double kTrailShrinkM = 0.03;
 }  // namespace
 
 double footprint_distance(const Vec2& q, double half_length, double half_width) {
@@ -34,6 +43,7 @@ FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,
   p.unknown_blocks_sweep = explorer.unknown_blocks_sweep;
   p.memory_radius_m = explorer.safety_memory_radius_m;
   p.memory_inflation_cells = explorer.safety_memory_inflation_cells;
+  p.scan_memory_m = explorer.safety_scan_memory_m;
   return p;
 }
 
@@ -41,19 +51,42 @@ FootprintSafety::FootprintSafety(const FootprintSafetyParams& params) : params_(
   scan_map_.reserve(4096);
   nearby_map_.reserve(8192);
   unknown_map_.reserve(1024);
+  for (KeptScan& k : kept_) k.points_map.reserve(2048);
 }
 
 void FootprintSafety::set_scan(const Scan& scan, const Pose2& pose_map) {
   scan_map_.clear();
   for (const ScanPoint& p : scan.points) scan_map_.push_back(pose_map.to_parent(p.point_base));
+  // Kept beside the newest scan when the robot moved or turned since it, else in its place.
+  const KeptScan& newest = kept_[newest_kept_];
+  if (newest.used &&
+      ((pose_map.position() - newest.pose_map.position()).norm() >= kKeptScanSpacingM ||
+       std::abs(wrap_angle(pose_map.yaw_rad - newest.pose_map.yaw_rad)) >= kKeptScanTurnRad)) {
+    newest_kept_ = (newest_kept_ + 1) % kKeptScans;
+  }
+  KeptScan& k = kept_[newest_kept_];
+  k.pose_map = pose_map;
+  k.points_map.assign(scan_map_.begin(), scan_map_.end());
+  k.used = true;
 }
 
 void FootprintSafety::reanchor(const Pose2& correction) {
   for (Vec2& p : scan_map_) p = correction.to_parent(p);
+  for (KeptScan& k : kept_) {
+    k.pose_map = correction.compose(k.pose_map);
+    for (Vec2& p : k.points_map) p = correction.to_parent(p);
+  }
+  for (std::size_t i = 0; i < trail_size_; ++i) trail_[i] = correction.compose(trail_[i]);
 }
 
 void FootprintSafety::gather(const Pose2& pose_map, const ExploredGrid& grid) {
-  const double half_length = params_.half_length_m, half_width = params_.half_width_m;
+  const Pose2& last = trail_[(trail_next_ + kTrailPoses - 1) % kTrailPoses];
+  if (trail_size_ == 0 || (pose_map.position() - last.position()).norm() >= kTrailSpacingM ||
+      std::abs(wrap_angle(pose_map.yaw_rad - last.yaw_rad)) >= kTrailTurnRad) {
+    trail_[trail_next_] = pose_map;
+    trail_next_ = (trail_next_ + 1) % kTrailPoses;
+    trail_size_ = std::min(trail_size_ + 1, kTrailPoses);
+  }
   nearby_map_.assign(scan_map_.begin(), scan_map_.end());
   memory_from_ = nearby_map_.size();
   unknown_map_.clear();
@@ -61,21 +94,77 @@ void FootprintSafety::gather(const Pose2& pose_map, const ExploredGrid& grid) {
   memory_inflation_m_ = params_.memory_inflation_cells * grid.cell_m();
   const auto c = grid.index_of(pose_map.position());
   if (!c) return;
-  const int r = static_cast<int>(params_.memory_radius_m / grid.cell_m());
-  for (int iy = c->iy - r; iy <= c->iy + r; ++iy) {
-    for (int ix = c->ix - r; ix <= c->ix + r; ++ix) {
+  gather_memory(pose_map, grid, *c, static_cast<int>(params_.memory_radius_m / grid.cell_m()));
+  if (params_.unknown_blocks_sweep) gather_unknown(pose_map, grid, *c);
+}
+
+// The occupied cells of P around the robot. A cell holding a point of a recent scan counts by
+// that point (the one nearest the footprint), exactly, before the kept-cell rule: the point is
+// where the camera saw the wall, the cell only where it may be (a tunnel's 0.9 m entrance is
+// passable by its posts' points, not by their cells counted a cell nearer). Other occupied
+// cells count by their centre, `memory_inflation_cells` nearer (after memory_from_).
+void FootprintSafety::gather_memory(const Pose2& pose_map, const ExploredGrid& grid,
+                                    const GridIndex& c, int r) {
+  const int side = 2 * r + 1;
+  window_point_.assign(static_cast<std::size_t>(side) * static_cast<std::size_t>(side), 0u);
+  for (const KeptScan& k : kept_) {
+    if (!k.used || (k.pose_map.position() - pose_map.position()).norm() > params_.scan_memory_m) {
+      continue;
+    }
+    for (const Vec2& p : k.points_map) {
+      const auto i = grid.index_of(p);
+      if (!i || std::abs(i->ix - c.ix) > r || std::abs(i->iy - c.iy) > r ||
+          grid.at(*i) != CellState::kOccupied) {
+        continue;
+      }
+      const std::size_t w = static_cast<std::size_t>(i->iy - c.iy + r) * side +
+                            static_cast<std::size_t>(i->ix - c.ix + r);
+      const double d =
+          footprint_distance(pose_map.to_child(p), params_.half_length_m, params_.half_width_m);
+      std::uint32_t& slot = window_point_[w];
+      if (slot == 0u) {
+        nearby_map_.push_back(p);
+        slot = static_cast<std::uint32_t>(nearby_map_.size());
+      } else if (d < footprint_distance(pose_map.to_child(nearby_map_[slot - 1u]),
+                                        params_.half_length_m, params_.half_width_m)) {
+        nearby_map_[slot - 1u] = p;
+      }
+    }
+  }
+  memory_from_ = nearby_map_.size();
+  for (int iy = c.iy - r; iy <= c.iy + r; ++iy) {
+    for (int ix = c.ix - r; ix <= c.ix + r; ++ix) {
       const GridIndex i{ix, iy};
-      if (grid.inside_bounds(i) && grid.at(i) == CellState::kOccupied) {
+      const std::size_t w =
+          static_cast<std::size_t>(iy - c.iy + r) * side + static_cast<std::size_t>(ix - c.ix + r);
+      if (window_point_[w] == 0u && grid.inside_bounds(i) && grid.at(i) == CellState::kOccupied) {
         nearby_map_.push_back(grid.centre_of(i));
       }
     }
   }
-  if (!params_.unknown_blocks_sweep) return;
+}
+
+bool FootprintSafety::on_trail(const Vec2& p_map) const {
+  for (std::size_t i = 0; i < trail_size_; ++i) {
+    if (footprint_distance(trail_[i].to_child(p_map), params_.half_length_m - kTrailShrinkM,
+                           params_.half_width_m - kTrailShrinkM) < 0.0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// The cells a turn or back-off must not sweep: never seen, or seen free before the last SLAM
+// correction, except under the footprint now or on the trail of footprints the robot stood on
+// lately (it came from there: after a correction its own trail is not a wall).
+void FootprintSafety::gather_unknown(const Pose2& pose_map, const ExploredGrid& grid,
+                                     const GridIndex& c) {
+  const double half_length = params_.half_length_m, half_width = params_.half_width_m;
   const double reach =
       std::hypot(half_length, half_width) + params_.turn_margin_m + kUnknownReachExtraM;
   const int ru = static_cast<int>(std::ceil(reach / grid.cell_m()));
-  for (int iy = c->iy - ru; iy <= c->iy + ru; ++iy) {
-    for (int ix = c->ix - ru; ix <= c->ix + ru; ++ix) {
+  for (int iy = c.iy - ru; iy <= c.iy + ru; ++iy) {
+    for (int ix = c.ix - ru; ix <= c.ix + ru; ++ix) {
       const GridIndex i{ix, iy};
       // Never seen, or seen free before the last SLAM correction (the grid is not corrected:
       // that free cell may be where a wall is now).
@@ -86,7 +175,7 @@ void FootprintSafety::gather(const Pose2& pose_map, const ExploredGrid& grid) {
       // the front the camera looks (and the planner decides).
       const Vec2 q = pose_map.to_child(p);
       if ((p - pose_map.position()).norm() <= reach && q.x() <= half_length &&
-          footprint_distance(q, half_length, half_width) >= 0.0) {
+          footprint_distance(q, half_length, half_width) >= 0.0 && !on_trail(p)) {
         unknown_map_.push_back(p);
       }
     }
@@ -104,12 +193,11 @@ double FootprintSafety::obstacle_ahead_m(const Pose2& pose_map, double side_marg
   return ahead;
 }
 
-double FootprintSafety::min_clearance(const WheelCommand& c, const Pose2& pose_map,
-                                      const std::vector<Vec2>& points, std::size_t inflated_from,
-                                      double inflation_m) const {
-  double worst = std::numeric_limits<double>::infinity();
-  for (int k = 0; k <= kHorizonSteps; ++k) {
-    const double t = params_.horizon_s * k / kHorizonSteps;
+// The footprint poses along the horizon under `c` (k = 0 is the pose now).
+void FootprintSafety::predict(const WheelCommand& c, const Pose2& pose_map,
+                              std::array<Pose2, kHorizonPoses>& poses) const {
+  for (int k = 0; k < kHorizonPoses; ++k) {
+    const double t = params_.horizon_s * k / (kHorizonPoses - 1);
     const double yaw = pose_map.yaw_rad + c.angular_radps * t;
     Pose2 p = pose_map;
     if (std::abs(c.angular_radps) < 1e-6) {
@@ -121,13 +209,50 @@ double FootprintSafety::min_clearance(const WheelCommand& c, const Pose2& pose_m
       p.y_m -= r * (std::cos(yaw) - std::cos(pose_map.yaw_rad));
     }
     p.yaw_rad = yaw;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const double d =
-          footprint_distance(p.to_child(points[i]), params_.half_length_m, params_.half_width_m);
-      worst = std::min(worst, i >= inflated_from ? d - inflation_m : d);
-    }
+    poses[static_cast<std::size_t>(k)] = p;
   }
-  return worst;
+}
+
+FootprintSafety::Sweep FootprintSafety::sweep(const WheelCommand& c, const Pose2& pose_map,
+                                              const std::vector<Vec2>& points,
+                                              std::size_t inflated_from, double inflation_m) const {
+  std::array<Pose2, kHorizonPoses> poses;
+  predict(c, pose_map, poses);
+  Sweep s;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double shift = i >= inflated_from ? inflation_m : 0.0;
+    double now = 0.0, worst = std::numeric_limits<double>::infinity();
+    Vec2 q_now = Vec2::Zero();
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      const Vec2 q = poses[k].to_child(points[i]);
+      const double d = footprint_distance(q, params_.half_length_m, params_.half_width_m);
+      if (k == 0) {
+        now = d;
+        q_now = q;
+      }
+      worst = std::min(worst, d - shift);
+    }
+    s.min_m = std::min(s.min_m, worst);
+    if (now < 0.0) {
+      // Under the footprint now by its own position (drift): it may get shallower, never deeper,
+      // and it sets no floor for the other points.
+      if (worst < now - shift - kNotCloserTolM) s.deeper = true;
+      continue;
+    }
+    // The floor ("no closer than now") is kept per side of the robot: a wall on one side sets
+    // none for the other; along one side, the points ahead may come as near as the nearest of
+    // them is now (driving parallel) and a turn away may swing the rear corner as near.
+    const std::size_t side = q_now.y() >= 0.0 ? 0u : 1u;
+    s.now_m[side] = std::min(s.now_m[side], now - shift);
+    s.worst_m[side] = std::min(s.worst_m[side], worst);
+  }
+  return s;
+}
+
+double FootprintSafety::min_clearance(const WheelCommand& c, const Pose2& pose_map,
+                                      const std::vector<Vec2>& points, std::size_t inflated_from,
+                                      double inflation_m) const {
+  return sweep(c, pose_map, points, inflated_from, inflation_m).min_m;
 }
 
 double FootprintSafety::obstacle_clearance(const WheelCommand& c, const Pose2& pose_map) const {
@@ -138,42 +263,45 @@ double FootprintSafety::clearance_m(const WheelCommand& command, const Pose2& po
   return obstacle_clearance(command, pose_map);
 }
 
-bool FootprintSafety::safe(const WheelCommand& c, const Pose2& pose_map, double now,
-                           double now_unknown, double& d) const {
-  d = obstacle_clearance(c, pose_map);
+// A sweep passes when, on each side, the points outside the footprint keep the margin or get
+// no closer than the nearest of them is now, and no point under the footprint gets deeper.
+bool FootprintSafety::passes(const Sweep& s, double margin_m) {
+  if (s.deeper) return false;
+  for (std::size_t q = 0; q < s.now_m.size(); ++q) {
+    if (s.worst_m[q] < margin_m && s.worst_m[q] < s.now_m[q] - kNotCloserTolM) return false;
+  }
+  return true;
+}
+
+bool FootprintSafety::safe(const WheelCommand& c, const Pose2& pose_map, double& d) const {
+  const Sweep obstacles = sweep(c, pose_map, nearby_map_, memory_from_, memory_inflation_m_);
+  d = obstacles.min_m;
   // Turning in place sweeps the corners beside the robot, mostly outside the camera's view:
   // keep more room for it.
   const bool turn_in_place = c.linear_mps == 0.0 && c.angular_radps != 0.0;
   const double margin = turn_in_place ? params_.turn_margin_m : params_.margin_m;
-  if (!(d >= margin || d >= now - kNotCloserTolM)) return false;
+  if (!passes(obstacles, margin)) return false;
   // Turning (the corner on the outside of the turn swings out) and backing up sweep ground
   // beside and behind the robot that the camera does not see now: a never-seen cell there may
   // be a wall (an inner corner passed beside the robot). Driving straight on does not.
   if (unknown_map_.empty() || (c.linear_mps > 0.0 && c.angular_radps == 0.0)) return true;
-  const double du = min_clearance(c, pose_map, unknown_map_);
-  return du >= margin || du >= now_unknown - kNotCloserTolM;
+  return passes(sweep(c, pose_map, unknown_map_), margin);
 }
 
 bool FootprintSafety::is_safe(const WheelCommand& command, const Pose2& pose_map) const {
   if (command.linear_mps == 0.0 && command.angular_radps == 0.0) return true;
-  const double now = obstacle_clearance(WheelCommand{}, pose_map);
-  const double now_unknown =
-      unknown_map_.empty() ? 0.0 : min_clearance(WheelCommand{}, pose_map, unknown_map_);
   double d = 0.0;
-  return safe(command, pose_map, now, now_unknown, d);
+  return safe(command, pose_map, d);
 }
 
 SafetyVerdict FootprintSafety::filter(const WheelCommand& wanted, const Pose2& pose_map,
                                       bool substitute) const {
   SafetyVerdict v{wanted, false, std::numeric_limits<double>::infinity()};
   if (wanted.linear_mps == 0.0 && wanted.angular_radps == 0.0) return v;  // standing is safe
-  const double now = obstacle_clearance(WheelCommand{}, pose_map);
-  const double now_unknown =
-      unknown_map_.empty() ? 0.0 : min_clearance(WheelCommand{}, pose_map, unknown_map_);
-  if (safe(wanted, pose_map, now, now_unknown, v.clearance_m)) return v;
+  if (safe(wanted, pose_map, v.clearance_m)) return v;
   v.stopped = true;
   v.command = WheelCommand{};
-  v.clearance_m = now;
+  v.clearance_m = obstacle_clearance(WheelCommand{}, pose_map);
   if (!substitute) return v;
   // Less turning first (a forward arc swings the rear corner on the outside of the turn towards
   // a wall beside the robot), then slower, then turning in place.
@@ -183,7 +311,7 @@ SafetyVerdict FootprintSafety::filter(const WheelCommand& wanted, const Pose2& p
     for (const double sw : kTurnScale) {
       const WheelCommand c{sv * wanted.linear_mps, sw * wanted.angular_radps};
       double d = 0.0;
-      if (c.linear_mps > 0.0 && safe(c, pose_map, now, now_unknown, d)) {
+      if (c.linear_mps > 0.0 && safe(c, pose_map, d)) {
         v.command = c;
         v.clearance_m = d;
         return v;
@@ -192,7 +320,7 @@ SafetyVerdict FootprintSafety::filter(const WheelCommand& wanted, const Pose2& p
   }
   const WheelCommand turn_only{0.0, wanted.angular_radps};
   double d = 0.0;
-  if (wanted.angular_radps != 0.0 && safe(turn_only, pose_map, now, now_unknown, d)) {
+  if (wanted.angular_radps != 0.0 && safe(turn_only, pose_map, d)) {
     v.command = turn_only;
     v.clearance_m = d;
   }

@@ -20,8 +20,10 @@
 // for scans up to a few thousand points.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "common/geometry.hpp"
@@ -43,6 +45,7 @@ struct FootprintSafetyParams {
   bool unknown_blocks_sweep = true;
   double memory_radius_m = 2.0;         ///< explorer.safety_memory_radius_m
   double memory_inflation_cells = 0.0;  ///< explorer.safety_memory_inflation_cells
+  double scan_memory_m = 2.0;           ///< explorer.safety_scan_memory_m
 };
 FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,
                                               const ControlConfig& control,
@@ -60,12 +63,14 @@ class FootprintSafety {
  public:
   explicit FootprintSafety(const FootprintSafetyParams& params);
 
-  /// Keeps the obstacle points of a new scan (base_link at `pose_map`) in the map frame.
+  /// Keeps the obstacle points of a new scan (base_link at `pose_map`) in the map frame, and
+  /// those of the recent scans taken within `scan_memory_m` of the robot.
   void set_scan(const Scan& scan, const Pose2& pose_map);
-  /// A SLAM correction (map_new <- map_old): the kept points follow it.
+  /// A SLAM correction (map_new <- map_old): the kept points and the trail follow it.
   void reanchor(const Pose2& correction);
   /// Collects the obstacles and the never-seen cells around `pose_map` from the kept scan points
-  /// and `grid` (an empty grid: the scan points only). Call once per tick before the queries.
+  /// and `grid` (an empty grid: the scan points only), and adds `pose_map` to the trail of
+  /// footprints. Call once per tick before the queries.
   void gather(const Pose2& pose_map, const ExploredGrid& grid);
 
   /// Free distance ahead of the front within the footprint's width plus `side_margin_m` [m].
@@ -83,15 +88,52 @@ class FootprintSafety {
   const FootprintSafetyParams& params() const { return params_; }
 
  private:
+  static constexpr int kHorizonPoses = 7;  // footprint poses checked along the horizon (0: now)
+  /// One command's sweep over a point set: the smallest distance over the horizon of all
+  /// points; of the points outside the footprint now, per side of the robot (left, right), the
+  /// distance now and the smallest over the horizon;
+  /// whether a point under the footprint now gets deeper.
+  struct Sweep {
+    static constexpr double kInf = std::numeric_limits<double>::infinity();
+    double min_m = kInf;
+    std::array<double, 2> now_m{kInf, kInf};
+    std::array<double, 2> worst_m{kInf, kInf};
+    bool deeper = false;
+  };
+  void predict(const WheelCommand& c, const Pose2& pose_map,
+               std::array<Pose2, kHorizonPoses>& poses) const;
+  Sweep sweep(const WheelCommand& c, const Pose2& pose_map, const std::vector<Vec2>& points,
+              std::size_t inflated_from = SIZE_MAX, double inflation_m = 0.0) const;
+  static bool passes(const Sweep& s, double margin_m);
   double min_clearance(const WheelCommand& c, const Pose2& pose_map,
                        const std::vector<Vec2>& points, std::size_t inflated_from = SIZE_MAX,
                        double inflation_m = 0.0) const;
   double obstacle_clearance(const WheelCommand& c, const Pose2& pose_map) const;
-  bool safe(const WheelCommand& c, const Pose2& pose_map, double now, double now_unknown,
-            double& clearance_m) const;
+  bool safe(const WheelCommand& c, const Pose2& pose_map, double& clearance_m) const;
+
+  /// One kept scan: where it was taken and its obstacle points (map frame).
+  struct KeptScan {
+    Pose2 pose_map;
+    std::vector<Vec2> points_map;
+    bool used = false;
+  };
+  static constexpr std::size_t kKeptScans = 24;
+  static constexpr std::size_t kTrailPoses = 48;
+  void gather_memory(const Pose2& pose_map, const ExploredGrid& grid, const GridIndex& centre,
+                     int radius_cells);
+  void gather_unknown(const Pose2& pose_map, const ExploredGrid& grid, const GridIndex& centre);
+  bool on_trail(const Vec2& p_map) const;
 
   FootprintSafetyParams params_;
   std::vector<Vec2> scan_map_;
+  std::array<KeptScan, kKeptScans> kept_;
+  std::size_t newest_kept_ = 0;
+  // Footprints the robot stood on lately (map frame): known free, whatever the grid's epoch.
+  std::array<Pose2, kTrailPoses> trail_;
+  std::size_t trail_size_ = 0, trail_next_ = 0;
+  // Per cell of the memory window: the index (+1) into nearby_map_ of the kept point standing
+  // for an occupied cell, 0 for none.
+  std::vector<std::uint32_t> window_point_;
   std::vector<Vec2> nearby_map_;  // the scan points, then (from memory_from_) grid cells
   std::size_t memory_from_ = 0;
   double memory_inflation_m_ = 0.0;

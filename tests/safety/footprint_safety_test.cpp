@@ -154,6 +154,127 @@ TEST(FootprintSafety, AWallKnownOnlyFromTheGridCountsByItsCellNotItsCentre) {
   EXPECT_FALSE(old_rule.filter(back, kOrigin, false).stopped);
 }
 
+// freiburg_079 (Freiburg79_scan_furnitures) seed 1, 763 s and 1051 s: a remembered cell 0.1 m
+// under the left side (pose drift) made the clearance now -0.1 m, and "no closer than now" then
+// let a turn bring the right front corner into a wall 6 mm away. A point under the footprint
+// may get no deeper, but it sets no floor for the others.
+TEST(FootprintSafety, APointUnderTheFootprintDoesNotLowerTheFloorForTheOthers) {
+  Scan scan;
+  scan.points.push_back(ScanPoint{Vec2(0.186, 0.282), 0, 0});  // under the footprint, 0.1 m deep
+  for (double x = -1.0; x <= 1.0; x += 0.05) {
+    scan.points.push_back(ScanPoint{Vec2(x, -0.381 - 0.02), 0, 0});  // a wall 2 cm to the right
+  }
+  FootprintSafety check(params(false));
+  check.set_scan(scan, kOrigin);
+  check.gather(kOrigin, ExploredGrid{});
+  ASSERT_LT(check.clearance_m(WheelCommand{}, kOrigin), -0.09);
+  // Turning right swings the right front corner into the wall (and the point under the left side
+  // out): refused. Turning left swings it away, straight on keeps 2 cm: both kept.
+  EXPECT_FALSE(check.is_safe({0.0, -0.5}, kOrigin));
+  EXPECT_TRUE(check.filter({0.0, -0.5}, kOrigin, true).stopped);
+  EXPECT_FALSE(check.is_safe({0.3, -0.5}, kOrigin));
+  EXPECT_TRUE(check.is_safe({0.3, 0.0}, kOrigin));
+  // The point under the footprint itself may get shallower, never deeper (one under the front).
+  Scan front;
+  front.points.push_back(ScanPoint{Vec2(0.45, 0.0), 0, 0});  // 4.55 cm under the front
+  FootprintSafety check_front(params(false));
+  check_front.set_scan(front, kOrigin);
+  check_front.gather(kOrigin, ExploredGrid{});
+  EXPECT_FALSE(check_front.is_safe({0.3, 0.0}, kOrigin));   // deeper
+  EXPECT_TRUE(check_front.is_safe({-0.15, 0.0}, kOrigin));  // shallower
+}
+
+// Marks the cells holding `points` (map frame) occupied.
+void paint_occupied(ExploredGrid& grid, const std::vector<Vec2>& points) {
+  for (const Vec2& p : points) grid.set_cell(*grid.index_of(p), CellState::kOccupied);
+}
+
+// The trap (hallway-loop after a loop closure; "wedged" in docs/core.md): the robot drove 2 m up
+// a corridor, 3 cm from its left wall (closer than the margin), to 2 cm from a wall ahead; then a
+// SLAM correction made every free cell of P stale, so the ground it came over counts as never
+// seen. Turning (either corner swings into the side wall) and driving on are rightly refused,
+// and so was backing out: the stale cells behind counted as walls. The footprints the robot
+// stood on lately are free whatever the grid's epoch: backing out along them is allowed.
+TEST(FootprintSafety, ARobotTooCloseToAWallAfterASlamCorrectionMayStillBackOut) {
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -4.0, -1.0, 2.0, 1.0);
+  std::vector<Vec2> side_wall;
+  for (double x = -3.95; x < 2.0; x += 0.1) side_wall.push_back(Vec2(x, 0.45));
+  paint_occupied(grid, side_wall);
+  const double y = 0.45 - 0.381 - 0.03;  // 3 cm from the left wall's cell centres
+  Scan ahead;
+  for (double v = -0.3; v <= 0.3; v += 0.05)
+    ahead.points.push_back(ScanPoint{Vec2(0.5155, v), 0, 0});
+  FootprintSafety check(params());
+  for (double x = -2.0; x <= 0.0 + 1e-9; x += 0.02) check.gather(Pose2{x, y, 0.0}, grid);
+  const Pose2 pose{0.0, y, 0.0};
+  check.set_scan(ahead, pose);
+  check.gather(pose, grid);
+  const WheelCommand back{-0.15, 0.0};
+  EXPECT_TRUE(check.is_safe(back, pose));
+  // The correction: P's free cells are stale; the trail follows the correction (here none).
+  grid.new_epoch();
+  check.reanchor(Pose2{});
+  grid.mark_footprint_free(pose, 0.4955 - 0.1, 0.381 - 0.1);  // as the explorer marks it
+  check.gather(pose, grid);
+  ASSERT_FALSE(check.unknown_map().empty());  // stale cells around the trail are unknown
+  EXPECT_LT(check.clearance_m(WheelCommand{}, pose), check.params().margin_m);
+  EXPECT_TRUE(check.is_safe(back, pose));
+  EXPECT_FALSE(check.filter(back, pose, false).stopped);
+  EXPECT_FALSE(check.is_safe({0.3, 0.0}, pose));   // into the wall ahead
+  EXPECT_FALSE(check.is_safe({0.0, -0.5}, pose));  // the left rear corner into the side wall
+  // A robot that never drove (no trail) keeps the never-seen rule behind it.
+  FootprintSafety fresh(params());
+  fresh.set_scan(ahead, pose);
+  fresh.gather(pose, grid);
+  EXPECT_FALSE(fresh.is_safe(back, pose));
+}
+
+// hallway-tunnel's 0.9 m entrance (6.9 cm beside each side of the robot) with the grid's cells
+// counted a cell nearer (explorer.safety_memory_inflation_cells = 1): the posts' cells would
+// leave -3 cm, so the robot could not enter. The posts were seen by a scan 0.35 m back (now out
+// of the camera's view): their cells count by the points seen there, exactly.
+TEST(FootprintSafety, AnEntranceSeenByARecentScanCountsByItsPointsNotItsInflatedCells) {
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -3.0, -3.0, 3.0, 3.0);
+  Scan posts;
+  for (double x = 1.0; x <= 1.5 + 1e-9; x += 0.05) {
+    for (const double side : {-1.0, 1.0})
+      posts.points.push_back(ScanPoint{Vec2(x, side * 0.45), 0, 0});
+  }
+  std::vector<Vec2> post_points;
+  for (const ScanPoint& p : posts.points) post_points.push_back(p.point_base);
+  paint_occupied(grid, post_points);
+  const WheelCommand forward{0.3, 0.0};  // the front passes x = 1.0 within the horizon
+  const Pose2 pose{0.35, 0.0, 0.0};
+  for (const double memory_m : {2.0, 0.0}) {
+    FootprintSafetyParams p = params();
+    p.memory_inflation_cells = 1.0;
+    p.scan_memory_m = memory_m;
+    FootprintSafety check(p);
+    check.set_scan(posts, kOrigin);
+    check.gather(kOrigin, grid);
+    check.set_scan(Scan{}, pose);  // the posts have left the view
+    check.gather(pose, grid);
+    if (memory_m > 0.0) {
+      EXPECT_TRUE(check.is_safe(forward, pose));
+      EXPECT_NEAR(check.clearance_m(forward, pose), 0.45 - 0.381, 1e-9);
+    } else {
+      EXPECT_FALSE(check.is_safe(forward, pose));  // the cells, a cell nearer
+    }
+  }
+  // Taken farther than scan_memory_m from the robot, a scan's points no longer count.
+  FootprintSafetyParams p = params();
+  p.memory_inflation_cells = 1.0;
+  FootprintSafety check(p);
+  Scan far_posts = posts;  // the same posts seen from 2.85 m back
+  for (ScanPoint& q : far_posts.points) q.point_base += Vec2(2.5, 0.0);
+  check.set_scan(far_posts, Pose2{-2.5, 0.0, 0.0});
+  check.set_scan(Scan{}, pose);
+  check.gather(pose, grid);
+  EXPECT_FALSE(check.is_safe(forward, pose));
+}
+
 TEST(FootprintSafety, ClearCaseKeepsEveryCommand) {
   ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
   paint_free(grid, -3.0, -3.0, 3.0, 3.0);
