@@ -98,10 +98,10 @@ struct ExplorerConfig {
   /// counted this many cells nearer than its centre (a cell is a square, and the wall it holds
   /// may reach into the free cell beside it: a free cell is free by its centre) [cells].
   double safety_memory_radius_m = 2.0;
-  /// 0 by default for now: 1 (which stops braincorp_waples_9401 seed 2's ten back-off contacts)
-  /// also keeps hallway-tunnel's robot from the 0.9 m entrance (55 % instead of 97 %, seed 1) and
-  /// leaves `rb5 robot --sim` stuck at 33 % on hallway-loop; see docs/core.md.
-  double safety_memory_inflation_cells = 0.0;
+  /// 1 stops braincorp_waples_9401 seed 2's ten back-off contacts; a narrow entrance stays
+  /// passable because cells holding a recent scan's point count by that point
+  /// (safety_scan_memory_m); see docs/core.md.
+  double safety_memory_inflation_cells = 1.0;
   /// The safety filter keeps the obstacle points of the recent scans taken within this distance
   /// of the robot; an occupied cell of P holding one counts by that point, exactly, instead of
   /// by its (inflated) centre (0: the last scan's points only) [m].

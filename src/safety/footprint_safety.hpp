@@ -44,7 +44,7 @@ struct FootprintSafetyParams {
   double horizon_s = 0.6;       ///< control.safety_horizon_s
   bool unknown_blocks_sweep = true;
   double memory_radius_m = 2.0;         ///< explorer.safety_memory_radius_m
-  double memory_inflation_cells = 0.0;  ///< explorer.safety_memory_inflation_cells
+  double memory_inflation_cells = 1.0;  ///< explorer.safety_memory_inflation_cells
   double scan_memory_m = 2.0;           ///< explorer.safety_scan_memory_m
 };
 FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,

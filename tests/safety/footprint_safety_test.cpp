@@ -125,8 +125,8 @@ TEST(FootprintSafety, BackOffBlockedByUnseenGroundBehind) {
 // A wall behind the robot known only from the grid (outside the view): its cell's centre is
 // 0.15 m behind the rear, its near edge 0.1 m. Backing off 0.09 m over the horizon keeps 0.06 m
 // to the centre (over the 0.05 m margin) but leaves 1 cm to the cell's edge; a cell counts a
-// cell nearer than its centre with explorer.safety_memory_inflation_cells = 1 (0 by default for
-// now, docs/core.md), so the back-off is refused (braincorp_waples_9401 seed 2: the
+// cell nearer than its centre with explorer.safety_memory_inflation_cells = 1 (the default), so
+// the back-off is refused (braincorp_waples_9401 seed 2: the
 // recovery backed into a wall beside the rear corner that the grid held a cell further out).
 TEST(FootprintSafety, AWallKnownOnlyFromTheGridCountsByItsCellNotItsCentre) {
   ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
@@ -141,8 +141,8 @@ TEST(FootprintSafety, AWallKnownOnlyFromTheGridCountsByItsCellNotItsCentre) {
   grid.mark_scan(wall, kOrigin);  // occupied cells centred at x = -0.65 m
   ASSERT_EQ(grid.at(Vec2(-0.65, 0.0)), CellState::kOccupied);
   const WheelCommand back{-0.15, 0.0};
-  FootprintSafetyParams cells = params();
-  cells.memory_inflation_cells = 1.0;  // the key's value that counts a cell as its square
+  const FootprintSafetyParams cells = params();
+  ASSERT_EQ(cells.memory_inflation_cells, 1.0);  // the default counts a cell as its square
   FootprintSafety check(cells);
   check.gather(kOrigin, grid);
   EXPECT_TRUE(check.filter(back, kOrigin, false).stopped);
