@@ -14,3 +14,4 @@ endfunction()
 
 add_subdirectory(drive)
 add_subdirectory(radio)
+add_subdirectory(station)

@@ -16,7 +16,7 @@ target_link_libraries(rb5_station PUBLIC rb5::radio rb5::robot nlohmann_json::nl
 
 add_library(rb5_station_server STATIC web_server.cpp station_process.cpp)
 add_library(rb5::station_server ALIAS rb5_station_server)
-target_link_libraries(rb5_station_server PUBLIC rb5::station Boost::headers Threads::Threads
+target_link_libraries(rb5_station_server PUBLIC rb5::station Boost::headers OpenSSL::SSL Threads::Threads
   PRIVATE rb5::options)
 # GCC 12 reports -Wnull-dereference inside Asio's scheduler when inlined here (a false positive in
 # Boost 1.74's headers, not in this code).

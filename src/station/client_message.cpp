@@ -1,5 +1,6 @@
 #include "station/client_message.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rb5::station {
@@ -33,10 +34,13 @@ std::optional<int> int_field(const json& j, const char* name, int lo, int hi, st
     error = std::string("'") + name + "' must be an integer";
     return std::nullopt;
   }
-  const auto v = it->get<std::int64_t>();
+  // An unsigned value above INT64_MAX must not wrap into the range (2^64 - 1 is not -1).
+  const bool too_big = it->is_number_unsigned() &&
+                       it->get<std::uint64_t>() > static_cast<std::uint64_t>(std::max(hi, 0));
+  const auto v = too_big ? std::int64_t{hi} + 1 : it->get<std::int64_t>();
   if (v < lo || v > hi) {
-    error = std::string("'") + name + "' " + std::to_string(v) + " is outside " +
-            std::to_string(lo) + ".." + std::to_string(hi);
+    error = std::string("'") + name + "' " + it->dump() + " is outside " + std::to_string(lo) +
+            ".." + std::to_string(hi);
     return std::nullopt;
   }
   return static_cast<int>(v);

@@ -1,5 +1,6 @@
 #include "station/station.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -9,6 +10,11 @@
 
 namespace rb5::station {
 namespace {
+
+bool is_estop(const radio::Message& message) {
+  const auto* mode = std::get_if<radio::ModeCommand>(&message);
+  return mode && mode->mode == radio::TeleopMode::emergency_stop;
+}
 
 using nlohmann::json;
 
@@ -152,16 +158,19 @@ void Station::collect(Robot& r, double now_s) {
           {"y", help.y_m}});
   }
   for (const auto& report : r.link.take_reports()) {
-    const auto* mode = std::get_if<radio::ModeCommand>(&report.message);
-    const bool is_estop = mode && mode->mode == radio::TeleopMode::emergency_stop;
+    const bool estop = is_estop(report.message);
+    r.commands_waiting = std::max(0, r.commands_waiting - 1);
+    if (estop) r.estops_waiting = std::max(0, r.estops_waiting - 1);
     note(now_s, report.delivered ? "ack" : "undelivered",
          {{"robot", s.id},
           {"command", radio::describe(report.message)},
           {"status", radio::to_string(report.status)},
           {"attempts", report.attempts}});
-    if (is_estop && report.delivered) r.estop_wanted = false;
-    if (is_estop && !report.delivered && r.estop_wanted) {
+    if (estop && report.delivered) r.estop_wanted = false;
+    if (estop && !report.delivered && r.estop_wanted) {
       r.link.send_command(report.message);  // an e-stop is never given up on
+      ++r.commands_waiting;
+      ++r.estops_waiting;
       note(now_s, "retry", {{"robot", s.id}, {"command", "estop"}});
     }
   }
@@ -216,6 +225,8 @@ json Station::handle(const Identity& who, const ClientMessage& m, double now_s) 
 
 void Station::send(Robot& r, const radio::Message& message, const Identity& who, double now_s) {
   r.link.send_command(message);
+  ++r.commands_waiting;
+  if (is_estop(message)) ++r.estops_waiting;
   note(now_s, "control",
        {{"robot", r.status.id}, {"user", who.user}, {"command", radio::describe(message)}});
 }
@@ -233,12 +244,22 @@ json Station::act(Robot& r, const Identity& who, const ClientMessage& m, double 
   using radio::TeleopMode;
   switch (m.command) {
     case ClientCommand::estop:
-      // Anyone with the drive right may stop any robot, driver or not.
+      // Anyone with the drive right may stop any robot, driver or not. Never refused; one
+      // already on its way is retried until acknowledged, so a second press adds nothing.
       r.estop_wanted = true;
       r.stick.reset();
       r.zero_until_s = now_s + config_.release_zero_s;
-      send(r, ModeCommand{TeleopMode::emergency_stop}, who, now_s);
+      if (r.estops_waiting == 0) send(r, ModeCommand{TeleopMode::emergency_stop}, who, now_s);
       return ok();
+    default:
+      break;
+  }
+  const bool queues = m.command != ClientCommand::drive && m.command != ClientCommand::ack_help;
+  if (queues && r.commands_waiting >= kMaxCommandsWaiting)
+    return fail(m, "robot " + std::to_string(r.status.id) + " has " +
+                       std::to_string(r.commands_waiting) +
+                       " commands still waiting for the link; try again when they are through");
+  switch (m.command) {
     case ClientCommand::take_over:
       if (someone_else && !m.force)
         return fail(m, "robot " + std::to_string(r.status.id) + " is driven by " + r.driver +

@@ -23,6 +23,10 @@ struct StationRobot {
   radio::Key128 key{};
 };
 
+/// Commands to one robot waiting for its link at most; more are refused (the e-stop excepted).
+/// The link sends one at a time and gives each up after 2.5 s, so 8 is 20 s of backlog at worst.
+inline constexpr int kMaxCommandsWaiting = 8;
+
 struct StationCoreConfig {
   std::vector<StationRobot> robots;  ///< at least one, ids unique
   /// Drive interval and ack timeout: radio::lora_link_timing() on LoRa, shorter on Wi-Fi.
@@ -83,6 +87,8 @@ class Station {
   const radio::BaseLink& link(std::size_t index) const { return robots_[index].link; }
   const RobotStatus& status(std::size_t index) const { return robots_[index].status; }
   std::string driver(std::size_t index) const { return robots_[index].driver; }
+  /// Acknowledged commands handed to robot `index`'s link and not yet acked or given up.
+  int commands_waiting(std::size_t index) const { return robots_[index].commands_waiting; }
 
  private:
   struct Robot {
@@ -102,6 +108,10 @@ class Station {
     bool stick_changed = false;
     double stick_changed_s = 0.0;
     double stick_browser_t_ms = 0.0;
+    /// Commands in the link's queue (sent, not yet acked or given up); capped by
+    /// kMaxCommandsWaiting so that a flood cannot queue minutes of stale commands.
+    int commands_waiting = 0;
+    int estops_waiting = 0;  ///< of those, e-stops (one at a time is enough)
   };
   nlohmann::json fail(const ClientMessage& m, const std::string& error) const;
   nlohmann::json act(Robot& r, const Identity& who, const ClientMessage& m, double now_s);

@@ -120,6 +120,10 @@ StationFileConfig parse_station_config(const std::string& yaml, const std::strin
       c.users_file = resolve(scalar<std::string>(v, source, name, "a path"), base_dir);
     } else if (name == "log_file") {
       c.log_file = resolve(scalar<std::string>(v, source, name, "a path"), base_dir);
+    } else if (name == "tls_cert_file") {
+      c.tls_cert_file = resolve(scalar<std::string>(v, source, name, "a path"), base_dir);
+    } else if (name == "tls_key_file") {
+      c.tls_key_file = resolve(scalar<std::string>(v, source, name, "a path"), base_dir);
     } else if (name == "joystick_hold_s") {
       c.joystick_hold_s = scalar<double>(v, source, name, "seconds");
       if (!(c.joystick_hold_s >= 0.1 && c.joystick_hold_s <= 5.0))
@@ -132,6 +136,11 @@ StationFileConfig parse_station_config(const std::string& yaml, const std::strin
       fail(source, name, "unknown key");
     }
   }
+  if (c.tls_cert_file.empty() != c.tls_key_file.empty())
+    fail(source, c.tls_cert_file.empty() ? "tls_cert_file" : "tls_key_file",
+         "is required with " +
+             std::string(c.tls_cert_file.empty() ? "tls_key_file" : "tls_cert_file") +
+             " (TLS needs both)");
   if (c.radio == StationRadio::rn2903 && c.radio_device.empty())
     fail(source, "radio_device", "is required with radio: rn2903");
   if (c.radio_baud < 9600 || c.radio_baud > 921600)

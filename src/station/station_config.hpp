@@ -29,8 +29,10 @@ struct StationFileConfig {
   std::string listen = "127.0.0.1:8080";
   bool allow_viewers = false;
   std::vector<std::string> allowed_origins;
-  std::string users_file;  ///< YAML list written by `rb5 station adduser`
-  std::string log_file;    ///< "": events only in memory
+  std::string users_file;     ///< YAML list written by `rb5 station adduser`
+  std::string log_file;       ///< "": events only in memory
+  std::string tls_cert_file;  ///< PEM certificate chain; with tls_key_file: HTTPS / WSS only
+  std::string tls_key_file;   ///< PEM private key (keep it mode 0600)
   std::vector<StationRobotEntry> robots;
   double joystick_hold_s = 0.5;
   double link_lost_s = 6.0;

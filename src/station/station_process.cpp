@@ -81,11 +81,14 @@ StationProcess::StationProcess(const StationFileConfig& config, std::vector<User
   web.vendor_dir = paths.vendor_dir;
   web.allow_viewers = config.allow_viewers;
   web.allowed_origins = config.allowed_origins;
+  web.secure_cookie = !config.tls_cert_file.empty();  // the cookie never goes out in clear text
   app_ = std::make_unique<WebApp>(*station_, mutex_, std::move(users), web, clock);
   WebServerConfig server;
   const auto listen = split(config.listen);
   server.address = listen.host.empty() ? "127.0.0.1" : listen.host;
   server.port = listen.port;
+  server.tls_cert_file = config.tls_cert_file;
+  server.tls_key_file = config.tls_key_file;
   server_ = std::make_unique<WebServer>(*app_, server);
 }
 

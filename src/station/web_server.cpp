@@ -1,10 +1,13 @@
 #include "station/web_server.hpp"
 
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ssl.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 #include <deque>
 #include <list>
 #include <stdexcept>
@@ -17,8 +20,11 @@ namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace http = beast::http;
 namespace websocket = beast::websocket;
+namespace ssl = asio::ssl;
 using tcp = asio::ip::tcp;
 using Request = http::request<http::string_body>;
+using PlainStream = beast::tcp_stream;
+using TlsStream = beast::ssl_stream<beast::tcp_stream>;
 
 struct Shared {
   WebApp& app;
@@ -57,12 +63,22 @@ http::response<http::string_body> to_response(const HttpReply& r, unsigned versi
   return res;
 }
 
-/// One WebSocket client: reads messages, answers, and takes pushes; at most one write at a time.
-class WsSession : public std::enable_shared_from_this<WsSession> {
+/// What the push timer sees of a WebSocket client, plain or TLS.
+class WsClient {
  public:
-  WsSession(tcp::socket socket, Shared& shared, Identity who)
-      : ws_(std::move(socket)), shared_(shared), who_(std::move(who)) {}
-  ~WsSession() { --shared_.connections; }
+  virtual ~WsClient() = default;
+  virtual bool open() const = 0;
+  virtual void push(std::string text) = 0;
+};
+
+/// One WebSocket client: reads messages, answers, and takes pushes; at most one write at a time.
+template <class Stream>
+class WsSession : public WsClient, public std::enable_shared_from_this<WsSession<Stream>> {
+ public:
+  WsSession(Stream&& stream, Shared& shared, Identity who)
+      : ws_(std::move(stream)), shared_(shared), who_(std::move(who)) {}
+  ~WsSession() override { --shared_.connections; }
+  using std::enable_shared_from_this<WsSession<Stream>>::shared_from_this;
 
   void run(Request req) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
@@ -75,8 +91,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       self->read();
     });
   }
-  bool open() const { return open_; }
-  void push(std::string text) {
+  bool open() const override { return open_; }
+  void push(std::string text) override {
     if (!open_) return;
     if (queue_.size() >= shared_.config.max_queued_messages) {
       // It does not read what it is sent: drop it rather than hold its backlog.
@@ -125,7 +141,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
                     });
   }
 
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<Stream> ws_;
   Shared& shared_;
   Identity who_;
   beast::flat_buffer buffer_;
@@ -134,26 +150,42 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 };
 
 /// The push list: WebSocket clients still open (weak: a closed one goes away by itself).
-using WsList = std::list<std::weak_ptr<WsSession>>;
+using WsList = std::list<std::weak_ptr<WsClient>>;
 
-/// One HTTP connection: reads requests (keep-alive) until it closes or upgrades.
-class HttpSession : public std::enable_shared_from_this<HttpSession> {
+/// One HTTP connection, plain or TLS: (the TLS handshake, then) reads requests (keep-alive)
+/// until it closes or upgrades.
+template <class Stream>
+class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
  public:
-  HttpSession(tcp::socket socket, Shared& shared, WsList& ws)
-      : stream_(std::move(socket)), shared_(shared), ws_(ws) {
+  HttpSession(Stream stream, Shared& shared, WsList& ws)
+      : stream_(std::move(stream)), shared_(shared), ws_(ws) {
     ++shared_.connections;
   }
   ~HttpSession() {
     if (!upgraded_) --shared_.connections;
   }
-  void run() { read(); }
+  using std::enable_shared_from_this<HttpSession<Stream>>::shared_from_this;
+  void run() {
+    if constexpr (std::is_same_v<Stream, TlsStream>) {
+      // A client that does not complete the handshake in time (or speaks plain HTTP to the TLS
+      // port) is cut off; nothing is answered in clear text.
+      beast::get_lowest_layer(stream_).expires_after(shared_.config.read_timeout);
+      stream_.async_handshake(ssl::stream_base::server,
+                              [self = shared_from_this()](beast::error_code ec) {
+                                if (!ec) self->read();
+                              });
+    } else {
+      read();
+    }
+  }
 
  private:
   void read() {
     parser_.emplace();
     parser_->header_limit(static_cast<std::uint32_t>(shared_.config.header_limit_bytes));
     parser_->body_limit(shared_.config.body_limit_bytes);
-    stream_.expires_after(shared_.config.read_timeout);  // slow clients are cut off
+    // Slow clients are cut off.
+    beast::get_lowest_layer(stream_).expires_after(shared_.config.read_timeout);
     http::async_read(
         stream_, buffer_, *parser_,
         [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
@@ -174,13 +206,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       return send(to_response(reply, 11, false));
     }
     Request req = parser_->release();
-    const HttpRequestView view = view_of(req, stream_.socket());
+    const HttpRequestView view = view_of(req, beast::get_lowest_layer(stream_).socket());
     if (websocket::is_upgrade(req)) {
       auto decision = shared_.app.authorize_websocket(view);
       if (auto* who = std::get_if<Identity>(&decision)) {
-        stream_.expires_never();
+        beast::get_lowest_layer(stream_).expires_never();
         upgraded_ = true;
-        auto ws = std::make_shared<WsSession>(stream_.release_socket(), shared_, *who);
+        auto ws = std::make_shared<WsSession<Stream>>(std::move(stream_), shared_, *who);
         ws_.push_back(ws);
         ws->run(std::move(req));
         return;
@@ -208,11 +240,21 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
                       });
   }
   void close() {
-    beast::error_code ec;
-    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+    if constexpr (std::is_same_v<Stream, TlsStream>) {
+      beast::get_lowest_layer(stream_).expires_after(shared_.config.read_timeout);
+      stream_.async_shutdown([self = shared_from_this()](beast::error_code) {
+        beast::error_code ignored;
+        beast::get_lowest_layer(self->stream_)
+            .socket()
+            .shutdown(tcp::socket::shutdown_send, ignored);
+      });
+    } else {
+      beast::error_code ec;
+      stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+    }
   }
 
-  beast::tcp_stream stream_;
+  Stream stream_;
   Shared& shared_;
   WsList& ws_;
   beast::flat_buffer buffer_;
@@ -220,12 +262,35 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   bool upgraded_ = false;
 };
 
+/// The server's TLS context from the configured certificate chain and key (PEM files); throws
+/// naming the file OpenSSL could not use.
+std::unique_ptr<ssl::context> make_tls_context(const WebServerConfig& c) {
+  auto ctx = std::make_unique<ssl::context>(ssl::context::tls_server);
+  // TLS 1.2 and 1.3 only: every browser of the last years has them; older ones are broken.
+  ctx->set_options(ssl::context::default_workarounds | ssl::context::no_sslv2 |
+                   ssl::context::no_sslv3 | ssl::context::no_tlsv1 | ssl::context::no_tlsv1_1 |
+                   ssl::context::single_dh_use);
+  beast::error_code ec;
+  ctx->use_certificate_chain_file(c.tls_cert_file, ec);
+  if (ec)
+    throw std::runtime_error("station: TLS certificate '" + c.tls_cert_file +
+                             "' cannot be used: " + ec.message());
+  ctx->use_private_key_file(c.tls_key_file, ssl::context::pem, ec);
+  // OpenSSL checks the key against the certificate here ("key values mismatch") or below.
+  if (ec || SSL_CTX_check_private_key(ctx->native_handle()) != 1)
+    throw std::runtime_error("station: TLS key '" + c.tls_key_file +
+                             "' cannot be used with the certificate '" + c.tls_cert_file +
+                             "': " + (ec ? ec.message() : "it does not belong to it"));
+  return ctx;
+}
+
 }  // namespace
 
 struct WebServer::Impl {
   Impl(WebApp& app, WebServerConfig config)
       : shared{app, std::move(config)}, acceptor(io), timer(io) {}
   Shared shared;  // before io: sessions still queued in io refer to it while io is destroyed
+  std::unique_ptr<ssl::context> tls;  ///< set: every connection is TLS
   asio::io_context io;
   tcp::acceptor acceptor;
   asio::steady_timer timer;
@@ -240,8 +305,12 @@ struct WebServer::Impl {
         if (shared.connections >= shared.config.max_connections) {
           beast::error_code ignored;
           socket.close(ignored);  // full: refuse rather than slow everyone
+        } else if (tls) {
+          std::make_shared<HttpSession<TlsStream>>(TlsStream(std::move(socket), *tls), shared, ws)
+              ->run();
         } else {
-          std::make_shared<HttpSession>(std::move(socket), shared, ws)->run();
+          std::make_shared<HttpSession<PlainStream>>(PlainStream(std::move(socket)), shared, ws)
+              ->run();
         }
       }
       accept();
@@ -273,6 +342,9 @@ struct WebServer::Impl {
 WebServer::WebServer(WebApp& app, WebServerConfig config)
     : impl_(std::make_unique<Impl>(app, std::move(config))) {
   const auto& c = impl_->shared.config;
+  if (c.tls_cert_file.empty() != c.tls_key_file.empty())
+    throw std::runtime_error("station: TLS needs both a certificate and a key file");
+  if (!c.tls_cert_file.empty()) impl_->tls = make_tls_context(c);
   beast::error_code ec;
   const auto address = asio::ip::make_address(c.address, ec);
   if (ec)

@@ -3,7 +3,9 @@
 // checked by WebApp::authorize_websocket, then each message to WebApp::on_message; every
 // push_interval the state and the new events go to every open WebSocket. Limits keep a bad or
 // slow client from hurting the rest: header and body sizes, read timeouts, message size, and a
-// cap on each client's unsent messages.
+// cap on each client's unsent messages. With a certificate and key every connection is TLS
+// (Beast's ssl_stream over OpenSSL): the session cookie and the drive commands never travel in
+// clear text.
 #pragma once
 
 #include <chrono>
@@ -23,6 +25,9 @@ struct WebServerConfig {
   std::chrono::milliseconds push_interval{250};   ///< state to every WebSocket
   std::size_t max_queued_messages = 256;          ///< a client that reads slower is dropped
   std::size_t max_connections = 64;
+  /// Both set: HTTPS and WSS only, from this PEM certificate chain and PEM private key.
+  std::string tls_cert_file;
+  std::string tls_key_file;
 };
 
 class WebServer {

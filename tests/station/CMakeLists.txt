@@ -1,7 +1,7 @@
 # Tests labelled 'station' (docs/station.md): the core, the web server over real UDP links, and
 # the page in headless Chromium (also labelled 'browser').
 rb5_add_test(NAME rb5_station_tests LABEL station
-  SOURCES station_unit_test.cpp station_server_test.cpp station_lora_test.cpp
+  SOURCES station_unit_test.cpp station_server_test.cpp station_lora_test.cpp station_tls_test.cpp
   LIBS rb5::station_server)
 target_compile_definitions(rb5_station_tests PRIVATE
   RB5_STATION_VENDOR_DIR="${CMAKE_BINARY_DIR}/web/node_modules")
@@ -21,3 +21,5 @@ if(RB5_NODE)
     add_dependencies(rb5_station_browser_test rb5_station_web)
   endif()
 endif()
+# The TLS test's Beast client: the same GCC 12 false positive inside Asio as web_server.cpp.
+set_source_files_properties(station_tls_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

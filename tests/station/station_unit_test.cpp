@@ -98,6 +98,10 @@ TEST(ClientMessage, ParsesAndNamesWhatIsWrong) {
       {R"({"type":"position","robot":1,"x":700,"y":0})", "'x' must be a finite number"},
       {R"({"type":"take_over","robot":1,"force":"yes"})", "'force'"},
       {R"({"type":"hold","robot":300})", "'robot' 300 is outside 0..255"},
+      // Found by fuzz_station_request: 2^64 - 1 read as int64 was -1, inside the range.
+      {R"({"type":"drive","robot":1,"turn":18446744073709551615,"forward":0})",
+       "'turn' 18446744073709551615 is outside -100..100"},
+      {R"({"type":"hold","robot":18446744073709551617})", "'robot' must be an integer"},
   };
   for (const auto& [text, expected] : bad) {
     const auto r = parse_client_message(text);
@@ -149,6 +153,67 @@ TEST(Station, RightsAndOneDriverAtATime) {
   EXPECT_EQ(s.handle(alice, message(R"({"type":"hold","robot":4})"), 0.0)["type"], "error");
   EXPECT_GE(s.log().count("control"), 4u);
   EXPECT_GE(s.log().count("refused"), 2u);
+}
+
+/// A RobotLink beside the station in simulated time: `run(until, deliver)` moves the frames
+/// between them (deliver false: the station's frames are lost).
+struct SimulatedPair {
+  Station station{one_robot(), nullptr};
+  radio::RobotLink robot{radio::testing::test_key(), [] {
+                           radio::RobotLinkConfig c;
+                           c.robot_id = 1;
+                           return c;
+                         }()};
+  double t = 0.0;
+  void run(double until_s, bool deliver) {
+    for (; t < until_s; t += 0.002) {
+      if (auto down = robot.next_frame(t, radio::Telemetry{})) {
+        auto in = station.on_frame(0, {*down, {}, {}}, t);
+        if (in.reply && deliver) robot.on_frame(*in.reply, t);
+      }
+      if (auto up = station.next_frame(0, t); up && deliver) {
+        auto in = robot.on_frame(*up, t);
+        if (in.reply) station.on_frame(0, {*in.reply, {}, {}}, t);
+      }
+      robot.update(t);
+      station.tick(t);
+    }
+  }
+};
+
+// Found by fuzz_station_request: every hold / take-over queued one more command while the link
+// could not deliver, without bound: memory grew, and a later command waited behind minutes of
+// stale ones (each is tried for 2.5 s). Now at most kMaxCommandsWaiting wait; the e-stop is
+// never refused and is queued once (it is retried until acknowledged anyway).
+TEST(Station, AFloodOfCommandsCannotQueueWithoutBound) {
+  SimulatedPair pair;
+  Station& s = pair.station;
+  pair.run(3.0, true);
+  ASSERT_TRUE(s.link(0).has_session());
+  const Identity alice{"alice", Right::drive};
+  const double t = pair.t;
+  EXPECT_EQ(s.handle(alice, message(R"({"type":"take_over","robot":1})"), t)["ok"], true);
+  for (int i = 1; i < kMaxCommandsWaiting; ++i)
+    EXPECT_EQ(s.handle(alice, message(R"({"type":"hold","robot":1})"), t)["ok"], true) << i;
+  EXPECT_EQ(s.commands_waiting(0), kMaxCommandsWaiting);
+  const nlohmann::json refused = s.handle(alice, message(R"({"type":"hold","robot":1})"), t);
+  EXPECT_EQ(refused["type"], "error");
+  EXPECT_NE(refused["error"].get<std::string>().find("waiting for the link"), std::string::npos);
+  EXPECT_EQ(s.commands_waiting(0), kMaxCommandsWaiting);
+  // Driving queues nothing and goes on; the e-stop goes past the cap, once.
+  EXPECT_EQ(s.handle(alice, message(R"({"type":"drive","robot":1,"turn":0,"forward":9})"), t)["ok"],
+            true);
+  for (int i = 0; i < 100; ++i)
+    EXPECT_EQ(s.handle(alice, message(R"({"type":"estop"})"), t)["ok"], true);
+  EXPECT_EQ(s.commands_waiting(0), kMaxCommandsWaiting + 1);
+  // The robot hears nothing: each command is given up after its 2.5 s and frees its place;
+  // the e-stop is queued again each time until acknowledged.
+  pair.run(t + 9 * 2.6, false);
+  EXPECT_EQ(s.commands_waiting(0), 1);
+  EXPECT_EQ(s.handle(alice, message(R"({"type":"hold","robot":1})"), pair.t)["ok"], true);
+  pair.run(pair.t + 6.0, true);
+  EXPECT_TRUE(pair.robot.output().estop_latched);
+  EXPECT_EQ(s.commands_waiting(0), 0);
 }
 
 TEST(Station, TheStickTimesOutToZeroThenNothing) {
