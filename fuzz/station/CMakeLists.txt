@@ -5,7 +5,8 @@
 set(RB5_STATION_DIR ${CMAKE_SOURCE_DIR}/src/station)
 rb5_add_fuzzer(NAME fuzz_station_request SOURCES fuzz_station_request.cpp
   ${RB5_STATION_DIR}/client_message.cpp ${RB5_STATION_DIR}/password_hash.cpp
-  ${RB5_STATION_DIR}/robot_status.cpp ${RB5_STATION_DIR}/station.cpp
+  ${RB5_STATION_DIR}/robot_map.cpp ${RB5_STATION_DIR}/robot_status.cpp
+  ${RB5_STATION_DIR}/station.cpp
   ${RB5_STATION_DIR}/user_sessions.cpp ${RB5_STATION_DIR}/web_app.cpp
   ${CMAKE_SOURCE_DIR}/src/robot/event_log.cpp
   LIBS rb5::radio nlohmann_json::nlohmann_json OpenSSL::Crypto)

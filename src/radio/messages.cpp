@@ -80,6 +80,8 @@ MessageType message_type(const Message& message) {
                         [](const Ack&) { return MessageType::ack; },
                         [](const Telemetry&) { return MessageType::telemetry; },
                         [](const HelpRequest&) { return MessageType::help_request; },
+                        [](const MapTile&) { return MessageType::map_tile; },
+                        [](const PathPreview&) { return MessageType::path_preview; },
                         [](const JoinRequest&) { return MessageType::join_request; },
                         [](const JoinAccept&) { return MessageType::join_accept; },
                         [](const Rejoin&) { return MessageType::rejoin; },
@@ -100,6 +102,8 @@ std::optional<Direction> message_direction(MessageType type) {
     case MessageType::telemetry:
     case MessageType::help_request:
     case MessageType::join_request:
+    case MessageType::map_tile:
+    case MessageType::path_preview:
       return Direction::downlink;
     case MessageType::ack:
       return std::nullopt;
@@ -114,6 +118,7 @@ bool is_join_type(MessageType type) {
 
 bool needs_ack(MessageType type) {
   return type != MessageType::drive && type != MessageType::telemetry && type != MessageType::ack &&
+         type != MessageType::map_tile && type != MessageType::path_preview &&
          !is_join_type(type);  // the join answers itself
 }
 
@@ -140,6 +145,10 @@ std::optional<std::size_t> payload_size(std::uint8_t type_value) {
       return 8;
     case MessageType::rejoin:
       return 0;
+    case MessageType::map_tile:
+      return 5 + kMapTileSide * kMapTileSide / 4;  // corner, cell size, 2 bits a cell
+    case MessageType::path_preview:
+      return 1 + 4 * kPathPreviewPoints;
   }
   return std::nullopt;
 }
@@ -168,6 +177,10 @@ const char* to_string(MessageType type) {
       return "join_accept";
     case MessageType::rejoin:
       return "rejoin";
+    case MessageType::map_tile:
+      return "map_tile";
+    case MessageType::path_preview:
+      return "path_preview";
   }
   return "unknown";
 }
@@ -269,6 +282,19 @@ std::string describe(const Message& message) {
           [](const JoinRequest& m) { return "join_request robot_nonce=" + hex64(m.robot_nonce); },
           [](const JoinAccept& m) { return "join_accept base_nonce=" + hex64(m.base_nonce); },
           [](const Rejoin&) { return std::string("rejoin"); },
+          [](const MapTile& m) {
+            int known = 0;
+            for (auto c : m.cells) known += c != MapCell::unknown;
+            return "map_tile x_m=" + number(m.origin_x_m) + " y_m=" + number(m.origin_y_m) +
+                   " cell_cm=" + std::to_string(m.cell_cm) + " known=" + std::to_string(known);
+          },
+          [](const PathPreview& m) {
+            std::string out = "path_preview count=" + std::to_string(m.count);
+            for (int i = 0; i < std::clamp(m.count, 0, kPathPreviewPoints); ++i)
+              out += " " + number(m.points[static_cast<std::size_t>(i)].x_m) + "," +
+                     number(m.points[static_cast<std::size_t>(i)].y_m);
+            return out;
+          },
       },
       message);
 }
@@ -312,56 +338,91 @@ std::string validate_message(const Message& message) {
           [](const JoinRequest&) -> std::string { return {}; },
           [](const JoinAccept&) -> std::string { return {}; },
           [](const Rejoin&) -> std::string { return {}; },
+          [](const MapTile& m) -> std::string {
+            if (m.cell_cm < 1 || m.cell_cm > 255)
+              return "cell_cm " + std::to_string(m.cell_cm) + " is outside 1..255";
+            if (!position_fits(m.origin_x_m, m.origin_y_m))
+              return "tile corner is not finite or beyond +-655 m";
+            for (auto c : m.cells)
+              if (static_cast<unsigned>(c) > 2) return "a cell is not unknown, free or occupied";
+            return {};
+          },
+          [](const PathPreview& m) -> std::string {
+            if (m.count < 0 || m.count > kPathPreviewPoints)
+              return "count " + std::to_string(m.count) + " is outside 0..8";
+            for (const auto& p : m.points)
+              if (!position_fits(p.x_m, p.y_m)) return "a point is not finite or beyond +-655 m";
+            return {};
+          },
       },
       message);
 }
 
 std::vector<std::uint8_t> encode_payload(const Message& message) {
   std::vector<std::uint8_t> out;
-  std::visit(Overloaded{
-                 [&](const DriveCommand& m) {
-                   out.push_back(to_i8_bits(std::clamp(m.turn, -100, 100)));
-                   out.push_back(to_i8_bits(std::clamp(m.forward, -100, 100)));
-                 },
-                 [&](const ModeCommand& m) { out.push_back(static_cast<std::uint8_t>(m.mode)); },
-                 [&](const PositionCommand& m) {
-                   put16(out, quantize16(m.x_m, kPositionStepM));
-                   put16(out, quantize16(m.y_m, kPositionStepM));
-                 },
-                 [&](const HandBack&) {},
-                 [&](const EstopRelease&) {},
-                 [&](const Ack& m) {
-                   out.push_back(static_cast<std::uint8_t>(m.acked_counter_low & 0xFF));
-                   out.push_back(static_cast<std::uint8_t>(m.acked_counter_low >> 8));
-                   out.push_back(static_cast<std::uint8_t>(m.status));
-                 },
-                 [&](const Telemetry& m) {
-                   put16(out, quantize16(m.x_m, kPositionStepM));
-                   put16(out, quantize16(m.y_m, kPositionStepM));
-                   put16(out, quantize16(m.yaw_rad, kYawStepRad));
-                   // mode (2 bits) | activity (3 bits) << 2 | e-stop latched << 5
-                   out.push_back(static_cast<std::uint8_t>(
-                       (static_cast<unsigned>(m.mode) & 3u) |
-                       ((static_cast<unsigned>(m.activity) & 7u) << 2) |
-                       (m.estop_latched ? 0x20u : 0u) | (m.forgery_alarm ? 0x40u : 0u)));
-                   out.push_back(quantize_u8(m.coverage_percent, kCoverageStepPercent));
-                   out.push_back(static_cast<std::uint8_t>(std::clamp(m.battery_percent, 0, 100)));
-                   out.push_back(quantize_u8(m.battery_v, kBatteryStepV));
-                   out.push_back(to_i8_bits(m.uplink_rssi_dbm));
-                   out.push_back(to_i8_bits(m.uplink_snr_db));
-                   out.push_back(static_cast<std::uint8_t>(std::clamp(m.uplink_lost, 0, 255)));
-                   out.push_back(static_cast<std::uint8_t>(std::clamp(m.uplink_bad_mic, 0, 255)));
-                 },
-                 [&](const HelpRequest& m) {
-                   out.push_back(static_cast<std::uint8_t>(m.reason));
-                   put16(out, quantize16(m.x_m, kPositionStepM));
-                   put16(out, quantize16(m.y_m, kPositionStepM));
-                 },
-                 [&](const JoinRequest& m) { put64(out, m.robot_nonce); },
-                 [&](const JoinAccept& m) { put64(out, m.base_nonce); },
-                 [&](const Rejoin&) {},
-             },
-             message);
+  std::visit(
+      Overloaded{
+          [&](const DriveCommand& m) {
+            out.push_back(to_i8_bits(std::clamp(m.turn, -100, 100)));
+            out.push_back(to_i8_bits(std::clamp(m.forward, -100, 100)));
+          },
+          [&](const ModeCommand& m) { out.push_back(static_cast<std::uint8_t>(m.mode)); },
+          [&](const PositionCommand& m) {
+            put16(out, quantize16(m.x_m, kPositionStepM));
+            put16(out, quantize16(m.y_m, kPositionStepM));
+          },
+          [&](const HandBack&) {},
+          [&](const EstopRelease&) {},
+          [&](const Ack& m) {
+            out.push_back(static_cast<std::uint8_t>(m.acked_counter_low & 0xFF));
+            out.push_back(static_cast<std::uint8_t>(m.acked_counter_low >> 8));
+            out.push_back(static_cast<std::uint8_t>(m.status));
+          },
+          [&](const Telemetry& m) {
+            put16(out, quantize16(m.x_m, kPositionStepM));
+            put16(out, quantize16(m.y_m, kPositionStepM));
+            put16(out, quantize16(m.yaw_rad, kYawStepRad));
+            // mode (2 bits) | activity (3 bits) << 2 | e-stop latched << 5
+            out.push_back(static_cast<std::uint8_t>(
+                (static_cast<unsigned>(m.mode) & 3u) |
+                ((static_cast<unsigned>(m.activity) & 7u) << 2) | (m.estop_latched ? 0x20u : 0u) |
+                (m.forgery_alarm ? 0x40u : 0u)));
+            out.push_back(quantize_u8(m.coverage_percent, kCoverageStepPercent));
+            out.push_back(static_cast<std::uint8_t>(std::clamp(m.battery_percent, 0, 100)));
+            out.push_back(quantize_u8(m.battery_v, kBatteryStepV));
+            out.push_back(to_i8_bits(m.uplink_rssi_dbm));
+            out.push_back(to_i8_bits(m.uplink_snr_db));
+            out.push_back(static_cast<std::uint8_t>(std::clamp(m.uplink_lost, 0, 255)));
+            out.push_back(static_cast<std::uint8_t>(std::clamp(m.uplink_bad_mic, 0, 255)));
+          },
+          [&](const HelpRequest& m) {
+            out.push_back(static_cast<std::uint8_t>(m.reason));
+            put16(out, quantize16(m.x_m, kPositionStepM));
+            put16(out, quantize16(m.y_m, kPositionStepM));
+          },
+          [&](const JoinRequest& m) { put64(out, m.robot_nonce); },
+          [&](const JoinAccept& m) { put64(out, m.base_nonce); },
+          [&](const Rejoin&) {},
+          [&](const MapTile& m) {
+            put16(out, quantize16(m.origin_x_m, kPositionStepM));
+            put16(out, quantize16(m.origin_y_m, kPositionStepM));
+            out.push_back(static_cast<std::uint8_t>(std::clamp(m.cell_cm, 1, 255)));
+            for (std::size_t i = 0; i < m.cells.size(); i += 4) {
+              unsigned byte = 0;
+              for (std::size_t k = 0; k < 4; ++k)
+                byte |= (static_cast<unsigned>(m.cells[i + k]) & 3u) << (2 * k);
+              out.push_back(static_cast<std::uint8_t>(byte));
+            }
+          },
+          [&](const PathPreview& m) {
+            out.push_back(static_cast<std::uint8_t>(std::clamp(m.count, 0, kPathPreviewPoints)));
+            for (const auto& p : m.points) {
+              put16(out, quantize16(p.x_m, kPositionStepM));
+              put16(out, quantize16(p.y_m, kPositionStepM));
+            }
+          },
+      },
+      message);
   return out;
 }
 
@@ -428,6 +489,28 @@ PayloadResult decode_payload(MessageType type, std::span<const std::uint8_t> p) 
       return {JoinAccept{get64(p)}, {}};
     case MessageType::rejoin:
       return {Rejoin{}, {}};
+    case MessageType::map_tile: {
+      MapTile m;
+      m.origin_x_m = get16(p, 0) * kPositionStepM;
+      m.origin_y_m = get16(p, 2) * kPositionStepM;
+      if (p[4] == 0) return fail("cell size 0 cm");
+      m.cell_cm = p[4];
+      for (std::size_t i = 0; i < m.cells.size(); ++i) {
+        const unsigned v = (p[5 + i / 4] >> (2 * (i % 4))) & 3u;
+        if (v == 3) return fail("cell " + std::to_string(i) + " has the reserved value 3");
+        m.cells[i] = static_cast<MapCell>(v);
+      }
+      return {m, {}};
+    }
+    case MessageType::path_preview: {
+      PathPreview m;
+      if (p[0] > kPathPreviewPoints)
+        return fail("point count " + std::to_string(p[0]) + " is above 8");
+      m.count = p[0];
+      for (std::size_t i = 0; i < m.points.size(); ++i)
+        m.points[i] = {get16(p, 1 + 4 * i) * kPositionStepM, get16(p, 3 + 4 * i) * kPositionStepM};
+      return {m, {}};
+    }
   }
   return {std::nullopt, "unknown message type"};
 }

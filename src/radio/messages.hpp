@@ -2,6 +2,7 @@
 // Uplink = base station -> robot, downlink = robot -> base station.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -25,6 +26,8 @@ enum class MessageType : std::uint8_t {
   rejoin = 9,         ///< uplink: the base station has no session, asks the robot to join
   telemetry = 16,     ///< downlink, not acknowledged (periodic)
   help_request = 17,  ///< downlink, acknowledged by the base station
+  map_tile = 18,      ///< downlink, not acknowledged: 16 x 16 cells of the explored grid
+  path_preview = 19,  ///< downlink, not acknowledged: the path the robot follows now
 };
 
 enum class TeleopMode : std::uint8_t { autonomous = 0, manual = 1, hold = 2, emergency_stop = 3 };
@@ -100,6 +103,32 @@ struct HelpRequest {
   bool operator==(const HelpRequest&) const = default;
 };
 
+/// One square tile of the robot's explored grid P for the base station's map: 16 x 16 cells of
+/// `cell_cm`, row-major from the corner (row = +y). Over Wi-Fi at the grid's own resolution; over
+/// LoRa as a coarse explored-area summary (large cells, one tile every tens of seconds).
+inline constexpr int kMapTileSide = 16;
+enum class MapCell : std::uint8_t { unknown = 0, free = 1, occupied = 2 };
+struct MapTile {
+  double origin_x_m = 0.0;  ///< corner of cell (0, 0), map frame, 2 cm resolution
+  double origin_y_m = 0.0;
+  int cell_cm = 10;  ///< cell side, 1..255 cm
+  std::array<MapCell, kMapTileSide * kMapTileSide> cells{};
+  bool operator==(const MapTile&) const = default;
+};
+/// The path the robot follows now (the current path function or the travel path), sampled as
+/// up to 8 points ahead of the robot, map frame, 2 cm resolution. Unused points are zero.
+inline constexpr int kPathPreviewPoints = 8;
+struct PathPoint {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  bool operator==(const PathPoint&) const = default;
+};
+struct PathPreview {
+  int count = 0;  ///< 0..8 (0: no path, e.g. standing still)
+  std::array<PathPoint, kPathPreviewPoints> points{};
+  bool operator==(const PathPreview&) const = default;
+};
+
 /// Session set-up (session.hpp): authenticated with the join key, not a session key.
 struct JoinRequest {
   std::uint64_t robot_nonce = 0;
@@ -113,8 +142,9 @@ struct Rejoin {
   bool operator==(const Rejoin&) const = default;
 };
 
-using Message = std::variant<DriveCommand, ModeCommand, PositionCommand, HandBack, EstopRelease,
-                             Ack, Telemetry, HelpRequest, JoinRequest, JoinAccept, Rejoin>;
+using Message =
+    std::variant<DriveCommand, ModeCommand, PositionCommand, HandBack, EstopRelease, Ack, Telemetry,
+                 HelpRequest, JoinRequest, JoinAccept, Rejoin, MapTile, PathPreview>;
 
 MessageType message_type(const Message& message);
 /// Which way a message type travels: uplink, downlink, or nullopt for both (acks).

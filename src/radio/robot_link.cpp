@@ -161,6 +161,17 @@ RobotLink::Incoming RobotLink::on_frame(std::span<const std::uint8_t> frame, dou
   return in;
 }
 
+std::optional<std::vector<std::uint8_t>> RobotLink::map_frame(double now_s,
+                                                              const Message& message) {
+  const MessageType type = message_type(message);
+  if (type != MessageType::map_tile && type != MessageType::path_preview) return std::nullopt;
+  if (!session_ || !validate_message(message).empty() || !may_send(now_s, type))
+    return std::nullopt;
+  auto frame = seal(message);
+  if (frame) sending(now_s, type);
+  return frame;
+}
+
 std::optional<std::vector<std::uint8_t>> RobotLink::next_frame(double now_s, Telemetry status) {
   for (auto& report : help_.take_failures()) help_reports_.push_back(std::move(report));
   if (join_nonce_ && now_s >= next_join_s_ && may_send(now_s, MessageType::join_request)) {

@@ -64,6 +64,10 @@ class RobotLink {
   /// request (retry), else telemetry when due; nothing while the duty cycle forbids.
   /// `status` is the explorer's part of the telemetry; the link fills mode and link statistics.
   std::optional<std::vector<std::uint8_t>> next_frame(double now_s, Telemetry status);
+  /// A map message (map_tile, path_preview) sealed now for the base station's map, or nullopt
+  /// (no session, another type, or the air does not allow it now). The lowest priority: call it
+  /// only when next_frame() gave nothing. Not acknowledged, not retried.
+  std::optional<std::vector<std::uint8_t>> map_frame(double now_s, const Message& message);
   /// Once per tick.
   const TeleopOutput& update(double now_s) { return teleop_.update(now_s); }
 

@@ -4,10 +4,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "path/path_sampling.hpp"
+
 namespace rb5::robot {
 namespace {
 
 using namespace std::chrono_literals;
+
+/// How much of an unbounded line path the base station's preview shows [m].
+constexpr double kPathPreviewLengthM = 4.0;
 
 void check_range(double value, double lo, double hi, const char* name) {
   if (!(value >= lo && value <= hi)) {
@@ -78,6 +83,7 @@ RobotRuntime::RobotRuntime(const Config& config, SensorSource& sensor, PoseSourc
       planning_period_s_(config.explorer.planning_period_s),
       frame_age_margin_s_(config.explorer.frame_age_margin_s) {
   validate(options_);
+  if (options_.map_report && teleop_) map_reporter_.emplace(*options_.map_report);
   driver_ = decide_driver();
   if (options_.planning_thread) planner_ = std::thread([this] { planning_loop(); });
 }
@@ -216,13 +222,35 @@ void RobotRuntime::service_radio(double now_s) {
   for (const auto& report : link.take_help_reports()) {
     log_.write(now_s, "help_delivery", {{"delivered", report.delivered}});
   }
-  if (auto out = link.next_frame(now_s, telemetry())) {
+  auto out = link.next_frame(now_s, telemetry());
+  if (!out && link.has_session()) {
+    if (auto map = map_message(now_s)) out = link.map_frame(now_s, *map);
+  }
+  if (out) {
     if (transport.send(*out)) {
       ++counters_.radio_frames_out;
     } else {
       ++counters_.radio_send_failures;
     }
   }
+}
+
+std::optional<radio::Message> RobotRuntime::map_message(double now_s) {
+  if (!map_reporter_ || !planning_idle()) return std::nullopt;  // the explorer is busy
+  std::vector<Vec2> path_map;
+  switch (explorer_.state()) {
+    case ExplorerState::kTravelling:
+      path_map = explorer_.travel_path();
+      break;
+    case ExplorerState::kExploring:
+    case ExplorerState::kRecovering:
+      path_map =
+          sample_path(explorer_.output().phi, kPathPreviewLengthM, radio::kPathPreviewPoints);
+      break;
+    default:
+      break;  // standing: no path
+  }
+  return map_reporter_->next(explorer_.explored(), path_map, now_s);
 }
 
 radio::Telemetry RobotRuntime::telemetry() const {

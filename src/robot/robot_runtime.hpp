@@ -29,6 +29,7 @@
 #include "radio/frame_transport.hpp"
 #include "radio/robot_link.hpp"
 #include "robot/event_log.hpp"
+#include "robot/map_report.hpp"
 #include "robot/motor_output.hpp"
 #include "robot/sensor_source.hpp"
 
@@ -47,6 +48,9 @@ struct RuntimeOptions {
   /// command for at most this long after it was computed, then commands zero: the robot never
   /// drives on an old phi for longer [s; 0 .. 1].
   double planning_hold_s = 0.25;
+  /// Set (and a radio link given): the explored grid and the current path go to the base
+  /// station's map when the link has nothing else to send (map_report.hpp).
+  std::optional<MapReportConfig> map_report;
 };
 
 /// Throws std::invalid_argument naming the option out of range.
@@ -138,6 +142,8 @@ class RobotRuntime {
   Driver decide_driver();
   void note_explorer_state(double now_s);
   radio::Telemetry telemetry() const;
+  /// The map message due now for the base station (planning idle), or nullopt.
+  std::optional<radio::Message> map_message(double now_s);
 
   Explorer explorer_;
   SensorSource& sensor_;
@@ -146,6 +152,7 @@ class RobotRuntime {
   EventLog& log_;
   RuntimeOptions options_;
   std::optional<TeleopPorts> teleop_;
+  std::optional<MapReporter> map_reporter_;
 
   std::optional<PoseSample> pose_;
   std::optional<SensorFrame> pending_frame_;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "explorer/explorer.hpp"
+#include "path/path_sampling.hpp"
 
 namespace rb5::ros1 {
 
@@ -31,7 +32,7 @@ nav_msgs::Path coverage_stack_path(const std::vector<CoverageEntry>& stack,
 /// "line x y heading" / "circle cx cy r" / "cubic x y yaw a b c d x_end", %.6g each.
 std::string describe(const PathFunction& phi);
 
-/// Points on phi's zero level set (map frame), for drawing; at most `max_points`.
-std::vector<Vec2> sample_path(const PathFunction& phi, double length_m, int max_points);
+/// Points on phi's zero level set (map frame), for drawing (shared with the base station).
+using rb5::sample_path;
 
 }  // namespace rb5::ros1

@@ -4,6 +4,7 @@ add_library(rb5_station STATIC
   client_message.cpp
   password_hash.cpp
   radio_loop.cpp
+  robot_map.cpp
   robot_status.cpp
   station.cpp
   station_config.cpp

@@ -136,6 +136,11 @@ Station::FrameResult Station::on_frame(std::size_t index, const radio::ReceivedF
     if (t->estop_latched) r.estop_wanted = false;  // the robot says so: nothing more to send
     s.telemetry = *t;
     s.add_track_point(now_s, t->x_m, t->y_m);
+  } else if (const auto* tile = std::get_if<radio::MapTile>(&opened.message)) {
+    if (!r.map.add(*tile, map_seq_++) && r.map.dropped() == 1)
+      note(now_s, "map_full", {{"robot", s.id}, {"tiles", r.map.size()}});
+  } else if (const auto* path = std::get_if<radio::PathPreview>(&opened.message)) {
+    r.map.set_path(*path);
   }
   collect(r, now_s);
   return out;
@@ -380,7 +385,25 @@ json Station::robot_state(const Robot& r, double now_s) const {
                     {"reason", radio::to_string(h.request.reason)},
                     {"ago_s", now_s - h.t_s}});
   j["help"] = std::move(help);
+  j["path"] = r.map.path_json();
+  j["map_tiles"] = r.map.size();
   return j;
+}
+
+std::vector<json> Station::map_updates(std::uint64_t from, std::uint64_t* next,
+                                       std::size_t per_message) const {
+  std::vector<json> out;
+  for (const Robot& r : robots_) {
+    const json tiles = r.map.tiles_since(from);
+    for (std::size_t i = 0; i < tiles.size(); i += per_message) {
+      json chunk = json::array();
+      for (std::size_t k = i; k < std::min(tiles.size(), i + per_message); ++k)
+        chunk.push_back(tiles[k]);
+      out.push_back({{"type", "map_tiles"}, {"robot", r.status.id}, {"tiles", std::move(chunk)}});
+    }
+  }
+  if (next) *next = map_seq_;
+  return out;
 }
 
 json Station::state(double now_s) const {

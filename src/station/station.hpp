@@ -13,6 +13,7 @@
 #include "radio/frame_transport.hpp"
 #include "robot/event_log.hpp"
 #include "station/client_message.hpp"
+#include "station/robot_map.hpp"
 #include "station/robot_status.hpp"
 #include "station/user_sessions.hpp"
 
@@ -82,10 +83,16 @@ class Station {
   /// Events with sequence number >= `from` (the first event is 0), oldest first, and the next
   /// sequence number. Older ones than the log keeps are gone.
   std::vector<nlohmann::json> events_since(std::size_t from, std::size_t* next) const;
+  /// The map tiles stored as update `from` or later, as page messages {"type": "map_tiles",
+  /// "robot": id, "tiles": [...]} of at most `per_message` tiles each; `*next` (may be null)
+  /// gets the next update number.
+  std::vector<nlohmann::json> map_updates(std::uint64_t from, std::uint64_t* next,
+                                          std::size_t per_message = 256) const;
 
   // --- for tests
   const radio::BaseLink& link(std::size_t index) const { return robots_[index].link; }
   const RobotStatus& status(std::size_t index) const { return robots_[index].status; }
+  const RobotMap& map(std::size_t index) const { return robots_[index].map; }
   std::string driver(std::size_t index) const { return robots_[index].driver; }
   /// Acknowledged commands handed to robot `index`'s link and not yet acked or given up.
   int commands_waiting(std::size_t index) const { return robots_[index].commands_waiting; }
@@ -95,6 +102,7 @@ class Station {
     explicit Robot(radio::BaseLink base_link) : link(std::move(base_link)) {}
     radio::BaseLink link;
     RobotStatus status;
+    RobotMap map;
     std::string driver;  ///< user who took over; empty when nobody drives
     std::optional<radio::DriveCommand> stick;
     double stick_until_s = 0.0;  ///< the stick holds until then (joystick_hold_s)
@@ -124,6 +132,7 @@ class Station {
   StationCoreConfig config_;
   std::vector<Robot> robots_;
   robot::EventLog log_;
+  std::uint64_t map_seq_ = 0;  ///< the next map update's number
 };
 
 }  // namespace rb5::station

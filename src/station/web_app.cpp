@@ -270,4 +270,11 @@ std::vector<std::string> WebApp::event_messages(std::size_t* next_event) {
   return out;
 }
 
+std::vector<std::string> WebApp::map_messages(std::uint64_t* next_map) {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> out;
+  for (const auto& m : station_.map_updates(*next_map, next_map)) out.push_back(m.dump());
+  return out;
+}
+
 }  // namespace rb5::station

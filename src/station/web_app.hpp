@@ -66,6 +66,8 @@ class WebApp {
   /// The periodic push: the state, then the events from `*next_event` on (advanced).
   std::string state_message();
   std::vector<std::string> event_messages(std::size_t* next_event);
+  /// The robots' map tiles stored since update `*next_map` (advanced; 0: the whole map).
+  std::vector<std::string> map_messages(std::uint64_t* next_map);
   /// The identity of a request's session cookie (or the anonymous viewer when allowed).
   std::optional<Identity> identify(const HttpRequestView& request);
 

@@ -88,6 +88,8 @@ class WsSession : public WsClient, public std::enable_shared_from_this<WsSession
       self->open_ = true;
       self->push(self->shared_.app.hello(self->who_));
       self->push(self->shared_.app.state_message());
+      std::uint64_t whole_map = 0;  // the map so far; the push timer sends what comes next
+      for (auto& m : self->shared_.app.map_messages(&whole_map)) self->push(std::move(m));
       self->read();
     });
   }
@@ -296,6 +298,7 @@ struct WebServer::Impl {
   asio::steady_timer timer;
   WsList ws;
   std::size_t next_event = 0;
+  std::uint64_t next_map = 0;
   std::thread thread;
 
   void accept() {
@@ -322,6 +325,7 @@ struct WebServer::Impl {
       if (ec) return;
       const std::string state = shared.app.state_message();
       const auto events = shared.app.event_messages(&next_event);
+      const auto maps = shared.app.map_messages(&next_map);
       for (auto it = ws.begin(); it != ws.end();) {
         auto session = it->lock();
         if (!session) {
@@ -330,6 +334,7 @@ struct WebServer::Impl {
         }
         if (session->open()) {
           for (const auto& e : events) session->push(e);
+          for (const auto& m : maps) session->push(m);
           session->push(state);
         }
         ++it;

@@ -8,6 +8,8 @@ const st = {
   inputT: 0,  // wall-clock ms of the last input event (sent with drive: latency in the log)
   keys: new Set(), stick: null, gamepad: null, driving: false, helpSeen: new Set(),
   titleTimer: null,
+  maps: new Map(),  // robot id -> Map of 'x,y,cell' -> {x, y, cell_m, image}: the explored grid
+  mapBounds: null,  // [minx, miny, maxx, maxy] of every tile
 };
 
 // ---------- login
@@ -64,6 +66,7 @@ function connect() {
     if (m.type === 'hello') onHello(m);
     else if (m.type === 'state') onState(m);
     else if (m.type === 'event') onEvent(m.event);
+    else if (m.type === 'map_tiles') onMapTiles(m);
     else if (m.type === 'error') showStatus('refused: ' + m.error, true);
     else if (m.type === 'result' && m.command !== 'drive') showStatus(m.command + ' sent');
   };
@@ -211,12 +214,38 @@ function onEvent(e) {
 }
 
 // ---------- map
+// Each tile (16 x 16 cells) becomes a 16 x 16 pixel image once, drawn scaled on every redraw.
+const cellColours = [null, [224, 242, 241, 255], [69, 90, 100, 255]];  // unknown, free, occupied
+function onMapTiles(m) {
+  if (!st.maps.has(m.robot)) st.maps.set(m.robot, new Map());
+  const tiles = st.maps.get(m.robot);
+  for (const t of m.tiles) {
+    if (typeof t.cells !== 'string' || t.cells.length !== 256) continue;
+    const image = new ImageData(16, 16);
+    for (let i = 0; i < 256; i++) {
+      const c = cellColours[t.cells.charCodeAt(i) - 48];
+      if (!c) continue;
+      const row = 15 - Math.floor(i / 16), col = i % 16;  // the image's row 0 is the tile's top
+      image.data.set(c, (row * 16 + col) * 4);
+    }
+    const canvas = document.createElement('canvas');
+    canvas.width = 16; canvas.height = 16;
+    canvas.getContext('2d').putImageData(image, 0, 0);
+    tiles.set(t.x + ',' + t.y + ',' + t.cell_m, { x: t.x, y: t.y, cell_m: t.cell_m, image: canvas });
+    const side = 16 * t.cell_m;
+    const b = st.mapBounds || [t.x, t.y, t.x + side, t.y + side];
+    st.mapBounds = [Math.min(b[0], t.x), Math.min(b[1], t.y), Math.max(b[2], t.x + side), Math.max(b[3], t.y + side)];
+  }
+  drawMap();
+}
+
 function mapView() {
   const pts = [];
   for (const r of st.robots) {
     for (const p of r.track) pts.push(p);
     for (const h of r.help) pts.push([h.x, h.y]);
   }
+  if (st.mapBounds) pts.push([st.mapBounds[0], st.mapBounds[1]], [st.mapBounds[2], st.mapBounds[3]]);
   let minx = -5, maxx = 5, miny = -5, maxy = 5;
   for (const [x, y] of pts) { minx = Math.min(minx, x); maxx = Math.max(maxx, x); miny = Math.min(miny, y); maxy = Math.max(maxy, y); }
   const c = $('map');
@@ -240,8 +269,25 @@ function drawMap() {
   const [ox, oy] = v.toPx(0, 0);
   g.moveTo(ox - 6, oy); g.lineTo(ox + 6, oy); g.moveTo(ox, oy - 6); g.lineTo(ox, oy + 6);
   g.stroke();
+  // The explored grids first (coarse LoRa summary tiles under the fine Wi-Fi ones).
+  g.imageSmoothingEnabled = false;
+  for (const tiles of st.maps.values()) {
+    const sorted = [...tiles.values()].sort((a, b) => b.cell_m - a.cell_m);
+    for (const t of sorted) {
+      const [px, py] = v.toPx(t.x, t.y + 16 * t.cell_m);
+      const side = 16 * t.cell_m * v.scale;
+      g.drawImage(t.image, px, py, side, side);
+    }
+  }
   st.robots.forEach((r, i) => {
     const col = colours[i % colours.length];
+    if (r.path && r.path.length > 1) {  // the path it follows now, dashed
+      g.strokeStyle = col; g.lineWidth = 2; g.setLineDash([6, 4]);
+      g.beginPath();
+      r.path.forEach(([x, y], k) => { const [px, py] = v.toPx(x, y); if (k) g.lineTo(px, py); else g.moveTo(px, py); });
+      g.stroke();
+      g.setLineDash([]);
+    }
     g.strokeStyle = col; g.lineWidth = 2;
     g.beginPath();
     r.track.forEach(([x, y], k) => { const [px, py] = v.toPx(x, y); if (k) g.lineTo(px, py); else g.moveTo(px, py); });
