@@ -164,10 +164,11 @@ void add_radio_command(CLI::App& app) {
     std::printf("SF%d / %d kHz / CR %s, preamble %d, CRC %s\n", p.spreading_factor, p.bandwidth_khz,
                 p.coding_rate_text().c_str(), p.preamble_symbols, p.crc_on ? "on" : "off");
     std::printf("%-14s %6s %10s %s\n", "frame", "bytes", "airtime_ms", "under 400 ms dwell");
-    for (auto type : {MessageType::drive, MessageType::mode, MessageType::position,
-                      MessageType::hand_back, MessageType::estop_release, MessageType::ack,
-                      MessageType::telemetry, MessageType::help_request, MessageType::join_request,
-                      MessageType::join_accept, MessageType::rejoin}) {
+    for (auto type :
+         {MessageType::drive, MessageType::mode, MessageType::position, MessageType::hand_back,
+          MessageType::estop_release, MessageType::ack, MessageType::telemetry,
+          MessageType::help_request, MessageType::join_request, MessageType::join_accept,
+          MessageType::rejoin, MessageType::map_tile, MessageType::path_preview}) {
       const std::size_t bytes = frame_size(type, *frames_mic);
       const double t = airtime_ms(p, bytes);
       std::printf("%-14s %6zu %10.3f %s\n", to_string(type), bytes, t,

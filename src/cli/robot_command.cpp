@@ -16,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 #include "cli/commands.hpp"
 #include "drive/motor_link.hpp"
@@ -51,6 +53,10 @@ struct RobotArgs {
   bool no_radio = false;
   std::uint64_t seed = 1;
   double speed = 25.0;
+  std::string station;  ///< --sim --station ADDR:PORT: the station's udp_bind for this robot
+  std::string station_bind = "127.0.0.1:0";
+  std::string key_file;
+  int robot_id = 1;
 };
 
 struct RadioPorts {
@@ -125,6 +131,28 @@ void run_sim(const RobotArgs& a) {
   options.max_speed = a.realtime ? 1.0 : a.speed;
   options.radio = !a.no_radio;
   options.work_dir = work_dir;
+  if (!a.station.empty()) {
+    // A person at a running `rb5 station` drives this robot over UDP (docs/station.md).
+    if (a.key_file.empty()) throw std::runtime_error("rb5 robot --sim --station needs --key FILE");
+    const auto split = [](const std::string& text, const char* what) {
+      const auto colon = text.rfind(':');
+      if (colon == std::string::npos || colon + 1 == text.size() ||
+          text.find_first_not_of("0123456789", colon + 1) != std::string::npos ||
+          text.size() - colon > 6)
+        throw std::runtime_error(std::string("rb5 robot: ") + what +
+                                 " must be address:port, got '" + text + "'");
+      const unsigned long port = std::stoul(text.substr(colon + 1));
+      if (port > 65535) throw std::runtime_error(std::string("rb5 robot: ") + what + ": bad port");
+      return std::make_pair(text.substr(0, colon), static_cast<unsigned short>(port));
+    };
+    robot::SimStationLink link;
+    std::tie(link.udp.peer_address, link.udp.peer_port) = split(a.station, "--station");
+    std::tie(link.udp.bind_address, link.udp.bind_port) = split(a.station_bind, "--udp-bind");
+    link.key = radio::load_key_file(a.key_file);
+    link.robot_id = static_cast<std::uint8_t>(a.robot_id);
+    options.station = link;
+    options.max_speed = 1.0;  // the station and the person run on the wall clock
+  }
   std::fprintf(stderr, "rb5 robot --sim %s (%s), seed %llu, %s, pty links in %s\n",
                world.name.c_str(), world_path.c_str(), static_cast<unsigned long long>(a.seed),
                a.realtime ? "real time" : "simulated clock", work_dir.c_str());
@@ -276,6 +304,14 @@ void add_robot_command(CLI::App& app) {
       ->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--seed", args->seed, "--sim: random seed (world noise, drift, radio key)");
   cmd->add_flag("--no-radio", args->no_radio, "--sim: no radios (autonomy only, no help)");
+  cmd->add_option("--station", args->station,
+                  "--sim: drive from a running `rb5 station` over UDP: its udp_bind for this "
+                  "robot (ADDR:PORT); real time, no scripted person");
+  cmd->add_option("--udp-bind", args->station_bind,
+                  "--sim --station: this robot's UDP socket (ADDR:PORT; the station's udp_peer)");
+  cmd->add_option("--key", args->key_file, "--sim --station: the robot's key file");
+  cmd->add_option("--robot-id", args->robot_id, "--sim --station: the robot id (0..255)")
+      ->check(CLI::Range(0, 255));
   cmd->add_flag("--print-config", args->print_config, "print every key (defaults too) and exit");
   cmd->add_option("--replay", args->replay_dir,
                   "sensor and pose source: a recording folder (frames.csv, poses.csv, "

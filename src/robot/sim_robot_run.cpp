@@ -91,12 +91,23 @@ SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOpti
       teensy_((std::filesystem::path(options_.work_dir) / "ttyTEENSY").string()),
       motor_link_(motor_options(teensy_.link_path()), clock_),
       motor_output_(motor_link_) {
-  if (options_.radio) open_radio(core_);
+  if (options_.station) {
+    if (options_.max_speed != 1.0)
+      throw std::invalid_argument("rb5 robot --sim with a station runs in real time (speed 1)");
+    open_station_link(core_);
+  } else if (options_.radio) {
+    open_radio(core_);
+  }
   RuntimeOptions ro;
   ro.planning_period_s = core_.explorer.planning_period_s;
   ro.planning_thread = true;
   std::optional<TeleopPorts> teleop;
-  if (robot_link_) teleop.emplace(TeleopPorts{*robot_link_, *robot_radio_});
+  if (robot_link_ && station_udp_) {
+    teleop.emplace(TeleopPorts{*robot_link_, *station_udp_});
+    ro.map_report = options_.station->map;
+  } else if (robot_link_) {
+    teleop.emplace(TeleopPorts{*robot_link_, *robot_radio_});
+  }
   runtime_ = std::make_unique<RobotRuntime>(core_, world_.camera(), world_.pose(), motor_output_,
                                             log_, ro, teleop);
   wall_start_s_ = wall_now_s();
@@ -158,6 +169,15 @@ void SimRobotRun::open_radio(const Config& core) {
       std::make_unique<SimBaseStation>(*base_link_, *base_radio_, world_, sim::OperatorConfig{});
 }
 
+void SimRobotRun::open_station_link(const Config& core) {
+  station_udp_ = std::make_unique<radio::UdpTransport>(options_.station->udp);
+  radio::RobotLinkConfig rl;  // no LoRa: the UDP link's 8-byte MIC, as the station expects
+  rl.robot_id = options_.station->robot_id;
+  rl.teleop.robot = core.robot;
+  robot_link_ = std::make_unique<radio::RobotLink>(options_.station->key, rl);
+  clock_start_ = clock_.now();
+}
+
 void SimRobotRun::pace() {
   // Simulated time may run at most max_speed x the wall (the radio threads work in wall time).
   const double wall_due_s = wall_start_s_ + time_s_ / options_.max_speed;
@@ -190,7 +210,7 @@ bool SimRobotRun::step() {
     end_reason_ = "done";
   } else if (base_ && base_->nothing_left()) {
     end_reason_ = "nothing_left";
-  } else if (!base_ && options_.end_when_stuck &&
+  } else if (!base_ && !station_udp_ && options_.end_when_stuck &&
              runtime_->explorer_status().state == ExplorerState::kStuck) {
     end_reason_ = "stuck_without_radio";  // nobody to ask for help
   } else if (time_s_ >= options_.max_time_s) {
@@ -310,7 +330,11 @@ nlohmann::json SimRobotRun::metrics() const {
         {"board_watchdog_trips", teensy_.watchdog_trips()},
         {"wheels_driven_now", teensy_.moving()}}},
   };
-  if (robot_link_) {
+  if (robot_link_ && station_udp_) {
+    m["radio"] = {{"robot_sessions", robot_link_->stats().sessions},
+                  {"robot_accepted", robot_link_->stats().accepted},
+                  {"robot_rejected", robot_link_->stats().rejected}};
+  } else if (robot_link_) {
     m["radio"] = {{"robot_sessions", robot_link_->stats().sessions},
                   {"robot_accepted", robot_link_->stats().accepted},
                   {"robot_rejected", robot_link_->stats().rejected},

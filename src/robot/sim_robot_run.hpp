@@ -22,8 +22,10 @@
 #include "radio/rn2903_driver.hpp"
 #include "radio/rn2903_emulator_host.hpp"
 #include "radio/robot_link.hpp"
+#include "radio/udp_transport.hpp"
 #include "robot/emulated_teensy.hpp"
 #include "robot/event_log.hpp"
+#include "robot/map_report.hpp"
 #include "robot/motor_output.hpp"
 #include "robot/radio_worker.hpp"
 #include "robot/robot_runtime.hpp"
@@ -34,6 +36,15 @@
 #include "sim/world.hpp"
 
 namespace rb5::robot {
+
+/// `rb5 robot --sim WORLD --station ADDR:PORT`: the robot's link over UDP to a running
+/// `rb5 station` instead of the emulated RN2903 pair and the scripted person.
+struct SimStationLink {
+  radio::UdpEndpointConfig udp;  ///< peer: the station's udp_bind for this robot
+  radio::Key128 key{};           ///< the robot's key file (the station's key_file for it)
+  std::uint8_t robot_id = 1;
+  MapReportConfig map;  ///< the live map over Wi-Fi
+};
 
 struct SimRunOptions {
   double max_time_s = 1200.0;  ///< simulated time limit [s]
@@ -49,6 +60,9 @@ struct SimRunOptions {
   double trajectory_period_s = 0.25;
   /// Without a radio nobody can help a stuck robot: end the run then (false: keep standing).
   bool end_when_stuck = true;
+  /// Set: the link goes to a real station over UDP (a person drives from the page); `radio` is
+  /// ignored and max_speed must be 1 (the station runs on the wall clock).
+  std::optional<SimStationLink> station;
 };
 
 class SimRobotRun {
@@ -88,6 +102,7 @@ class SimRobotRun {
 
  private:
   void open_radio(const Config& core);
+  void open_station_link(const Config& core);
   void record_sample();
   void pace();
 
@@ -110,6 +125,7 @@ class SimRobotRun {
   std::unique_ptr<RadioWorker> robot_radio_;
   std::unique_ptr<RadioWorker> base_radio_;
   std::unique_ptr<radio::RobotLink> robot_link_;
+  std::unique_ptr<radio::UdpTransport> station_udp_;  ///< options_.station
   std::unique_ptr<radio::BaseLink> base_link_;
   std::unique_ptr<SimBaseStation> base_;
 
