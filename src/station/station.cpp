@@ -1,5 +1,6 @@
 #include "station/station.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -9,6 +10,11 @@
 
 namespace rb5::station {
 namespace {
+
+bool is_estop(const radio::Message& message) {
+  const auto* mode = std::get_if<radio::ModeCommand>(&message);
+  return mode && mode->mode == radio::TeleopMode::emergency_stop;
+}
 
 using nlohmann::json;
 
@@ -130,6 +136,11 @@ Station::FrameResult Station::on_frame(std::size_t index, const radio::ReceivedF
     if (t->estop_latched) r.estop_wanted = false;  // the robot says so: nothing more to send
     s.telemetry = *t;
     s.add_track_point(now_s, t->x_m, t->y_m);
+  } else if (const auto* tile = std::get_if<radio::MapTile>(&opened.message)) {
+    if (!r.map.add(*tile, map_seq_++) && r.map.dropped() == 1)
+      note(now_s, "map_full", {{"robot", s.id}, {"tiles", r.map.size()}});
+  } else if (const auto* path = std::get_if<radio::PathPreview>(&opened.message)) {
+    r.map.set_path(*path);
   }
   collect(r, now_s);
   return out;
@@ -152,16 +163,19 @@ void Station::collect(Robot& r, double now_s) {
           {"y", help.y_m}});
   }
   for (const auto& report : r.link.take_reports()) {
-    const auto* mode = std::get_if<radio::ModeCommand>(&report.message);
-    const bool is_estop = mode && mode->mode == radio::TeleopMode::emergency_stop;
+    const bool estop = is_estop(report.message);
+    r.commands_waiting = std::max(0, r.commands_waiting - 1);
+    if (estop) r.estops_waiting = std::max(0, r.estops_waiting - 1);
     note(now_s, report.delivered ? "ack" : "undelivered",
          {{"robot", s.id},
           {"command", radio::describe(report.message)},
           {"status", radio::to_string(report.status)},
           {"attempts", report.attempts}});
-    if (is_estop && report.delivered) r.estop_wanted = false;
-    if (is_estop && !report.delivered && r.estop_wanted) {
+    if (estop && report.delivered) r.estop_wanted = false;
+    if (estop && !report.delivered && r.estop_wanted) {
       r.link.send_command(report.message);  // an e-stop is never given up on
+      ++r.commands_waiting;
+      ++r.estops_waiting;
       note(now_s, "retry", {{"robot", s.id}, {"command", "estop"}});
     }
   }
@@ -216,6 +230,8 @@ json Station::handle(const Identity& who, const ClientMessage& m, double now_s) 
 
 void Station::send(Robot& r, const radio::Message& message, const Identity& who, double now_s) {
   r.link.send_command(message);
+  ++r.commands_waiting;
+  if (is_estop(message)) ++r.estops_waiting;
   note(now_s, "control",
        {{"robot", r.status.id}, {"user", who.user}, {"command", radio::describe(message)}});
 }
@@ -233,12 +249,22 @@ json Station::act(Robot& r, const Identity& who, const ClientMessage& m, double 
   using radio::TeleopMode;
   switch (m.command) {
     case ClientCommand::estop:
-      // Anyone with the drive right may stop any robot, driver or not.
+      // Anyone with the drive right may stop any robot, driver or not. Never refused; one
+      // already on its way is retried until acknowledged, so a second press adds nothing.
       r.estop_wanted = true;
       r.stick.reset();
       r.zero_until_s = now_s + config_.release_zero_s;
-      send(r, ModeCommand{TeleopMode::emergency_stop}, who, now_s);
+      if (r.estops_waiting == 0) send(r, ModeCommand{TeleopMode::emergency_stop}, who, now_s);
       return ok();
+    default:
+      break;
+  }
+  const bool queues = m.command != ClientCommand::drive && m.command != ClientCommand::ack_help;
+  if (queues && r.commands_waiting >= kMaxCommandsWaiting)
+    return fail(m, "robot " + std::to_string(r.status.id) + " has " +
+                       std::to_string(r.commands_waiting) +
+                       " commands still waiting for the link; try again when they are through");
+  switch (m.command) {
     case ClientCommand::take_over:
       if (someone_else && !m.force)
         return fail(m, "robot " + std::to_string(r.status.id) + " is driven by " + r.driver +
@@ -359,7 +385,25 @@ json Station::robot_state(const Robot& r, double now_s) const {
                     {"reason", radio::to_string(h.request.reason)},
                     {"ago_s", now_s - h.t_s}});
   j["help"] = std::move(help);
+  j["path"] = r.map.path_json();
+  j["map_tiles"] = r.map.size();
   return j;
+}
+
+std::vector<json> Station::map_updates(std::uint64_t from, std::uint64_t* next,
+                                       std::size_t per_message) const {
+  std::vector<json> out;
+  for (const Robot& r : robots_) {
+    const json tiles = r.map.tiles_since(from);
+    for (std::size_t i = 0; i < tiles.size(); i += per_message) {
+      json chunk = json::array();
+      for (std::size_t k = i; k < std::min(tiles.size(), i + per_message); ++k)
+        chunk.push_back(tiles[k]);
+      out.push_back({{"type", "map_tiles"}, {"robot", r.status.id}, {"tiles", std::move(chunk)}});
+    }
+  }
+  if (next) *next = map_seq_;
+  return out;
 }
 
 json Station::state(double now_s) const {
