@@ -13,6 +13,7 @@ add_library(rb5_sim
   reachable_space.cpp
   world_loader.cpp
   depth_camera.cpp
+  depth_noise.cpp
   skid_steer_robot.cpp
   pose_source.cpp
   compute_model.cpp

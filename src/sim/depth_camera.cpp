@@ -8,44 +8,19 @@
 #include <string>
 
 #include "common/depth_image_limits.hpp"
+#include "sim/depth_noise.hpp"
 
 namespace rb5::sim {
 
 namespace {
 
 constexpr double kBinStepRad = 0.1 * std::numbers::pi / 180.0;
-// The standard normal table: 4096 quantiles (16 KiB, it stays in the L1 cache: the previous
-// 65536 random samples, 256 KiB, made the table load most of the noise's cost).
-constexpr unsigned kGaussianBits = 12;
-constexpr std::size_t kGaussianTableSize = std::size_t{1} << kGaussianBits;
-constexpr std::uint64_t kGaussianMask = kGaussianTableSize - 1;
-
-// Phi^-1(p) of the standard normal, by bisection on erfc (only at construction).
-double normal_quantile(double p) {
-  double lo = -10.0, hi = 10.0;
-  for (int k = 0; k < 80; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (0.5 * std::erfc(-mid / std::numbers::sqrt2) < p ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ull;
-
-// splitmix64's finaliser. The noise is counter-based: a pixel's random number is this hash of
-// (seed, frame, pixel), so pixels do not wait on a serial generator's state and each number is
-// the same whichever other pixels are drawn (or in which order).
-inline std::uint64_t mix64(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 }  // namespace
 
 DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noise,
                          std::uint64_t seed)
-    : camera_(camera), noise_(noise), noise_key_(mix64(seed * kGolden + 1ull)) {
+    : camera_(camera), noise_(noise), noise_key_(mix64(seed * kNoiseGolden + 1ull)) {
   const CameraIntrinsics& in = camera_.intrinsics;
   // Before anything is allocated: the pixel tables below take 24 bytes per pixel.
   if (in.width_px <= 0 || in.height_px <= 0 || in.width_px > kMaxDepthImageSidePx ||
@@ -61,19 +36,9 @@ DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noi
       noise_.dropout_probability > 1.0 || !(noise_.max_range_m > camera_.min_range_m)) {
     throw std::invalid_argument("DepthCamera: bad noise configuration");
   }
-  // Each draw is (T[a] + T[b]) / sqrt(2) of two independent table entries: the sum of two
-  // normals is normal, with 2^24 values and tails to 4.9 sigma instead of one entry's 3.5. The
-  // table is scaled to unit variance, so sigma is exactly depth_rms_per_m2 * z^2.
-  gaussian_table_.resize(kGaussianTableSize);
-  double sum2 = 0.0;
-  for (std::size_t k = 0; k < kGaussianTableSize; ++k) {
-    const double g =
-        normal_quantile((static_cast<double>(k) + 0.5) / static_cast<double>(kGaussianTableSize));
-    gaussian_table_[k] = static_cast<float>(g);
-    sum2 += g * g;
-  }
-  const double to_unit = 1.0 / std::sqrt(2.0 * sum2 / static_cast<double>(kGaussianTableSize));
-  for (float& g : gaussian_table_) g = static_cast<float>(static_cast<double>(g) * to_unit);
+  // Each draw is (T[a] + T[b]) of two independent table entries, scaled to unit variance, so
+  // sigma is exactly depth_rms_per_m2 * z^2 (see depth_noise.hpp).
+  gaussian_table_ = make_gaussian_table();
 
   const std::size_t n =
       static_cast<std::size_t>(in.width_px) * static_cast<std::size_t>(in.height_px);
@@ -114,9 +79,21 @@ DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noi
     pixel_bin_[i] = static_cast<std::uint16_t>(std::min<std::size_t>(
         bin_count_ - 1, static_cast<std::size_t>((bearing[i] - bin_min_rad_) / bin_step_rad_)));
   }
+  // The floor under each pixel, in the float arithmetic render() used per pixel.
+  const auto zc = static_cast<float>(camera_.extrinsics.z_m);
+  const auto max_range = static_cast<float>(noise_.max_range_m);
+  pixel_floor_range_m_.resize(n);
+  pixel_floor_z_m_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float s = pixel_slope_[i];
+    const float r_floor = s < 0.0f ? zc / -s : std::numeric_limits<float>::max();
+    pixel_floor_range_m_[i] = r_floor;
+    const bool ok =
+        r_floor < std::numeric_limits<float>::max() && r_floor * pixel_depth_per_m_[i] <= max_range;
+    pixel_floor_z_m_[i] = ok ? r_floor * pixel_depth_per_m_[i] : 0.0f;
+  }
   runs_.resize(bin_count_ * kMaxRunsPerBin);
-  run_count_.assign(bin_count_, 0);
-  cast_range_m_.assign(bin_count_, 0.0f);
+  bin_cast_.assign(bin_count_, BinCast{0, 0, 0.0f});
   block_range_m_.assign(bin_count_, 0.0);
   depth_.assign(n, 0);
   row_z_m_.assign(static_cast<std::size_t>(in.width_px), 0.0f);
@@ -132,8 +109,9 @@ void DepthCamera::cast_bins(const HeightGrid& grid) {
   const double limit = noise_.max_range_m;
   const double zc = camera_height_m_;
   const double blocking = static_cast<double>(blocking_height_m_);
+  std::size_t next = 0;  // the first free slot of runs_
   for (std::size_t b = 0; b < bin_count_; ++b) {
-    Run* runs = &runs_[b * kMaxRunsPerBin];
+    Run* runs = &runs_[next];
     std::size_t count = 0;
     block_range_m_[b] = limit;
     const double a =
@@ -178,8 +156,9 @@ void DepthCamera::cast_bins(const HeightGrid& grid) {
         iy += step_y;
       }
     }
-    run_count_[b] = static_cast<std::uint8_t>(count);
-    cast_range_m_[b] = static_cast<float>(std::min(t, limit));
+    bin_cast_[b] = {static_cast<std::uint32_t>(next), static_cast<std::uint32_t>(count),
+                    static_cast<float>(std::min(t, limit))};
+    next += count;
   }
 }
 
@@ -198,24 +177,30 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
       static_cast<std::uint32_t>(noise_.dropout_probability * 16777216.0);  // of 2^24
   const float inv_scale = static_cast<float>(1.0 / camera_.depth_scale_m);
   const bool noisy = noise_enabled_;
-  const std::uint64_t frame_key = mix64(noise_key_ + frame_count_ * kGolden);
+  NoiseRow noise;
+  noise.gaussian_table = gaussian_table_.data();
+  noise.sigma_per_m2 = sigma_k;
+  noise.drop_threshold = drop_threshold;
+  noise.min_range_m = min_range;
+  noise.max_range_m = max_range;
+  noise.inv_scale = inv_scale;
+  const std::uint64_t frame_key = mix64(noise_key_ + frame_count_ * kNoiseGolden);
   ++frame_count_;
   const auto width = static_cast<std::size_t>(camera_.intrinsics.width_px);
   const std::size_t n = depth_.size();
   float* row_z = row_z_m_.data();
   // Row by row: first the true depth of each pixel (0: no return), then noise, dropouts and
-  // quantisation in a second loop without the first one's data-dependent branches, where the
-  // pixels' hashes and table look-ups overlap.
+  // quantisation in a second loop without the first one's data-dependent branches (vectorised,
+  // see depth_noise.hpp).
   for (std::size_t row = 0; row < n; row += width) {
     for (std::size_t u = 0; u < width; ++u) {
       const std::size_t i = row + u;
-      const std::size_t b = pixel_bin_[i];
+      const BinCast& bin = bin_cast_[pixel_bin_[i]];
       const float s = pixel_slope_[i];
-      const float r_floor = s < 0.0f ? zc / -s : std::numeric_limits<float>::max();
-      const Run* runs = &runs_[b * kMaxRunsPerBin];
-      const std::size_t count = run_count_[b];
+      const float r_floor = pixel_floor_range_m_[i];
+      const Run* runs = &runs_[bin.first];
       float hit = std::numeric_limits<float>::max();
-      for (std::size_t k = 0; k < count; ++k) {
+      for (std::size_t k = 0; k < bin.count; ++k) {
         const Run& run = runs[k];
         if (r_floor <= run.r_in_m) break;
         if (zc + s * run.r_in_m <= run.height_m) {
@@ -230,25 +215,25 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
           }
         }
       }
-      if (hit == std::numeric_limits<float>::max() && r_floor <= cast_range_m_[b]) hit = r_floor;
+      if (hit == std::numeric_limits<float>::max()) {
+        // The floor (its depth and range test are per-pixel tables), if the cast reached it.
+        row_z[u] = r_floor <= bin.cast_range_m ? pixel_floor_z_m_[i] : 0.0f;
+        continue;
+      }
       // Beyond the sensor's reach there is no stereo match: invalid, whatever the noise would
       // say (a 24 m wall with sigma = 0.0075 z^2 = 4.3 m would otherwise, now and then, come back
       // as a phantom return a few decimetres in front of the camera).
-      const bool ok =
-          hit < std::numeric_limits<float>::max() && hit * pixel_depth_per_m_[i] <= max_range;
-      row_z[u] = ok ? hit * pixel_depth_per_m_[i] : 0.0f;
+      const float z = hit * pixel_depth_per_m_[i];
+      row_z[u] = z <= max_range ? z : 0.0f;
     }
     std::uint16_t* out = &depth_[row];
+    if (noisy) {
+      noise.first_key = frame_key + row * kNoiseGolden;
+      noisy_row(noise, row_z, out, width);
+      continue;
+    }
     for (std::size_t u = 0; u < width; ++u) {
-      float z = row_z[u];
-      if (noisy) {
-        const std::uint64_t r = mix64(frame_key + (row + u) * kGolden);
-        // Bits 0-23: the two table entries; bits 24-47: the dropout draw.
-        const float g = gaussian_table_[r & kGaussianMask] +
-                        gaussian_table_[(r >> kGaussianBits) & kGaussianMask];
-        z += sigma_k * z * z * g;
-        if (static_cast<std::uint32_t>((r >> 24) & 0xFFFFFF) < drop_threshold) z = 0.0f;
-      }
+      const float z = row_z[u];
       out[u] = z >= min_range && z <= max_range
                    ? static_cast<std::uint16_t>(std::min(65535.0f, z * inv_scale + 0.5f))
                    : std::uint16_t{0};

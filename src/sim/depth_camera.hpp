@@ -9,6 +9,11 @@
 // (precomputed at construction); it takes the first run whose face or top it meets, else the
 // floor. Depth is the optical-axis z (as the D435 reports it), quantised to depth_scale_m.
 // render() allocates nothing.
+//
+// Speed (bench/sim, BM_DepthCameraFrame): the runs of all bins sit back to back in one small
+// array (a few kB, in L1) instead of a fixed slot of kMaxRunsPerBin per bin (250 kB); each pixel's
+// floor range and floor depth are tables. The image is bit for bit what the per-pixel formulas
+// give.
 #pragma once
 
 #include <cstdint>
@@ -59,6 +64,12 @@ class DepthCamera {
     float r_out_m;
     float height_m;
   };
+  /// One bearing bin's cast: its runs are runs_[first, first + count).
+  struct BinCast {
+    std::uint32_t first;
+    std::uint32_t count;
+    float cast_range_m;  ///< how far the bin was cast
+  };
   static constexpr std::size_t kMaxRunsPerBin = 24;
 
   void cast_bins(const HeightGrid& grid);
@@ -71,16 +82,17 @@ class DepthCamera {
   std::vector<float> gaussian_table_;  ///< normal quantiles, each of variance 1/2 (two per draw)
   // Per pixel, precomputed from intrinsics and extrinsics.
   std::vector<std::uint16_t> pixel_bin_;
-  std::vector<float> pixel_slope_;        ///< dz / d(horizontal distance) of the pixel ray
-  std::vector<float> pixel_depth_per_m_;  ///< optical z per metre of horizontal distance
+  std::vector<float> pixel_slope_;          ///< dz / d(horizontal distance) of the pixel ray
+  std::vector<float> pixel_depth_per_m_;    ///< optical z per metre of horizontal distance
+  std::vector<float> pixel_floor_range_m_;  ///< where the ray meets the floor (float max: never)
+  std::vector<float> pixel_floor_z_m_;      ///< the floor's depth there (0: beyond the max range)
   // Per bin.
   std::size_t bin_count_ = 0;
   double bin_min_rad_ = 0.0;  ///< bearing of bin 0's left edge, camera frame (x forward, y left)
   double bin_step_rad_ = 0.0;
   double max_slope_ = 0.0;
-  std::vector<Run> runs_;  ///< bin_count_ * kMaxRunsPerBin
-  std::vector<std::uint8_t> run_count_;
-  std::vector<float> cast_range_m_;  ///< how far each bin was cast
+  std::vector<Run> runs_;  ///< all bins' runs back to back (capacity bin_count_ * kMaxRunsPerBin)
+  std::vector<BinCast> bin_cast_;
   std::vector<double> block_range_m_;
   std::vector<std::uint16_t> depth_;
   std::vector<float> row_z_m_;  ///< one row's true depths before noise (0: no return)
