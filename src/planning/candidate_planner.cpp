@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -82,6 +83,7 @@ CandidatePlanner::CandidatePlanner(const RobotConfig& robot, const PlanningConfi
   }
   clearance_m_ = robot_.half_width_m() + config_.safety_margin_m;
   result_.candidates.reserve(config_.candidate_count + 64);
+  obstacles_by_x_.reserve(4096);  // scan points + nearby memory: no allocation in steady state
 }
 
 Infeasibility CandidatePlanner::check(const Scan& scan, const CubicPath& k) const {
@@ -92,15 +94,25 @@ Infeasibility CandidatePlanner::check(const Scan& scan, const CubicPath& k) cons
   const double fov_max = profile.bearing_min_rad + profile.bearing_step_rad * profile.size();
   const int bins = static_cast<int>(profile.size());
   const int steps = std::max(1, static_cast<int>(std::ceil(k.x_end_m / config_.sample_step_m)));
+  const std::vector<Vec2>& obstacles = obstacles_by_x_;
+  const double window_m = clearance_m_ * (1.0 + 1e-9) + 1e-9;
+  std::size_t near_begin = 0, near_end = 0;
+  double last_x = -std::numeric_limits<double>::infinity();
   for (int i = 0; i <= steps; ++i) {
     const double x = k.x_end_m * i / steps;
     const Vec2 q(x, cubic_y(k, x));
-    // Clear of every obstacle point inflated by half width + margin.
-    for (const ScanPoint& o : scan.points) {
-      if ((o.point_base - q).squaredNorm() < r2) return Infeasibility::kObstacle;
+    // Clear of every obstacle point inflated by half width + margin. The samples go forward in
+    // x, so the window [near_begin, near_end) of the points with x within the clearance (plus a
+    // pad against rounding) of the sample's only moves forward.
+    if (x < last_x) near_begin = near_end = 0;  // a path turning back in x: start over
+    last_x = x;
+    while (near_begin < obstacles.size() && obstacles[near_begin].x() <= x - window_m) {
+      ++near_begin;
     }
-    for (const Vec2& o : memory_) {
-      if ((o - q).squaredNorm() < r2) return Infeasibility::kObstacle;
+    near_end = std::max(near_end, near_begin);
+    while (near_end < obstacles.size() && obstacles[near_end].x() < x + window_m) ++near_end;
+    for (std::size_t j = near_begin; j < near_end; ++j) {
+      if ((obstacles[j] - q).squaredNorm() < r2) return Infeasibility::kObstacle;
     }
     // Inside the observed field of view, swept disk included, beyond the near field.
     const Vec2 rel = q - profile.origin_base;
@@ -176,6 +188,17 @@ const PlanResult& CandidatePlanner::update(const Scan& scan, const Pose2& pose_m
   out.chosen_index = out.run_begin = out.run_end = 0;
   out.max_curvature_per_m = 0.0;
   if (profile.size() == 0 || !(profile.bearing_step_rad > 0.0)) return out;  // blind: no view
+
+  obstacles_by_x_.clear();
+  // A point that is not finite never blocks (its distance test is false) and would break the
+  // sort's ordering: it is left out.
+  const auto keep = [&](const Vec2& p) {
+    if (p.allFinite()) obstacles_by_x_.push_back(p);
+  };
+  for (const ScanPoint& o : scan.points) keep(o.point_base);
+  for (const Vec2& p : memory_) keep(p);
+  std::sort(obstacles_by_x_.begin(), obstacles_by_x_.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() < b.x(); });
 
   unobserved_prefix_.resize(profile.size() + 1);
   unobserved_prefix_[0] = 0;

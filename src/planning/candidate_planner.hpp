@@ -54,6 +54,11 @@ class CandidatePlanner {
   double clearance_m_ = 0.0;
   PlanResult result_;
   std::vector<int> unobserved_prefix_;  ///< unobserved bins in [0, k), per profile bin
+  /// The scan's points and the memory points of this update, sorted by x: check() tests a sample
+  /// only against the points within clearance_m_ of it in x (a window that slides forward with
+  /// the samples), not against all of them. The same test on the same numbers: a point farther
+  /// than the clearance in x cannot be nearer than it.
+  std::vector<Vec2> obstacles_by_x_;
 };
 
 }  // namespace rb5

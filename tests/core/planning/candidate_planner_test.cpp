@@ -153,6 +153,72 @@ TEST(CandidatePlanner, ChosenCandidateIsClearAndInTheMiddleOfTheLargestRun) {
   EXPECT_GT(stuck, 0);
 }
 
+// The obstacle test looks only at points near each sample in x (candidate_planner.hpp): a point
+// just inside the clearance, straight behind the robot, is near only the first sample of every
+// candidate (the robot centre), and must still block them all.
+TEST(CandidatePlanner, APointJustInsideTheClearanceAtTheXWindowsEdgeBlocks) {
+  CandidatePlanner planner(RobotConfig{}, PlanningConfig{});
+  const Scan scan = test::make_scan({}, Pose2{});
+  const double r = planner.clearance_m();
+  for (const double factor : {1.0 - 1e-9, 1.0 + 1e-9}) {
+    const std::vector<Vec2> memory{{-r * factor, 0.0}};
+    const PlanResult& result = planner.update(scan, Pose2{}, memory);
+    ASSERT_FALSE(result.candidates.empty());
+    for (const Candidate& c : result.candidates) {
+      if (c.infeasible == Infeasibility::kTooShort || c.infeasible == Infeasibility::kBehind ||
+          c.infeasible == Infeasibility::kTooCurved) {
+        continue;  // decided before any sample is looked at
+      }
+      if (factor < 1.0) {
+        EXPECT_EQ(c.infeasible, Infeasibility::kObstacle) << "bearing " << c.bearing_rad;
+      } else {
+        EXPECT_NE(c.infeasible, Infeasibility::kObstacle) << "bearing " << c.bearing_rad;
+      }
+    }
+  }
+}
+
+// Against the plain rule, on random clutter: a candidate is blocked by an obstacle exactly when
+// one of its samples (the same samples: sample_step_m apart in x) is nearer than the clearance to
+// a point; a feasible one has none.
+TEST(CandidatePlanner, ObstacleVerdictsMatchTheAllPointsRule) {
+  const PlanningConfig config;
+  CandidatePlanner planner(RobotConfig{}, config);
+  const double r2 = planner.clearance_m() * planner.clearance_m();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(-0.5, 3.5), uy(-2.5, 2.5);
+  const Scan scan = test::make_scan({}, Pose2{});
+  int blocked = 0, feasible = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<Vec2> memory(static_cast<std::size_t>(1 + trial % 10));
+    for (Vec2& p : memory) p = {ux(rng), uy(rng)};
+    const PlanResult& result = planner.update(scan, Pose2{}, memory);
+    for (const Candidate& c : result.candidates) {
+      if (c.infeasible != Infeasibility::kNone && c.infeasible != Infeasibility::kObstacle) {
+        continue;  // stopped by another rule first: what follows was not looked at
+      }
+      const CubicPath& k = c.path;
+      const int steps = std::max(1, static_cast<int>(std::ceil(k.x_end_m / config.sample_step_m)));
+      bool near = false;
+      for (int i = 0; i <= steps && !near; ++i) {
+        const double x = k.x_end_m * i / steps;
+        const Vec2 q(x, ((k.a * x + k.b) * x + k.c) * x + k.d);
+        for (const Vec2& p : memory) near = near || (p - q).squaredNorm() < r2;
+      }
+      if (c.feasible()) {
+        EXPECT_FALSE(near) << "trial " << trial << ", bearing " << c.bearing_rad;
+        ++feasible;
+      } else {
+        EXPECT_TRUE(near) << "trial " << trial << ", bearing " << c.bearing_rad;
+        ++blocked;
+      }
+    }
+  }
+  // The clutter is varied enough for both verdicts.
+  EXPECT_GT(blocked, 100);
+  EXPECT_GT(feasible, 100);
+}
+
 TEST(CandidatePlanner, BadInputGivesClearErrors) {
   CandidatePlanner planner(RobotConfig{}, PlanningConfig{});
   const Scan scan = test::make_scan({}, Pose2{});
