@@ -14,10 +14,12 @@ add_library(rb5_sim
   world_loader.cpp
   depth_camera.cpp
   depth_noise.cpp
+  cpu_features.cpp
   skid_steer_robot.cpp
   pose_source.cpp
   compute_model.cpp
   coverage_tracker.cpp
+  ray_samples.cpp
   scripted_operator.cpp
   simulation.cpp
   run_report.cpp
@@ -29,3 +31,6 @@ target_link_libraries(rb5_sim
   PUBLIC rb5::common rb5::perception rb5::explorer rb5::baselines rb5::config rb5::control rb5::path
   PRIVATE rb5::options rb5::file_bytes yaml-cpp PNG::PNG PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 target_compile_definitions(rb5_sim PRIVATE RB5_WORLDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}/worlds")
+# The coverage truth's per-sample loop computes both roundings and selects one; without trapping
+# math GCC may do so branch-free (vectorised). The values are the same IEEE results.
+set_source_files_properties(ray_samples.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

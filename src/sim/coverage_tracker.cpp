@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "common/polygon.hpp"
+#include "sim/ray_samples.hpp"
 
 namespace rb5::sim {
 
@@ -30,7 +33,20 @@ CoverageTracker::CoverageTracker(const World& world, const ReachableSpace& reach
       near_m_(near_m),
       seen_(world.grid.size(), 0),
       obstacle_id_(world.grid.size(), -1),
-      detected_(world.obstacles.size(), 0) {
+      detected_(world.obstacles.size(), 0),
+      step_m_(0.5 * world.grid.resolution_m) {
+  if (!(range_limit_m >= 0.0 && range_limit_m <= 1e4) || !(world.grid.resolution_m > 0.0)) {
+    throw std::invalid_argument("CoverageTracker: range limit " + std::to_string(range_limit_m) +
+                                " m must be in [0, 1e4] and the grid resolution > 0");
+  }
+  // The sample ranges along every ray, every half cell from 0, accumulated as the walk always
+  // did (r += step), up to the range limit and one beyond it.
+  for (double r = 0.0;; r += step_m_) {
+    sample_r_m_.push_back(r);
+    if (r > range_limit_m) break;
+  }
+  sample_ix_.assign(sample_r_m_.size(), 0);
+  sample_iy_.assign(sample_r_m_.size(), 0);
   const HeightGrid& g = world.grid;
   for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
     const auto& outline = world.obstacles[k].outline_map;
@@ -54,21 +70,6 @@ CoverageTracker::CoverageTracker(const World& world, const ReachableSpace& reach
   }
 }
 
-namespace {
-
-// floor(a / res), exactly as HeightGrid::cell_of computes it, but with a multiplication: the
-// product differs from the quotient by a few ulps (under 1e-11 cells on a 5000-cell map), so only
-// a product that close to a whole number is divided again. The coverage truth samples each of
-// the camera's ~900 bearing bins every half cell: two divisions per sample were most of its cost.
-inline int floor_div(double a, double res, double inv_res) {
-  const double q = a * inv_res;
-  const double f = std::floor(q);
-  if (q - f > 1e-9 && f + 1.0 - q > 1e-9) return static_cast<int>(f);
-  return static_cast<int>(std::floor(a / res));
-}
-
-}  // namespace
-
 void CoverageTracker::detect(std::size_t cell) {
   const std::int16_t id = obstacle_id_[cell];
   if (id >= 0 && !detected_[static_cast<std::size_t>(id)]) {
@@ -80,27 +81,33 @@ void CoverageTracker::detect(std::size_t cell) {
 const std::vector<std::size_t>& CoverageTracker::observe(const DepthCamera& camera) {
   newly_detected_.clear();
   const HeightGrid& g = world_.grid;
-  const double res = g.resolution_m;
-  const double inv_res = 1.0 / res;
   const Vec2 o = camera.camera_ground_map();
   const double base_yaw = camera.camera_yaw_map_rad();
-  const double step = 0.5 * res;
   const bool named_obstacles = !world_.obstacles.empty();
+  RaySamples ray;
+  ray.origin_x_m = o.x();
+  ray.origin_y_m = o.y();
+  ray.grid_x_m = g.origin_map.x();
+  ray.grid_y_m = g.origin_map.y();
+  ray.resolution_m = g.resolution_m;
   for (std::size_t b = 0; b < camera.bin_count(); ++b) {
     const double a = base_yaw + camera.bin_bearing_base_rad(b);
-    const Vec2 d(std::cos(a), std::sin(a));
-    const double r_end = std::min(range_limit_m_, camera.bin_block_range_m(b) + step);
+    ray.dir_x = std::cos(a);
+    ray.dir_y = std::sin(a);
+    const double r_end = std::min(range_limit_m_, camera.bin_block_range_m(b) + step_m_);
+    // The samples r <= r_end (sample_r_m_ is increasing): first all their cells, then the walk.
+    const auto n = static_cast<std::size_t>(
+        std::upper_bound(sample_r_m_.begin(), sample_r_m_.end(), r_end) - sample_r_m_.begin());
+    ray_sample_cells(ray, sample_r_m_.data(), n, sample_ix_.data(), sample_iy_.data());
     std::size_t last = g.size();  // the previous sample's cell: the next one is often the same
     bool last_far = false;
-    for (double r = 0.0; r <= r_end; r += step) {
-      const bool far = r >= near_m_;
+    for (std::size_t k = 0; k < n; ++k) {
+      const bool far = sample_r_m_[k] >= near_m_;
       // Obstacles are seen at any range (their faces rise into the image); floor only beyond
       // the blind zone. Without named obstacles the blind zone holds nothing to do but the
       // walk along the ray (the same samples, so the same cells beyond it).
       if (!far && !named_obstacles) continue;
-      const Vec2 p = o + r * d;
-      const int ix = floor_div(p.x() - g.origin_map.x(), res, inv_res);
-      const int iy = floor_div(p.y() - g.origin_map.y(), res, inv_res);
+      const int ix = sample_ix_[k], iy = sample_iy_[k];
       if (!g.contains(ix, iy)) break;
       const std::size_t i = g.index(ix, iy);
       if (i == last && far == last_far) continue;  // nothing new: the same cell, the same zone

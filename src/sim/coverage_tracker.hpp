@@ -53,6 +53,11 @@ class CoverageTracker {
   std::vector<std::uint8_t> detected_;
   std::vector<std::size_t> newly_detected_;
   std::size_t seen_free_cells_ = 0;
+  // The walk along each bearing bin's ray: samples every half cell (step_m_) at the ranges
+  // sample_r_m_; their cells are computed for a whole ray at once (sim/ray_samples.hpp).
+  double step_m_;
+  std::vector<double> sample_r_m_;
+  std::vector<std::int32_t> sample_ix_, sample_iy_;
 };
 
 }  // namespace rb5::sim

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/cpu_features.hpp"
+
 namespace rb5::sim {
 
 namespace {
@@ -69,16 +71,9 @@ __attribute__((target("avx2"))) void noisy_row_avx2(const NoiseRow& row, const f
                                                     std::uint16_t* out, std::size_t width) {
   row_loop(row, z_m, out, width);
 }
-bool avx2_available() {
-  static const bool available = __builtin_cpu_supports("avx2");
-  return available;
-}
 #else
 void noisy_row_avx2(const NoiseRow& row, const float* z_m, std::uint16_t* out, std::size_t width) {
   row_loop(row, z_m, out, width);
-}
-bool avx2_available() {
-  return false;
 }
 #endif
 

@@ -45,10 +45,10 @@ std::vector<float> make_gaussian_table();
 /// z_m[u] (true depth, 0 = no return) -> out[u] with noise and dropouts, quantised; width pixels.
 /// Picks the AVX2 build when the CPU has it.
 void noisy_row(const NoiseRow& row, const float* z_m, std::uint16_t* out, std::size_t width);
-/// The two builds, for the test that they agree (noisy_row_avx2 only where avx2_available()).
+/// The two builds, for the test that they agree (noisy_row_avx2 only where avx2_available(),
+/// sim/cpu_features.hpp).
 void noisy_row_portable(const NoiseRow& row, const float* z_m, std::uint16_t* out,
                         std::size_t width);
 void noisy_row_avx2(const NoiseRow& row, const float* z_m, std::uint16_t* out, std::size_t width);
-bool avx2_available();
 
 }  // namespace rb5::sim

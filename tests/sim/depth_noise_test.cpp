@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/cpu_features.hpp"
+
 namespace rb5::sim {
 namespace {
 
