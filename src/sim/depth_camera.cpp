@@ -79,19 +79,6 @@ DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noi
     pixel_bin_[i] = static_cast<std::uint16_t>(std::min<std::size_t>(
         bin_count_ - 1, static_cast<std::size_t>((bearing[i] - bin_min_rad_) / bin_step_rad_)));
   }
-  // The floor under each pixel, in the float arithmetic render() used per pixel.
-  const auto zc = static_cast<float>(camera_.extrinsics.z_m);
-  const auto max_range = static_cast<float>(noise_.max_range_m);
-  pixel_floor_range_m_.resize(n);
-  pixel_floor_z_m_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const float s = pixel_slope_[i];
-    const float r_floor = s < 0.0f ? zc / -s : std::numeric_limits<float>::max();
-    pixel_floor_range_m_[i] = r_floor;
-    const bool ok =
-        r_floor < std::numeric_limits<float>::max() && r_floor * pixel_depth_per_m_[i] <= max_range;
-    pixel_floor_z_m_[i] = ok ? r_floor * pixel_depth_per_m_[i] : 0.0f;
-  }
   runs_.resize(bin_count_ * kMaxRunsPerBin);
   bin_cast_.assign(bin_count_, BinCast{0, 0, 0.0f});
   block_range_m_.assign(bin_count_, 0.0);
@@ -197,7 +184,9 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
       const std::size_t i = row + u;
       const BinCast& bin = bin_cast_[pixel_bin_[i]];
       const float s = pixel_slope_[i];
-      const float r_floor = pixel_floor_range_m_[i];
+      // Computed, not tabled: two more 4-byte tables would add 40 % to the 10 bytes per pixel
+      // that stream from memory every frame.
+      const float r_floor = s < 0.0f ? zc / -s : std::numeric_limits<float>::max();
       const Run* runs = &runs_[bin.first];
       float hit = std::numeric_limits<float>::max();
       for (std::size_t k = 0; k < bin.count; ++k) {
@@ -215,16 +204,13 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
           }
         }
       }
-      if (hit == std::numeric_limits<float>::max()) {
-        // The floor (its depth and range test are per-pixel tables), if the cast reached it.
-        row_z[u] = r_floor <= bin.cast_range_m ? pixel_floor_z_m_[i] : 0.0f;
-        continue;
-      }
+      if (hit == std::numeric_limits<float>::max() && r_floor <= bin.cast_range_m) hit = r_floor;
       // Beyond the sensor's reach there is no stereo match: invalid, whatever the noise would
       // say (a 24 m wall with sigma = 0.0075 z^2 = 4.3 m would otherwise, now and then, come back
       // as a phantom return a few decimetres in front of the camera).
-      const float z = hit * pixel_depth_per_m_[i];
-      row_z[u] = z <= max_range ? z : 0.0f;
+      const bool ok =
+          hit < std::numeric_limits<float>::max() && hit * pixel_depth_per_m_[i] <= max_range;
+      row_z[u] = ok ? hit * pixel_depth_per_m_[i] : 0.0f;
     }
     std::uint16_t* out = &depth_[row];
     if (noisy) {

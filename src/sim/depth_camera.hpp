@@ -11,8 +11,8 @@
 // render() allocates nothing.
 //
 // Speed (bench/sim, BM_DepthCameraFrame): the runs of all bins sit back to back in one small
-// array (a few kB, in L1) instead of a fixed slot of kMaxRunsPerBin per bin (250 kB); each pixel's
-// floor range and floor depth are tables. The image is bit for bit what the per-pixel formulas
+// array (a few kB, in L1) instead of a fixed slot of kMaxRunsPerBin per bin (250 kB); the noise
+// pass is vectorised (sim/depth_noise.hpp). The image is bit for bit what the per-pixel formulas
 // give.
 #pragma once
 
@@ -82,10 +82,8 @@ class DepthCamera {
   std::vector<float> gaussian_table_;  ///< normal quantiles, each of variance 1/2 (two per draw)
   // Per pixel, precomputed from intrinsics and extrinsics.
   std::vector<std::uint16_t> pixel_bin_;
-  std::vector<float> pixel_slope_;          ///< dz / d(horizontal distance) of the pixel ray
-  std::vector<float> pixel_depth_per_m_;    ///< optical z per metre of horizontal distance
-  std::vector<float> pixel_floor_range_m_;  ///< where the ray meets the floor (float max: never)
-  std::vector<float> pixel_floor_z_m_;      ///< the floor's depth there (0: beyond the max range)
+  std::vector<float> pixel_slope_;        ///< dz / d(horizontal distance) of the pixel ray
+  std::vector<float> pixel_depth_per_m_;  ///< optical z per metre of horizontal distance
   // Per bin.
   std::size_t bin_count_ = 0;
   double bin_min_rad_ = 0.0;  ///< bearing of bin 0's left edge, camera frame (x forward, y left)
