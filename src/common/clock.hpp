@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <thread>
 
 namespace rb5 {
 
@@ -18,6 +19,24 @@ class Clock {
   /// The longest one blocking device wait may last (in wall time) before the clock is read
   /// again: a clock that may run faster than the wall needs short slices.
   virtual std::chrono::milliseconds wait_slice() const { return std::chrono::milliseconds::max(); }
+  /// A thread holds the clock while it waits for something that takes (almost) no time on the
+  /// real part, e.g. a serial command's reply: a simulation does not advance a held clock (for a
+  /// while, see ManualClock::wait_released), so that the thread's wall-time delay is not taken
+  /// for simulated time. No-op on the wall clock. Use ClockHold.
+  virtual void hold() const {}
+  virtual void release() const {}
+};
+
+/// Holds `clock` for its lifetime (see Clock::hold).
+class ClockHold {
+ public:
+  explicit ClockHold(const Clock& clock) : clock_(clock) { clock_.hold(); }
+  ~ClockHold() { clock_.release(); }
+  ClockHold(const ClockHold&) = delete;
+  ClockHold& operator=(const ClockHold&) = delete;
+
+ private:
+  const Clock& clock_;
 };
 
 /// std::chrono::steady_clock.
@@ -52,9 +71,24 @@ class ManualClock final : public Clock {
   }
   void advance(duration d) { set(now() + d); }
   std::chrono::milliseconds wait_slice() const override { return std::chrono::milliseconds(1); }
+  void hold() const override { holds_.fetch_add(1, std::memory_order_acq_rel); }
+  void release() const override { holds_.fetch_sub(1, std::memory_order_acq_rel); }
+  int holds() const { return holds_.load(std::memory_order_acquire); }
+  /// Waits in wall time until no thread holds the clock, at most `wall_limit` (a guard: a holder
+  /// whose device never answers must still see its own timeout come). False if still held.
+  bool wait_released(std::chrono::microseconds wall_limit) const {
+    if (holds() == 0) return true;
+    const auto end = std::chrono::steady_clock::now() + wall_limit;
+    while (holds() != 0) {
+      if (std::chrono::steady_clock::now() >= end) return false;
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
+    return true;
+  }
 
  private:
   std::atomic<duration::rep> ticks_;
+  mutable std::atomic<int> holds_{0};
 };
 
 }  // namespace rb5

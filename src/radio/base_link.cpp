@@ -36,7 +36,13 @@ bool BaseLink::may_send(double now_s, MessageType type) const {
 }
 
 void BaseLink::sending(double now_s, MessageType type) {
-  if (scheduler_) scheduler_->record(now_s * 1000.0, frame_size(type, mic_bytes_));
+  if (!scheduler_) return;
+  // After every frame the robot has its turn (half duplex): the answer to it, or the robot's
+  // own frames, which it sends right after hearing one of ours (RobotLink::in_turn); telemetry
+  // is the longest of them.
+  (void)answer_type(type);
+  scheduler_->record(now_s * 1000.0, frame_size(type, mic_bytes_),
+                     frame_size(MessageType::telemetry, mic_bytes_));
 }
 
 void BaseLink::queue_reply(Incoming& in, std::vector<std::uint8_t> frame, MessageType type,
@@ -151,6 +157,7 @@ BaseLink::Incoming BaseLink::on_join_request(std::span<const std::uint8_t> frame
 }
 
 BaseLink::Incoming BaseLink::on_frame(std::span<const std::uint8_t> frame, double now_s) {
+  if (scheduler_) scheduler_->heard();  // the robot's frame has ended: the channel is free
   if (!guard_.admit(now_s))
     return reject(RejectReason::rate_limited,
                   "dropped unverified: too many frames failed authentication recently", now_s);

@@ -117,6 +117,20 @@ bool needs_ack(MessageType type) {
          !is_join_type(type);  // the join answers itself
 }
 
+std::optional<MessageType> answer_type(MessageType type) {
+  if (needs_ack(type)) return MessageType::ack;
+  switch (type) {
+    case MessageType::join_request:
+      return MessageType::join_accept;
+    case MessageType::rejoin:
+      return MessageType::join_request;
+    case MessageType::join_accept:
+      return MessageType::telemetry;
+    default:
+      return std::nullopt;
+  }
+}
+
 std::optional<std::size_t> payload_size(std::uint8_t type_value) {
   switch (static_cast<MessageType>(type_value)) {
     case MessageType::drive:

@@ -123,6 +123,10 @@ std::optional<Direction> message_direction(MessageType type);
 bool is_join_type(MessageType type);
 /// Whether the receiver acknowledges this type.
 bool needs_ack(MessageType type);
+/// The frame the peer sends straight back to one of this type (half duplex: the sender then
+/// leaves it the channel): an ack, the join's next step (join request -> accept, rejoin ->
+/// request, accept -> the robot's first session frame, telemetry), or nullopt.
+std::optional<MessageType> answer_type(MessageType type);
 /// Payload bytes of a type; nullopt for an unknown type value.
 std::optional<std::size_t> payload_size(std::uint8_t type_value);
 const char* to_string(MessageType type);

@@ -155,6 +155,9 @@ std::optional<Rn2903Reply> Rn2903Driver::next_reply(TimePoint deadline) {
 }
 
 Rn2903Reply Rn2903Driver::command(const std::string& line) {
+  // The module answers a command within a few ms (UART time): on a simulated clock that is no
+  // simulated time, whatever this thread's wall-time delay.
+  const ClockHold hold(clock_);
   drain();
   send_line(line);
   const auto reply = next_reply(clock_.now() + config_.reply_timeout);
@@ -332,6 +335,13 @@ bool Rn2903Driver::stop_listening() {
   return true;
 }
 
+void Rn2903Driver::rearm() {
+  // Below 1.0.5 a receive can only end by its watchdog, so listening here would delay the next
+  // transmission by up to one watchdog period: there the next receive() arms it.
+  if (!has_rxstop() || !ready_) return;
+  if (!start_listening()) ++stats_.rearm_failures;
+}
+
 void Rn2903Driver::note_failure() {
   ++consecutive_failures_;
   if (consecutive_failures_ >= config_.max_consecutive_failures) recover();
@@ -391,6 +401,7 @@ TxStatus Rn2903Driver::transmit(std::span<const std::uint8_t> payload) {
   if (tx_result_ != TxStatus::sent) return fail(TxStatus::radio_err);
   ++stats_.frames_sent;
   consecutive_failures_ = 0;
+  rearm();  // the answer to this frame may start within one turnaround
   return TxStatus::sent;
 }
 
@@ -428,6 +439,7 @@ std::optional<ReceivedFrame> Rn2903Driver::receive(std::chrono::milliseconds tim
   pending_.pop_front();
   consecutive_failures_ = 0;
   fill_signal(frame);
+  rearm();  // the module left receive mode with this frame: the next one may follow at once
   return frame;
 }
 

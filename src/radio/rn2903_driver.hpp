@@ -62,7 +62,8 @@ struct Rn2903Stats {
   int stray_async_lines = 0;  ///< radio_tx_ok / radio_err when neither sending nor listening
   int mac_pauses = 0;
   int resets = 0;
-  int wake_retries = 0;  ///< `sys reset` attempts that got no banner and were tried again
+  int wake_retries = 0;    ///< `sys reset` attempts that got no banner and were tried again
+  int rearm_failures = 0;  ///< `radio rx 0` after a frame not answered `ok` (retried later)
 };
 
 class Rn2903Driver : public FrameTransport {
@@ -109,6 +110,10 @@ class Rn2903Driver : public FrameTransport {
   bool ensure_paused();
   bool start_listening();
   bool stop_listening();
+  /// After a frame sent or received (1.0.5 and later): `radio rx 0` at once, so that the module
+  /// is deaf only while it transmits and for the serial commands around a frame, not until the
+  /// caller's next receive(). A half-duplex peer's answer often starts within one turnaround.
+  void rearm();
   void fill_signal(ReceivedFrame& frame);
   void note_failure();
   bool recover();

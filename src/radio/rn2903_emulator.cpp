@@ -279,6 +279,7 @@ void Rn2903Emulator::start_transmit(std::vector<std::uint8_t> payload, double no
   frame.crc_on = active_.crc_on;
   state_ = State::transmitting;
   state_end_ms_ = now_ms + frame.airtime_ms;
+  last_tx_end_ms_ = state_end_ms_;
   tx_fails_ = failing_tx_ > 0;
   // The radio watchdog runs during a transmission too (RADIO_Transmit): shorter than the time
   // on air, it cuts the frame and the module answers radio_err.
@@ -325,6 +326,12 @@ std::vector<std::string> Rn2903Emulator::on_air_frame(const AirFrame& frame, dou
                              frame.params.sync_word == p.sync_word;
   if (state_ != State::receiving || rx_since_ms_ > frame.start_ms || !same_settings) {
     ++stats_.frames_missed;
+    if (state_ == State::transmitting || last_tx_end_ms_ > frame.start_ms)
+      ++stats_.missed_transmitting;
+    else if (state_ != State::receiving)
+      ++stats_.missed_idle;
+    else if (rx_since_ms_ > frame.start_ms)
+      ++stats_.missed_late_listen;
     return lines;
   }
   state_ = State::idle;  // rx 0 ends with the first frame received

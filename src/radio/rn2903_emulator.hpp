@@ -50,6 +50,11 @@ struct EmulatorStats {
   int frames_sent = 0;
   int frames_received = 0;
   int frames_missed = 0;  ///< arrived while not listening, or with other settings
+  /// Why, of frames_missed: this module was on air itself during the frame (half duplex), idle
+  /// (not re-armed yet), or started listening after the frame had started.
+  int missed_transmitting = 0;
+  int missed_idle = 0;
+  int missed_late_listen = 0;
   int busy_replies = 0;
   int invalid_param_replies = 0;
   int crc_errors = 0;     ///< frames without CRC heard with `crc on`: answered `radio_err`
@@ -123,6 +128,7 @@ class Rn2903Emulator {
   State state_ = State::idle;
   double state_end_ms_ = 0.0;  ///< tx end, rx window end or watchdog, whichever applies
   double rx_since_ms_ = 0.0;
+  double last_tx_end_ms_ = -1e300;  ///< for the stats: a frame missed while on air itself
   bool tx_fails_ = false;
   bool paused_ = false;
   int last_snr_db_ = -128;

@@ -1,14 +1,23 @@
 #include "radio/rn2903_emulator_host.hpp"
 
 #include <poll.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
 
 #include <array>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
 
 namespace rb5::radio {
 
 Rn2903EmulatorHost::Rn2903EmulatorHost(int node_count, ChannelConfig channel,
                                        Rn2903EmulatorConfig module, const Clock& clock)
     : channel_(channel, node_count), clock_(clock), epoch_(clock.now()) {
+  wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (wake_fd_ < 0)
+    throw std::runtime_error(std::string("RN2903 emulator host: eventfd failed: ") +
+                             std::strerror(errno));
   for (int i = 0; i < node_count; ++i) {
     auto node = std::make_unique<Node>();
     node->pty = std::make_unique<PseudoTerminal>();
@@ -19,6 +28,18 @@ Rn2903EmulatorHost::Rn2903EmulatorHost(int node_count, ChannelConfig channel,
 
 Rn2903EmulatorHost::~Rn2903EmulatorHost() {
   stop();
+  ::close(wake_fd_);
+}
+
+bool Rn2903EmulatorHost::catch_up(std::chrono::milliseconds wall_limit) {
+  const Clock::time_point target = clock_.now();
+  const std::uint64_t one = 1;
+  if (::write(wake_fd_, &one, sizeof one) < 0) {
+    // EAGAIN only (the counter is full): the host is awake anyway.
+  }
+  std::unique_lock lock(pass_mutex_);
+  return pass_done_.wait_for(lock, wall_limit,
+                             [&] { return passed_until_ >= target || !running_; });
 }
 
 void Rn2903EmulatorHost::start() {
@@ -29,6 +50,11 @@ void Rn2903EmulatorHost::start() {
 void Rn2903EmulatorHost::stop() {
   if (!running_.exchange(false)) return;
   if (thread_.joinable()) thread_.join();
+  pass_done_.notify_all();
+  for (auto& node : nodes_) {
+    if (node->holding_clock) clock_.release();
+    node->holding_clock = false;
+  }
 }
 
 const std::string& Rn2903EmulatorHost::slave_path(int node) const {
@@ -61,30 +87,57 @@ void Rn2903EmulatorHost::write_lines(Node& node, const std::vector<std::string>&
   }
 }
 
+void Rn2903EmulatorHost::write_own_lines(Node& node, const std::vector<std::string>& lines) {
+  if (lines.empty()) return;
+  write_lines(node, lines);
+  if (!node.holding_clock) {
+    node.holding_clock = true;
+    clock_.hold();
+  }
+}
+
 void Rn2903EmulatorHost::run() {
-  std::vector<pollfd> fds(nodes_.size());
+  std::vector<pollfd> fds(nodes_.size() + 1);
   std::array<std::uint8_t, 1024> buffer{};
   while (running_) {
     for (std::size_t i = 0; i < nodes_.size(); ++i)
       fds[i] = {nodes_[i]->pty->master_fd(), POLLIN, 0};
+    fds.back() = {wake_fd_, POLLIN, 0};
     // 1 ms granularity: a fraction of the shortest frame (SF7/500, about 10 ms).
     ::poll(fds.data(), fds.size(), 1);
+    if (fds.back().revents & POLLIN) {
+      std::uint64_t count = 0;
+      if (::read(wake_fd_, &count, sizeof count) < 0) {
+        // EAGAIN: already read
+      }
+    }
+    // The clock's time before this pass: everything due by then is handled in it.
+    const Clock::time_point pass_time = clock_.now();
     std::lock_guard lock(mutex_);
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       Node& node = *nodes_[i];
       if (fds[i].revents & POLLIN) {
         const std::size_t n = node.pty->read_master(buffer, std::chrono::milliseconds(0));
+        if (n > 0 && node.holding_clock) {
+          node.holding_clock = false;  // the driver answered the module's line
+          clock_.release();
+        }
         auto out = node.module.on_bytes(
             std::string_view(reinterpret_cast<const char*>(buffer.data()), n), now_ms());
         write_lines(node, out.lines);
         if (out.transmit) channel_.transmit(static_cast<int>(i), *out.transmit);
       }
-      write_lines(node, node.module.update(now_ms()));
+      write_own_lines(node, node.module.update(now_ms()));
     }
     for (const Delivery& d : channel_.due(now_ms())) {
       Node& node = *nodes_.at(static_cast<std::size_t>(d.to_node));
-      write_lines(node, node.module.on_air_frame(d.frame, d.rssi_dbm, d.snr_db, now_ms()));
+      write_own_lines(node, node.module.on_air_frame(d.frame, d.rssi_dbm, d.snr_db, now_ms()));
     }
+    {
+      std::lock_guard pass_lock(pass_mutex_);
+      passed_until_ = pass_time;
+    }
+    pass_done_.notify_all();
   }
 }
 

@@ -21,6 +21,10 @@ RobotLink::RobotLink(const Key128& root_key, RobotLinkConfig config, EstopLatchS
   if (!nonces_) throw std::invalid_argument("robot link: no nonce source");
   if (config_.lora) {
     scheduler_.emplace(*config_.lora);
+    // Heard more often than this, the base station is streaming drive frames (and a little
+    // slack, for one frame lost).
+    base_stream_gap_s_ =
+        1.5 * lora_link_timing(config_.lora->params, config_.lora->policy).drive_interval_s;
     for (auto type : {MessageType::ack, MessageType::telemetry, MessageType::help_request,
                       MessageType::join_request})
       scheduler_->require_fits_dwell(frame_size(type, mic_bytes_), to_string(type));
@@ -28,12 +32,25 @@ RobotLink::RobotLink(const Key128& root_key, RobotLinkConfig config, EstopLatchS
   start_join();
 }
 
+bool RobotLink::in_turn(double now_s) const {
+  if (!scheduler_) return true;  // Wi-Fi: full duplex
+  const double since_s = now_s - last_heard_s_;
+  // The base station leaves the robot a turn after each of its frames (BaseLink::sending): while
+  // it is heard at least every drive interval (a joystick streams), the robot's own frames go in
+  // that turn, within one turnaround of the frame heard, not into the base station's next one.
+  const double turnaround_s = config_.lora->policy.turnaround_ms / 1000.0;
+  return since_s <= turnaround_s || since_s > base_stream_gap_s_;
+}
+
 bool RobotLink::may_send(double now_s, MessageType type) const {
   return !scheduler_ || scheduler_->can_send(now_s * 1000.0, frame_size(type, mic_bytes_));
 }
 
 void RobotLink::sending(double now_s, MessageType type) {
-  if (scheduler_) scheduler_->record(now_s * 1000.0, frame_size(type, mic_bytes_));
+  if (!scheduler_) return;
+  const auto answer = answer_type(type);
+  scheduler_->record(now_s * 1000.0, frame_size(type, mic_bytes_),
+                     answer ? frame_size(*answer, mic_bytes_) : 0);
 }
 
 void RobotLink::start_join() {
@@ -126,6 +143,8 @@ void RobotLink::on_latch_change(bool was_latched) {
 
 RobotLink::Incoming RobotLink::on_frame(std::span<const std::uint8_t> frame, double now_s,
                                         std::optional<int> rssi_dbm, std::optional<int> snr_db) {
+  if (scheduler_) scheduler_->heard();  // the base station's frame has ended: the channel is free
+  last_heard_s_ = now_s;
   if (!guard_.admit(now_s))
     return reject(frame, RejectReason::rate_limited,
                   "dropped unverified: too many frames failed authentication recently", now_s);
@@ -185,7 +204,7 @@ std::optional<std::vector<std::uint8_t>> RobotLink::next_frame(double now_s, Tel
     return frame;
   }
   if (auto help = help_.due(now_s)) {
-    if (!may_send(now_s, MessageType::help_request)) return std::nullopt;
+    if (!may_send(now_s, MessageType::help_request) || !in_turn(now_s)) return std::nullopt;
     std::uint32_t counter = 0;
     auto frame = seal(*help, &counter);
     if (frame) {
@@ -194,7 +213,8 @@ std::optional<std::vector<std::uint8_t>> RobotLink::next_frame(double now_s, Tel
     }
     return frame;
   }
-  if (now_s < next_telemetry_s_ || !may_send(now_s, MessageType::telemetry)) return std::nullopt;
+  if (now_s < next_telemetry_s_ || !may_send(now_s, MessageType::telemetry) || !in_turn(now_s))
+    return std::nullopt;
   sending(now_s, MessageType::telemetry);
   next_telemetry_s_ = now_s + config_.telemetry_interval_s;
   const TeleopOutput& out = teleop_.output();

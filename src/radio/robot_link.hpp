@@ -69,6 +69,7 @@ class RobotLink {
 
   const TeleopOutput& output() const { return teleop_.output(); }
   TeleopStateMachine& teleop() { return teleop_; }
+  const TeleopStateMachine& teleop() const { return teleop_; }
   const RobotLinkStats& stats() const { return stats_; }
   bool has_session() const { return session_.has_value(); }
   bool joining() const { return join_nonce_.has_value(); }
@@ -82,6 +83,8 @@ class RobotLink {
     FrameSealer sealer;
   };
   bool may_send(double now_s, MessageType type) const;
+  /// Whether the robot's own frames (telemetry, help requests) may start now: half duplex.
+  bool in_turn(double now_s) const;
   void sending(double now_s, MessageType type);
   void start_join();
   Incoming on_join_frame(std::span<const std::uint8_t> frame, const FrameHeader& header,
@@ -110,6 +113,8 @@ class RobotLink {
   ReliableSender help_;
   std::vector<DeliveryReport> help_reports_;
   double next_telemetry_s_ = 0.0;
+  double last_heard_s_ = -1e300;    ///< the last frame from the base station (any)
+  double base_stream_gap_s_ = 0.0;  ///< see in_turn()
   int last_rssi_dbm_ = 0;
   int last_snr_db_ = 0;
   RobotLinkStats stats_;

@@ -57,6 +57,7 @@ AckStatus TeleopStateMachine::on_message(const Message& message, double now_s) {
     if (out_.mode == TeleopMode::manual && !latched && sane_time) {
       drive_ = *drive;
       last_drive_s_ = now_s;
+      any_drive_ = true;
       out_.goal.reset();
     }
     return AckStatus::accepted;

@@ -65,6 +65,10 @@ class TeleopStateMachine {
   /// Once per tick: applies the timeouts.
   const TeleopOutput& update(double now_s);
   const TeleopOutput& output() const { return out_; }
+  /// When the last drive command (in force or expired) was heard; nullopt: none yet.
+  std::optional<double> last_drive_s() const {
+    return any_drive_ ? std::optional<double>(last_drive_s_) : std::nullopt;
+  }
 
  private:
   void set_mode(TeleopMode mode);
@@ -75,6 +79,7 @@ class TeleopStateMachine {
   TeleopOutput out_;
   std::optional<DriveCommand> drive_;
   double last_drive_s_ = 0.0;
+  bool any_drive_ = false;  ///< a drive command was heard (last_drive_s_ is its time)
   double last_heard_s_ = 0.0;
   double latest_s_ = -std::numeric_limits<double>::infinity();  ///< latest time seen
 };

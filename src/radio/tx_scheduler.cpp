@@ -44,13 +44,16 @@ bool TxScheduler::fits_dwell(std::size_t frame_bytes) const {
 }
 
 bool TxScheduler::can_send(double now_ms, std::size_t frame_bytes) const {
-  return fits_dwell(frame_bytes) && now_ms >= next_allowed_ms_;
+  return fits_dwell(frame_bytes) && now_ms >= next_allowed_ms_ && now_ms >= answer_until_ms_;
 }
 
-void TxScheduler::record(double now_ms, std::size_t frame_bytes) {
+void TxScheduler::record(double now_ms, std::size_t frame_bytes, std::size_t answer_bytes) {
   const double airtime = airtime_ms(params_, frame_bytes);
   airtime_used_ms_ += airtime;
   next_allowed_ms_ = now_ms + airtime / std::max(policy_.duty_cycle, 1e-6);
+  answer_until_ms_ = answer_bytes == 0 ? -1e300
+                                       : now_ms + airtime + 2.0 * policy_.turnaround_ms +
+                                             airtime_ms(params_, answer_bytes);
 }
 
 }  // namespace rb5::radio

@@ -42,17 +42,26 @@ class TxScheduler {
   void require_fits_dwell(std::size_t frame_bytes, const char* what) const;
   /// Whether a frame of this size stays under the dwell limit at all.
   bool fits_dwell(std::size_t frame_bytes) const;
-  /// Whether the duty cycle allows starting a frame now (and it fits the dwell limit).
+  /// Whether the duty cycle allows starting a frame now (and it fits the dwell limit), and the
+  /// peer's turn (below) is over.
   bool can_send(double now_ms, std::size_t frame_bytes) const;
-  /// Records a frame that started at now_ms.
-  void record(double now_ms, std::size_t frame_bytes);
+  /// Records a frame that started at now_ms. Half duplex: a peer that answers it (an ack, a join
+  /// frame) is deaf to anything this end sends meanwhile, and so is this end to the answer. So
+  /// with `answer_bytes` > 0 no frame starts until the answer had time to come: this frame's
+  /// time on air, a turnaround, the answer's time on air and a turnaround; or until heard().
+  void record(double now_ms, std::size_t frame_bytes, std::size_t answer_bytes = 0);
+  /// A frame arrived: the peer's turn is over, this end may send.
+  void heard() { answer_until_ms_ = -1e300; }
   double next_allowed_ms() const { return next_allowed_ms_; }
+  /// Until when this end leaves the channel to the peer's answer (-1e300: not waiting).
+  double answer_until_ms() const { return answer_until_ms_; }
   double airtime_used_ms() const { return airtime_used_ms_; }
 
  private:
   LoraParams params_;
   TxPolicy policy_;
   double next_allowed_ms_ = -1e300;
+  double answer_until_ms_ = -1e300;
   double airtime_used_ms_ = 0.0;
 };
 

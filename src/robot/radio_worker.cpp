@@ -4,8 +4,9 @@
 
 namespace rb5::robot {
 
-RadioWorker::RadioWorker(radio::FrameTransport& transport, std::size_t max_queue)
-    : transport_(transport), max_queue_(std::max<std::size_t>(1, max_queue)) {}
+RadioWorker::RadioWorker(radio::FrameTransport& transport, std::size_t max_queue,
+                         const Clock& clock)
+    : transport_(transport), max_queue_(std::max<std::size_t>(1, max_queue)), clock_(clock) {}
 
 RadioWorker::~RadioWorker() {
   stop();
@@ -19,14 +20,19 @@ void RadioWorker::start() {
 void RadioWorker::stop() {
   running_ = false;
   if (thread_.joinable()) thread_.join();
+  std::lock_guard lock(mutex_);
+  for (std::size_t i = 0; i < outgoing_.size(); ++i) clock_.release();
+  outgoing_.clear();
 }
 
 bool RadioWorker::send(std::span<const std::uint8_t> frame) {
-  if (!running_) return false;
   std::lock_guard lock(mutex_);
+  if (!running_) return false;  // checked under the lock: stop() releases what is queued
   if (outgoing_.size() >= max_queue_) {
     outgoing_.pop_front();
     ++stats_.dropped_outgoing;
+  } else {
+    clock_.hold();  // one hold per queued frame, released when the driver takes it
   }
   outgoing_.emplace_back(frame.begin(), frame.end());
   return true;
@@ -58,6 +64,8 @@ void RadioWorker::run() {
       }
     }
     if (out) {
+      // The driver holds the clock itself for the commands that put the frame on air.
+      clock_.release();
       bool sent = false;
       try {
         sent = transport_.send(*out);

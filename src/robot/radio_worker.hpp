@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/clock.hpp"
 #include "radio/frame_transport.hpp"
 
 namespace rb5::robot {
@@ -29,8 +30,12 @@ struct RadioWorkerStats {
 class RadioWorker : public radio::FrameTransport {
  public:
   /// `transport` (the driver) is used only by the worker thread from start() to stop(), and must
-  /// outlive the worker. `max_queue` frames each way at most (older ones are dropped).
-  explicit RadioWorker(radio::FrameTransport& transport, std::size_t max_queue = 16);
+  /// outlive the worker. `max_queue` frames each way at most (older ones are dropped). Each
+  /// queued frame holds `clock` (the driver's; it must outlive the worker) until the worker hands
+  /// it to the driver: on a simulated clock, the wall time this thread takes to pick a frame up
+  /// is no simulated time (it is microseconds on the robot).
+  explicit RadioWorker(radio::FrameTransport& transport, std::size_t max_queue = 16,
+                       const Clock& clock = wall_clock());
   ~RadioWorker() override;
   RadioWorker(const RadioWorker&) = delete;
   RadioWorker& operator=(const RadioWorker&) = delete;
@@ -49,6 +54,7 @@ class RadioWorker : public radio::FrameTransport {
 
   radio::FrameTransport& transport_;
   std::size_t max_queue_;
+  const Clock& clock_;
   mutable std::mutex mutex_;
   std::deque<std::vector<std::uint8_t>> outgoing_;
   std::deque<radio::ReceivedFrame> incoming_;

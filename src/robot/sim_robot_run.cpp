@@ -17,6 +17,10 @@ namespace {
 using namespace std::chrono_literals;
 
 constexpr double kTickS = 0.01;  ///< the board's control tick and the body's step
+/// The longest wall time a tick waits for the radio threads to release the clock: a guard, so
+/// that a module that never answers still sees its reply timeout come (then 10 ms simulated per
+/// this much wall).
+constexpr std::chrono::milliseconds kRadioHoldLimit{100};
 
 double wall_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -137,8 +141,8 @@ void SimRobotRun::open_radio(const Config& core) {
     pacer.join();
   }
   clock_start_ = clock_.now();
-  robot_radio_ = std::make_unique<RadioWorker>(*robot_driver_);
-  base_radio_ = std::make_unique<RadioWorker>(*base_driver_);
+  robot_radio_ = std::make_unique<RadioWorker>(*robot_driver_, 16, clock_);
+  base_radio_ = std::make_unique<RadioWorker>(*base_driver_, 16, clock_);
   robot_radio_->start();
   base_radio_->start();
 
@@ -167,8 +171,13 @@ void SimRobotRun::pace() {
 
 bool SimRobotRun::step() {
   if (finished() || shut_down_) return false;
+  // A radio thread in a serial exchange (or with a frame queued) holds the clock: those take
+  // no simulated time, whatever the wall time a loaded machine gives the thread.
+  clock_.wait_released(kRadioHoldLimit);
   clock_.set(clock_start_ +
              std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_s_)));
+  // The modules act at this time (frames end, transmissions report) before anyone reads them.
+  if (host_) host_->catch_up(kRadioHoldLimit);
   runtime_->step(time_s_);
   if (lockstep_planning_) runtime_->wait_planning_idle();
   teensy_.step(static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0)));

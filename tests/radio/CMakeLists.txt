@@ -3,7 +3,7 @@ rb5_add_test(NAME rb5_radio_tests LABEL radio
   SOURCES airtime_test.cpp cmac_test.cpp key_file_test.cpp frame_test.cpp rn2903_reply_test.cpp
           rn2903_emulator_test.cpp teleop_state_machine_test.cpp tx_scheduler_test.cpp
           rn2903_driver_test.cpp link_end_to_end_test.cpp udp_link_test.cpp
-          link_duty_cycle_test.cpp rn2903_clock_test.cpp
+          link_duty_cycle_test.cpp rn2903_clock_test.cpp half_duplex_turn_test.cpp
   LIBS rb5::radio)
 
 # Fault injection of issue 9 (restarts, clocks, forgery, keys): also under the 'safety' label.

@@ -16,6 +16,8 @@ namespace {
 
 using testing::SystemTest;
 
+constexpr double kLoopStepS = 0.01;  ///< SimRobotRun's step
+
 SimRunOptions no_radio() {
   SimRunOptions o;
   o.radio = false;
@@ -157,49 +159,53 @@ TEST_F(SystemTest, AThreeSecondPlanningStepKeepsControlSafe) {
   EXPECT_EQ(run_->world().collisions(), 0);
 }
 
-// Disabled: the join completes over the emulated LoRa pair, but the hand-over to autonomy and
-// the person's commands do not reach the robot reliably yet (see docs/robot.md).
-TEST_F(SystemTest, DISABLED_RadioQuietWhileAPersonDrivesHoldsWithinOneSecond) {
+// The robot's promise (docs/radio-protocol.md, TeleopStateMachine): a manual drive command
+// expires drive_timeout_s (1 s) after the last one heard, and control() applies that at its next
+// tick. So the command is zero at most drive_timeout_s + one control period (+ one 10 ms step of
+// the simulation's loop, on which control ticks fall) after the last authentic drive frame the
+// robot accepted, measured on the simulation's clock. (From the moment
+// the person goes quiet it can be a little more: a frame already on air still arrives.)
+TEST_F(SystemTest, RadioQuietWhileAPersonDrivesStopsOneDriveTimeoutAfterTheLastFrame) {
   SimRunOptions o;
   o.max_time_s = 600.0;
   start("hallway-loop", o);
-  const bool autonomy =
-      run_until([&] { return run_->runtime().driver() == Driver::kAutonomy; }, 30.0);
-  if (!autonomy) {
-    const auto& b = run_->base_station()->link();
-    std::printf("base: accepted %d rejected %d bad_mic %d sessions %d has_session %d pending %d\n",
-                b.stats().accepted, b.stats().rejected, b.stats().rejected_bad_mic,
-                b.stats().sessions, int(b.has_session()), int(b.commands_pending()));
-    for (int node = 0; node < 2; ++node) {
-      run_->radio_host()->with_module(node, [&](radio::Rn2903Emulator& m) {
-        std::printf("module %d: sent %d received %d missed %d busy %d invalid %d crc %d\n", node,
-                    m.stats().frames_sent, m.stats().frames_received, m.stats().frames_missed,
-                    m.stats().busy_replies, m.stats().invalid_param_replies, m.stats().crc_errors);
-      });
-    }
-    run_->radio_host()->with_channel([&](radio::SimulatedChannel& c) {
-      std::printf("channel: sent %d lost %d weak %d delivered %d\n", c.stats().frames_sent,
-                  c.stats().frames_lost, c.stats().frames_too_weak, c.stats().frames_delivered);
-    });
-  }
-  ASSERT_TRUE(autonomy) << "the base station never handed over to autonomy: "
-                        << run_->metrics()["radio"].dump() << "\n"
-                        << events();
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() == Driver::kAutonomy; }, 30.0))
+      << "the base station never handed over to autonomy: " << run_->metrics()["radio"].dump();
   // The person takes over and drives slowly ahead, over the radio.
   run_->base_station()->drive_manually(radio::DriveCommand{0, 20});
   ASSERT_TRUE(
       run_until([&] { return run_->runtime().driver() == Driver::kManual && moving(); }, 10.0))
       << "manual drive never arrived over LoRa";
-  run_for(1.0);
-  // Measured from a moment the person's command is in force.
-  ASSERT_TRUE(run_until([&] { return run_->runtime().last_command().linear_mps > 0.0; }, 5.0));
+  // Driven for 5 s: the drive stream holds (no expiry while frames arrive every 206 ms).
+  int steps = 0, steps_without_drive = 0;
+  run_until(
+      [&] {
+        ++steps;
+        if (run_->runtime().last_command().linear_mps <= 0.0) ++steps_without_drive;
+        return false;
+      },
+      5.0);
+  std::printf("driven over LoRa for 5 s: %d of %d 10 ms steps without a forward command\n",
+              steps_without_drive, steps);
+  EXPECT_EQ(steps_without_drive, 0) << "a drive command expired while the person was driving";
+  ASSERT_GT(run_->runtime().last_command().linear_mps, 0.0);
   run_->base_station()->set_silent(true);
   const double quiet_s = run_->time_s();
   ASSERT_TRUE(run_until([&] { return run_->runtime().last_command() == WheelCommand{}; }, 3.0));
-  const double hold_s = run_->time_s() - quiet_s;
-  std::printf("radio quiet while driven: command zero (%s) %.2f s later\n",
-              to_string(run_->runtime().driver()), hold_s);
-  EXPECT_LE(hold_s, 1.0);
+  const auto last_drive_s = run_->robot_link()->teleop().last_drive_s();
+  ASSERT_TRUE(last_drive_s);
+  const double hold_s = run_->time_s() - *last_drive_s;
+  const double drive_timeout_s = radio::TeleopConfig{}.drive_timeout_s;
+  const double control_period_s = RuntimeOptions{}.control_period_s;
+  std::printf(
+      "radio quiet while driven: command zero (%s) %.2f s after the last drive frame heard "
+      "(promise: %.2f s + one %.2f s control tick + one %.2f s loop step), %.2f s after the "
+      "person went quiet\n",
+      to_string(run_->runtime().driver()), hold_s, drive_timeout_s, control_period_s, kLoopStepS,
+      run_->time_s() - quiet_s);
+  EXPECT_GT(hold_s, drive_timeout_s - 1e-6);  // not before the drive command expired
+  // The control tick falls on the first 10 ms loop step at or after it: one step of slack.
+  EXPECT_LE(hold_s, drive_timeout_s + control_period_s + kLoopStepS + 1e-6);
   ASSERT_TRUE(run_until([&] { return !moving(); }, 1.0));
   EXPECT_EQ(run_->world().collisions(), 0);
 }

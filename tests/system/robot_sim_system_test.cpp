@@ -76,8 +76,7 @@ TEST_F(SystemTest, HallwayLoopExploredThroughTheMotorEmulator) {
   explore_world(*this, "hallway-loop", 900.0, false);
 }
 
-// Disabled: see robot_sim_fault_test.cpp (commands after the join do not arrive yet).
-TEST_F(SystemTest, DISABLED_HallwayLoopExploredThroughTheEmulators) {
+TEST_F(SystemTest, HallwayLoopExploredThroughTheEmulators) {
   explore_world(*this, "hallway-loop", 900.0, true);
 }
 
