@@ -9,7 +9,8 @@ rb5_add_test(NAME rb5_motor_link_test LABEL drive
   SOURCES motor_link_test.cpp wheel_command_conversion_test.cpp
   LIBS rb5::drive rb5::serial nlohmann_json::nlohmann_json)
 rb5_add_test(NAME rb5_motor_link_safety_test LABEL drive safety
-  SOURCES motor_link_safety_test.cpp LIBS rb5::drive rb5::serial nlohmann_json::nlohmann_json)
+  SOURCES motor_link_safety_test.cpp
+  LIBS rb5::drive rb5::serial rb5::motor_core nlohmann_json::nlohmann_json)
 # MotorLink on a simulated clock against the firmware core behind a pty (issue 12).
 rb5_add_test(NAME rb5_motor_link_clock_test LABEL drive
   SOURCES motor_link_clock_test.cpp LIBS rb5::drive rb5::serial rb5::motor_core)

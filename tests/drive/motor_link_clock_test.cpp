@@ -10,31 +10,14 @@
 #include "common/clock.hpp"
 #include "core/motor_controller.hpp"
 #include "drive/motor_link.hpp"
+#include "pty_board.hpp"
 #include "serial/pseudo_terminal.hpp"
 
 namespace rb5 {
 namespace {
 
 using namespace std::chrono_literals;
-
-/// The firmware core behind a pty, one step per call at `now_ms`.
-struct PtyBoard {
-  PseudoTerminal pty;
-  motor::MotorController core;
-  std::array<std::uint8_t, 512> buffer{};
-
-  void step(std::uint32_t now_ms) {
-    const std::size_t n = pty.read_master(buffer, 0ms);
-    if (n > 0) core.receive(buffer.data(), n, now_ms);
-    motor::BoardInputs in;
-    in.now_ms = now_ms;
-    in.battery_mv = 25600;
-    core.step(in);
-    std::size_t tx = 0;
-    while ((tx = core.read_tx(buffer.data(), buffer.size())) > 0)
-      pty.write_master({buffer.data(), tx});
-  }
-};
+using testing::PtyBoard;
 
 MotorLinkOptions options_for(const std::string& device) {
   MotorLinkOptions o;

@@ -6,9 +6,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
+#include "common/clock.hpp"
 #include "drive/motor_link.hpp"
 #include "motor_link_fixture.hpp"
+#include "pty_board.hpp"
 
 namespace rb5 {
 namespace {
@@ -44,38 +47,48 @@ TEST_F(MotorLinkTest, WatchdogStopsTheBoardWhenTheHostFallsSilent) {
   EXPECT_EQ(link.latest_status()->watchdog_trips, 1);
 }
 
-TEST_F(MotorLinkTest, ACommandSetOnceIsNotResentPastItsLifetime) {
+TEST(MotorLinkLifetime, ACommandSetOnceIsNotResentPastItsLifetime) {
   // Issue 9: a hung planner behind a live link thread drove the robot forever, because the
-  // link re-sent the last command. Set once, never refreshed: STOP after command_lifetime.
-  auto emu = start_emulator();
-  MotorLinkOptions o = options();
+  // link re-sent the last command. Set once, never refreshed: STOP after command_lifetime. On a
+  // simulated clock (the board: the firmware core behind a pty, stepped on the same clock), so
+  // the bound is exact whatever the machine's load.
+  testing::PtyBoard board;
+  ManualClock clock;
+  MotorLinkOptions o;
+  o.serial.device = board.pty.slave_path();
   o.command_lifetime = 400ms;
-  MotorLink link(o);
-  run(link, 300ms);
+  MotorLink link(o, clock);
+  int t_ms = 0;
+  std::optional<int> moving_ms, stopped_ms, zero_ms;
+  auto run_for = [&](int ms) {
+    for (const int end = t_ms + ms; t_ms < end; t_ms += 10) {
+      link.update(0ms);
+      board.step(static_cast<std::uint32_t>(t_ms));
+      const motor::Mode mode = board.core.mode();
+      if (!moving_ms && mode == motor::Mode::kVelocity) moving_ms = t_ms;
+      if (moving_ms && !stopped_ms && mode == motor::Mode::kStopped) stopped_ms = t_ms;
+      if (stopped_ms && !zero_ms && !board.core.moving()) zero_ms = t_ms;
+      clock.advance(10ms);
+    }
+  };
+  run_for(300);
   ASSERT_TRUE(link.configured());
   link.set_command({0.3, 0.0});
-  run(link, 1500ms);  // the link thread keeps running; nobody refreshes the command
+  const int set_ms = t_ms;
+  run_for(1500);  // the link keeps running; nobody refreshes the command
   EXPECT_EQ(link.stats().commands_expired, 1u);
   ASSERT_TRUE(link.latest_status());
   EXPECT_EQ(link.latest_status()->mode, motor::Mode::kStopped);  // stopped by the host
   EXPECT_EQ(link.latest_status()->output_left, 0);
-  EXPECT_EQ(link.latest_status()->watchdog_trips, 0);
-  emu->terminate();
-  const auto& ev = emu->events();
-  std::size_t i = 0;
-  const auto moving = first_after(
-      ev, 0, [](const auto& e) { return e["event"] == "command" && e["mode"] == "velocity"; }, &i);
-  ASSERT_TRUE(moving.has_value());
-  const auto stopped = first_after(
-      ev, i, [](const auto& e) { return e["event"] == "command" && e["mode"] == "stopped"; });
-  ASSERT_TRUE(stopped.has_value());
-  std::printf("command sent at %d ms, STOP at %d ms\n", *moving, *stopped);
-  EXPECT_GE(*stopped - *moving, 400 - 20);
-  EXPECT_LE(*stopped - *moving, 400 + 100);  // real time on a shared machine
-  const auto zero =
-      first_after(ev, i, [](const auto& e) { return e["event"] == "motors_stopped"; });
-  ASSERT_TRUE(zero.has_value());  // STOP ramps (2.0/s from 0.5: 250 ms)
-  EXPECT_LE(*zero - *moving, 400 + 100 + 300);
+  EXPECT_EQ(board.core.watchdog_trips(), 0u);  // the host's STOP came before the watchdog
+  ASSERT_TRUE(moving_ms && stopped_ms && zero_ms);
+  std::printf("command set at %d ms, on the board at %d ms, STOP at %d ms, wheels at 0 at %d ms\n",
+              set_ms, *moving_ms, *stopped_ms, *zero_ms);
+  EXPECT_LE(*moving_ms - set_ms, 20);  // the next 10 ms update sends it, the board's step reads it
+  // Lifetime 400 ms from the set, then the STOP goes out at the next update (10 ms steps).
+  EXPECT_GE(*stopped_ms - set_ms, 400);
+  EXPECT_LE(*stopped_ms - set_ms, 400 + 20);
+  EXPECT_LE(*zero_ms - *stopped_ms, 300);  // STOP ramps (2.0/s from 0.3 m/s: 150 ms)
 }
 
 TEST_F(MotorLinkTest, ABoardResetBehindAnOpenPortIsReconfiguredBeforeItDrives) {

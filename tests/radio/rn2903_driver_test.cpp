@@ -111,13 +111,18 @@ TEST_P(Rn2903DriverOnFirmware, PausesTheMacOncePerReset) {
   Rn2903Driver da(a, fast_config()), db(b, fast_config());
   da.start();
   db.start();
-  int sent = 0, received = 0;
-  const auto end = std::chrono::steady_clock::now() + 400ms;
-  while (std::chrono::steady_clock::now() < end) {
+  // Transmissions over more than twice the 200 ms the module named, counted, not timed: a
+  // loaded machine makes the loop slower, never shorter (the guard only stops a hang).
+  int attempts = 0, sent = 0, received = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto guard = t0 + 20s;
+  while ((attempts < 5 || std::chrono::steady_clock::now() - t0 < 450ms) &&
+         std::chrono::steady_clock::now() < guard) {
+    ++attempts;
     if (da.transmit(std::vector<std::uint8_t>{1, 2, 3}) == TxStatus::sent) ++sent;
     if (db.receive(40ms)) ++received;
   }
-  EXPECT_GT(sent, 3);  // the pause "ran out" after 200 ms on the old emulator
+  EXPECT_EQ(sent, attempts);  // the pause "ran out" after 200 ms on the old emulator
   EXPECT_EQ(da.stats().tx_failures, 0);
   EXPECT_EQ(da.stats().busy_replies, 0);
   EXPECT_EQ(da.stats().mac_pauses, 1);
