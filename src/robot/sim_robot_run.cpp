@@ -124,6 +124,7 @@ void SimRobotRun::open_radio(const Config& core) {
     std::atomic<bool> starting{true};
     std::thread pacer([&] {
       while (starting) {
+        clock_.wait_released(kRadioHoldLimit);  // a reply to a command takes no simulated time
         clock_.advance(std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double>(0.001 * options_.max_speed)));
         std::this_thread::sleep_for(1ms);

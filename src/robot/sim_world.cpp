@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "sim/sim_setup.hpp"
+
 namespace rb5::robot {
 
 SimWorld::SimWorld(const sim::World& world, const Config& core, SimWorldOptions options)
@@ -11,15 +13,13 @@ SimWorld::SimWorld(const sim::World& world, const Config& core, SimWorldOptions 
       core_(core),
       options_(options),
       collision_(world.grid, core.robot),
-      reachable_(sim::compute_reachable_space(
-          collision_, world.start_map.position(), world.boundary_map,
-          sim::camera_view_limits(core.camera, core.perception.range_limit_m))),
-      coverage_(world, reachable_, core.perception.range_limit_m,
-                sim::floor_blind_distance_m(core.camera)),
+      reachable_(sim::reachable_space_for(world, collision_, core)),
+      coverage_(sim::coverage_tracker_for(world, reachable_, core)),
       // The same seeds as sim::Simulation: the same world noise for the same --seed.
-      depth_camera_(core.camera, options.depth, options.seed * 7919 + 1),
-      body_(collision_, core.robot, options.slip, world.start_map, options.seed * 104729 + 2),
-      slam_(options.pose_mode, options.slam, world.start_map, options.seed * 1299709 + 3) {
+      depth_camera_(core.camera, options.depth, sim::sim_seeds(options.seed).camera),
+      body_(collision_, core.robot, options.slip, world.start_map,
+            sim::sim_seeds(options.seed).body),
+      slam_(options.pose_mode, options.slam, world.start_map, sim::sim_seeds(options.seed).pose) {
   if (!(options_.frame_period_s >= 0.01 && options_.frame_period_s <= 60.0)) {
     throw std::invalid_argument("sim world: frame_period_s must be in [0.01, 60] s");
   }

@@ -37,6 +37,7 @@
 #include "sim/depth_camera.hpp"
 #include "sim/pose_source.hpp"
 #include "sim/reachable_space.hpp"
+#include "sim/sim_setup.hpp"
 #include "sim/skid_steer_robot.hpp"
 #include "sim/world_loader.hpp"
 #include "sim/world_paths.hpp"
@@ -183,17 +184,15 @@ SimNode::SimNode(ros::NodeHandle& nh, const SimParams& p, const Config& core,
       core_(core),
       world_(world),
       collision_(world.grid, core.robot),
-      reachable_(sim::compute_reachable_space(
-          collision_, world.start_map.position(), world.boundary_map,
-          sim::camera_view_limits(core.camera, core.perception.range_limit_m))),
-      coverage_(world, reachable_, core.perception.range_limit_m,
-                sim::floor_blind_distance_m(core.camera)),
-      camera_(core.camera, sim::DepthNoiseConfig{}, static_cast<std::uint64_t>(p.seed) * 7919 + 1),
+      reachable_(sim::reachable_space_for(world, collision_, core)),
+      coverage_(sim::coverage_tracker_for(world, reachable_, core)),
+      camera_(core.camera, sim::DepthNoiseConfig{},
+              sim::sim_seeds(static_cast<std::uint64_t>(p.seed)).camera),
       robot_(collision_, core.robot, sim::SlipConfig{}, world.start_map,
-             static_cast<std::uint64_t>(p.seed) * 104729 + 2),
+             sim::sim_seeds(static_cast<std::uint64_t>(p.seed)).body),
       pose_(p.pose == "perfect" ? sim::PoseMode::kPerfect : sim::PoseMode::kSlam,
             sim::SlamDriftConfig{}, world.start_map,
-            static_cast<std::uint64_t>(p.seed) * 1299709 + 3) {
+            sim::sim_seeds(static_cast<std::uint64_t>(p.seed)).pose) {
   camera_.set_blocking_height(core.robot.clearance_m);
   clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
   tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);

@@ -18,6 +18,7 @@ add_library(rb5_sim
   compute_model.cpp
   coverage_tracker.cpp
   scripted_operator.cpp
+  sim_setup.cpp
   simulation.cpp
   run_report.cpp
   exploration_figure.cpp

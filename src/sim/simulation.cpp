@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "baselines/rb5_planner.hpp"
+#include "sim/sim_setup.hpp"
 
 namespace rb5::sim {
 
@@ -30,15 +31,13 @@ Simulation::Simulation(const World& world, const SimulationConfig& config)
     : world_(world),
       config_(config),
       collision_(world.grid, config.core.robot),
-      reachable_(compute_reachable_space(
-          collision_, world.start_map.position(), world.boundary_map,
-          camera_view_limits(config.core.camera, config.core.perception.range_limit_m))),
-      coverage_(world, reachable_, config.core.perception.range_limit_m,
-                floor_blind_distance_m(config.core.camera)),
-      camera_(config.core.camera, config.depth, config.seed * 7919 + 1),
-      robot_(collision_, config.core.robot, config.slip, world.start_map, config.seed * 104729 + 2),
-      pose_(config.pose_mode, config.slam, world.start_map, config.seed * 1299709 + 3),
-      compute_(config.compute, config.seed * 15485863 + 4),
+      reachable_(reachable_space_for(world, collision_, config.core)),
+      coverage_(coverage_tracker_for(world, reachable_, config.core)),
+      camera_(config.core.camera, config.depth, sim_seeds(config.seed).camera),
+      robot_(collision_, config.core.robot, config.slip, world.start_map,
+             sim_seeds(config.seed).body),
+      pose_(config.pose_mode, config.slam, world.start_map, sim_seeds(config.seed).pose),
+      compute_(config.compute, sim_seeds(config.seed).compute),
       human_(collision_, reachable_, config.human),
       planner_(
           baselines::make_planner(config.planner, core_for(config.core, world, config.compute))) {

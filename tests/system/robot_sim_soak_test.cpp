@@ -11,7 +11,6 @@
 #include <fstream>
 #include <random>
 #include <string>
-#include <thread>
 
 #include "system_harness.hpp"
 
@@ -79,16 +78,8 @@ TEST_F(SystemTest, SoakWithSeededRandomFaults) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> gap_s(20.0, 60.0);
   std::uniform_int_distribution<int> kind(0, kFaultKinds - 1);
-  const ManualClock& clock = run_->clock();
   std::atomic<bool> slow_once{false};
-  run_->runtime().set_before_update([&] {
-    if (!slow_once.exchange(false)) return;
-    const auto until = clock.now() + std::chrono::seconds(3);
-    const auto wall_limit = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (clock.now() < until && std::chrono::steady_clock::now() < wall_limit) {
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-  });
+  make_next_planning_step_slow(slow_once);
   int injected[kFaultKinds] = {};
   const auto wall0 = std::chrono::steady_clock::now();
   long rss_first = 0;

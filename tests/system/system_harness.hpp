@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "config/config.hpp"
 #include "robot/sim_robot_run.hpp"
@@ -60,6 +63,21 @@ class SystemTest : public ::testing::Test {
         << "non-finite wheel motion at t = " << run_->time_s();
   }
   bool moving() const { return run_->teensy().moving(); }
+  /// A slow Jetson: once `armed` is set, the next Explorer::update() takes `slow_s` of simulated
+  /// time (bounded in wall time, so that a failing test cannot hang its teardown). The caller
+  /// turns lock-step planning off for the simulation to run meanwhile.
+  void make_next_planning_step_slow(std::atomic<bool>& armed, double slow_s = 3.0) {
+    const ManualClock& clock = run_->clock();
+    run_->runtime().set_before_update([&armed, &clock, slow_s] {
+      if (!armed.exchange(false)) return;
+      const auto until = clock.now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(slow_s));
+      const auto wall_limit = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+      while (clock.now() < until && std::chrono::steady_clock::now() < wall_limit) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    });
+  }
   std::string events() const { return events_.str(); }
   int count_events(const std::string& needle) const {
     const std::string text = events_.str();
