@@ -304,9 +304,13 @@ std::string describe(const Message& message) {
           },
           [](const PathPreview& m) {
             std::string out = "path_preview count=" + std::to_string(m.count);
-            for (int i = 0; i < std::clamp(m.count, 0, kPathPreviewPoints); ++i)
-              out += " " + number(m.points[static_cast<std::size_t>(i)].x_m) + "," +
-                     number(m.points[static_cast<std::size_t>(i)].y_m);
+            // Appended piece by piece: GCC 12's -Wrestrict misfires on `" " + std::string&&`.
+            for (int i = 0; i < std::clamp(m.count, 0, kPathPreviewPoints); ++i) {
+              out += ' ';
+              out += number(m.points[static_cast<std::size_t>(i)].x_m);
+              out += ',';
+              out += number(m.points[static_cast<std::size_t>(i)].y_m);
+            }
             return out;
           },
       },

@@ -21,6 +21,7 @@ add_library(rb5_sim
   coverage_tracker.cpp
   ray_samples.cpp
   scripted_operator.cpp
+  sim_setup.cpp
   simulation.cpp
   run_report.cpp
   exploration_figure.cpp
