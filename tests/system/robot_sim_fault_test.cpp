@@ -5,9 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <cstdio>
-#include <thread>
 
 #include "system_harness.hpp"
 
@@ -133,17 +131,8 @@ TEST_F(SystemTest, AThreeSecondPlanningStepKeepsControlSafe) {
   run_for(3.0);
   // The next update() takes 3 s of simulated time (a slow Jetson); the simulation does not
   // wait for it.
-  const ManualClock& clock = run_->clock();
   std::atomic<bool> slow_once{true};
-  run_->runtime().set_before_update([&] {
-    if (!slow_once.exchange(false)) return;
-    // 3 s simulated; bounded in wall time so that a failing test cannot hang its teardown.
-    const auto until = clock.now() + std::chrono::seconds(3);
-    const auto wall_limit = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (clock.now() < until && std::chrono::steady_clock::now() < wall_limit) {
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-  });
+  make_next_planning_step_slow(slow_once, 3.0);
   run_->set_lockstep_planning(false);
   const auto stopped0 = run_->runtime().counters().ticks_stopped_for_planning;
   // Measured from the first control tick that finds the slow step running (lock-step so far
