@@ -108,7 +108,8 @@ std::vector<BenchWorld> find_worlds(const std::vector<std::string>& args) {
 nlohmann::json run_json(const BenchRun& run) {
   return {{"world", run.world.label}, {"world_path", run.world.path},
           {"planner", run.planner},   {"rate_hz", run.rate_hz},
-          {"seed", run.seed},         {"max_time_s", run.max_time_s}};
+          {"seed", run.seed},         {"max_time_s", run.max_time_s},
+          {"config", run.config_path}};
 }
 
 BenchRun run_from_json(const nlohmann::json& j, const std::string& where) {
@@ -120,6 +121,8 @@ BenchRun run_from_json(const nlohmann::json& j, const std::string& where) {
     r.rate_hz = j.at("rate_hz").get<double>();
     r.seed = j.at("seed").get<std::uint64_t>();
     r.max_time_s = j.at("max_time_s").get<double>();
+    // Run folders made before --config existed ran on the defaults.
+    r.config_path = j.value("config", std::string());
     return r;
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(where + ": " + e.what());

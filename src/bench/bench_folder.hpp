@@ -20,8 +20,8 @@ namespace rb5::bench {
 /// that is neither, or a folder without YAML files.
 std::vector<BenchWorld> find_worlds(const std::vector<std::string>& args);
 
-/// run.json: what a run folder holds (world label and path, planner, rate, seed, max time; the
-/// runner adds cpu_time_s, which run_from_json ignores).
+/// run.json: what a run folder holds (world label and path, planner, rate, seed, max time, the
+/// config YAML's path ("" for none); the runner adds cpu_time_s, which run_from_json ignores).
 nlohmann::json run_json(const BenchRun& run);
 /// Throws std::runtime_error naming `where` when a key is missing or has the wrong type.
 BenchRun run_from_json(const nlohmann::json& j, const std::string& where);

@@ -64,7 +64,8 @@ std::vector<BenchRun> make_plan(const BenchGrid& grid) {
   for (const BenchWorld& w : grid.worlds) {
     for (const std::string& p : grid.planners) {
       for (double r : grid.rates_hz) {
-        for (std::uint64_t s : grid.seeds) plan.push_back({w, p, r, s, grid.max_time_s});
+        for (std::uint64_t s : grid.seeds)
+          plan.push_back({w, p, r, s, grid.max_time_s, grid.config_path});
       }
     }
   }

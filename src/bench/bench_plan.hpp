@@ -16,13 +16,16 @@ struct BenchWorld {
   std::string path;
 };
 
-/// One run: `rb5 explore --world path [--planner planner] --rate rate_hz --seed seed`.
+/// One run: `rb5 explore --world path [--planner planner] --rate rate_hz --seed seed
+/// [--config config_path]`.
 struct BenchRun {
   BenchWorld world;
   std::string planner;
   double rate_hz = 2.0;
   std::uint64_t seed = 1;
   double max_time_s = 1200.0;
+  /// The exploration-core YAML every run is given (`rb5 explore --config`); empty: the defaults.
+  std::string config_path;
 };
 
 struct BenchGrid {
@@ -31,6 +34,7 @@ struct BenchGrid {
   std::vector<double> rates_hz;
   std::vector<std::uint64_t> seeds;
   double max_time_s = 1200.0;
+  std::string config_path;  ///< see BenchRun::config_path
 };
 
 /// The planners `rb5 explore --planner` knows (rb5 is the paper's explorer, the default).

@@ -131,13 +131,14 @@ std::string results_csv(const std::vector<RunResult>& results) {
     for (auto it = r.metrics.begin(); it != r.metrics.end(); ++it) keys.insert(it.key());
   }
   std::ostringstream out;
-  out << "run,world_label,run_planner,run_rate_hz,run_seed,run_max_time_s,run_cpu_time_s";
+  out << "run,world_label,run_planner,run_rate_hz,run_seed,run_max_time_s,run_config,run_cpu_time_"
+         "s";
   for (const std::string& k : keys) out << ',' << k;
   out << '\n';
   for (const RunResult& r : results) {
     out << csv_field(run_folder_name(r.run)) << ',' << csv_field(r.run.world.label) << ','
         << r.run.planner << ',' << rate_text(r.run.rate_hz) << ',' << r.run.seed << ','
-        << nlohmann::json(r.run.max_time_s).dump() << ','
+        << nlohmann::json(r.run.max_time_s).dump() << ',' << csv_field(r.run.config_path) << ','
         << (std::isfinite(r.cpu_time_s) ? nlohmann::json(r.cpu_time_s).dump() : std::string());
     for (const std::string& k : keys) {
       out << ',';

@@ -33,7 +33,8 @@ const std::vector<std::string>& wall_clock_keys();
 void sort_results(std::vector<RunResult>& results);
 
 /// One header line and one row per run: run (the folder), world_label, run_planner,
-/// run_rate_hz, run_seed, run_max_time_s (what the bench asked for), run_cpu_time_s (empty when
+/// run_rate_hz, run_seed, run_max_time_s, run_config (what the bench asked for; run_config is the
+/// config YAML's path, empty for the defaults), run_cpu_time_s (empty when
 /// unknown), then every metrics.json key
 /// (the union over the runs, alphabetical): numbers as JSON prints them, null as an empty field, an
 /// array as its length (intervention_log, collision_log), strings quoted when they hold a comma or

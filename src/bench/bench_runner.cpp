@@ -111,6 +111,10 @@ std::vector<std::string> explore_arguments(const BenchRun& run, const std::strin
                                          "--out",      run_dir,
                                          "--quiet"};
   args.insert(args.end(), rest.begin(), rest.end());
+  if (!run.config_path.empty()) {
+    args.push_back("--config");
+    args.push_back(run.config_path);
+  }
   return args;
 }
 

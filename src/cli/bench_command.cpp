@@ -15,6 +15,7 @@
 #include "bench/bench_report.hpp"
 #include "bench/bench_runner.hpp"
 #include "cli/commands.hpp"
+#include "config/config_yaml.hpp"
 
 namespace rb5::cli {
 
@@ -32,7 +33,8 @@ struct BenchOptions {
   std::string shard;
   std::vector<std::string> merge;
   bool no_figures = false;
-  std::string command;  // the command line, for the report
+  std::string config_path;  // exploration-core YAML given to every run; empty: the defaults
+  std::string command;      // the command line, for the report
 };
 
 std::string self_program() {
@@ -59,6 +61,7 @@ std::string command_line(const BenchOptions& o) {
     c << " --planners " << o.planners << " --rates " << o.rates << " --seeds " << o.seeds
       << " --max-time " << o.max_time_s << " --jobs " << o.jobs;
     if (o.run_timeout_s > 0.0) c << " --run-timeout " << o.run_timeout_s;
+    if (!o.config_path.empty()) c << " --config " << o.config_path;
     if (!o.shard.empty()) c << " --shard " << o.shard;
   }
   c << " --out " << o.out_dir;
@@ -87,6 +90,12 @@ int run_bench(const BenchOptions& o) {
   grid.rates_hz = bench::parse_rates(o.rates);
   grid.seeds = bench::parse_seeds(o.seeds);
   grid.max_time_s = o.max_time_s;
+  if (!o.config_path.empty()) {
+    // Checked once here (the error names the file and the key) rather than in every run; the
+    // runs get the absolute path, so the run folders say which file they ran.
+    (void)load_config_yaml(o.config_path);
+    grid.config_path = std::filesystem::absolute(o.config_path).lexically_normal().string();
+  }
   std::vector<bench::BenchRun> plan = bench::make_plan(grid);
   if (!o.shard.empty()) plan = bench::shard_of(plan, bench::parse_shard(o.shard));
 
@@ -157,6 +166,10 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--merge", options->merge,
                   "join these bench folders (shards) into --out and write the report there")
       ->excludes(worlds);
+  cmd->add_option("--config", options->config_path,
+                  "exploration-core configuration YAML given to every run (rb5 explore --config); "
+                  "recorded in run.json, results.csv and the report")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--no-figures", options->no_figures, "skip the coverage pictures");
   cmd->callback([options] {
     options->command = command_line(*options);

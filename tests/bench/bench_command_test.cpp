@@ -221,6 +221,64 @@ TEST_F(BenchCommand, BadInputIsNamed) {
   EXPECT_NE(r.output.find("nowhere"), std::string::npos) << r.output;
 }
 
+// --config reaches every run (a slower cruise speed drives less in the same time) and is
+// recorded in run.json, results.csv and the report; a bad YAML is named before any run.
+TEST_F(BenchCommand, ConfigIsGivenToEveryRunAndRecorded) {
+  dir_->write("slow.yaml", "control:\n  cruise_speed_mps: 0.15\n");
+  dir_->write("bad.yaml", "control:\n  cruise_speed_mps: 99\n");
+  const std::string args = "bench --worlds '" + dir_->file("worlds/room.yaml") +
+                           "' --planners rb5 --seeds 1 --max-time 20 --no-figures";
+  const Result plain =
+      run(args + " --out '" + dir_->file("cfg_plain") + "'", dir_->file("cfg_plain.log"));
+  ASSERT_EQ(plain.status, 0) << plain.output;
+  const Result slow = run(
+      args + " --config '" + dir_->file("slow.yaml") + "' --out '" + dir_->file("cfg_slow") + "'",
+      dir_->file("cfg_slow.log"));
+  ASSERT_EQ(slow.status, 0) << slow.output;
+  // The one run folder of a bench (its world label comes from the folders around room.yaml).
+  const auto run_dir = [](const std::string& out) {
+    for (const auto& entry : fs::directory_iterator(out)) {
+      if (entry.is_directory() && entry.path().filename().string().ends_with("__rb5__2hz__s1")) {
+        return entry.path().string() + "/";
+      }
+    }
+    return out + "/none/";
+  };
+  const nlohmann::json run_plain =
+      nlohmann::json::parse(read(run_dir(dir_->file("cfg_plain")) + "run.json"));
+  const nlohmann::json run_slow =
+      nlohmann::json::parse(read(run_dir(dir_->file("cfg_slow")) + "run.json"));
+  EXPECT_EQ(run_plain.at("config"), "");
+  EXPECT_EQ(run_slow.at("config"), fs::path(dir_->file("slow.yaml")).lexically_normal().string());
+  const double d_plain =
+      nlohmann::json::parse(read(run_dir(dir_->file("cfg_plain")) + "metrics.json"))
+          .at("distance_m")
+          .get<double>();
+  const double d_slow =
+      nlohmann::json::parse(read(run_dir(dir_->file("cfg_slow")) + "metrics.json"))
+          .at("distance_m")
+          .get<double>();
+  EXPECT_GT(d_plain, 0.5);
+  EXPECT_LT(d_slow, 0.8 * d_plain);
+  EXPECT_NE(read(dir_->file("cfg_slow/results.csv"))
+                .find("," + run_slow.at("config").get<std::string>() + ","),
+            std::string::npos);
+  EXPECT_NE(read(dir_->file("cfg_slow/report.md")).find(" --config "), std::string::npos);
+  // Resuming with another config is not "already done".
+  const Result again =
+      run(args + " --out '" + dir_->file("cfg_slow") + "'", dir_->file("cfg_again.log"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("1 ran, 0 already done"), std::string::npos) << again.output;
+
+  const Result bad =
+      run(args + " --config '" + dir_->file("bad.yaml") + "' --out '" + dir_->file("cfg_bad") + "'",
+          dir_->file("cfg_bad.log"));
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.output.find("bad.yaml"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("cruise_speed_mps"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir_->file("cfg_bad")));
+}
+
 TEST_F(BenchCommand, RunsEveryPlannerAndReportsTheirRatios) {
   const Result r = run("bench --worlds '" + dir_->file("worlds/room.yaml") +
                            "' --planners rb5,frontier,gap --seeds 1 --max-time 20 --out '" +

@@ -57,21 +57,22 @@ TEST(BenchReport, CsvHasOneRowPerRunAndEveryKey) {
                                result("a_map", "rb5", 1, 0.97, 90.0, 18.0)};
   rs[0].metrics["only_here"] = "x,y";
   rs[2].cpu_time_s = 12.5;
+  rs[1].run.config_path = "/cfg/on.yaml";
   sort_results(rs);
   const std::vector<std::string> l = lines(results_csv(rs));
   ASSERT_EQ(l.size(), 4u);
   EXPECT_EQ(l[0],
-            "run,world_label,run_planner,run_rate_hz,run_seed,run_max_time_s,run_cpu_time_s,"
-            "collisions,coverage,"
+            "run,world_label,run_planner,run_rate_hz,run_seed,run_max_time_s,run_config,"
+            "run_cpu_time_s,collisions,coverage,"
             "distance_to_90_m,"
             "end_reason,intervention_log,interventions,interventions_per_hour,only_here,"
             "planning_ms_max,planning_ms_mean,t90_s,t99_s,world");
   EXPECT_EQ(l[1],
-            "a_map__rb5__2hz__s1,a_map,rb5,2,1,600.0,12.5,0,0.97,18.0,max_time,2,1,6.0,,4.0,1.5,"
+            "a_map__rb5__2hz__s1,a_map,rb5,2,1,600.0,,12.5,0,0.97,18.0,max_time,2,1,6.0,,4.0,1.5,"
             "90.0,,a_map");
-  EXPECT_EQ(l[2].rfind("a_map__rb5__2hz__s2,a_map,rb5,2,2,", 0), 0u);
+  EXPECT_EQ(l[2].rfind("a_map__rb5__2hz__s2,a_map,rb5,2,2,600.0,/cfg/on.yaml,", 0), 0u);
   EXPECT_EQ(l[3],
-            "b_map__gap__2hz__s1,b_map,gap,2,1,600.0,,0,0.5,,max_time,2,1,6.0,\"x,y\",4.0,"
+            "b_map__gap__2hz__s1,b_map,gap,2,1,600.0,,,0,0.5,,max_time,2,1,6.0,\"x,y\",4.0,"
             "1.5,,,b_map");
 }
 
