@@ -59,6 +59,17 @@ bool FailureMemory::help_requested(const Vec2& place_map, int reason, double tim
   return false;
 }
 
+bool FailureMemory::stuck_near(const Vec2& place_map, double time_s) const {
+  const double r2 = config_.memory_radius_m * config_.memory_radius_m;
+  for (const FailureEntry& e : entries_) {
+    if (e.kind == FailureKind::kStuckHere && (e.place_map - place_map).squaredNorm() <= r2 &&
+        time_s - e.time_s < config_.help_repeat_after_s) {
+      return true;
+    }
+  }
+  return false;
+}
+
 std::size_t FailureMemory::help_requests_near(const Vec2& place_map) const {
   const double r2 = config_.memory_radius_m * config_.memory_radius_m;
   std::size_t n = 0;

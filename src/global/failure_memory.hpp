@@ -46,6 +46,9 @@ class FailureMemory {
   /// A help request for this place (within memory_radius_m) and reason was made less than
   /// help_repeat_after_s ago.
   bool help_requested(const Vec2& place_map, int reason, double time_s) const;
+  /// The robot was stuck within memory_radius_m of `place_map` and asked for help there less
+  /// than help_repeat_after_s ago (a person drove it out of that spot).
+  bool stuck_near(const Vec2& place_map, double time_s) const;
   /// Help requests made so far for places within memory_radius_m, any reason.
   std::size_t help_requests_near(const Vec2& place_map) const;
   /// The kStuckHere places with their weights at `time_s` (`weight` halving every half-life)

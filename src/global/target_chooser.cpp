@@ -165,11 +165,16 @@ void TargetChooser::choose_help(FrontierMap& frontier, TravelCostField& field,
   }
   if (!found) return;  // kNothingLeft
   choice_.kind = ChoiceKind::kHelpNeeded;
+  // Where to ask from: not a spot the robot was stuck in and a person just drove it out of
+  // (kth_50010535: asked at (10.3, 5.5), driven out, sent back to 0.4 m from there to ask for
+  // the frontier beside it, held again). Checked only for a cell nearer than the best so far.
   double best = std::numeric_limits<double>::infinity();
   for (const GridIndex& s : field.settled()) {
     if (clearance.clearance_m(s) < request.stand_clearance_m) continue;
-    const double d2 = (grid.centre_of(s) - choice_.target_map).squaredNorm();
-    if (d2 < best) best = d2, choice_.approach_cell = s;
+    const Vec2 s_map = grid.centre_of(s);
+    const double d2 = (s_map - choice_.target_map).squaredNorm();
+    if (d2 < best && !memory.stuck_near(s_map, request.time_s))
+      best = d2, choice_.approach_cell = s;
   }
   if (std::isfinite(best)) {
     choice_.has_approach = true;

@@ -180,6 +180,44 @@ TEST_F(TargetChoiceTest, UnreachableFrontierNeedsHelpOncePerPlaceAndReason) {
   EXPECT_EQ(much_later.kind, ChoiceKind::kHelpNeeded);
 }
 
+TEST_F(TargetChoiceTest, HelpIsNotAskedFromASpotAPersonJustDroveTheRobotOutOf) {
+  // As above: the frontier beyond a 0.5 m gap needs help; the robot was stuck at the approach
+  // cell and a person drove it out. Asked again for that frontier, it asks from elsewhere, not
+  // from the spot it was stuck in (on the old code: the same cell).
+  ExploredGrid grid = open_room();
+  test::fill(grid, 40, 1, 40, 48, CellState::kOccupied);
+  test::fill(grid, 40, 22, 40, 26, CellState::kFree);
+  test::fill(grid, 41, 1, 78, 48, CellState::kUnknown);
+  test::fill(grid, 41, 20, 44, 28, CellState::kFree);
+  const Vec2 robot = cell_centre(20, 24);
+  const TargetChoice first = choose(grid, robot, 0.0, 7);
+  ASSERT_EQ(first.kind, ChoiceKind::kHelpNeeded) << to_string(first.kind);
+  ASSERT_TRUE(first.has_approach);
+  layer.memory().record(first.approach_map, FailureKind::kStuckHere, 0, 10.0);
+  const TargetChoice again = layer.choose(grid, robot, 20.0, 8);
+  ASSERT_EQ(again.kind, ChoiceKind::kHelpNeeded) << to_string(again.kind);
+  ASSERT_TRUE(again.has_approach);
+  EXPECT_GT((again.approach_map - first.approach_map).norm(), config.memory_radius_m);
+  EXPECT_LT(again.approach_map.x(), 4.0) << "still on the robot's side of the gap";
+  ASSERT_FALSE(layer.path_map().empty());
+  EXPECT_LT((layer.path_map().back() - again.approach_map).norm(), 1e-9);
+  // Long after, that spot is an approach cell again.
+  const TargetChoice later = layer.choose(grid, robot, 20.0 + config.help_repeat_after_s, 8);
+  ASSERT_TRUE(later.has_approach);
+  EXPECT_LT((later.approach_map - first.approach_map).norm(), 1e-9);
+}
+
+TEST(FailureMemory, StuckNearIsTheStuckPlacesWithinTheRadiusForAWhile) {
+  GlobalConfig config;
+  FailureMemory memory(config);
+  memory.record(Vec2(1.0, 1.0), FailureKind::kStuckHere, 0, 5.0);
+  memory.record(Vec2(5.0, 5.0), FailureKind::kHelpRequested, 0, 5.0);
+  EXPECT_TRUE(memory.stuck_near(Vec2(1.0 + 0.9 * config.memory_radius_m, 1.0), 6.0));
+  EXPECT_FALSE(memory.stuck_near(Vec2(1.0 + 1.1 * config.memory_radius_m, 1.0), 6.0));
+  EXPECT_FALSE(memory.stuck_near(Vec2(5.0, 5.0), 6.0)) << "a help request is not a stuck place";
+  EXPECT_FALSE(memory.stuck_near(Vec2(1.0, 1.0), 5.0 + config.help_repeat_after_s));
+}
+
 TEST_F(TargetChoiceTest, NothingLeftInAClosedExploredRoom) {
   ExploredGrid grid = open_room();
   const TargetChoice& c = choose(grid, cell_centre(40, 25));
