@@ -179,6 +179,7 @@ struct Explorer::Impl {
 
   // Travelling.
   double travel_since_s = 0.0;
+  Vec2 trip_from_map = Vec2::Zero();  // where the robot stood when the trip began
   bool recover_fully = false;   // the last trip failed (held): the next recovery is not cut short
   double stale_since_s = -1.0;  // Exploring: since when the chosen ends lead into seen space
 
@@ -211,6 +212,10 @@ const PlanResult& Explorer::last_plan() const {
 
 const std::vector<Vec2>& Explorer::travel_path() const {
   return impl_->travel.path_map();
+}
+
+const GlobalLayer& Explorer::global_layer() const {
+  return impl_->global;
 }
 
 void Explorer::set_boundary(const std::vector<Vec2>& polygon_map) {
@@ -481,9 +486,15 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
   const PlanResult& p = plan(scan, pose_map);  // Lines 5-8
   Impl& m = *impl_;
   // A trip the travel behaviour gave up (no progress, held by the safety filter): that frontier
-  // is not tried again.
+  // is not tried again. With the global layer, a trip that never moved the robot says nothing
+  // about its target: the place is the problem (the watchdog asks for help there). Blaming the
+  // targets gave up every frontier around a held robot, one every 10.5 s (kth_50052750 seed 2
+  // in a doorway), and sent it back to ask for them after a person had driven it out.
+  const bool moved_on_trip =
+      (pose_map.position() - m.trip_from_map).norm() >= m.config.explorer.travel_progress_m;
   if (output_.state == ExplorerState::kTravelling &&
-      m.travel.status() == BehaviourStatus::kFailed) {
+      m.travel.status() == BehaviourStatus::kFailed &&
+      (!m.config.global.enabled || moved_on_trip)) {
     remember_failure(output_.target_map, time_s);
   }
   if (watchdog(pose_map, time_s)) return output_;
@@ -676,6 +687,7 @@ void Explorer::begin_trip(const std::vector<Vec2>& path_map, bool approaching,
   out.state = ExplorerState::kTravelling;
   m.travel.start(path_map, out.target_map, approaching, frontier_map, pose_map, time_s);
   m.travel_since_s = time_s;
+  m.trip_from_map = pose_map.position();
   m.hold = false;
   if (!path_map.empty()) {
     const PathFunction line = make_line(pose_map.position(), path_map.front());

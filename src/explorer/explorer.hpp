@@ -61,6 +61,7 @@ struct Config;
 class Perception;
 class CandidatePlanner;
 class PathController;
+class GlobalLayer;
 
 enum class ExplorerState { kExploring, kRecovering, kTravelling, kStuck, kManual, kDone };
 const char* to_string(ExplorerState state);
@@ -151,6 +152,8 @@ class Explorer {
   const PlanResult& last_plan() const;
   /// The grid path being followed while Travelling (map frame).
   const std::vector<Vec2>& travel_path() const;
+  /// The global layer (frontier map, last target choice, failure memory), for inspection.
+  const GlobalLayer& global_layer() const;
   std::size_t planning_steps() const { return planning_steps_; }
 
  private:

@@ -50,7 +50,9 @@ class GlobalLayer {
   FailureMemory& memory() { return memory_; }
   const FailureMemory& memory() const { return memory_; }
   TargetChooser& chooser() { return chooser_; }
+  const TargetChooser& chooser() const { return chooser_; }
   FrontierMap& frontier() { return frontier_; }
+  const FrontierMap& frontier() const { return frontier_; }
   const ClearanceMap& clearance() const { return clearance_; }
   const TravelCostField& travel() const { return field_; }
   const GlobalConfig& config() const { return config_; }
