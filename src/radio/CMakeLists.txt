@@ -4,12 +4,14 @@ add_library(rb5_radio
   airtime.cpp
   base_link.cpp
   cmac.cpp
+  emulated_radio_pair.cpp
   estop_latch_file.cpp
   forgery_guard.cpp
   frame.cpp
   frame_counter.cpp
   key_file.cpp
   messages.cpp
+  radio_worker.cpp
   reliable_sender.cpp
   rn2903_driver.cpp
   rn2903_emulator.cpp

@@ -8,6 +8,8 @@
 #include <span>
 #include <vector>
 
+#include "common/clock.hpp"
+
 namespace rb5::radio {
 
 struct ReceivedFrame {
@@ -21,6 +23,16 @@ class FrameTransport {
   virtual ~FrameTransport() = default;
   /// Sends one frame; false when the radio failed to send it (the caller's retry logic decides).
   virtual bool send(std::span<const std::uint8_t> frame) = 0;
+  /// send() for a caller that holds `clock` (Clock::hold) and wants it held again on return: a
+  /// transport that waits in `clock`'s time (a radio's time on air) lifts the hold only for that
+  /// wait, so that the serial exchange before it takes no simulated time. This default lifts it
+  /// for the whole send.
+  virtual bool send_held(std::span<const std::uint8_t> frame, const Clock& clock) {
+    clock.release();
+    const bool sent = send(frame);
+    clock.hold();
+    return sent;
+  }
   /// Waits up to `timeout` for one frame.
   virtual std::optional<ReceivedFrame> receive(std::chrono::milliseconds timeout) = 0;
   /// The link verified the frame receive() returned last: a transport with addresses (UDP)

@@ -81,14 +81,19 @@ std::optional<std::string> Rn2903Driver::next_line(TimePoint deadline) {
   std::array<std::uint8_t, 600> buffer{};
   while (lines_.empty()) {
     const auto now = clock_.now();
-    if (now >= deadline) return std::nullopt;
-    const auto wait =
-        std::min(std::chrono::ceil<std::chrono::milliseconds>(deadline - now), clock_.wait_slice());
+    // At the deadline the port is still read once without waiting: receive(0 ms) (a polling
+    // caller) takes what has arrived instead of never reading.
+    const bool last = now >= deadline;
+    const auto wait = last ? std::chrono::milliseconds(0)
+                           : std::min(std::chrono::ceil<std::chrono::milliseconds>(deadline - now),
+                                      clock_.wait_slice());
     const std::size_t n = port_.read_some(buffer, wait);
     for (auto& line :
          assembler_.feed(std::string_view(reinterpret_cast<const char*>(buffer.data()), n)))
       lines_.push_back(std::move(line));
+    if (last) break;
   }
+  if (lines_.empty()) return std::nullopt;
   std::string line = std::move(lines_.front());
   lines_.pop_front();
   return line;
@@ -360,7 +365,35 @@ bool Rn2903Driver::recover() {
   }
 }
 
+namespace {
+
+/// Lifts a hold its caller has on `clock` for its lifetime (see Rn2903Driver::send_held).
+class LiftedHold {
+ public:
+  explicit LiftedHold(const Clock* clock) : clock_(clock) {
+    if (clock_ != nullptr) clock_->release();
+  }
+  ~LiftedHold() {
+    if (clock_ != nullptr) clock_->hold();
+  }
+  LiftedHold(const LiftedHold&) = delete;
+  LiftedHold& operator=(const LiftedHold&) = delete;
+
+ private:
+  const Clock* clock_;
+};
+
+}  // namespace
+
+bool Rn2903Driver::send_held(std::span<const std::uint8_t> frame, const Clock& clock) {
+  return transmit(frame, &clock) == TxStatus::sent;
+}
+
 TxStatus Rn2903Driver::transmit(std::span<const std::uint8_t> payload) {
+  return transmit(payload, nullptr);
+}
+
+TxStatus Rn2903Driver::transmit(std::span<const std::uint8_t> payload, const Clock* held) {
   if (payload.empty() || payload.size() > kMaxRadioPayload) return TxStatus::invalid_param;
   if (!ready_ && !recover()) return TxStatus::not_ready;
   auto fail = [&](TxStatus status) {
@@ -389,14 +422,22 @@ TxStatus Rn2903Driver::transmit(std::span<const std::uint8_t> payload) {
   const auto deadline = clock_.now() +
                         std::chrono::milliseconds(static_cast<int>(std::ceil(airtime))) +
                         config_.tx_margin;
-  while (transmitting_) {
-    const auto line = next_line(deadline);
-    if (!line) {
-      transmitting_ = false;  // a radio_tx_ok after this is a stray line
-      ++stats_.timeouts;
-      return fail(TxStatus::timeout);
+  {
+    // The frame's time on air is simulated time: the caller's hold is lifted meanwhile (the
+    // module's radio_tx_ok holds the clock again, see Rn2903EmulatorHost).
+    const LiftedHold on_air(held);
+    while (transmitting_) {
+      const auto line = next_line(deadline);
+      if (!line) {
+        transmitting_ = false;  // a radio_tx_ok after this is a stray line
+        break;
+      }
+      if (!line->empty() && !take_async(parse_rn2903_reply(*line))) ++stats_.unexpected_lines;
     }
-    if (!line->empty() && !take_async(parse_rn2903_reply(*line))) ++stats_.unexpected_lines;
+  }
+  if (!tx_result_) {
+    ++stats_.timeouts;
+    return fail(TxStatus::timeout);
   }
   if (tx_result_ != TxStatus::sent) return fail(TxStatus::radio_err);
   ++stats_.frames_sent;

@@ -79,6 +79,10 @@ class Rn2903Driver : public FrameTransport {
   bool send(std::span<const std::uint8_t> frame) override {
     return transmit(frame) == TxStatus::sent;
   }
+  /// The caller's hold on `clock` (the driver's) is kept through the commands that put the frame
+  /// on air and lifted only while it is on air: no simulated time passes between the caller's
+  /// hand-over and the start of the frame.
+  bool send_held(std::span<const std::uint8_t> frame, const Clock& clock) override;
   std::optional<ReceivedFrame> receive(std::chrono::milliseconds timeout) override;
 
   /// The banner from "RN2903" on, e.g. "RN2903 1.0.5 Nov 06 2018 10:45:27".
@@ -97,6 +101,8 @@ class Rn2903Driver : public FrameTransport {
   void read_firmware();
   void configure();
   std::uint32_t effective_watchdog_ms() const;
+  /// `held` (may be null): the caller's hold, lifted while the frame is on air.
+  TxStatus transmit(std::span<const std::uint8_t> payload, const Clock* held);
   void send_line(const std::string& line);
   /// Takes the lines already received: asynchronous ones are handled, stale replies dropped.
   void drain();

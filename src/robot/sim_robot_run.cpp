@@ -110,7 +110,7 @@ SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOpti
     teleop.emplace(TeleopPorts{*robot_link_, *station_udp_});
     ro.map_report = options_.station->map;
   } else if (robot_link_) {
-    teleop.emplace(TeleopPorts{*robot_link_, *robot_radio_});
+    teleop.emplace(TeleopPorts{*robot_link_, radios_->robot()});
   }
   runtime_ = std::make_unique<RobotRuntime>(core_, world_.camera(), world_.pose(), motor_output_,
                                             log_, ro, teleop);
@@ -129,42 +129,15 @@ SimRobotRun::~SimRobotRun() {
 }
 
 void SimRobotRun::open_radio(const Config& core) {
-  host_ = std::make_unique<radio::Rn2903EmulatorHost>(2, options_.channel,
-                                                      radio::Rn2903EmulatorConfig{}, clock_);
-  host_->start();
-  robot_port_.open({host_->slave_path(0), radio::kRn2903Baud});
-  base_port_.open({host_->slave_path(1), radio::kRn2903Baud});
-  robot_driver_ = std::make_unique<radio::Rn2903Driver>(robot_port_, sim_driver_config(), clock_);
-  base_driver_ = std::make_unique<radio::Rn2903Driver>(base_port_, sim_driver_config(), clock_);
-  {
-    // The modules reboot in simulated time: the clock moves while the drivers start them.
-    std::atomic<bool> starting{true};
-    std::thread pacer([&] {
-      while (starting) {
-        clock_.wait_released(kRadioHoldLimit);  // a reply to a command takes no simulated time
-        clock_.advance(std::chrono::duration_cast<Clock::duration>(
-            std::chrono::duration<double>(0.001 * options_.max_speed)));
-        std::this_thread::sleep_for(1ms);
-      }
-    });
-    try {
-      robot_driver_->start();
-      base_driver_->start();
-    } catch (...) {
-      starting = false;
-      pacer.join();
-      throw;
-    }
-    starting = false;
-    pacer.join();
-  }
+  radio::EmulatedRadioPairConfig pair;
+  pair.channel = options_.channel;
+  pair.driver = sim_driver_config();
+  pair.hold_limit = kRadioHoldLimit;
+  pair.start_speed = options_.max_speed;
+  radios_ = std::make_unique<radio::EmulatedRadioPair>(clock_, pair);
   clock_start_ = clock_.now();
-  robot_radio_ = std::make_unique<RadioWorker>(*robot_driver_, 16, clock_);
-  base_radio_ = std::make_unique<RadioWorker>(*base_driver_, 16, clock_);
-  robot_radio_->start();
-  base_radio_->start();
 
-  const radio::LoraParams lora = robot_driver_->config().lora;
+  const radio::LoraParams lora = pair.driver.lora;
   const radio::Key128 key = sim_key(options_.seed);
   radio::RobotLinkConfig rl;
   rl.robot_id = 1;
@@ -177,7 +150,7 @@ void SimRobotRun::open_radio(const Config& core) {
   bl.lora = radio::LoraAirtime{lora, radio::TxPolicy{}};
   base_link_ = std::make_unique<radio::BaseLink>(key, bl);
   base_ =
-      std::make_unique<SimBaseStation>(*base_link_, *base_radio_, world_, sim::OperatorConfig{});
+      std::make_unique<SimBaseStation>(*base_link_, radios_->base(), world_, sim::OperatorConfig{});
 }
 
 void SimRobotRun::open_station_link(const Config& core) {
@@ -189,6 +162,19 @@ void SimRobotRun::open_station_link(const Config& core) {
   clock_start_ = clock_.now();
 }
 
+void SimRobotRun::set_clock() {
+  const Clock::time_point t = clock_start_ + std::chrono::duration_cast<Clock::duration>(
+                                                 std::chrono::duration<double>(time_s_));
+  if (radios_) {
+    // A radio thread in a serial exchange (or with a frame queued or just received) holds the
+    // clock: those take no simulated time, whatever the wall time a loaded machine gives the
+    // thread; the modules act at `t` and what they received is queued before anyone reads it.
+    if (!radios_->advance_to(t)) ++radio_hold_limits_;
+  } else {
+    clock_.set(t);
+  }
+}
+
 void SimRobotRun::pace() {
   // Simulated time may run at most max_speed x the wall (the radio threads work in wall time).
   const double wall_due_s = wall_start_s_ + time_s_ / options_.max_speed;
@@ -198,13 +184,7 @@ void SimRobotRun::pace() {
 
 bool SimRobotRun::step() {
   if (finished() || shut_down_) return false;
-  // A radio thread in a serial exchange (or with a frame queued) holds the clock: those take
-  // no simulated time, whatever the wall time a loaded machine gives the thread.
-  clock_.wait_released(kRadioHoldLimit);
-  clock_.set(clock_start_ +
-             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_s_)));
-  // The modules act at this time (frames end, transmissions report) before anyone reads them.
-  if (host_) host_->catch_up(kRadioHoldLimit);
+  set_clock();
   runtime_->step(time_s_);
   teensy_.step(static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0)));
   world_.advance(teensy_.wheel_motion(), time_s_, kTickS);
@@ -252,19 +232,7 @@ void SimRobotRun::shutdown() {
     motor_link_.update(0ms);
     teensy_.step(static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0)));
   }
-  // A radio thread may wait for a reply in simulated time: the clock keeps moving until they end.
-  std::atomic<bool> stopping{true};
-  std::thread pacer([&] {
-    while (stopping) {
-      clock_.advance(std::chrono::milliseconds(10));
-      std::this_thread::sleep_for(1ms);
-    }
-  });
-  if (robot_radio_) robot_radio_->stop();
-  if (base_radio_) base_radio_->stop();
-  if (host_) host_->stop();
-  stopping = false;
-  pacer.join();
+  if (radios_) radios_->stop();
 }
 
 void SimRobotRun::record_sample() {
@@ -350,18 +318,21 @@ nlohmann::json SimRobotRun::metrics() const {
                   {"robot_accepted", robot_link_->stats().accepted},
                   {"robot_rejected", robot_link_->stats().rejected}};
   } else if (robot_link_) {
+    const radio::RadioWorker& robot_radio = radios_->robot();
+    const radio::RadioWorker& base_radio = radios_->base();
     m["radio"] = {{"robot_sessions", robot_link_->stats().sessions},
                   {"robot_accepted", robot_link_->stats().accepted},
                   {"robot_rejected", robot_link_->stats().rejected},
                   {"base_drive_frames", base_link_->drive_frames_sent()},
                   {"help_requests_heard", base_->help_requests()},
-                  {"robot_radio_sent", robot_radio_->stats().sent},
-                  {"robot_radio_send_failures", robot_radio_->stats().send_failures},
-                  {"robot_radio_received", robot_radio_->stats().received},
-                  {"base_radio_sent", base_radio_->stats().sent},
-                  {"base_radio_send_failures", base_radio_->stats().send_failures},
-                  {"base_radio_received", base_radio_->stats().received},
-                  {"base_radio_dropped_outgoing", base_radio_->stats().dropped_outgoing}};
+                  {"hold_limits_hit", radio_hold_limits_},
+                  {"robot_radio_sent", robot_radio.stats().sent},
+                  {"robot_radio_send_failures", robot_radio.stats().send_failures},
+                  {"robot_radio_received", robot_radio.stats().received},
+                  {"base_radio_sent", base_radio.stats().sent},
+                  {"base_radio_send_failures", base_radio.stats().send_failures},
+                  {"base_radio_received", base_radio.stats().received},
+                  {"base_radio_dropped_outgoing", base_radio.stats().dropped_outgoing}};
   }
   return m;
 }

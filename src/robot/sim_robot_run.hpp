@@ -19,15 +19,13 @@
 #include "config/config.hpp"
 #include "drive/motor_link.hpp"
 #include "radio/base_link.hpp"
-#include "radio/rn2903_driver.hpp"
-#include "radio/rn2903_emulator_host.hpp"
+#include "radio/emulated_radio_pair.hpp"
 #include "radio/robot_link.hpp"
 #include "radio/udp_transport.hpp"
 #include "robot/emulated_teensy.hpp"
 #include "robot/event_log.hpp"
 #include "robot/map_report.hpp"
 #include "robot/motor_output.hpp"
-#include "robot/radio_worker.hpp"
 #include "robot/robot_runtime.hpp"
 #include "robot/sim_base_station.hpp"
 #include "robot/sim_world.hpp"
@@ -89,7 +87,7 @@ class SimRobotRun {
   EmulatedTeensy& teensy() { return teensy_; }
   MotorLink& motor_link() { return motor_link_; }
   SimBaseStation* base_station() { return base_.get(); }
-  radio::Rn2903EmulatorHost* radio_host() { return host_.get(); }
+  radio::Rn2903EmulatorHost* radio_host() { return radios_ ? &radios_->host() : nullptr; }
   const radio::RobotLink* robot_link() const { return robot_link_.get(); }
   /// The command the board has in force now (for checks: never NaN, zero when it should be).
   WheelCommand wheel_motion() const { return teensy_.wheel_motion(); }
@@ -105,6 +103,8 @@ class SimRobotRun {
   void open_station_link(const Config& core);
   void record_sample();
   void pace();
+  /// Moves the clock to the run's time (the radios: once their threads are done at it).
+  void set_clock();
 
   const sim::World& world_ref_;
   Config core_;
@@ -117,13 +117,7 @@ class SimRobotRun {
   MotorLink motor_link_;
   MotorLinkOutput motor_output_;
 
-  std::unique_ptr<radio::Rn2903EmulatorHost> host_;
-  SerialPort robot_port_;
-  SerialPort base_port_;
-  std::unique_ptr<radio::Rn2903Driver> robot_driver_;
-  std::unique_ptr<radio::Rn2903Driver> base_driver_;
-  std::unique_ptr<RadioWorker> robot_radio_;
-  std::unique_ptr<RadioWorker> base_radio_;
+  std::unique_ptr<radio::EmulatedRadioPair> radios_;
   std::unique_ptr<radio::RobotLink> robot_link_;
   std::unique_ptr<radio::UdpTransport> station_udp_;  ///< options_.station
   std::unique_ptr<radio::BaseLink> base_link_;
@@ -131,6 +125,7 @@ class SimRobotRun {
 
   std::unique_ptr<RobotRuntime> runtime_;
   long tick_ = 0;
+  long radio_hold_limits_ = 0;  ///< steps whose wait for the radio threads hit its guard
   double time_s_ = 0.0;
   double next_sample_s_ = 0.0;
   bool lockstep_planning_ = true;

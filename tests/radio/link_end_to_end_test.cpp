@@ -1,14 +1,19 @@
-// End to end: base station and robot, each an RN2903 driver on a real pseudo-terminal, talking
-// through two emulated modules and the simulated channel, with the real protocol on both ends.
-// Fast settings (SF7 / 500 kHz: a drive frame is 10.3 ms on air) keep each test to a few seconds.
+// End to end: base station and robot, each an RN2903 driver on a real pseudo-terminal (on a
+// RadioWorker thread), talking through two emulated modules and the simulated channel, with the
+// real protocol on both ends; everything on a simulated clock (ManualClock with the radio
+// threads' holds, EmulatedRadioPair), so that the figures are simulated time, whatever the
+// machine's load. Fast settings (SF7 / 500 kHz: a drive frame is 10.3 ms on air).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <functional>
 #include <memory>
 
+#include "common/clock.hpp"
 #include "link_harness.hpp"
 #include "radio/base_link.hpp"
-#include "radio/rn2903_driver.hpp"
-#include "radio/rn2903_emulator_host.hpp"
+#include "radio/emulated_radio_pair.hpp"
+#include "radio/robot_link.hpp"
 #include "session_support.hpp"
 #include "test_support.hpp"
 
@@ -16,11 +21,11 @@ namespace rb5::radio {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::RobotSide;
 using testing::test_key;
-using testing::wait_until;
 
 constexpr std::uint8_t kRobot = 3;
+/// The loop period of both ends (and the clock's step) [s].
+constexpr double kStepS = 0.005;
 
 LoraParams fast_lora() {
   LoraParams p;
@@ -34,25 +39,22 @@ class LinkOverEmulators : public ::testing::Test {
  protected:
   void start(ChannelConfig channel, double link_timeout_s = 3.0,
              double telemetry_interval_s = 0.5) {
-    host_ = std::make_unique<Rn2903EmulatorHost>(2, channel);
-    host_->start();
-    for (int node = 0; node < 2; ++node) {
-      ports_[node].open({host_->slave_path(node), 57600});
-      Rn2903DriverConfig config;
-      config.lora = fast_lora();
-      config.reply_timeout = 200ms;
-      drivers_[node] = std::make_unique<Rn2903Driver>(ports_[node], config);
-      drivers_[node]->start();
-    }
+    EmulatedRadioPairConfig pair;
+    pair.channel = channel;
+    pair.driver.lora = fast_lora();
+    // Simulated time: the serial exchanges take none, so these only guard a silent module.
+    pair.driver.reply_timeout = 1000ms;
+    pair.driver.reset_timeout = 3000ms;
+    radios_ = std::make_unique<EmulatedRadioPair>(clock_, pair);
+    epoch_ = clock_.now();
     RobotLinkConfig robot;
     robot.robot_id = kRobot;
     robot.teleop.link_timeout_s = link_timeout_s;
     robot.telemetry_interval_s = telemetry_interval_s;
     robot.lora = LoraAirtime{fast_lora(), TxPolicy{}};
     robot.security.join_interval_s = 0.2;  // fast retries when a join frame meets half duplex
-    robot_ = std::make_unique<RobotSide>(*drivers_[0], test_key(), robot, epoch_,
+    robot_ = std::make_unique<RobotLink>(test_key(), robot, nullptr,
                                          testing::counting_nonces(testing::kRobotNonce));
-    robot_->start();
     BaseLinkConfig base;
     base.robot_id = kRobot;
     base.timing = lora_link_timing(fast_lora(), TxPolicy{});
@@ -62,89 +64,115 @@ class LinkOverEmulators : public ::testing::Test {
     base_ =
         std::make_unique<BaseLink>(test_key(), base, testing::counting_nonces(testing::kBaseNonce));
     // The robot joins first (its join request goes out at once); the session's first telemetry
-    // confirms it. Let that frame finish before frames are injected (half duplex).
-    ASSERT_TRUE(run_base_until([&] { return base_->has_session(); }, 8s));  // 30 % loss: retries
-    // The base has a session once it sent its accept; the robot still has to hear it (and may
-    // retry its join under load) before its first telemetry goes out.
-    ASSERT_TRUE(wait_until([&] { return robot_->snapshot().stats.telemetry_sent >= 1; }, 8s));
-    std::this_thread::sleep_for(30ms);
+    // confirms it (30 % loss: retries).
+    ASSERT_TRUE(run_until([&] { return base_->has_session(); }, 8.0));
+    ASSERT_TRUE(run_until([&] { return robot_->stats().telemetry_sent >= 1; }, 8.0));
+    run_for(0.03);  // that frame ends before frames are injected (half duplex)
   }
   void TearDown() override {
-    if (robot_) robot_->stop();
-    if (host_) host_->stop();
+    if (radios_) radios_->stop();
   }
-  /// Runs the base station loop until `condition` or the timeout.
-  bool run_base_until(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-      testing::base_step(base(), *base_, epoch_);
+  double now_s() const { return std::chrono::duration<double>(clock_.now() - epoch_).count(); }
+  /// One loop period: the clock moves (the modules act), then the robot's loop body, then the
+  /// base station's, each reading the frames that arrived by now.
+  void step() {
+    ++steps_;
+    if (!radios_->advance_to(epoch_ + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(steps_ * kStepS))))
+      ++hold_limits_hit_;
+    robot_step(now_s());
+    base_step(now_s());
+  }
+  /// Steps until `condition` or `max_s` of simulated time; false on the limit.
+  bool run_until(const std::function<bool()>& condition, double max_s) {
+    const double end_s = now_s() + max_s;
+    while (now_s() < end_s) {
       if (condition()) return true;
+      step();
     }
     return condition();
   }
-  Rn2903Driver& base() { return *drivers_[1]; }
+  void run_for(double s) {
+    run_until([] { return false; }, s);
+  }
+  void robot_step(double now) {
+    RadioWorker& radio = radios_->robot();
+    while (auto received = radio.receive(0ms)) {
+      if (auto reply = testing::robot_take_frame(*robot_, radio, *received, now, record_))
+        radio.send(*reply);
+    }
+    robot_->update(now);
+    if (auto frame = robot_->next_frame(now, testing::robot_test_status())) radio.send(*frame);
+  }
+  void base_step(double now) {
+    RadioWorker& radio = radios_->base();
+    if (auto frame = base_->next_frame(now)) radio.send(*frame);
+    while (auto received = radio.receive(0ms)) {
+      auto in = base_->on_frame(received->bytes, now);
+      if (in.reply) radio.send(*in.reply);
+    }
+  }
+  const TeleopOutput& output() const { return robot_->output(); }
   /// Sends raw bytes from the base station's module until the robot has processed them
-  /// (accepted or rejected). A frame that started while the robot was not listening yet (half
+  /// (accepted or rejected). A frame that started while the robot was not listening (half
   /// duplex) never arrived, so sending it again is not a replay.
   void inject(const std::vector<std::uint8_t>& frame) {
-    auto processed = [&] {
-      const auto snap = robot_->snapshot();
-      return snap.accepted.size() + snap.rejections.size();
-    };
+    auto processed = [&] { return record_.accepted.size() + record_.rejections.size(); };
     const std::size_t before = processed();
     for (int attempt = 0; attempt < 5; ++attempt) {
-      ASSERT_EQ(base().transmit(frame), TxStatus::sent);
-      if (wait_until([&] { return processed() > before; }, 300ms)) return;
+      ASSERT_TRUE(radios_->base().send(frame));
+      if (run_until([&] { return processed() > before; }, 0.3)) return;
     }
     FAIL() << "the robot never heard the injected frame";
   }
 
-  std::chrono::steady_clock::time_point epoch_ = std::chrono::steady_clock::now();
-  std::unique_ptr<Rn2903EmulatorHost> host_;
-  SerialPort ports_[2];
-  std::unique_ptr<Rn2903Driver> drivers_[2];
-  std::unique_ptr<RobotSide> robot_;
+  ManualClock clock_;
+  Clock::time_point epoch_;
+  long steps_ = 0;
+  int hold_limits_hit_ = 0;  ///< steps whose wait for the radio threads hit its wall guard
+  std::unique_ptr<EmulatedRadioPair> radios_;
+  std::unique_ptr<RobotLink> robot_;
   std::unique_ptr<BaseLink> base_;
+  testing::RobotRecord record_;
 };
 
 TEST_F(LinkOverEmulators, CommandsArriveAndAct) {
   start(ChannelConfig{});
   base_->send_command(ModeCommand{TeleopMode::manual});
   std::vector<DeliveryReport> reports;
-  ASSERT_TRUE(run_base_until(
+  ASSERT_TRUE(run_until(
       [&] {
         for (auto& r : base_->take_reports()) reports.push_back(r);
         return !reports.empty();
       },
-      2s));
+      2.0));
   EXPECT_TRUE(reports[0].delivered);
   EXPECT_EQ(reports[0].status, AckStatus::accepted);
   base_->set_joystick(DriveCommand{-50, 80});  // half right, 80 % ahead
-  ASSERT_TRUE(run_base_until([&] { return robot_->snapshot().output.command.linear_mps > 0; }, 2s));
-  const auto driving = robot_->snapshot().output;
+  ASSERT_TRUE(run_until([&] { return output().command.linear_mps > 0; }, 2.0));
+  const auto driving = output();
   EXPECT_EQ(driving.mode, TeleopMode::manual);
   EXPECT_DOUBLE_EQ(driving.command.linear_mps, 0.4);     // 0.8 * 0.5 m/s
   EXPECT_DOUBLE_EQ(driving.command.angular_radps, 0.4);  // -(-0.5) * 0.8 rad/s
   // Joystick released: no more drive frames, the robot stops 1 s after the last one.
   base_->set_joystick(std::nullopt);
-  const auto released = std::chrono::steady_clock::now();
-  ASSERT_TRUE(
-      run_base_until([&] { return robot_->snapshot().output.command == WheelCommand{}; }, 2s));
-  const double stop_after_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - released).count();
+  const double released_s = now_s();
+  ASSERT_TRUE(run_until([&] { return output().command == WheelCommand{}; }, 2.0));
+  const double stop_after_s = now_s() - released_s;
+  std::printf("joystick released: command zero %.3f s later (simulated)\n", stop_after_s);
+  // drive_timeout_s (1 s) after the last drive frame, sent at most one drive period before.
   EXPECT_GT(stop_after_s, 0.8);
-  EXPECT_LT(stop_after_s, 1.6);
-  EXPECT_EQ(robot_->snapshot().output.mode, TeleopMode::manual);
+  EXPECT_LT(stop_after_s, 1.0 + 2 * kStepS + 1e-9);
+  EXPECT_EQ(output().mode, TeleopMode::manual);
   // Telemetry reached the base station with the robot's mode.
-  ASSERT_TRUE(run_base_until([&] { return base_->telemetry().has_value(); }, 2s));
+  ASSERT_TRUE(run_until([&] { return base_->telemetry().has_value(); }, 2.0));
   EXPECT_EQ(base_->telemetry()->battery_percent, 80);
-  ASSERT_TRUE(run_base_until([&] { return base_->telemetry()->mode == TeleopMode::manual; }, 2s));
+  ASSERT_TRUE(run_until([&] { return base_->telemetry()->mode == TeleopMode::manual; }, 2.0));
   EXPECT_LT(base_->telemetry()->uplink_rssi_dbm, 0);  // the emulator's path-loss model
   // Hand back: autonomy again.
   base_->send_command(HandBack{});
-  ASSERT_TRUE(
-      run_base_until([&] { return robot_->snapshot().output.mode == TeleopMode::autonomous; }, 2s));
-  EXPECT_TRUE(robot_->snapshot().output.autonomy_drives);
+  ASSERT_TRUE(run_until([&] { return output().mode == TeleopMode::autonomous; }, 2.0));
+  EXPECT_TRUE(output().autonomy_drives);
 }
 
 TEST_F(LinkOverEmulators, TamperedFramesAreRejectedAndDoNothing) {
@@ -157,17 +185,16 @@ TEST_F(LinkOverEmulators, TamperedFramesAreRejectedAndDoNothing) {
     tampered[byte] ^= static_cast<std::uint8_t>(1u << (byte % 8));
     inject(tampered);
   }
-  ASSERT_TRUE(wait_until([&] { return robot_->snapshot().rejections.size() == good.size(); }, 2s))
-      << robot_->snapshot().rejections.size();
-  const auto snap = robot_->snapshot();
-  EXPECT_TRUE(snap.accepted.empty());
-  EXPECT_EQ(snap.output.mode, TeleopMode::hold);  // boot mode: the e-stop never took effect
-  EXPECT_FALSE(snap.output.estop_latched);
-  EXPECT_EQ(snap.stats.acks_sent, 0);
-  for (const auto& error : snap.rejection_errors) EXPECT_FALSE(error.empty());
+  ASSERT_TRUE(run_until([&] { return record_.rejections.size() == good.size(); }, 2.0))
+      << record_.rejections.size();
+  EXPECT_TRUE(record_.accepted.empty());
+  EXPECT_EQ(output().mode, TeleopMode::hold);  // boot mode: the e-stop never took effect
+  EXPECT_FALSE(output().estop_latched);
+  EXPECT_EQ(robot_->stats().acks_sent, 0);
+  for (const auto& error : record_.rejection_errors) EXPECT_FALSE(error.empty());
   // The untampered frame does act.
   inject(good);
-  ASSERT_TRUE(wait_until([&] { return robot_->snapshot().output.estop_latched; }, 2s));
+  ASSERT_TRUE(run_until([&] { return output().estop_latched; }, 2.0));
 }
 
 TEST_F(LinkOverEmulators, ReplaysAndOldCountersAreRejected) {
@@ -175,21 +202,20 @@ TEST_F(LinkOverEmulators, ReplaysAndOldCountersAreRejected) {
   const auto manual = seal_frame(testing::session_key(kRobot), kRobot, Direction::uplink, 500,
                                  ModeCommand{TeleopMode::manual});
   inject(manual);
-  ASSERT_TRUE(wait_until([&] { return robot_->snapshot().output.mode == TeleopMode::manual; }, 2s));
+  ASSERT_TRUE(run_until([&] { return output().mode == TeleopMode::manual; }, 2.0));
   inject(seal_frame(testing::session_key(kRobot), kRobot, Direction::uplink, 501,
                     ModeCommand{TeleopMode::hold}));
-  ASSERT_TRUE(wait_until([&] { return robot_->snapshot().output.mode == TeleopMode::hold; }, 2s));
+  ASSERT_TRUE(run_until([&] { return output().mode == TeleopMode::hold; }, 2.0));
   // An attacker who recorded the "manual" frame replays it: rejected, the robot stays in hold.
   inject(manual);
   // A frame with a counter far below the window (e.g. from an earlier session).
   inject(seal_frame(testing::session_key(kRobot), kRobot, Direction::uplink, 400,
                     ModeCommand{TeleopMode::manual}));
-  ASSERT_TRUE(wait_until([&] { return robot_->snapshot().rejections.size() == 2; }, 2s));
-  const auto snap = robot_->snapshot();
-  EXPECT_EQ(snap.rejections[0], RejectReason::replay);
-  EXPECT_EQ(snap.rejections[1], RejectReason::too_old);
-  EXPECT_EQ(snap.output.mode, TeleopMode::hold);
-  EXPECT_EQ(snap.accepted.size(), 2u);
+  ASSERT_TRUE(run_until([&] { return record_.rejections.size() == 2; }, 2.0));
+  EXPECT_EQ(record_.rejections[0], RejectReason::replay);
+  EXPECT_EQ(record_.rejections[1], RejectReason::too_old);
+  EXPECT_EQ(output().mode, TeleopMode::hold);
+  EXPECT_EQ(record_.accepted.size(), 2u);
 }
 
 TEST_F(LinkOverEmulators, ThirtyPercentLossStillDeliversEveryModeChange) {
@@ -211,12 +237,12 @@ TEST_F(LinkOverEmulators, ThirtyPercentLossStillDeliversEveryModeChange) {
   };
   for (const auto& m : changes) base_->send_command(m);
   std::vector<DeliveryReport> reports;
-  ASSERT_TRUE(run_base_until(
+  ASSERT_TRUE(run_until(
       [&] {
         for (auto& r : base_->take_reports()) reports.push_back(r);
         return reports.size() == changes.size();
       },
-      15s))
+      15.0))
       << reports.size() << " of " << changes.size() << " completed";
   int retries = 0;
   for (std::size_t i = 0; i < changes.size(); ++i) {
@@ -225,11 +251,14 @@ TEST_F(LinkOverEmulators, ThirtyPercentLossStillDeliversEveryModeChange) {
     EXPECT_EQ(encode_payload(reports[i].message), encode_payload(changes[i]));
     retries += reports[i].attempts - 1;
   }
+  std::printf(
+      "30 %% loss: %zu mode changes delivered in %.2f s (simulated), %d retries, %d hold limits\n",
+      changes.size(), now_s(), retries, hold_limits_hit_);
   EXPECT_GT(retries, 0) << "30 % loss should have cost some retries";
   // The robot saw the changes in order (repeats of one change, when an ack was lost, are
   // harmless: each change is idempotent).
   std::vector<Message> seen;
-  for (const auto& m : robot_->snapshot().accepted) {
+  for (const auto& m : record_.accepted) {
     if (std::holds_alternative<DriveCommand>(m) || std::holds_alternative<Ack>(m)) continue;
     if (seen.empty() || encode_payload(seen.back()) != encode_payload(m) ||
         message_type(seen.back()) != message_type(m))
@@ -238,44 +267,43 @@ TEST_F(LinkOverEmulators, ThirtyPercentLossStillDeliversEveryModeChange) {
   ASSERT_EQ(seen.size(), changes.size());
   for (std::size_t i = 0; i < changes.size(); ++i)
     EXPECT_EQ(message_type(seen[i]), message_type(changes[i])) << i;
-  EXPECT_EQ(robot_->snapshot().output.mode, TeleopMode::hold);
+  EXPECT_EQ(output().mode, TeleopMode::hold);
 }
 
 TEST_F(LinkOverEmulators, LinkLossInManualModeLeadsToHold) {
   start(ChannelConfig{}, 1.5);
   base_->send_command(ModeCommand{TeleopMode::manual});
   base_->set_joystick(DriveCommand{0, 100});
-  ASSERT_TRUE(run_base_until([&] { return robot_->snapshot().output.command.linear_mps > 0; }, 2s));
-  host_->with_channel([](SimulatedChannel& c) { c.set_loss_probability(1.0); });  // out of range
-  const auto lost = std::chrono::steady_clock::now();
-  auto since = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - lost).count();
-  };
+  ASSERT_TRUE(run_until([&] { return output().command.linear_mps > 0; }, 2.0));
+  radios_->host().with_channel(
+      [](SimulatedChannel& c) { c.set_loss_probability(1.0); });  // out of range
+  const double lost_s = now_s();
+  auto since = [&] { return now_s() - lost_s; };
   // The joystick is still held at the base: frames go out but none arrive.
-  ASSERT_TRUE(
-      run_base_until([&] { return robot_->snapshot().output.command == WheelCommand{}; }, 2s));
-  EXPECT_LT(since(), 1.45);  // stopped by the 1 s drive expiry
-  ASSERT_TRUE(
-      run_base_until([&] { return robot_->snapshot().output.mode == TeleopMode::hold; }, 3s));
+  ASSERT_TRUE(run_until([&] { return output().command == WheelCommand{}; }, 2.0));
+  std::printf("link lost: command zero after %.3f s", since());
+  EXPECT_LT(since(), 1.0 + 2 * kStepS + 1e-9);  // stopped by the 1 s drive expiry
+  ASSERT_TRUE(run_until([&] { return output().mode == TeleopMode::hold; }, 3.0));
+  std::printf(", hold after %.3f s (simulated)\n", since());
   EXPECT_GT(since(), 1.2);
-  EXPECT_LT(since(), 2.6);  // 1.5 s link timeout
+  EXPECT_LT(since(), 1.5 + 2 * kStepS + 1e-9);  // 1.5 s link timeout
   // The link comes back with the joystick still held: the robot stays in hold.
-  host_->with_channel([](SimulatedChannel& c) { c.set_loss_probability(0.0); });
-  run_base_until([] { return false; }, 400ms);
-  EXPECT_EQ(robot_->snapshot().output.mode, TeleopMode::hold);
-  EXPECT_EQ(robot_->snapshot().output.command, WheelCommand{});
+  radios_->host().with_channel([](SimulatedChannel& c) { c.set_loss_probability(0.0); });
+  run_for(0.4);
+  EXPECT_EQ(output().mode, TeleopMode::hold);
+  EXPECT_EQ(output().command, WheelCommand{});
 }
 
 TEST_F(LinkOverEmulators, HelpRequestReachesTheBaseStation) {
   start(ChannelConfig{}, 3.0, 60.0);
   robot_->request_help(HelpRequest{HelpReason::stuck, 12.5, -3.0});
   std::vector<HelpRequest> help;
-  ASSERT_TRUE(run_base_until(
+  ASSERT_TRUE(run_until(
       [&] {
         for (auto& h : base_->take_help_requests()) help.push_back(h);
         return !help.empty();
       },
-      2s));
+      2.0));
   EXPECT_EQ(help[0].reason, HelpReason::stuck);
   EXPECT_NEAR(help[0].x_m, 12.5, 0.01);
   EXPECT_NEAR(help[0].y_m, -3.0, 0.01);

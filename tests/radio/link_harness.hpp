@@ -6,6 +6,8 @@
 #include <chrono>
 #include <functional>
 #include <mutex>
+#include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -29,6 +31,42 @@ inline bool wait_until(const std::function<bool()>& condition, std::chrono::mill
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return condition();
+}
+
+/// What a test robot accepted and rejected.
+struct RobotRecord {
+  std::vector<Message> accepted;         ///< every authentic uplink message, in order (not joins)
+  std::vector<RejectReason> rejections;  ///< of session frames (join frames are not counted)
+  std::vector<std::string> rejection_errors;
+};
+
+/// The robot's loop body for one received frame: into the link, recorded; returns the reply.
+inline std::optional<std::vector<std::uint8_t>> robot_take_frame(RobotLink& link,
+                                                                 FrameTransport& transport,
+                                                                 const ReceivedFrame& received,
+                                                                 double now_s,
+                                                                 RobotRecord& record) {
+  auto in = link.on_frame(received.bytes, now_s, received.rssi_dbm, received.snr_db);
+  const auto header = parse_frame_header(received.bytes, link.mic_bytes()).header;
+  if (in.result.frame) transport.frame_authenticated();
+  if (header && is_join_type(header->type)) {
+    // session plumbing, not a command: the tests count commands
+  } else if (in.result.frame) {
+    record.accepted.push_back(in.result.frame->message);
+  } else {
+    record.rejections.push_back(in.result.reason);
+    record.rejection_errors.push_back(in.result.error);
+  }
+  return std::move(in.reply);
+}
+
+/// The telemetry a test robot reports.
+inline Telemetry robot_test_status() {
+  Telemetry status;
+  status.battery_percent = 80;
+  status.battery_v = 26.4;
+  status.activity = RobotActivity::exploring;
+  return status;
 }
 
 class RobotSide {
@@ -57,7 +95,8 @@ class RobotSide {
   };
   Snapshot snapshot() {
     std::lock_guard lock(mutex_);
-    return {link_.output(), link_.stats(), accepted_, rejections_, rejection_errors_};
+    return {link_.output(), link_.stats(), record_.accepted, record_.rejections,
+            record_.rejection_errors};
   }
   bool has_session() {
     std::lock_guard lock(mutex_);
@@ -76,31 +115,14 @@ class RobotSide {
       {
         std::lock_guard lock(mutex_);
         const double now = seconds_since(epoch_);
-        if (received) {
-          auto in = link_.on_frame(received->bytes, now, received->rssi_dbm, received->snr_db);
-          const auto header = parse_frame_header(received->bytes, link_.mic_bytes()).header;
-          if (in.result.frame) transport_.frame_authenticated();
-          if (header && is_join_type(header->type)) {
-            // session plumbing, not a command: the tests count commands
-          } else if (in.result.frame) {
-            accepted_.push_back(in.result.frame->message);
-          } else {
-            rejections_.push_back(in.result.reason);
-            rejection_errors_.push_back(in.result.error);
-          }
-          reply = std::move(in.reply);
-        }
+        if (received) reply = robot_take_frame(link_, transport_, *received, now, record_);
         link_.update(now);
       }
       if (reply) transport_.send(*reply);
       std::optional<std::vector<std::uint8_t>> frame;
       {
         std::lock_guard lock(mutex_);
-        Telemetry status;
-        status.battery_percent = 80;
-        status.battery_v = 26.4;
-        status.activity = RobotActivity::exploring;
-        frame = link_.next_frame(seconds_since(epoch_), status);
+        frame = link_.next_frame(seconds_since(epoch_), robot_test_status());
       }
       if (frame) transport_.send(*frame);
     }
@@ -112,9 +134,7 @@ class RobotSide {
   std::mutex mutex_;
   std::atomic<bool> running_{false};
   std::thread thread_;
-  std::vector<Message> accepted_;
-  std::vector<RejectReason> rejections_;
-  std::vector<std::string> rejection_errors_;
+  RobotRecord record_;
 };
 
 /// The base station's loop body: send what is due, then listen briefly.
