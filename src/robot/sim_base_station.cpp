@@ -26,7 +26,8 @@ void SimBaseStation::step(double now_s) {
   // expires in the link after command_lifetime_s, so it is sent only with a session).
   const auto& telemetry = link_.telemetry();
   const bool robot_autonomous = telemetry && telemetry->mode == radio::TeleopMode::autonomous;
-  if (link_.has_session() && !driving_ && !fixed_drive_ && !link_.commands_pending() &&
+  if (link_.has_session() && !driving_ && !fixed_drive_ && !estop_pressed_ &&
+      !link_.commands_pending() &&
       (!autonomy_sent_ || (telemetry && !robot_autonomous && now_s >= next_autonomy_s_))) {
     link_.send_command(radio::ModeCommand{radio::TeleopMode::autonomous});
     autonomy_sent_ = true;
@@ -35,9 +36,9 @@ void SimBaseStation::step(double now_s) {
   for (const radio::HelpRequest& request : link_.take_help_requests()) {
     (void)request;
     ++help_requests_;
-    if (!driving_ && !fixed_drive_) on_help(now_s);
+    if (!driving_ && !fixed_drive_ && !estop_pressed_) on_help(now_s);
   }
-  link_.take_reports();
+  for (radio::DeliveryReport& report : link_.take_reports()) reports_.push_back(std::move(report));
   if (driving_) drive(now_s);
   if (auto out = link_.next_frame(now_s)) transport_.send(*out);
 }
@@ -47,6 +48,26 @@ void SimBaseStation::drive_manually(std::optional<radio::DriveCommand> drive) {
   if (!drive && fixed_drive_) link_.send_command(radio::HandBack{});
   fixed_drive_ = drive;
   link_.set_joystick(drive);
+}
+
+void SimBaseStation::press_estop(double now_s) {
+  estop_pressed_ = true;
+  if (driving_) {
+    driving_ = false;  // the person's intervention ends with the e-stop
+    SimIntervention& iv = interventions_.back();
+    iv.end_s = now_s;
+    iv.driven_m = person_.driven_m();
+    iv.gave_up = true;
+  }
+  fixed_drive_.reset();
+  link_.set_joystick(std::nullopt);
+  link_.send_command(radio::ModeCommand{radio::TeleopMode::emergency_stop});
+}
+
+void SimBaseStation::release_estop() {
+  if (!estop_pressed_) return;
+  estop_pressed_ = false;
+  link_.send_command(radio::EstopRelease{});
 }
 
 void SimBaseStation::on_help(double now_s) {

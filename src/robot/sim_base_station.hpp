@@ -44,6 +44,16 @@ class SimBaseStation {
   void drive_manually(std::optional<radio::DriveCommand> drive);
   /// The person stops answering (a fault: the robot's link goes quiet while it is driven).
   void set_silent(bool silent) { silent_ = silent; }
+  /// The person presses the e-stop (sent reliably, with retries): nobody drives and no
+  /// autonomy is asked for until release_estop().
+  void press_estop(double now_s);
+  /// The person releases the e-stop; the robot holds until the person lets it explore again
+  /// (as after boot).
+  void release_estop();
+  bool estop_pressed() const { return estop_pressed_; }
+  /// Every command's delivery report (acknowledged, or given up after the link's retries), in
+  /// the order they completed.
+  const std::vector<radio::DeliveryReport>& reports() const { return reports_; }
 
  private:
   void on_help(double now_s);
@@ -58,6 +68,8 @@ class SimBaseStation {
   bool driving_ = false;
   bool nothing_left_ = false;
   bool silent_ = false;
+  bool estop_pressed_ = false;
+  std::vector<radio::DeliveryReport> reports_;
   std::optional<radio::DriveCommand> fixed_drive_;
   int help_requests_ = 0;
   std::vector<SimIntervention> interventions_;

@@ -1,11 +1,13 @@
 // The faults of issue 12 on the whole system (`rb5 robot --sim`), each measured on the
 // simulation's clock and printed: the motor pty unplugged and back, the radio quiet while a
-// person drives, the camera stopping or blind, the pose NaN or jumping 5 m, a 3 s planning step.
+// person drives, the e-stop over 30 % packet loss, the camera stopping or blind, the pose NaN or
+// jumping 5 m, a 3 s planning step.
 // Nothing may leave the motors running without a fresh command; NaN never reaches them.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdio>
+#include <variant>
 
 #include "system_harness.hpp"
 
@@ -200,6 +202,65 @@ TEST_F(SystemTest, RadioQuietWhileAPersonDrivesStopsOneDriveTimeoutAfterTheLastF
   // The control tick falls on the first 10 ms loop step at or after it: one step of slack.
   EXPECT_LE(hold_s, drive_timeout_s + control_period_s + kLoopStepS + 1e-6);
   ASSERT_TRUE(run_until([&] { return !moving(); }, 1.0));
+  EXPECT_EQ(run_->world().collisions(), 0);
+}
+
+TEST_F(SystemTest, EstopOverThirtyPercentLossIsLatchedUntilReleased) {
+  SimRunOptions o;
+  o.max_time_s = 600.0;
+  o.channel.loss_probability = 0.3;  // each frame, either way (the emulator's loss knob)
+  o.channel.seed = 12;
+  start("hallway-loop", o);
+  ASSERT_TRUE(
+      run_until([&] { return run_->runtime().driver() == Driver::kAutonomy && moving(); }, 60.0))
+      << "never explored over the lossy link: " << run_->metrics()["radio"].dump();
+  run_for(2.0);
+  ASSERT_TRUE(moving());
+  SimBaseStation& base = *run_->base_station();
+  const std::size_t reports0 = base.reports().size();
+  const double pressed_s = run_->time_s();
+  base.press_estop(pressed_s);
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() == Driver::kEstop; }, 10.0))
+      << "the e-stop never reached the robot";
+  const double latched_s = run_->time_s() - pressed_s;
+  ASSERT_TRUE(run_until([&] { return !moving(); }, 1.0)) << "the wheels kept turning";
+  const double stopped_s = run_->time_s() - pressed_s;
+  ASSERT_TRUE(run_until([&] { return base.reports().size() > reports0; }, 20.0))
+      << "the e-stop was never acknowledged";
+  const double acked_s = run_->time_s() - pressed_s;
+  const radio::DeliveryReport report = base.reports()[reports0];
+  std::printf(
+      "e-stop over 30 %% loss: latched %.2f s after the press, wheels at zero %.2f s after it; "
+      "acknowledged after %.2f s, %d tries\n",
+      latched_s, stopped_s, acked_s, report.attempts);
+  ASSERT_TRUE(std::holds_alternative<radio::ModeCommand>(report.message));
+  EXPECT_EQ(std::get<radio::ModeCommand>(report.message).mode, radio::TeleopMode::emergency_stop);
+  EXPECT_TRUE(report.delivered);
+  EXPECT_EQ(report.status, radio::AckStatus::accepted);
+  EXPECT_GE(report.attempts, 1);
+  EXPECT_LE(latched_s, acked_s);  // the robot acts on the first copy it hears, not on the ack
+  // STOP at the next control tick (50 ms), the board at its next 10 ms tick: no ramp.
+  EXPECT_LE(stopped_s - latched_s, RuntimeOptions{}.control_period_s + 2 * kLoopStepS + 1e-6);
+  // Latched: 20 s with the wheels at zero at every step, whatever else arrives.
+  int steps_not_stopped = 0;
+  run_until(
+      [&] {
+        if (moving() || run_->runtime().driver() != Driver::kEstop) ++steps_not_stopped;
+        return false;
+      },
+      20.0);
+  EXPECT_EQ(steps_not_stopped, 0) << "the e-stop did not stay latched";
+  // Released over the same lossy link: the robot holds, then explores once the person lets it.
+  const double released_s = run_->time_s();
+  base.release_estop();
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() != Driver::kEstop; }, 10.0))
+      << "the release never reached the robot";
+  std::printf("e-stop released: unlatched %.2f s after the release, now %s\n",
+              run_->time_s() - released_s, to_string(run_->runtime().driver()));
+  EXPECT_NE(run_->runtime().driver(), Driver::kManual);
+  ASSERT_TRUE(
+      run_until([&] { return run_->runtime().driver() == Driver::kAutonomy && moving(); }, 30.0))
+      << "never explored again after the release";
   EXPECT_EQ(run_->world().collisions(), 0);
 }
 
