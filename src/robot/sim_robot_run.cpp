@@ -20,7 +20,7 @@ constexpr double kTickS = 0.01;  ///< the board's control tick and the body's st
 /// The longest wall time a tick waits for the radio threads to release the clock: a guard, so
 /// that a module that never answers still sees its reply timeout come (then 10 ms simulated per
 /// this much wall).
-constexpr std::chrono::milliseconds kRadioHoldLimit{100};
+constexpr std::chrono::milliseconds kRadioHoldLimit{1000};
 
 double wall_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -333,6 +333,18 @@ nlohmann::json SimRobotRun::metrics() const {
                   {"base_radio_send_failures", base_radio.stats().send_failures},
                   {"base_radio_received", base_radio.stats().received},
                   {"base_radio_dropped_outgoing", base_radio.stats().dropped_outgoing}};
+    for (const int node : {radio::EmulatedRadioPair::kRobot, radio::EmulatedRadioPair::kBase}) {
+      const radio::Rn2903Stats& d = radios_->driver(node).stats();
+      m["radio"][node == radio::EmulatedRadioPair::kRobot ? "robot_driver" : "base_driver"] = {
+          {"frames_sent", d.frames_sent},
+          {"frames_received", d.frames_received},
+          {"tx_failures", d.tx_failures},
+          {"timeouts", d.timeouts},
+          {"busy_replies", d.busy_replies},
+          {"unexpected_lines", d.unexpected_lines},
+          {"stray_async_lines", d.stray_async_lines},
+          {"resets", d.resets}};
+    }
   }
   return m;
 }

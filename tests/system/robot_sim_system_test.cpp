@@ -6,6 +6,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
+#include <string>
+#include <tuple>
 
 #include "sim/simulation.hpp"
 #include "system_harness.hpp"
@@ -19,6 +22,10 @@ using testing::SystemTest;
 /// the lock-step system run.
 double explore_coverage(const sim::World& world, const Config& core, std::uint64_t seed,
                         double max_time_s) {
+  // Both hallway-loop runs compare with the same reference: computed once per test program.
+  static std::map<std::tuple<std::string, std::uint64_t, double>, double> computed;
+  const auto key = std::make_tuple(world.name, seed, max_time_s);
+  if (auto it = computed.find(key); it != computed.end()) return it->second;
   sim::SimulationConfig config;
   config.core = core;
   config.compute.planning_rate_hz = 1.0 / core.explorer.planning_period_s;
@@ -34,13 +41,17 @@ double explore_coverage(const sim::World& world, const Config& core, std::uint64
               simulation.metrics().end_reason.c_str(), simulation.coverage(),
               simulation.metrics().collisions, simulation.metrics().interventions,
               simulation.time_s());
-  return simulation.coverage();
+  return computed[key] = simulation.coverage();
 }
 
-void explore_world(SystemTest& t, const std::string& world, double max_time_s, bool radio) {
+nlohmann::json explore_world(SystemTest& t, const std::string& world, double max_time_s,
+                             bool radio) {
   SimRunOptions options;
   options.max_time_s = max_time_s;
   options.radio = radio;
+  // As fast as the machine runs it: every radio thread's wall time is held out of simulated
+  // time (EmulatedRadioPair), so no speed cap is needed.
+  options.max_speed = 1000.0;
   t.start(world, options);
   SimRobotRun& run = *t.run_;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -52,17 +63,18 @@ void explore_world(SystemTest& t, const std::string& world, double max_time_s, b
   const nlohmann::json m = run.metrics();
   std::printf(
       "rb5 robot --sim %s: %s after %.0f s simulated in %.1f s wall (%.0fx): coverage "
-      "%.3f, %d collisions, %d interventions, %d help requests\n",
+      "%.3f, %d collisions, %d interventions, %d help requests, %d radio hold limits\n",
       world.c_str(), run.end_reason().c_str(), run.time_s(), wall_s, run.time_s() / wall_s,
       m["coverage"].get<double>(), m["collisions"].get<int>(), m["interventions"].get<int>(),
-      m["stuck_events"].get<int>());
+      m["stuck_events"].get<int>(), radio ? m["radio"]["hold_limits_hit"].get<int>() : 0);
   EXPECT_EQ(m["collisions"].get<int>(), 0);
   const double reference = explore_coverage(*t.world_, t.core_, 1, max_time_s);
   EXPECT_NEAR(m["coverage"].get<double>(), reference, 0.02);
-  if (!radio) return;
+  if (!radio) return m;
   // Every intervention went over the emulated LoRa link: each help request the explorer made
   // reached the base station over the radio, and the person drove only through it.
-  ASSERT_NE(run.base_station(), nullptr);
+  EXPECT_NE(run.base_station(), nullptr);
+  if (run.base_station() == nullptr) return m;
   EXPECT_EQ(run.base_station()->help_requests() > 0, m["stuck_events"].get<int>() > 0);
   EXPECT_EQ(static_cast<int>(run.base_station()->interventions().size()),
             m["interventions"].get<int>());
@@ -70,6 +82,7 @@ void explore_world(SystemTest& t, const std::string& world, double max_time_s, b
     EXPECT_GT(m["radio"]["base_drive_frames"].get<int>(), 0);
   }
   EXPECT_GE(m["radio"]["robot_sessions"].get<int>(), 1);
+  return m;
 }
 
 TEST_F(SystemTest, HallwayLoopExploredThroughTheMotorEmulator) {
@@ -78,6 +91,13 @@ TEST_F(SystemTest, HallwayLoopExploredThroughTheMotorEmulator) {
 
 TEST_F(SystemTest, HallwayLoopExploredThroughTheEmulators) {
   explore_world(*this, "hallway-loop", 900.0, true);
+}
+
+// The tunnel needs help: the explorer gets stuck in it (rb5 explore: 4 interventions) and the
+// person drives it out over LoRa each time.
+TEST_F(SystemTest, HallwayTunnelExploredThroughTheEmulators) {
+  const nlohmann::json m = explore_world(*this, "hallway-tunnel", 1200.0, true);
+  EXPECT_GT(m["interventions"].get<int>(), 0);
 }
 
 }  // namespace
