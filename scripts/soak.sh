@@ -5,6 +5,9 @@
 # Checks: no crash, no leak, 0 collisions, every fault noticed in the log, resident set growth
 # under 10 % (sampled). Long: run it alone (not in parallel with other builds or tests).
 #   scripts/soak.sh [SECONDS] [SEED]
+# RB5_SOAK_BUILDS: the builds to run (default "release asan"); RB5_SOAK_RELEASE_DIR /
+# RB5_SOAK_ASAN_DIR: their folders (default build-soak-release / build-soak-asan, so an existing
+# build with the same options can be reused); RB5_SOAK_RADIO=0: without the LoRa pair.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-7200}"
@@ -18,16 +21,19 @@ if [[ -z "$world" ]]; then
   [[ -n "$world" ]] || world=hallway-tunnel
 fi
 echo "soak: $seconds s simulated on $world, seed $seed"
-for build in build-soak-release build-soak-asan; do
-  if [[ $build == *asan ]]; then
+for kind in ${RB5_SOAK_BUILDS:-release asan}; do
+  if [[ $kind == asan ]]; then
+    build="${RB5_SOAK_ASAN_DIR:-build-soak-asan}"
     opts=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB5_SANITIZE=ON -DRB5_BUILD_BENCH=OFF
           -DRB5_BUILD_FIRMWARE=OFF)
   else
+    build="${RB5_SOAK_RELEASE_DIR:-build-soak-release}"
     opts=(-DCMAKE_BUILD_TYPE=Release -DRB5_BUILD_BENCH=OFF -DRB5_BUILD_FIRMWARE=OFF)
   fi
   cmake -S . -B "$build" "${opts[@]}" >/dev/null
   cmake --build "$build" -j2 --target rb5_system_soak_test
   RB5_SOAK_S="$seconds" RB5_SOAK_SEED="$seed" RB5_SOAK_WORLD="$world" \
     ASAN_OPTIONS=detect_leaks=1 \
-    "$build/tests/system/rb5_system_soak_test" --gtest_filter='*Soak*' | tee "$build/soak.log"
+    /usr/bin/time -v "$build/tests/system/rb5_system_soak_test" --gtest_filter='*Soak*' \
+    2> >(tee "$build/soak.time" >&2) | tee "$build/soak.log"
 done

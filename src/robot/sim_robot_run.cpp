@@ -201,9 +201,9 @@ bool SimRobotRun::step() {
     record_sample();
     next_sample_s_ += options_.trajectory_period_s;
   }
-  if (runtime_->explorer_status().state == ExplorerState::kDone) {
+  if (options_.end_when_explored && runtime_->explorer_status().state == ExplorerState::kDone) {
     end_reason_ = "done";
-  } else if (base_ && base_->nothing_left()) {
+  } else if (options_.end_when_explored && base_ && base_->nothing_left()) {
     end_reason_ = "nothing_left";
   } else if (!base_ && !station_udp_ && options_.end_when_stuck &&
              runtime_->explorer_status().state == ExplorerState::kStuck) {

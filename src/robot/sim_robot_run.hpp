@@ -58,6 +58,9 @@ struct SimRunOptions {
   double trajectory_period_s = 0.25;
   /// Without a radio nobody can help a stuck robot: end the run then (false: keep standing).
   bool end_when_stuck = true;
+  /// The explorer done, or the person finding nothing left to explore, ends the run (false: it
+  /// stands, e.g. in a soak).
+  bool end_when_explored = true;
   /// Set: the link goes to a real station over UDP (a person drives from the page); `radio` is
   /// ignored and max_speed must be 1 (the station runs on the wall clock).
   std::optional<SimStationLink> station;
