@@ -13,23 +13,15 @@ const EmulatedRadioPairConfig& checked(const EmulatedRadioPairConfig& c) {
   if (c.max_queue < 1) throw std::invalid_argument("emulated radio pair: max_queue must be >= 1");
   if (c.hold_limit < 1ms || c.hold_limit > 10000ms)
     throw std::invalid_argument("emulated radio pair: hold_limit must be in [1, 10000] ms");
-  if (!(c.start_speed >= 1.0 && c.start_speed <= 1000.0))
-    throw std::invalid_argument("emulated radio pair: start_speed must be in [1, 1000]");
   return c;
 }
 
-/// Moves `clock` on a thread of its own while `work` runs: `step` of simulated time per wall
-/// millisecond, after the radio threads let it go (waiting at most `hold_limit`) if asked.
-template <class Work>
-void with_clock_moving(ManualClock& clock, Clock::duration step, std::chrono::milliseconds limit,
-                       bool respect_holds, Work&& work) {
+/// Runs `move` (one move of the clock) over and over on a thread of its own while `work` runs.
+template <class Move, class Work>
+void with_clock_moving(Move&& move, Work&& work) {
   std::atomic<bool> moving{true};
   std::thread pacer([&] {
-    while (moving) {
-      if (respect_holds) clock.wait_released(limit);
-      clock.advance(step);
-      std::this_thread::sleep_for(1ms);
-    }
+    while (moving) move();
   });
   try {
     work();
@@ -52,13 +44,18 @@ EmulatedRadioPair::EmulatedRadioPair(ManualClock& clock, EmulatedRadioPairConfig
     drivers_[static_cast<std::size_t>(node)] = std::make_unique<Rn2903Driver>(
         ports_[static_cast<std::size_t>(node)], config_.driver, clock_);
   }
-  // The modules reboot in simulated time: the clock moves while the drivers start them (a
-  // command's reply takes none: the pacer waits for the drivers' holds).
-  const auto step = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(0.001 * config_.start_speed));
-  with_clock_moving(clock_, step, config_.hold_limit, true, [&] {
-    for (auto& d : drivers_) d->start();
-  });
+  // The modules reboot in simulated time: the clock moves while the drivers start them, 1 ms at
+  // a time once the radio threads let it go (a command's reply takes none) and the modules have
+  // acted at it (the banner after a reset is written, and held, at its time on any machine).
+  with_clock_moving(
+      [&] {
+        clock_.wait_released(config_.hold_limit);
+        clock_.advance(std::chrono::milliseconds(1));
+        host_.catch_up(config_.hold_limit);
+      },
+      [&] {
+        for (auto& d : drivers_) d->start();
+      });
   for (int node = 0; node < 2; ++node) {
     workers_[static_cast<std::size_t>(node)] = std::make_unique<RadioWorker>(
         *drivers_[static_cast<std::size_t>(node)], config_.max_queue, clock_);
@@ -83,10 +80,15 @@ void EmulatedRadioPair::stop() {
   if (stopped_) return;
   stopped_ = true;
   // A worker may have a frame on air or wait for a reply in simulated time.
-  with_clock_moving(clock_, 10ms, config_.hold_limit, false, [&] {
-    for (auto& w : workers_)
-      if (w) w->stop();
-  });
+  with_clock_moving(
+      [&] {
+        clock_.advance(10ms);
+        std::this_thread::sleep_for(1ms);
+      },
+      [&] {
+        for (auto& w : workers_)
+          if (w) w->stop();
+      });
   host_.stop();
 }
 

@@ -28,9 +28,6 @@ struct EmulatedRadioPairConfig {
   /// never answers still sees its reply timeout come (the clock then moves while held).
   /// [1 .. 10000] ms
   std::chrono::milliseconds hold_limit{1000};
-  /// Simulated seconds per wall second while the drivers start the modules (their reboot takes
-  /// simulated time). [1 .. 1000]
-  double start_speed = 25.0;
 };
 
 class EmulatedRadioPair {

@@ -133,7 +133,6 @@ void SimRobotRun::open_radio(const Config& core) {
   pair.channel = options_.channel;
   pair.driver = sim_driver_config();
   pair.hold_limit = kRadioHoldLimit;
-  pair.start_speed = options_.max_speed;
   radios_ = std::make_unique<radio::EmulatedRadioPair>(clock_, pair);
   clock_start_ = clock_.now();
 

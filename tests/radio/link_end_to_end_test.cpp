@@ -71,6 +71,8 @@ class LinkOverEmulators : public ::testing::Test {
   }
   void TearDown() override {
     if (radios_) radios_->stop();
+    std::printf("%.2f s simulated in %ld steps, %d hold limits hit\n", now_s(), steps_,
+                hold_limits_hit_);
   }
   double now_s() const { return std::chrono::duration<double>(clock_.now() - epoch_).count(); }
   /// One loop period: the clock moves (the modules act), then the robot's loop body, then the
