@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package rb5 needs to build, test and run. Idempotent: packages that
 # are already installed are not touched, and nothing is downloaded when all are there.
-# `scripts/setup.sh aarch64` installs the aarch64 cross build's packages instead (Debian's
-# multiarch: the arm64 architecture, the :arm64 -dev packages, the cross compiler, qemu-user).
+#   scripts/setup.sh                 the native packages (build, tests, ROS, the station's npm ones)
+#   scripts/setup.sh aarch64         the aarch64 cross build's packages instead (Debian's
+#                                    multiarch: the arm64 architecture, the :arm64 -dev packages,
+#                                    the cross compiler, qemu-user)
+#   scripts/setup.sh native aarch64  both in one apt-get run (scripts/test.sh: one package-list
+#                                    update and one dpkg run instead of two)
 set -euo pipefail
 
-PACKAGES=(
+NATIVE_PACKAGES=(
   # toolchain
   cmake g++ make pkg-config clang libclang-rt-14-dev
   # libraries
@@ -25,24 +29,35 @@ PACKAGES=(
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+native=0
 aarch64=0
-if [ "${1:-}" = "aarch64" ]; then
-  aarch64=1
+[ $# -eq 0 ] && native=1
+for arg in "$@"; do
+  case "$arg" in
+    native) native=1 ;;
+    aarch64) aarch64=1 ;;
+    *) echo "setup.sh: unknown package set '$arg' (native, aarch64)" >&2; exit 2 ;;
+  esac
+done
+PACKAGES=()
+if [ "$native" = 1 ]; then
+  PACKAGES+=("${NATIVE_PACKAGES[@]}")
+  # Node.js and npm for the station page's npm packages; a Node.js that brings its own npm (e.g.
+  # NodeSource's) is kept: Debian's npm package would conflict with it.
+  command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+  command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
+fi
+if [ "$aarch64" = 1 ]; then
   # The static Jetson build (scripts/build-aarch64.sh). The header-only packages (Eigen,
   # nlohmann-json, CLI11, Boost) are arch-independent: the native ones serve. libyaml-cpp-dev is
   # not Multi-Arch: same in Debian 12, so build-aarch64.sh unpacks its arm64 .deb instead.
-  PACKAGES=(
+  PACKAGES+=(
     g++-aarch64-linux-gnu qemu-user pkg-config
     libspdlog-dev:arm64 libfmt-dev:arm64 libssl-dev:arm64 libpng-dev:arm64
     zlib1g-dev:arm64 liblzf-dev:arm64 libcairo2-dev:arm64 libgtest-dev:arm64 libgmock-dev:arm64
   )
   # A new architecture: the apt-get update below (the :arm64 packages are missing) fetches its lists.
   dpkg --print-foreign-architectures | grep -qx arm64 || $SUDO dpkg --add-architecture arm64
-else
-  # Node.js and npm for the station page's npm packages; a Node.js that brings its own npm (e.g.
-  # NodeSource's) is kept: Debian's npm package would conflict with it.
-  command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
-  command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 fi
 
 missing=()
@@ -62,7 +77,7 @@ fi
 # The station page's npm packages (web/package-lock.json: nipplejs, playwright-core) into the
 # default build tree; only when the lockfile changed. Other build trees get them from the CMake
 # build (web/CMakeLists.txt), the same `npm ci`. Not for the aarch64 packages.
-[ "$aarch64" = 1 ] && exit 0
+[ "$native" = 1 ] || exit 0
 root="$(cd "$(dirname "$0")/.." && pwd)"
 stamp="$root/build/web/node_modules/.package-lock.json"
 if [ ! -f "$stamp" ] || [ "$root/web/package-lock.json" -nt "$stamp" ]; then

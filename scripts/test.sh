@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test on a fresh Debian 12 machine: set up, build, and run
 #  1. the firmware core cross-compiled for the Teensy 4.0 (Cortex-M7), with its size,
-#  2. the libFuzzer targets for a fixed budget each (RB5_FUZZ_SECONDS, default 30),
+#  2. the libFuzzer targets for a fixed budget each (RB5_FUZZ_SECONDS, default 30), one per core
+#     at a time,
 #  3. all GoogleTest suites under AddressSanitizer + UndefinedBehaviorSanitizer,
 #  4. the aarch64 (Jetson) cross build, static, with the core, drive and radio suites under
 #     qemu-user (scripts/build-aarch64.sh; RB5_SKIP_AARCH64=1 skips it),
@@ -11,7 +12,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
-scripts/setup.sh
+# The aarch64 step's packages come in the same apt-get run as the native ones.
+if [ "${RB5_QUICK:-0}" != "1" ] && [ "${RB5_SKIP_AARCH64:-0}" != "1" ]; then
+  scripts/setup.sh native aarch64
+else
+  scripts/setup.sh
+fi
 
 if [ "${RB5_QUICK:-0}" != "1" ]; then
   echo "== firmware: Cortex-M7 cross build"
@@ -22,18 +28,37 @@ if [ "${RB5_QUICK:-0}" != "1" ]; then
     -DRB5_BUILD_TESTS=OFF -DRB5_BUILD_BENCH=OFF -DRB5_BUILD_FIRMWARE=OFF >/dev/null
   cmake --build build-fuzz -j"$jobs" --target rb5_fuzz_all
   seconds=${RB5_FUZZ_SECONDS:-30}
-  for f in build-fuzz/fuzz/fuzz_*; do
-    [ -x "$f" ] || continue
+  # One fuzz target per core at a time, each with its own full budget: a libFuzzer run is one
+  # busy process, so on 2 cores two of them take the wall time of one.
+  fuzz_one() {
+    local f=$1 name corpus seeds
     name=$(basename "$f")
     corpus="build-fuzz/corpus/$name"
     mkdir -p "$corpus"
     seeds="fuzz/seeds/${name#fuzz_}"
     [ -d "$seeds" ] || seeds=""
-    echo "-- $name for ${seconds}s"
-    "$f" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
-      "$corpus" $seeds 2>"build-fuzz/$name.log" || { tail -50 "build-fuzz/$name.log"; exit 1; }
-    grep -E "stat::number_of_executed_units|Done" "build-fuzz/$name.log" | tail -2
+    if "$f" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
+      "$corpus" $seeds 2>"build-fuzz/$name.log"; then
+      echo "-- $name for ${seconds}s: $(grep -E "stat::number_of_executed_units" \
+        "build-fuzz/$name.log" | tail -1)"
+    else
+      echo "-- $name FAILED"; tail -50 "build-fuzz/$name.log"; return 1
+    fi
+  }
+  # In batches of $jobs: every target has the same budget, so a batch ends when its first does.
+  fuzz_failed=0
+  pids=()
+  for f in build-fuzz/fuzz/fuzz_* ""; do
+    if [ -n "$f" ] && [ -x "$f" ]; then
+      fuzz_one "$f" &
+      pids+=($!)
+    fi
+    if [ ${#pids[@]} -ge "$jobs" ] || { [ -z "$f" ] && [ ${#pids[@]} -gt 0 ]; }; then
+      for pid in "${pids[@]}"; do wait "$pid" || fuzz_failed=1; done
+      pids=()
+    fi
   done
+  [ "$fuzz_failed" = 0 ] || { echo "fuzz: a target failed (its log is above)"; exit 1; }
 
   echo "== tests under AddressSanitizer + UBSan"
   # The ROS adapter's tests run in the Release build only (ROS's own libraries are not built
