@@ -5,8 +5,10 @@
 #   scripts/setup.sh aarch64         the aarch64 cross build's packages instead (Debian's
 #                                    multiarch: the arm64 architecture, the :arm64 -dev packages,
 #                                    the cross compiler, qemu-user)
-#   scripts/setup.sh native aarch64  both in one apt-get run (scripts/test.sh: one package-list
-#                                    update and one dpkg run instead of two)
+#   scripts/setup.sh native aarch64  both in one apt-get run
+# RB5_SETUP_DOWNLOAD_ONLY=1 fetches the missing packages into apt's cache without installing
+# them: scripts/test.sh downloads the aarch64 ones (most of their install time on a slow mirror)
+# while the other steps compile, and build-aarch64.sh's own setup.sh then installs from the cache.
 set -euo pipefail
 
 NATIVE_PACKAGES=(
@@ -69,8 +71,13 @@ done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages already installed"
 else
-  echo "setup: installing ${missing[*]}"
   $SUDO apt-get update -qq
+  if [ "${RB5_SETUP_DOWNLOAD_ONLY:-0}" = 1 ]; then
+    echo "setup: downloading ${missing[*]}"
+    $SUDO apt-get install -y -qq --no-install-recommends --download-only "${missing[@]}"
+    exit 0
+  fi
+  echo "setup: installing ${missing[*]}"
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 

@@ -12,11 +12,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
-# The aarch64 step's packages come in the same apt-get run as the native ones.
+scripts/setup.sh
+aarch64=0
 if [ "${RB5_QUICK:-0}" != "1" ] && [ "${RB5_SKIP_AARCH64:-0}" != "1" ]; then
-  scripts/setup.sh native aarch64
-else
-  scripts/setup.sh
+  aarch64=1
+  # The aarch64 step's packages download while steps 1-3 compile (network, not CPU); step 4
+  # installs them from apt's cache.
+  mkdir -p build-aarch64
+  RB5_SETUP_DOWNLOAD_ONLY=1 scripts/setup.sh aarch64 >build-aarch64/download.log 2>&1 &
+  aarch64_download=$!
 fi
 
 if [ "${RB5_QUICK:-0}" != "1" ]; then
@@ -63,15 +67,20 @@ if [ "${RB5_QUICK:-0}" != "1" ]; then
   echo "== tests under AddressSanitizer + UBSan"
   # The ROS adapter's tests run in the Release build only (ROS's own libraries are not built
   # with the sanitizers, and the graph test is timing-bound).
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRB5_SANITIZE=ON -DRB5_BUILD_BENCH=OFF \
-    -DRB5_BUILD_FIRMWARE=OFF -DRB5_ROS=OFF >/dev/null
+  # -g1 (line tables) instead of RelWithDebInfo's -g: the same -O2 code, and stack traces keep
+  # function, file and line, at a third less compiler CPU (docs/testing.md). Only what ctest
+  # runs: no examples (the Release build compiles them), benchmarks or firmware.
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+    -DRB5_SANITIZE=ON -DRB5_BUILD_BENCH=OFF -DRB5_BUILD_EXAMPLES=OFF -DRB5_BUILD_FIRMWARE=OFF \
+    -DRB5_ROS=OFF >/dev/null
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" \
     ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 300
 
-  if [ "${RB5_SKIP_AARCH64:-0}" != "1" ]; then
+  if [ "$aarch64" = 1 ]; then
     echo "== aarch64 (Jetson): static cross build, core/drive/radio suites under qemu-user"
+    wait "$aarch64_download" || { cat build-aarch64/download.log; exit 1; }
     scripts/build-aarch64.sh
   fi
 fi
