@@ -24,6 +24,7 @@ option(RB5_STATIC "Link every program statically (the aarch64 cross build, docs/
 set(RB5_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder with real maps and depth frames")
 
 include(cmake/rb5_options.cmake)
+include(cmake/rb5_pch.cmake)
 if(RB5_STATIC)
   include(cmake/rb5_static_deps.cmake)
 endif()
@@ -82,3 +83,5 @@ endif()
 if(RB5_FUZZ)
   add_subdirectory(fuzz)
 endif()
+# Last: every target above exists (cmake/rb5_pch.cmake).
+rb5_use_precompiled_headers()

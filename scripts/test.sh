@@ -8,7 +8,7 @@
 #     qemu-user (scripts/build-aarch64.sh; RB5_SKIP_AARCH64=1 skips it),
 #  5. all GoogleTest suites in the Release build, the ROS 1 graph tests included (label `ros`,
 #     on a real ROS master; the closing line is ctest's summary).
-# Set RB5_QUICK=1 to run only step 5.
+# Set RB5_QUICK=1 to run only step 5. What each step costs and why: docs/testing.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -68,8 +68,8 @@ if [ "${RB5_QUICK:-0}" != "1" ]; then
   # The ROS adapter's tests run in the Release build only (ROS's own libraries are not built
   # with the sanitizers, and the graph test is timing-bound).
   # -g1 (line tables) instead of RelWithDebInfo's -g: the same -O2 code, and stack traces keep
-  # function, file and line, at a third less compiler CPU (docs/testing.md). Only what ctest
-  # runs: no examples (the Release build compiles them), benchmarks or firmware.
+  # function, file and line, at a fifth to a third less compiler CPU (docs/testing.md). Only what
+  # ctest runs: no examples (the Release build compiles them), benchmarks or firmware.
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
     -DRB5_SANITIZE=ON -DRB5_BUILD_BENCH=OFF -DRB5_BUILD_EXAMPLES=OFF -DRB5_BUILD_FIRMWARE=OFF \
     -DRB5_ROS=OFF >/dev/null
