@@ -16,9 +16,7 @@
 # #include list compiles with the PCH but not without: the ccache builds (RB5_PCH=OFF) and the
 # clang fuzz build catch that.
 
-# Default OFF for now: not every TU has been compiled with it yet (docs/testing.md). Once that
-# check has passed, ON here makes it the default for GCC builds without ccache.
-set(rb5_pch_default OFF)
+set(rb5_pch_default ON)
 if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache" OR "$ENV{CMAKE_CXX_COMPILER_LAUNCHER}" MATCHES
                                                     "ccache")
   set(rb5_pch_default OFF)

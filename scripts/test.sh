@@ -8,7 +8,8 @@
 #     qemu-user (scripts/build-aarch64.sh; RB5_SKIP_AARCH64=1 skips it),
 #  5. all GoogleTest suites in the Release build, the ROS 1 graph tests included (label `ros`,
 #     on a real ROS master; the closing line is ctest's summary).
-# Set RB5_QUICK=1 to run only step 5. What each step costs and why: docs/testing.md.
+# Set RB5_QUICK=1 to run only step 5. The GCC builds use precompiled headers (RB5_PCH, off under
+# ccache); what each step costs and why: docs/testing.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
