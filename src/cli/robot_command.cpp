@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -162,7 +163,13 @@ void run_sim(const RobotArgs& a) {
     if (std::chrono::steady_clock::now() >= next_status) {
       next_status += std::chrono::seconds(1);
       print_status(run.time_s(), run.runtime(), run.motor_link());
-      std::fprintf(stderr, " coverage %5.1f %%", 100.0 * run.world().coverage());
+      // Two different measures (docs/station.md, "Coverage: two measures"): the simulator's
+      // truth of the reachable space, and the robot's own estimate of the boundary V that its
+      // telemetry (and so the station's page) reports.
+      const double estimate = run.runtime().explorer_status().coverage;  // NaN without V
+      std::fprintf(stderr, " coverage: truth %5.1f %%, robot's estimate (of V) %5.1f %%",
+                   100.0 * run.world().coverage(),
+                   std::isfinite(estimate) ? 100.0 * estimate : 0.0);
     }
   }
   if (g_stop_signal) log.write(run.time_s(), "signal", {{"signal", int(g_stop_signal)}});
@@ -247,6 +254,7 @@ void run(const RobotArgs& a) {
   options.control_period_s = 1.0 / file.io.control_rate_hz;
   options.planning_period_s = file.core.explorer.planning_period_s;
   options.planning_thread = true;
+  options.map_report = robot::map_report_config(file.io);  // the station's live map
   robot::RecordedSensorSource camera(recording);
   robot::RecordedPoseSource pose(recording);
   robot::RobotRuntime runtime(core, camera, pose, motor_output, log, options, teleop);

@@ -9,7 +9,7 @@ target_link_libraries(rb5_robot PUBLIC rb5::common rb5::explorer rb5::drive rb5:
 # The robot program's YAML (core keys + robot_io): separate so the runtime does not link yaml-cpp.
 add_library(rb5_robot_config STATIC robot_io_config.cpp)
 add_library(rb5::robot_config ALIAS rb5_robot_config)
-target_link_libraries(rb5_robot_config PUBLIC rb5::config PRIVATE rb5::config_yaml rb5::options rb5::file_bytes
+target_link_libraries(rb5_robot_config PUBLIC rb5::config rb5::robot PRIVATE rb5::config_yaml rb5::options rb5::file_bytes
   yaml-cpp)
 
 # `rb5 robot --sim`: the simulator as sensors, pose and body, the motor firmware core on a pty,

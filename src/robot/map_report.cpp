@@ -55,6 +55,19 @@ std::string validate(const MapReportConfig& c) {
   return {};
 }
 
+MapReportConfig wifi_map_report() {
+  return {};
+}
+
+MapReportConfig lora_map_report() {
+  MapReportConfig c;
+  c.cell_cm = 200;
+  c.tile_interval_s = 30.0;
+  c.refresh_s = 300.0;  // unchanged tiles again every 5 min (a page opened late fills in)
+  c.path_interval_s = 30.0;
+  return c;
+}
+
 radio::MapTile summarise_tile(const ExploredGrid& grid, double origin_x_m, double origin_y_m,
                               int cell_cm) {
   radio::MapTile tile;
@@ -93,9 +106,11 @@ MapReporter::MapReporter(MapReportConfig config) : config_(config) {
 
 std::optional<radio::Message> MapReporter::next(const ExploredGrid& grid,
                                                 const std::vector<Vec2>& path_map, double now_s) {
+  undo_.reset();
   if (now_s >= next_path_s_) {
     const radio::PathPreview preview = preview_of(path_map);
     if (!last_path_ || *last_path_ != preview || now_s >= next_path_s_ + config_.refresh_s) {
+      undo_ = Undo{true, last_path_, {}, std::nullopt};
       next_path_s_ = now_s + config_.path_interval_s;
       last_path_ = preview;
       return preview;
@@ -108,6 +123,23 @@ std::optional<radio::Message> MapReporter::next(const ExploredGrid& grid,
     return *tile;
   }
   return std::nullopt;
+}
+
+void MapReporter::not_sent(double now_s) {
+  if (!undo_) return;
+  if (undo_->path) {
+    next_path_s_ = now_s + std::min(config_.path_interval_s, kRetryS);
+    last_path_ = undo_->last_path;
+  } else {
+    next_tile_s_ = now_s + std::min(config_.tile_interval_s, kRetryS);
+    if (undo_->tile)
+      sent_[undo_->key] = *undo_->tile;
+    else
+      sent_.erase(undo_->key);
+    --tiles_sent_;
+    --cursor_;  // the same tile is examined first next time
+  }
+  undo_.reset();
 }
 
 std::optional<radio::MapTile> MapReporter::next_tile(const ExploredGrid& grid, double now_s) {
@@ -131,6 +163,8 @@ std::optional<radio::MapTile> MapReporter::next_tile(const ExploredGrid& grid, d
     if (it == sent_.end() && all_unknown(tile)) continue;  // nothing seen there yet
     if (it != sent_.end() && it->second.tile == tile && now_s < it->second.at_s + config_.refresh_s)
       continue;  // the station has it
+    undo_ = Undo{false, std::nullopt, key,
+                 it == sent_.end() ? std::nullopt : std::optional<Sent>(it->second)};
     sent_[key] = {tile, now_s};
     return tile;
   }

@@ -36,6 +36,13 @@ struct MapReportConfig {
 /// Empty when usable, else what is out of range.
 std::string validate(const MapReportConfig& config);
 
+/// Over Wi-Fi (UDP): the grid's own 10 cm cells, 20 tiles/s at most, the path twice a second
+/// (the MapReportConfig defaults; docs/station.md "The live map").
+MapReportConfig wifi_map_report();
+/// Over LoRa: the coarse explored-area summary, 2 m cells, one tile and one path preview every
+/// 30 s at most (at SF7/125: 138.5 + 87.3 ms on air per 30 s, 0.75 % of the channel).
+MapReportConfig lora_map_report();
+
 /// The tile of `grid` with corner (origin_x_m, origin_y_m) and `cell_cm` cells. A tile cell
 /// coarser than the grid's is occupied when more of its seen grid cells are occupied than free,
 /// free when any is seen, else unknown.
@@ -54,6 +61,12 @@ class MapReporter {
   /// (tiles are aligned on the map frame's origin, so they keep their place as the grid grows).
   std::optional<radio::Message> next(const ExploredGrid& grid, const std::vector<Vec2>& path_map,
                                      double now_s);
+  /// The message next() just returned at `now_s` did not go on air (the link refused it: duty
+  /// cycle, dwell limit): forget it was sent, so that it is due again after at most
+  /// kRetryS (not at once: a link that keeps refusing must not make every step scan tiles).
+  /// Only the last message is remembered; a second call does nothing.
+  void not_sent(double now_s);
+  static constexpr double kRetryS = 1.0;
   std::size_t tiles_sent() const { return tiles_sent_; }
 
  private:
@@ -70,6 +83,14 @@ class MapReporter {
   double next_path_s_ = -1e300;
   std::optional<radio::PathPreview> last_path_;
   std::size_t tiles_sent_ = 0;
+  /// What next() changed last, for not_sent().
+  struct Undo {
+    bool path = false;  ///< the path preview (else a tile)
+    std::optional<radio::PathPreview> last_path;
+    std::pair<int, int> key;
+    std::optional<Sent> tile;  ///< the tile's entry before (none: it was never sent)
+  };
+  std::optional<Undo> undo_;
 };
 
 }  // namespace rb5::robot

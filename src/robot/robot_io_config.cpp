@@ -83,6 +83,8 @@ RobotIoConfig parse_io(const YAML::Node& node, const std::string& source) {
       io.control_rate_hz = scalar<double>(v, name, source, "a number");
     } else if (name == "telemetry_interval_s") {
       io.telemetry_interval_s = scalar<double>(v, name, source, "a number");
+    } else if (name == "map_report") {
+      io.map_report = scalar<bool>(v, name, source, "true or false");
     } else {
       throw ConfigError(source, key_of(name), "unknown key");
     }
@@ -119,6 +121,11 @@ const char* to_string(RadioKind kind) {
       return "udp";
   }
   return "?";
+}
+
+std::optional<MapReportConfig> map_report_config(const RobotIoConfig& io) {
+  if (io.radio == RadioKind::kNone || !io.map_report) return std::nullopt;
+  return io.radio == RadioKind::kRn2903 ? lora_map_report() : wifi_map_report();
 }
 
 HostPort parse_host_port(const std::string& text, const std::string& source,
@@ -193,6 +200,7 @@ std::string to_yaml(const RobotFileConfig& config) {
   e << YAML::Key << "estop_latch_file" << YAML::Value << io.estop_latch_file;
   e << YAML::Key << "control_rate_hz" << YAML::Value << io.control_rate_hz;
   e << YAML::Key << "telemetry_interval_s" << YAML::Value << io.telemetry_interval_s;
+  e << YAML::Key << "map_report" << YAML::Value << io.map_report;
   e << YAML::EndMap << YAML::EndMap;
   return std::string(e.c_str()) + "\n" + rb5::to_yaml(config.core);
 }

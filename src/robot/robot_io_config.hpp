@@ -15,9 +15,11 @@
 //     control() and the motor command, 2 .. 200 telemetry_interval_s: 2.0        # 0.2 .. 600 (the
 //     LoRa duty cycle may stretch it)
 #pragma once
+#include <optional>
 #include <string>
 
 #include "config/config.hpp"
+#include "robot/map_report.hpp"
 
 namespace rb5::robot {
 
@@ -37,6 +39,10 @@ struct RobotIoConfig {
   std::string estop_latch_file;
   double control_rate_hz = 20.0;
   double telemetry_interval_s = 2.0;
+  /// With a radio: the explored grid and the current path go to the base station's map when the
+  /// link has nothing else to send (over UDP the grid's cells, over the RN2903 the coarse 2 m
+  /// summary within the airtime budget; robot/map_report.hpp, docs/station.md "The live map").
+  bool map_report = true;
 };
 
 struct RobotFileConfig {
@@ -51,6 +57,10 @@ RobotFileConfig load_robot_config_yaml(const std::string& path);
 RobotFileConfig load_robot_config_yaml_string(const std::string& yaml, const std::string& source);
 /// Every key, defaults included (`rb5 robot --print-config`).
 std::string to_yaml(const RobotFileConfig& config);
+
+/// What `rb5 robot` sends of its map (RuntimeOptions::map_report): nothing without a radio or
+/// with map_report off; else the Wi-Fi preset over UDP, the LoRa summary over the RN2903.
+std::optional<MapReportConfig> map_report_config(const RobotIoConfig& io);
 
 /// "host:port" -> parts; throws ConfigError naming `key` when malformed.
 struct HostPort {

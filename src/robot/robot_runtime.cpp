@@ -224,7 +224,10 @@ void RobotRuntime::service_radio(double now_s) {
   }
   auto out = link.next_frame(now_s, telemetry());
   if (!out && link.has_session()) {
-    if (auto map = map_message(now_s)) out = link.map_frame(now_s, *map);
+    if (auto map = map_message(now_s)) {
+      out = link.map_frame(now_s, *map);
+      if (!out) map_reporter_->not_sent(now_s);  // the air is taken: the same message again later
+    }
   }
   if (out) {
     if (transport.send(*out)) {

@@ -96,7 +96,7 @@ SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOpti
       motor_link_(motor_options(teensy_.link_path()), clock_),
       motor_output_(motor_link_) {
   if (options_.station) {
-    if (options_.max_speed != 1.0)
+    if (options_.max_speed != 1.0 && !options_.station->station_on_sim_clock)
       throw std::invalid_argument("rb5 robot --sim with a station runs in real time (speed 1)");
     open_station_link(core_);
   } else if (options_.radio) {

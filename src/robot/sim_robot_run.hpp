@@ -44,6 +44,9 @@ struct SimStationLink {
   radio::Key128 key{};           ///< the robot's key file (the station's key_file for it)
   std::uint8_t robot_id = 1;
   MapReportConfig map;  ///< the live map over Wi-Fi
+  /// The station reads this run's clock (in the same process, stepped with it): the run may go
+  /// faster than real time. False: the station is on the wall clock, max_speed must be 1.
+  bool station_on_sim_clock = false;
 };
 
 struct SimRunOptions {
@@ -61,7 +64,7 @@ struct SimRunOptions {
   /// Without a radio nobody can help a stuck robot: end the run then (false: keep standing).
   bool end_when_stuck = true;
   /// Set: the link goes to a real station over UDP (a person drives from the page); `radio` is
-  /// ignored and max_speed must be 1 (the station runs on the wall clock).
+  /// ignored and max_speed must be 1 unless the station shares the simulated clock.
   std::optional<SimStationLink> station;
 };
 

@@ -1,5 +1,6 @@
 #include "station/robot_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rb5::station {
@@ -25,6 +26,19 @@ nlohmann::json RobotMap::tiles_since(std::uint64_t from) const {
   for (const auto& [key, stored] : tiles_)
     if (stored.seq >= from) out.push_back(tile_json(stored.tile));
   return out;
+}
+
+std::optional<double> RobotMap::free_area_m2() const {
+  if (tiles_.empty()) return std::nullopt;
+  int finest_cm = 255;
+  for (const auto& [key, stored] : tiles_) finest_cm = std::min(finest_cm, stored.tile.cell_cm);
+  std::size_t free = 0;
+  for (const auto& [key, stored] : tiles_) {
+    if (stored.tile.cell_cm != finest_cm) continue;
+    for (const radio::MapCell c : stored.tile.cells) free += c == radio::MapCell::free ? 1 : 0;
+  }
+  const double cell_m = finest_cm / 100.0;
+  return static_cast<double>(free) * cell_m * cell_m;
 }
 
 nlohmann::json RobotMap::path_json() const {

@@ -26,6 +26,10 @@ class RobotMap {
   /// characters row by row from the corner, '0' unknown, '1' free, '2' occupied.
   nlohmann::json tiles_since(std::uint64_t from) const;
   std::size_t size() const { return tiles_.size(); }
+  /// The free ground in the tiles of the finest cell size stored [m^2] (a robot sends one size;
+  /// nullopt before its first tile): the explored area as the map shows it, next to the robot's
+  /// coverage estimate (docs/station.md, "Coverage: two measures").
+  std::optional<double> free_area_m2() const;
   std::size_t dropped() const { return dropped_; }
 
   void set_path(const radio::PathPreview& path) { path_ = path; }

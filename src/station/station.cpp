@@ -26,7 +26,8 @@ double unix_time_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-json optional_json(const std::optional<int>& v) {
+template <typename T>
+json optional_json(const std::optional<T>& v) {
   return v ? json(*v) : json(nullptr);
 }
 
@@ -387,6 +388,7 @@ json Station::robot_state(const Robot& r, double now_s) const {
   j["help"] = std::move(help);
   j["path"] = r.map.path_json();
   j["map_tiles"] = r.map.size();
+  j["map_free_m2"] = optional_json(r.map.free_area_m2());
   return j;
 }
 

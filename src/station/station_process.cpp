@@ -1,6 +1,8 @@
 #include "station/station_process.hpp"
 
 #include <fstream>
+#include <stdexcept>
+#include <utility>
 
 #include "radio/key_file.hpp"
 #include "radio/rn2903_driver.hpp"
@@ -27,8 +29,8 @@ radio::LinkTiming wifi_link_timing() {
 }
 
 StationProcess::StationProcess(const StationFileConfig& config, std::vector<UserAccount> users,
-                               const StationPaths& paths)
-    : epoch_(std::chrono::steady_clock::now()) {
+                               const StationPaths& paths, StationProcessOptions options)
+    : epoch_(std::chrono::steady_clock::now()), options_(std::move(options)) {
   StationCoreConfig core;
   for (const auto& r : config.robots)
     core.robots.push_back({static_cast<std::uint8_t>(r.id), radio::load_key_file(r.key_file)});
@@ -74,7 +76,9 @@ StationProcess::StationProcess(const StationFileConfig& config, std::vector<User
   station_ = std::make_unique<Station>(core, log_file_.get());
   auto clock = [this] { return now_s(); };
   // Over several UDP sockets each pass listens on each briefly; one LoRa radio listens longer.
-  const auto wait = std::chrono::milliseconds(routes.size() > 1 ? 2 : 5);
+  // In lock-step (no radio thread) a pass never waits: the caller's clock does not move meanwhile.
+  const auto wait = !options_.radio_thread ? std::chrono::milliseconds(0)
+                                           : std::chrono::milliseconds(routes.size() > 1 ? 2 : 5);
   loop_ = std::make_unique<RadioLoop>(*station_, mutex_, routes, clock, wait);
   WebConfig web;
   web.web_root = paths.web_root;
@@ -97,6 +101,7 @@ StationProcess::~StationProcess() {
 }
 
 double StationProcess::now_s() const {
+  if (options_.now_s) return options_.now_s();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count();
 }
 
@@ -105,8 +110,19 @@ void StationProcess::start() {
     std::lock_guard lock(mutex_);
     station_->note(now_s(), "station_start", {{"robots", station_->robot_count()}});
   }
-  loop_->start();
+  if (options_.radio_thread) loop_->start();
   server_->start();
+}
+
+unsigned short StationProcess::udp_port(std::size_t index) const {
+  if (index >= transports_.size()) return 0;
+  const auto* udp = dynamic_cast<const radio::UdpTransport*>(transports_[index].get());
+  return udp ? udp->local_port() : 0;
+}
+
+void StationProcess::step_radio() {
+  if (options_.radio_thread) throw std::logic_error("step_radio: the radio loop has its thread");
+  loop_->step();
 }
 
 void StationProcess::stop() {

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -27,15 +28,30 @@ struct StationPaths {
 /// The link timing over Wi-Fi (UDP): no air time to share, so drive at 20 Hz.
 radio::LinkTiming wifi_link_timing();
 
+/// How the process keeps time. The defaults are the program's; a simulation in the same process
+/// (tests/station/station_robot_sim_test.cpp) runs the station on its own clock, in lock-step.
+struct StationProcessOptions {
+  /// The station's clock [s]; empty: the steady clock, 0 at construction.
+  std::function<double()> now_s;
+  /// false: no radio thread; the caller calls step_radio() (one pass, no waiting on the
+  /// transports), e.g. after each simulation tick.
+  bool radio_thread = true;
+};
+
 class StationProcess {
  public:
   /// Opens the transports and binds the listen address; throws naming what failed.
   StationProcess(const StationFileConfig& config, std::vector<UserAccount> users,
-                 const StationPaths& paths);
+                 const StationPaths& paths, StationProcessOptions options = {});
   ~StationProcess();
   void start();
   void stop();
+  /// One pass of the radio loop (send what is due, read what came, tick), on this thread; only
+  /// with radio_thread false.
+  void step_radio();
   unsigned short port() const { return server_->port(); }
+  /// The UDP port robot `index`'s link listens on (0 on the RN2903): where that robot sends.
+  unsigned short udp_port(std::size_t index) const;
   double now_s() const;
   Station& station() { return *station_; }
   std::mutex& mutex() { return mutex_; }
@@ -43,6 +59,7 @@ class StationProcess {
 
  private:
   std::chrono::steady_clock::time_point epoch_;
+  StationProcessOptions options_;
   std::unique_ptr<SerialPort> serial_;  ///< outlives the driver using it
   std::vector<std::unique_ptr<radio::FrameTransport>> transports_;
   std::unique_ptr<std::ofstream> log_file_;

@@ -57,6 +57,33 @@ TEST(RobotIoConfig, ErrorsNameTheKeyAndTheFile) {
   }
 }
 
+// robot_io.map_report: the live map for the base station, the preset of the radio it goes over.
+TEST(RobotIoConfig, MapReportFollowsTheRadio) {
+  const auto io = [](const std::string& keys) {
+    return load_robot_config_yaml_string("robot_io: {serial_device: /dev/x, " + keys + "}\n",
+                                         "robot.yaml")
+        .io;
+  };
+  EXPECT_FALSE(map_report_config(io("radio: none")));
+  const auto wifi = map_report_config(io("radio: udp, key_file: k"));
+  ASSERT_TRUE(wifi);
+  EXPECT_EQ(wifi->cell_cm, 10);
+  EXPECT_DOUBLE_EQ(wifi->tile_interval_s, 0.05);
+  const auto lora = map_report_config(io("radio: rn2903, radio_device: /dev/y, key_file: k"));
+  ASSERT_TRUE(lora);
+  EXPECT_EQ(lora->cell_cm, 200);
+  EXPECT_DOUBLE_EQ(lora->tile_interval_s, 30.0);
+  EXPECT_TRUE(validate(*lora).empty());
+  EXPECT_FALSE(map_report_config(io("radio: udp, key_file: k, map_report: false")));
+  const auto printed = load_robot_config_yaml_string(
+      to_yaml(load_robot_config_yaml_string(
+          "robot_io: {serial_device: /dev/x, map_report: false}\n", "robot.yaml")),
+      "printed");
+  EXPECT_FALSE(printed.io.map_report);
+  const std::string error = error_of("robot_io: {serial_device: /dev/x, map_report: often}\n");
+  EXPECT_NE(error.find("robot_io.map_report"), std::string::npos) << error;
+}
+
 TEST(RobotIoConfig, AMissingFileIsNamed) {
   try {
     load_robot_config_yaml("/nonexistent/robot.yaml");

@@ -7,6 +7,12 @@ rb5_add_test(NAME rb5_station_tests LABEL station
 target_compile_definitions(rb5_station_tests PRIVATE
   RB5_STATION_VENDOR_DIR="${CMAKE_BINARY_DIR}/web/node_modules")
 
+# `rb5 robot --sim` against the station over UDP, in one process on the simulated clock.
+rb5_add_test(NAME rb5_station_robot_sim_test LABEL station
+  SOURCES station_robot_sim_test.cpp LIBS rb5::station_server rb5::robot_sim)
+target_compile_definitions(rb5_station_robot_sim_test PRIVATE
+  RB5_STATION_VENDOR_DIR="${CMAKE_BINARY_DIR}/web/node_modules")
+
 # The page in headless Chromium (playwright-core from web/package.json, npm ci at build time).
 find_program(RB5_NODE node)
 if(RB5_NODE)

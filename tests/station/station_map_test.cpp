@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "../radio/test_support.hpp"
+#include "radio/airtime.hpp"
 #include "radio/frame.hpp"
 #include "radio/robot_link.hpp"
 #include "robot/map_report.hpp"
@@ -139,6 +140,107 @@ TEST(MapReport, TheGridAndPathReachTheStationTileForTile) {
   EXPECT_NEAR(news[0]["tiles"][0]["x"].get<double>(), 1.6, 1e-9);
   EXPECT_NEAR(news[0]["tiles"][0]["y"].get<double>(), 1.6, 1e-9);
   EXPECT_EQ(station.map(0).size(), 7u);
+}
+
+// A message the link refused (the air taken) is not lost: it comes again after the retry
+// interval, the same tile, and counts once.
+TEST(MapReport, AMessageTheLinkRefusedComesAgain) {
+  const ExploredGrid grid = room_grid();
+  MapReporter reporter(robot::lora_map_report());  // a tile and a path every 30 s at most
+  const std::vector<Vec2> path = {Vec2(0, 0), Vec2(1, 0)};
+  const auto is_path = [](const std::optional<radio::Message>& m) {
+    return m && std::holds_alternative<radio::PathPreview>(*m);
+  };
+  const auto is_tile = [](const std::optional<radio::Message>& m) {
+    return m && std::holds_alternative<radio::MapTile>(*m);
+  };
+  EXPECT_TRUE(is_path(reporter.next(grid, path, 0.0)));
+  reporter.not_sent(0.0);
+  // The path is due again after kRetryS, not at once; a tile may go meanwhile.
+  const auto tile = reporter.next(grid, path, 0.5);
+  ASSERT_TRUE(is_tile(tile));
+  EXPECT_EQ(reporter.tiles_sent(), 1u);
+  reporter.not_sent(0.5);
+  EXPECT_EQ(reporter.tiles_sent(), 0u);
+  EXPECT_TRUE(is_path(reporter.next(grid, path, MapReporter::kRetryS)));
+  EXPECT_FALSE(reporter.next(grid, path, 0.5 + 0.5 * MapReporter::kRetryS));
+  const auto again = reporter.next(grid, path, 0.5 + MapReporter::kRetryS);
+  ASSERT_TRUE(is_tile(again));
+  EXPECT_EQ(std::get<radio::MapTile>(*again), std::get<radio::MapTile>(*tile));
+  EXPECT_EQ(reporter.tiles_sent(), 1u);
+  // Sent: the next tile and path wait their whole interval (30 s on LoRa).
+  EXPECT_FALSE(reporter.next(grid, path, 20.0));
+  EXPECT_TRUE(is_tile(reporter.next(grid, path, 0.5 + MapReporter::kRetryS + 30.0)));
+}
+
+// The LoRa summary over a RobotLink on the air (SF7/125, US915 dwell limit) in simulated time:
+// every tile with something seen reaches the station within its budget (one tile and one path
+// every 30 s), and map frames take under 1 % of the channel; telemetry and the link's own
+// frames go first.
+TEST(MapReport, TheLoraSummaryReachesTheStationWithinItsAirtime) {
+  const radio::LoraAirtime lora{radio::LoraParams{}, radio::TxPolicy{}};
+  StationCoreConfig core;
+  core.robots.push_back({1, radio::testing::test_key()});
+  core.timing = radio::lora_link_timing(lora.params, lora.policy);
+  core.lora = lora;
+  Station station(core, nullptr);
+  radio::RobotLinkConfig link_config;
+  link_config.robot_id = 1;
+  link_config.lora = lora;
+  radio::RobotLink robot(radio::testing::test_key(), link_config);
+  // 64 x 40 m seen (free, a wall on one side): 2 x 2 tiles of 32 m (2 m cells) from (0, 0).
+  // (Cells of 0.5 m keep the test fast; the summary's rule is the same as for 10 cm.)
+  ExploredGrid grid(Vec2(32.0, 20.0), 70.0, 0.5);
+  for (int ix = 0; ix < 128; ++ix)
+    for (int iy = 0; iy < 80; ++iy) {
+      const auto i = grid.index_of(Vec2(0.25 + 0.5 * ix, 0.25 + 0.5 * iy));
+      if (i) grid.set_cell(*i, iy == 0 ? CellState::kOccupied : CellState::kFree);
+    }
+  MapReporter reporter(robot::lora_map_report());
+  const std::vector<Vec2> path = {Vec2(1, 1), Vec2(3, 2)};
+  double map_airtime_ms = 0.0;
+  int refused = 0;
+  constexpr double kEndS = 130.0;  // the join, then 4 tiles 30 s apart
+  for (double t = 0.0; t < kEndS; t += 0.02) {
+    auto frame = robot.next_frame(t, radio::Telemetry{});
+    if (!frame && robot.has_session()) {
+      if (auto m = reporter.next(grid, path, t)) {
+        frame = robot.map_frame(t, *m);
+        if (frame) {
+          map_airtime_ms += radio::airtime_ms(lora.params, frame->size());
+        } else {
+          ++refused;
+          reporter.not_sent(t);
+        }
+      }
+    }
+    if (frame) {
+      auto in = station.on_frame(0, {*frame, {}, {}}, t);
+      if (in.reply) robot.on_frame(*in.reply, t);
+    }
+    if (auto up = station.next_frame(0, t)) {
+      auto in = robot.on_frame(*up, t);
+      if (in.reply) station.on_frame(0, {*in.reply, {}, {}}, t);
+    }
+    robot.update(t);
+    station.tick(t);
+  }
+  ASSERT_TRUE(robot.has_session());
+  // 4 tiles at one per 30 s: all there, each as the robot summarised it.
+  EXPECT_EQ(station.map(0).size(), 4u);
+  std::uint64_t next = 0;
+  for (const auto& u : station.map_updates(0, &next))
+    for (const auto& t : u["tiles"]) {
+      EXPECT_DOUBLE_EQ(t["cell_m"].get<double>(), 2.0);
+      EXPECT_EQ(t["cells"], tile_json(robot::summarise_tile(grid, t["x"], t["y"], 200))["cells"]);
+    }
+  EXPECT_EQ(station.state(kEndS)["robots"][0]["path"].size(), 2u);
+  EXPECT_GT(map_airtime_ms, 0.0);
+  EXPECT_LT(map_airtime_ms / (kEndS * 1000.0), 0.01) << map_airtime_ms << " ms of map frames";
+  std::printf(
+      "LoRa summary SF7/125: %.1f ms of map frames in %.0f s (%.2f %% of the air), %d "
+      "refused and sent again\n",
+      map_airtime_ms, kEndS, 100.0 * map_airtime_ms / (kEndS * 1000.0), refused);
 }
 
 TEST(MapReport, TheStationsMapIsBounded) {

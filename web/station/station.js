@@ -118,7 +118,10 @@ function onState(m) {
         fmt(r.downlink_rssi_dbm, ' dBm') + ' / ' + fmt(r.downlink_snr_db, ' dB') : 'n/a (Wi-Fi)',
       'up ' + fmt(r.uplink_lost, '') + ' · down ' + r.downlink_lost_of_100 + '/100',
       r.battery_percent === undefined ? '–' : r.battery_percent + ' % (' + fmt(r.battery_v, ' V', 1) + ')',
-      fmt(r.coverage_percent, ' %', 1), r.driver || '–',
+      // The robot's estimate of its boundary V, not the simulator's truth (docs/station.md).
+      fmt(r.coverage_percent, ' %', 1) +
+        (r.map_free_m2 === null || r.map_free_m2 === undefined ? '' : ' · ' + fmt(r.map_free_m2, ' m²')),
+      r.driver || '–',
     ];
     cells.forEach((c, i) => {
       const td = document.createElement('td');
