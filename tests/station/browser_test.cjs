@@ -1,6 +1,7 @@
 // The station page in headless Chromium (playwright-core), driven by browser_test.cpp, which
 // runs the station and the robot and reads this script's progress lines from stdout:
-//   robot-seen, help-seen, took-over, drove, estop-seen, done.
+//   launched, page-loaded, logged-in, robot-seen, help-seen, took-over, drove, estop-seen, done,
+//   closed (each with the milliseconds since node started).
 // Usage: node browser_test.cjs URL SCREENSHOT_DIR
 'use strict';
 const { chromium } = require('playwright-core');
@@ -17,7 +18,7 @@ async function until(page, fn, what, ms = timeout) {
   const end = Date.now() + ms;
   while (Date.now() < end) {
     if (await page.evaluate(fn)) return;
-    await page.waitForTimeout(100);
+    await page.waitForTimeout(50);
   }
   throw new Error('timed out waiting for ' + what);
 }
@@ -27,19 +28,23 @@ async function until(page, fn, what, ms = timeout) {
   const browser = await chromium.launch({
     executablePath: process.env.RB5_CHROMIUM || '/usr/bin/chromium',
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
-           '--disable-component-update', '--no-first-run'],
+           '--disable-component-update', '--no-first-run', '--disable-extensions',
+           '--disable-dev-shm-usage', '--mute-audio', '--disable-background-timer-throttling',
+           '--disable-renderer-backgrounding'],
   });
   step('launched');
   const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   try {
-    await page.goto(url);
+    await page.goto(url, { waitUntil: 'domcontentloaded' });  // fill() waits for the dialog
+    step('page-loaded');
     // Log in: the dialog opens by itself without a session.
     await page.fill('#login-user', 'alice', { timeout });
     await page.fill('#login-password', 'alice-password');
     await page.click('#login-submit');
     await page.waitForSelector('#connection.good', { timeout });
+    step('logged-in');
     // The robot appears with its telemetry.
     await until(page, () => {
       const row = document.querySelector('#robots tr[data-robot="1"]');
@@ -62,7 +67,7 @@ async function until(page, fn, what, ms = timeout) {
     }, 'alice driving robot 1 in manual mode');
     step('took-over');
     await page.keyboard.down('ArrowUp');
-    await page.waitForTimeout(1500);
+    await page.waitForTimeout(1000);  // about 20 drive messages at the link's 20 Hz
     await page.keyboard.up('ArrowUp');
     step('drove');
     // E-stop: shown as latched only when the robot's telemetry says so.
@@ -77,6 +82,10 @@ async function until(page, fn, what, ms = timeout) {
     await page.screenshot({ path: shots + '/station-failure.png' }).catch(() => {});
     process.exitCode = 1;
   } finally {
-    await browser.close();
+    // Closing Chromium can take seconds on a busy machine; past 2 s the process exits anyway
+    // (playwright kills the browser it launched when node exits).
+    await Promise.race([browser.close(), new Promise((r) => setTimeout(r, 2000))]);
+    step('closed');
+    process.exit();
   }
 })();

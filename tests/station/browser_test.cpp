@@ -4,6 +4,8 @@
 // the e-stop shows as latched once the robot reports it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -18,14 +20,18 @@ TEST(StationBrowser, WatchHelpTakeOverDriveAndEstop) {
   if (!std::filesystem::exists(RB5_CHROMIUM) || !std::filesystem::exists(RB5_PLAYWRIGHT))
     GTEST_SKIP() << "needs " << RB5_CHROMIUM << " and " << RB5_PLAYWRIGHT
                  << " (scripts/setup.sh installs chromium and npm; the build runs npm ci)";
-  StationFixture f;
-  ASSERT_TRUE(radio::testing::wait_until([&] { return f.joined(); }, 10s));
+  // Telemetry every 0.5 s: the page waits for what the robot reports (telemetry, manual mode,
+  // the latch) three times. The browser starts while the robot joins (the page waits for it).
+  FixtureOptions options;
+  options.telemetry_interval_s = 0.5;
+  StationFixture f(options);
   const std::string shots = std::string(RB5_SCREENSHOT_DIR);
   std::filesystem::create_directories(shots);
   const std::string command = "NODE_PATH='" + std::string(RB5_NODE_MODULES) + "' '" RB5_NODE "' '" +
                               std::string(RB5_SOURCE_DIR) + "/tests/station/browser_test.cjs' " +
                               "http://127.0.0.1:" + std::to_string(f.port()) + "/ '" + shots +
                               "' 2>&1";
+  const auto started = std::chrono::steady_clock::now();
   FILE* node = ::popen(command.c_str(), "r");
   ASSERT_NE(node, nullptr);
   std::vector<std::string> steps;
@@ -38,11 +44,17 @@ TEST(StationBrowser, WatchHelpTakeOverDriveAndEstop) {
       f.robot(0).request_help({radio::HelpReason::recovery_failed, 1.0, 2.0});
   }
   const int status = ::pclose(node);
+  std::printf("node ran %.1f s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   std::string transcript;
   for (const auto& s : steps) transcript += s + "\n";
+  std::printf("browser steps (name, ms since node started):\n%s", transcript.c_str());
+  EXPECT_TRUE(f.joined());
   EXPECT_EQ(status, 0) << transcript;
   ASSERT_FALSE(steps.empty());
-  EXPECT_EQ(steps.back().rfind("done ", 0), 0u) << transcript;
+  EXPECT_TRUE(std::any_of(steps.begin(), steps.end(), [](const std::string& s) {
+    return s.rfind("done ", 0) == 0;
+  })) << transcript;
   // The robot's side: drive commands ahead at the slider's 50 %, then the release's zero, and
   // the latched e-stop.
   const auto robot = f.robot(0).snapshot();
@@ -53,7 +65,7 @@ TEST(StationBrowser, WatchHelpTakeOverDriveAndEstop) {
       if (ahead > 0 && d->forward == 0 && d->turn == 0) ++zero_after;
     }
   }
-  EXPECT_GE(ahead, 10) << "1.5 s of ArrowUp at 20 Hz\n" << transcript;
+  EXPECT_GE(ahead, 10) << "1 s of ArrowUp at 20 Hz\n" << transcript;
   EXPECT_GE(zero_after, 1) << "releasing the key must send a stop";
   EXPECT_TRUE(robot.output.estop_latched);
   // The command latency over UDP: the key event (the page's clock) to the drive frame leaving

@@ -36,6 +36,9 @@ struct FixtureOptions {
   /// Set: the station uses this RN2903 (an emulator's pseudo-terminal) at SF7/500 kHz, and the
   /// test runs the robots itself.
   std::string lora_device = {};
+  /// The robots' telemetry period [s] (the robot's default 2 s; shorter where a test waits
+  /// for what the robot reports).
+  double telemetry_interval_s = 2.0;
 };
 
 class StationFixture {
@@ -66,6 +69,7 @@ class StationFixture {
               std::to_string(robot_udp_.back()->local_port()) + "\n";
       radio::RobotLinkConfig link;
       link.robot_id = static_cast<std::uint8_t>(id);
+      link.telemetry_interval_s = options.telemetry_interval_s;
       robots_.push_back(std::make_unique<radio::testing::RobotSide>(
           *robot_udp_.back(), radio::testing::test_key(), link, epoch));
     }
