@@ -184,6 +184,7 @@ void SimRobotRun::open_station_link(const Config& core) {
   station_udp_ = std::make_unique<radio::UdpTransport>(options_.station->udp);
   radio::RobotLinkConfig rl;  // no LoRa: the UDP link's 8-byte MIC, as the station expects
   rl.robot_id = options_.station->robot_id;
+  rl.telemetry_interval_s = options_.station->telemetry_interval_s;
   rl.teleop.robot = core.robot;
   robot_link_ = std::make_unique<radio::RobotLink>(options_.station->key, rl);
   clock_start_ = clock_.now();

@@ -47,6 +47,7 @@ struct SimStationLink {
   /// The station reads this run's clock (in the same process, stepped with it): the run may go
   /// faster than real time. False: the station is on the wall clock, max_speed must be 1.
   bool station_on_sim_clock = false;
+  double telemetry_interval_s = 2.0;  ///< the robot's telemetry period [s] (RobotLinkConfig)
 };
 
 struct SimRunOptions {

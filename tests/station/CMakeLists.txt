@@ -17,7 +17,7 @@ target_compile_definitions(rb5_station_robot_sim_test PRIVATE
 find_program(RB5_NODE node)
 if(RB5_NODE)
   rb5_add_test(NAME rb5_station_browser_test LABEL station browser
-    SOURCES browser_test.cpp LIBS rb5::station_server)
+    SOURCES browser_test.cpp LIBS rb5::station_server rb5::robot_sim)
   target_compile_definitions(rb5_station_browser_test PRIVATE
     RB5_STATION_VENDOR_DIR="${CMAKE_BINARY_DIR}/web/node_modules"
     RB5_NODE="${RB5_NODE}" RB5_NODE_MODULES="${CMAKE_BINARY_DIR}/web/node_modules"

@@ -25,7 +25,10 @@ class StationWithSimRobot {
  public:
   /// `max_speed`: simulated seconds per wall second at most (1000: as fast as it goes; 1 when a
   /// browser on the wall clock watches).
-  explicit StationWithSimRobot(const std::string& world_path, double max_speed = 1000.0) {
+  /// `telemetry_interval_s`: the robot's telemetry period (shorter where a test waits for what
+  /// it reports).
+  explicit StationWithSimRobot(const std::string& world_path, double max_speed = 1000.0,
+                               double telemetry_interval_s = 2.0) {
     const std::string key = dir_.file("robot1.key");
     std::ofstream(key) << radio::testing::kTestKeyHex << "\n";
     ::chmod(key.c_str(), 0600);
@@ -57,6 +60,7 @@ class StationWithSimRobot {
     link.udp = {"127.0.0.1", 0, "127.0.0.1", process_->udp_port(0)};
     link.key = radio::testing::test_key();
     link.station_on_sim_clock = true;
+    link.telemetry_interval_s = telemetry_interval_s;
     options.station = link;
     log_ = std::make_unique<robot::EventLog>(&events_, 0);
     run_ = std::make_unique<robot::SimRobotRun>(*world_, core_, options, *log_);
