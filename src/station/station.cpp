@@ -323,7 +323,9 @@ void Station::drive(Robot& r, const Identity& who, const ClientMessage& m, doubl
   if (!r.stick || *r.stick != command) {
     r.stick_changed = true;
     r.stick_changed_s = now_s;
-    r.stick_browser_t_ms = m.browser_time;
+    // The same input event's time again (a held key re-sent after the station let the stick go:
+    // hold timeout, e-stop) is no new input: no latency to measure from it.
+    r.stick_browser_t_ms = m.browser_time != r.stick_browser_t_ms ? m.browser_time : 0.0;
   }
   r.stick = command;
   r.stick_until_s = now_s + config_.joystick_hold_s;

@@ -2,6 +2,8 @@
 // window, the page's message parser, and the core's rights and one-driver rule.
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include "../radio/test_support.hpp"
 #include "radio/robot_link.hpp"
 #include "station/client_message.hpp"
@@ -226,6 +228,54 @@ TEST(Station, TheStickTimesOutToZeroThenNothing) {
   s.tick(0.6);  // joystick_hold_s 0.5 passed without a message
   EXPECT_TRUE(s.state(0.6)["robots"][0]["stick"].is_null());
   EXPECT_EQ(s.log().count("drive_timeout"), 1u);
+}
+
+// drive_on_air's from_input_ms is measured from a new input event only: the page re-sending a
+// held key's old event time after the station let the stick go is not one (it read 1.4 s).
+TEST(Station, InputLatencyIsMeasuredFromNewInputEventsOnly) {
+  Station s(one_robot(), nullptr);
+  radio::RobotLinkConfig robot_config;
+  robot_config.robot_id = 1;
+  radio::RobotLink robot(radio::testing::test_key(), robot_config);
+  double t = 0.0;
+  const auto run = [&](double until_s) {
+    for (; t < until_s; t += 0.002) {
+      if (auto down = robot.next_frame(t, radio::Telemetry{})) {
+        auto in = s.on_frame(0, {*down, {}, {}}, t);
+        if (in.reply) robot.on_frame(*in.reply, t);
+      }
+      if (auto up = s.next_frame(0, t)) {
+        auto in = robot.on_frame(*up, t);
+        if (in.reply) s.on_frame(0, {*in.reply, {}, {}}, t);
+      }
+      robot.update(t);
+      s.tick(t);
+    }
+  };
+  const auto drive = [&](int forward, double browser_t_ms) {
+    s.handle({"alice", Right::drive},
+             message(R"({"type":"drive","robot":1,"turn":0,"forward":)" + std::to_string(forward) +
+                     R"(,"t":)" + std::to_string(browser_t_ms) + "}"),
+             t);
+  };
+  const double now_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
+  run(3.0);
+  ASSERT_TRUE(s.link(0).has_session());
+  s.handle({"alice", Right::drive}, message(R"({"type":"take_over","robot":1})"), t);
+  run(t + 1.0);
+  drive(40, now_ms - 5.0);  // a key press
+  run(t + 0.3);
+  run(t + 1.0);             // joystick_hold_s: the station lets the stick go
+  drive(40, now_ms - 5.0);  // the same key still held: its event's time again
+  run(t + 0.3);
+  drive(60, now_ms - 1.0);  // a new event (the stick moved)
+  run(t + 0.3);
+  std::vector<bool> measured;
+  for (const auto& e : s.log().recent())
+    if (e.value("event", "") == "drive_on_air") measured.push_back(e.contains("from_input_ms"));
+  EXPECT_EQ(measured, (std::vector<bool>{true, false, true}));
 }
 
 TEST(Station, TheEstopIsSentAgainUntilTheRobotAcknowledgesIt) {
