@@ -96,7 +96,7 @@ SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOpti
       motor_link_(motor_options(teensy_.link_path()), clock_),
       motor_output_(motor_link_) {
   if (options_.station) {
-    if (options_.max_speed != 1.0)
+    if (options_.max_speed != 1.0 && !options_.station->station_on_sim_clock)
       throw std::invalid_argument("rb5 robot --sim with a station runs in real time (speed 1)");
     open_station_link(core_);
   } else if (options_.radio) {
@@ -156,6 +156,7 @@ void SimRobotRun::open_station_link(const Config& core) {
   station_udp_ = std::make_unique<radio::UdpTransport>(options_.station->udp);
   radio::RobotLinkConfig rl;  // no LoRa: the UDP link's 8-byte MIC, as the station expects
   rl.robot_id = options_.station->robot_id;
+  rl.telemetry_interval_s = options_.station->telemetry_interval_s;
   rl.teleop.robot = core.robot;
   robot_link_ = std::make_unique<radio::RobotLink>(options_.station->key, rl);
   clock_start_ = clock_.now();

@@ -26,7 +26,8 @@ double unix_time_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-json optional_json(const std::optional<int>& v) {
+template <typename T>
+json optional_json(const std::optional<T>& v) {
   return v ? json(*v) : json(nullptr);
 }
 
@@ -322,7 +323,9 @@ void Station::drive(Robot& r, const Identity& who, const ClientMessage& m, doubl
   if (!r.stick || *r.stick != command) {
     r.stick_changed = true;
     r.stick_changed_s = now_s;
-    r.stick_browser_t_ms = m.browser_time;
+    // The same input event's time again (a held key re-sent after the station let the stick go:
+    // hold timeout, e-stop) is no new input: no latency to measure from it.
+    r.stick_browser_t_ms = m.browser_time != r.stick_browser_t_ms ? m.browser_time : 0.0;
   }
   r.stick = command;
   r.stick_until_s = now_s + config_.joystick_hold_s;
@@ -387,6 +390,7 @@ json Station::robot_state(const Robot& r, double now_s) const {
   j["help"] = std::move(help);
   j["path"] = r.map.path_json();
   j["map_tiles"] = r.map.size();
+  j["map_free_m2"] = optional_json(r.map.free_area_m2());
   return j;
 }
 
