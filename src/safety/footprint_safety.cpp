@@ -23,12 +23,28 @@ constexpr double kKeptScanTurnRad = 0.2;
 constexpr double kTrailSpacingM = 0.05;
 constexpr double kTrailTurnRad = 0.1;
 constexpr double kTrailShrinkM = 0.03;
+
+// Pose2::to_child with the pose's cos and sin computed once for many points (the same values,
+// the same arithmetic: bit for bit the same result; sincos per point was a sixth of a run).
+struct ChildFrame {
+  ChildFrame() = default;
+  explicit ChildFrame(const Pose2& pose)
+      : x_m(pose.x_m), y_m(pose.y_m), c(std::cos(pose.yaw_rad)), s(std::sin(pose.yaw_rad)) {}
+  Vec2 operator()(const Vec2& point_parent) const {
+    const double dx = point_parent.x() - x_m, dy = point_parent.y() - y_m;
+    return {c * dx + s * dy, -s * dx + c * dy};
+  }
+  double x_m = 0.0, y_m = 0.0, c = 1.0, s = 0.0;
+};
 }  // namespace
 
 double footprint_distance(const Vec2& q, double half_length, double half_width) {
   const double ex = std::abs(q.x()) - half_length, ey = std::abs(q.y()) - half_width;
   if (ex <= 0.0 && ey <= 0.0) return std::max(ex, ey);
-  return std::hypot(std::max(ex, 0.0), std::max(ey, 0.0));
+  // hypot(x, 0) is |x| exactly (C Annex F): only beyond a corner is hypot needed.
+  if (ex <= 0.0) return ey;
+  if (ey <= 0.0) return ex;
+  return std::hypot(ex, ey);
 }
 
 FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,
@@ -106,6 +122,7 @@ void FootprintSafety::gather(const Pose2& pose_map, const ExploredGrid& grid) {
 void FootprintSafety::gather_memory(const Pose2& pose_map, const ExploredGrid& grid,
                                     const GridIndex& c, int r) {
   const int side = 2 * r + 1;
+  const ChildFrame to_robot(pose_map);
   window_point_.assign(static_cast<std::size_t>(side) * static_cast<std::size_t>(side), 0u);
   for (const KeptScan& k : kept_) {
     if (!k.used || (k.pose_map.position() - pose_map.position()).norm() > params_.scan_memory_m) {
@@ -119,14 +136,13 @@ void FootprintSafety::gather_memory(const Pose2& pose_map, const ExploredGrid& g
       }
       const std::size_t w = static_cast<std::size_t>(i->iy - c.iy + r) * side +
                             static_cast<std::size_t>(i->ix - c.ix + r);
-      const double d =
-          footprint_distance(pose_map.to_child(p), params_.half_length_m, params_.half_width_m);
+      const double d = footprint_distance(to_robot(p), params_.half_length_m, params_.half_width_m);
       std::uint32_t& slot = window_point_[w];
       if (slot == 0u) {
         nearby_map_.push_back(p);
         slot = static_cast<std::uint32_t>(nearby_map_.size());
-      } else if (d < footprint_distance(pose_map.to_child(nearby_map_[slot - 1u]),
-                                        params_.half_length_m, params_.half_width_m)) {
+      } else if (d < footprint_distance(to_robot(nearby_map_[slot - 1u]), params_.half_length_m,
+                                        params_.half_width_m)) {
         nearby_map_[slot - 1u] = p;
       }
     }
@@ -218,20 +234,32 @@ FootprintSafety::Sweep FootprintSafety::sweep(const WheelCommand& c, const Pose2
                                               std::size_t inflated_from, double inflation_m) const {
   std::array<Pose2, kHorizonPoses> poses;
   predict(c, pose_map, poses);
+  std::array<ChildFrame, kHorizonPoses> frames;
+  for (std::size_t k = 0; k < poses.size(); ++k) frames[k] = ChildFrame(poses[k]);
   Sweep s;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const double shift = i >= inflated_from ? inflation_m : 0.0;
-    double now = 0.0, worst = std::numeric_limits<double>::infinity();
+    double now = 0.0;
     Vec2 q_now = Vec2::Zero();
-    for (std::size_t k = 0; k < poses.size(); ++k) {
-      const Vec2 q = poses[k].to_child(points[i]);
-      const double d = footprint_distance(q, params_.half_length_m, params_.half_width_m);
-      if (k == 0) {
-        now = d;
-        q_now = q;
+    double nearest = std::numeric_limits<double>::infinity();  // min over the poses so far
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const Vec2 q = frames[k](points[i]);
+      if (k == 0) q_now = q;
+      // Beyond a corner and clearly (a relative 1e-9, far above hypot's ulp) farther than the
+      // nearest pose so far, the distance cannot lower the minimum: its hypot is skipped (not
+      // for a minimum whose square could underflow).
+      const double ex = std::abs(q.x()) - params_.half_length_m;
+      const double ey = std::abs(q.y()) - params_.half_width_m;
+      if (ex > 0.0 && ey > 0.0 && nearest > 1e-100 &&
+          ex * ex + ey * ey > nearest * nearest * (1.0 + 1e-9)) {
+        continue;
       }
-      worst = std::min(worst, d - shift);
+      nearest =
+          std::min(nearest, footprint_distance(q, params_.half_length_m, params_.half_width_m));
+      if (k == 0) now = nearest;
     }
+    // Rounding is monotonic: min over k of (d_k - shift) is (min over k of d_k) - shift.
+    const double worst = nearest - shift;
     s.min_m = std::min(s.min_m, worst);
     if (now < 0.0) {
       // Under the footprint now by its own position (drift): it may get shallower, never deeper,

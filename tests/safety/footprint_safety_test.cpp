@@ -5,6 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
 #include "config/config.hpp"
 
 namespace rb5 {
@@ -322,6 +328,76 @@ TEST(FootprintSafety, DistanceIsSignedInsideTheFootprint) {
   EXPECT_NEAR(footprint_distance(Vec2(0.0, 0.0), 0.5, 0.4), -0.4, 1e-12);
   EXPECT_NEAR(footprint_distance(Vec2(0.8, 0.0), 0.5, 0.4), 0.3, 1e-12);
   EXPECT_NEAR(footprint_distance(Vec2(0.8, 0.8), 0.5, 0.4), 0.5, 1e-12);
+}
+
+// The distance as first written (hypot everywhere outside), and the horizon's poses as
+// FootprintSafety predicts them: the speed-ups (one hypot only beyond a corner, none for a pose
+// clearly farther than a nearer one) must give these bit for bit.
+double reference_distance(const Vec2& q, double half_length, double half_width) {
+  const double ex = std::abs(q.x()) - half_length, ey = std::abs(q.y()) - half_width;
+  if (ex <= 0.0 && ey <= 0.0) return std::max(ex, ey);
+  return std::hypot(std::max(ex, 0.0), std::max(ey, 0.0));
+}
+
+double reference_clearance(const WheelCommand& c, const Pose2& pose, const std::vector<Vec2>& pts,
+                           const FootprintSafetyParams& p) {
+  constexpr int kPoses = 7;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kPoses; ++k) {
+    const double t = p.horizon_s * k / (kPoses - 1);
+    const double yaw = pose.yaw_rad + c.angular_radps * t;
+    Pose2 q = pose;
+    if (std::abs(c.angular_radps) < 1e-6) {
+      q.x_m += c.linear_mps * t * std::cos(pose.yaw_rad);
+      q.y_m += c.linear_mps * t * std::sin(pose.yaw_rad);
+    } else {
+      const double r = c.linear_mps / c.angular_radps;
+      q.x_m += r * (std::sin(yaw) - std::sin(pose.yaw_rad));
+      q.y_m -= r * (std::cos(yaw) - std::cos(pose.yaw_rad));
+    }
+    q.yaw_rad = yaw;
+    for (const Vec2& pt : pts) {
+      best = std::min(best, reference_distance(q.to_child(pt), p.half_length_m, p.half_width_m));
+    }
+  }
+  return best;
+}
+
+TEST(FootprintSafety, DistanceAndClearanceAreBitForBitThePlainFormulas) {
+  const FootprintSafetyParams p = params(false);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> coord(-2.0, 2.0);
+  for (int n = 0; n < 2000; ++n) {
+    const Vec2 q(coord(rng), coord(rng));
+    ASSERT_EQ(footprint_distance(q, p.half_length_m, p.half_width_m),
+              reference_distance(q, p.half_length_m, p.half_width_m))
+        << q.transpose();
+  }
+  // Points on the footprint's axes and edges (hypot(x, 0) == |x|).
+  for (const Vec2& q : {Vec2(0.0, 1.0), Vec2(1.0, 0.0), Vec2(p.half_length_m, 1.0),
+                        Vec2(-1.0, p.half_width_m), Vec2(p.half_length_m, p.half_width_m)}) {
+    EXPECT_EQ(footprint_distance(q, p.half_length_m, p.half_width_m),
+              reference_distance(q, p.half_length_m, p.half_width_m));
+  }
+  const Pose2 pose{1.3, -0.7, 0.4};
+  std::uniform_real_distribution<double> speed(-0.5, 0.5), turn(-1.5, 1.5);
+  for (int trial = 0; trial < 50; ++trial) {
+    Scan scan;
+    for (int k = 0; k < 60; ++k) {
+      ScanPoint sp{};
+      sp.point_base = Vec2(coord(rng), coord(rng));
+      scan.points.push_back(sp);
+    }
+    FootprintSafety check(p);
+    check.set_scan(scan, pose);
+    check.gather(pose, ExploredGrid{});
+    for (const WheelCommand c : {WheelCommand{speed(rng), turn(rng)}, WheelCommand{speed(rng), 0.0},
+                                 WheelCommand{0.0, turn(rng)}}) {
+      ASSERT_EQ(check.clearance_m(c, pose),
+                reference_clearance(c, pose, check.scan_points_map(), p))
+          << "trial " << trial << " command " << c.linear_mps << ", " << c.angular_radps;
+    }
+  }
 }
 
 }  // namespace
