@@ -11,4 +11,15 @@ bool avx2_available() {
 #endif
 }
 
+bool avx512_available() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const bool available =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
+  return available;
+#else
+  return false;
+#endif
+}
+
 }  // namespace rb5::sim

@@ -71,14 +71,25 @@ __attribute__((target("avx2"))) void noisy_row_avx2(const NoiseRow& row, const f
                                                     std::uint16_t* out, std::size_t width) {
   row_loop(row, z_m, out, width);
 }
+// AVX-512 F/DQ/VL/BW, no FMA either (GCC's avx512f does not imply it): vpmullq for the hash.
+__attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))) void noisy_row_avx512(
+    const NoiseRow& row, const float* z_m, std::uint16_t* out, std::size_t width) {
+  row_loop(row, z_m, out, width);
+}
 #else
 void noisy_row_avx2(const NoiseRow& row, const float* z_m, std::uint16_t* out, std::size_t width) {
+  row_loop(row, z_m, out, width);
+}
+void noisy_row_avx512(const NoiseRow& row, const float* z_m, std::uint16_t* out,
+                      std::size_t width) {
   row_loop(row, z_m, out, width);
 }
 #endif
 
 void noisy_row(const NoiseRow& row, const float* z_m, std::uint16_t* out, std::size_t width) {
-  if (avx2_available()) {
+  if (avx512_available()) {
+    noisy_row_avx512(row, z_m, out, width);
+  } else if (avx2_available()) {
     noisy_row_avx2(row, z_m, out, width);
   } else {
     noisy_row_portable(row, z_m, out, width);

@@ -2,10 +2,10 @@
 // second pass). The noise is counter-based: pixel i of frame f draws mix64(frame_key + i * golden),
 // a pure function of (seed, frame, pixel), so no generator state orders the pixels.
 //
-// Two builds of the same row loop: a portable one, and on x86-64 one compiled for AVX2 (eight
-// pixels at a time, the 64-bit hash included), chosen at run time when the CPU has AVX2. Both do
-// the same IEEE operations lane by lane (no FMA contraction, no reassociation), so they give the
-// same bytes; a test checks that.
+// Three builds of the same row loop: a portable one, and on x86-64 one compiled for AVX2 (eight
+// pixels at a time, the 64-bit hash included) and one for AVX-512, the widest the CPU has chosen
+// at run time. All do the same IEEE operations lane by lane (no FMA contraction, no
+// reassociation), so they give the same bytes; tests check that.
 #pragma once
 
 #include <cstddef>
@@ -43,12 +43,14 @@ constexpr std::size_t kNoiseTableSize = std::size_t{1} << kNoiseTableBits;
 std::vector<float> make_gaussian_table();
 
 /// z_m[u] (true depth, 0 = no return) -> out[u] with noise and dropouts, quantised; width pixels.
-/// Picks the AVX2 build when the CPU has it.
+/// Picks the AVX-512 build when the CPU has it, else the AVX2 one, else the portable one.
 void noisy_row(const NoiseRow& row, const float* z_m, std::uint16_t* out, std::size_t width);
-/// The two builds, for the test that they agree (noisy_row_avx2 only where avx2_available(),
-/// sim/cpu_features.hpp).
+/// The three builds, for the test that they agree (noisy_row_avx2 only where avx2_available(),
+/// noisy_row_avx512 only where avx512_available(), sim/cpu_features.hpp). AVX-512 (with DQ) has
+/// the 64-bit multiply the hash needs in one instruction, where AVX2 takes several.
 void noisy_row_portable(const NoiseRow& row, const float* z_m, std::uint16_t* out,
                         std::size_t width);
 void noisy_row_avx2(const NoiseRow& row, const float* z_m, std::uint16_t* out, std::size_t width);
+void noisy_row_avx512(const NoiseRow& row, const float* z_m, std::uint16_t* out, std::size_t width);
 
 }  // namespace rb5::sim

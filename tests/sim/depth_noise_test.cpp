@@ -82,5 +82,20 @@ TEST(DepthNoise, TheAvx2BuildGivesTheSameBytesAsThePortableOne) {
   }
 }
 
+TEST(DepthNoise, TheAvx512BuildGivesTheSameBytesAsThePortableOne) {
+  if (!avx512_available()) GTEST_SKIP() << "this CPU has no AVX-512 (F, DQ, VL, BW)";
+  const std::vector<float> table = make_gaussian_table();
+  for (const std::size_t width : {std::size_t{1}, std::size_t{13}, std::size_t{640}}) {
+    const std::vector<float> z = test_depths(width);
+    for (std::uint64_t key = 0; key < 50; ++key) {
+      const NoiseRow row = test_row(table, mix64(key));
+      std::vector<std::uint16_t> portable(width), avx512(width);
+      noisy_row_portable(row, z.data(), portable.data(), width);
+      noisy_row_avx512(row, z.data(), avx512.data(), width);
+      ASSERT_EQ(portable, avx512) << "width " << width << ", key " << key;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rb5::sim
