@@ -38,6 +38,7 @@ void BM_DepthCameraFrame(benchmark::State& state) {
   const rb5::sim::World& world = hallway();
   rb5::sim::DepthCamera camera(rb5::CameraConfig{}, rb5::sim::DepthNoiseConfig{}, 1);
   camera.set_noise_enabled(state.range(0) != 0);
+  camera.set_column_carry(state.range(1) != 0);
   camera.render(world.grid, pose_at(0));  // warm up
   long k = 0;
   const long before = rb5::allocation_count();
@@ -51,8 +52,15 @@ void BM_DepthCameraFrame(benchmark::State& state) {
   state.counters["allocs_per_frame"] =
       static_cast<double>(allocations) / static_cast<double>(state.iterations());
 }
-// Arg 1: with depth noise and dropouts (as the simulator runs); 0: without (what the noise costs).
-BENCHMARK(BM_DepthCameraFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+// Args {noise, carry}: noise 1 with depth noise and dropouts (as the simulator runs), 0 without
+// (what the noise costs); carry 1 each pixel's walk over the runs starts where the pixel below
+// stopped (as the simulator runs), 0 from the first run (what the carry saves; the same image).
+BENCHMARK(BM_DepthCameraFrame)
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Unit(benchmark::kMillisecond);
 
 // The coverage truth's update for one frame (CoverageTracker::observe, once per planning step),
 // from 20 cameras rendered along the same route (the tracker reads the last render's pose and
@@ -82,11 +90,15 @@ void BM_CoverageObserve(benchmark::State& state) {
 }
 BENCHMARK(BM_CoverageObserve)->Unit(benchmark::kMicrosecond);
 
-// The camera's noise pass over one 640-pixel row: the portable build (Arg 0) and the AVX2 one
-// (Arg 1, where the CPU has it).
+// The camera's noise pass over one 640-pixel row: the portable build (Arg 0), the AVX2 one
+// (Arg 1) and the AVX-512 one (Arg 2), each where the CPU has it.
 void BM_NoiseRow(benchmark::State& state) {
   if (state.range(0) == 1 && !rb5::sim::avx2_available()) {
     state.SkipWithError("no AVX2 on this CPU");
+    return;
+  }
+  if (state.range(0) == 2 && !rb5::sim::avx512_available()) {
+    state.SkipWithError("no AVX-512 on this CPU");
     return;
   }
   const std::vector<float> table = rb5::sim::make_gaussian_table();
@@ -102,7 +114,9 @@ void BM_NoiseRow(benchmark::State& state) {
   row.inv_scale = 1000.0f;
   for (auto _ : state) {
     row.first_key += 640 * rb5::sim::kNoiseGolden;
-    if (state.range(0) == 1) {
+    if (state.range(0) == 2) {
+      rb5::sim::noisy_row_avx512(row, z.data(), out.data(), z.size());
+    } else if (state.range(0) == 1) {
       rb5::sim::noisy_row_avx2(row, z.data(), out.data(), z.size());
     } else {
       rb5::sim::noisy_row_portable(row, z.data(), out.data(), z.size());
@@ -110,7 +124,7 @@ void BM_NoiseRow(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
 }
-BENCHMARK(BM_NoiseRow)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NoiseRow)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // A single read pass over a 640 x 480 uint16 image, for scale.
 void BM_ReadPass(benchmark::State& state) {
