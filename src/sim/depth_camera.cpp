@@ -84,7 +84,6 @@ DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noi
   block_range_m_.assign(bin_count_, 0.0);
   depth_.assign(n, 0);
   row_z_m_.assign(static_cast<std::size_t>(in.width_px), 0.0f);
-  column_carry_.assign(static_cast<std::size_t>(in.width_px), ColumnCarry{kNoBin, 0, 0.0f});
 }
 
 double DepthCamera::bin_bearing_base_rad(std::size_t bin) const {
@@ -177,33 +176,20 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
   const auto width = static_cast<std::size_t>(camera_.intrinsics.width_px);
   const std::size_t n = depth_.size();
   float* row_z = row_z_m_.data();
-  // Row by row, bottom-up: first the true depth of each pixel (0: no return), then noise,
-  // dropouts and quantisation in a second loop without the first one's data-dependent branches
-  // (vectorised, see depth_noise.hpp). The row order does not change the image (each row's noise
-  // is keyed by its row).
-  //
-  // Each pixel starts its walk over the bin's runs where the pixel below it in the same bin
-  // stopped, when its slope is not lower. Exact: each of the walk's three tests (floor before
-  // the run, face, top) holds for a slope if it holds for every lower one (each is a monotonic
-  // function of the slope, in floating point too), so a run the pixel below passed cannot stop
-  // a steeper ray, and the run the walk stops at is the same as from run 0.
-  for (ColumnCarry& c : column_carry_) c = ColumnCarry{kNoBin, 0, 0.0f};
-  const bool carry_on = column_carry_enabled_;
-  for (std::size_t row = n; row > 0;) {
-    row -= width;
+  // Row by row: first the true depth of each pixel (0: no return), then noise, dropouts and
+  // quantisation in a second loop without the first one's data-dependent branches (vectorised,
+  // see depth_noise.hpp).
+  for (std::size_t row = 0; row < n; row += width) {
     for (std::size_t u = 0; u < width; ++u) {
       const std::size_t i = row + u;
-      const std::uint16_t b = pixel_bin_[i];
-      const BinCast& bin = bin_cast_[b];
+      const BinCast& bin = bin_cast_[pixel_bin_[i]];
       const float s = pixel_slope_[i];
-      ColumnCarry& carry = column_carry_[u];
-      std::uint32_t k = carry_on && carry.bin == b && s >= carry.slope ? carry.run : 0u;
       // Computed, not tabled: two more 4-byte tables would add 40 % to the 10 bytes per pixel
       // that stream from memory every frame.
       const float r_floor = s < 0.0f ? zc / -s : std::numeric_limits<float>::max();
       const Run* runs = &runs_[bin.first];
       float hit = std::numeric_limits<float>::max();
-      for (; k < bin.count; ++k) {
+      for (std::size_t k = 0; k < bin.count; ++k) {
         const Run& run = runs[k];
         if (r_floor <= run.r_in_m) break;
         if (zc + s * run.r_in_m <= run.height_m) {
@@ -218,7 +204,6 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
           }
         }
       }
-      carry = ColumnCarry{b, static_cast<std::uint16_t>(k), s};
       if (hit == std::numeric_limits<float>::max() && r_floor <= bin.cast_range_m) hit = r_floor;
       // Beyond the sensor's reach there is no stereo match: invalid, whatever the noise would
       // say (a 24 m wall with sigma = 0.0075 z^2 = 4.3 m would otherwise, now and then, come back

@@ -45,9 +45,6 @@ class DepthCamera {
 
   /// Without noise or dropouts (for tests and the coverage truth).
   void set_noise_enabled(bool enabled) { noise_enabled_ = enabled; }
-  /// Off: every pixel walks its bin's runs from the first (for the test that the walk started
-  /// where the pixel below stopped gives the same image).
-  void set_column_carry(bool enabled) { column_carry_enabled_ = enabled; }
 
   /// The ground-truth horizontal range [m] at which each bearing bin's 2D ray met a cell at least
   /// `blocking_height_m` tall in the last render (or the cast limit), and the bins' bearings.
@@ -73,21 +70,13 @@ class DepthCamera {
     std::uint32_t count;
     float cast_range_m;  ///< how far the bin was cast
   };
-  /// Where the last pixel of a column stopped its walk over its bin's runs (render()).
-  struct ColumnCarry {
-    std::uint16_t bin;  ///< kNoBin: none yet this frame
-    std::uint16_t run;  ///< the run index the walk stopped at (count: none met)
-    float slope;
-  };
   static constexpr std::size_t kMaxRunsPerBin = 24;
-  static constexpr std::uint16_t kNoBin = 65535;  ///< bin_count_ <= 65535
 
   void cast_bins(const HeightGrid& grid);
 
   CameraConfig camera_;
   DepthNoiseConfig noise_;
   bool noise_enabled_ = true;
-  bool column_carry_enabled_ = true;
   std::uint64_t noise_key_;            ///< from the seed: the noise's counter-based key
   std::uint64_t frame_count_ = 0;      ///< frames rendered (the noise counter's frame part)
   std::vector<float> gaussian_table_;  ///< normal quantiles, each of variance 1/2 (two per draw)
@@ -104,8 +93,7 @@ class DepthCamera {
   std::vector<BinCast> bin_cast_;
   std::vector<double> block_range_m_;
   std::vector<std::uint16_t> depth_;
-  std::vector<float> row_z_m_;             ///< one row's true depths before noise (0: no return)
-  std::vector<ColumnCarry> column_carry_;  ///< per column, from the row below
+  std::vector<float> row_z_m_;  ///< one row's true depths before noise (0: no return)
   Vec2 camera_ground_map_ = Vec2::Zero();
   double camera_yaw_map_rad_ = 0.0;
   double camera_height_m_ = 0.0;

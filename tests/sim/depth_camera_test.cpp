@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
-#include <random>
 #include <vector>
 
 #include "sim_scenes.hpp"
@@ -176,8 +174,7 @@ TEST(DepthCamera, NoiseIsTheSameForTheSameSeedFreshEachFrameAndUncorrelated) {
     for (int u = 200; u < 440; ++u) {
       const std::size_t i = static_cast<std::size_t>(v * 640 + u);
       if (truth[i] < 1900 || truth[i] > 2200 || a1[i] == 0 || a2[i] == 0) continue;
-      const double e1 = a1[i] - static_cast<double>(truth[i]),
-                   e2 = a2[i] - static_cast<double>(truth[i]);
+      const double e1 = a1[i] - static_cast<double>(truth[i]), e2 = a2[i] - static_cast<double>(truth[i]);
       s11 += e1 * e1;
       s22 += e2 * e2;
       s12 += e1 * e2;
@@ -252,33 +249,6 @@ TEST(DepthCamera, ObstacleHeightsDecideWhatIsSeen) {
   const Vec3 d = pixel_ray_base(cam, 320, v);
   EXPECT_NEAR(tall_depth, (2.0 - cam.extrinsics.x_m) / d.x(), 0.004);
   EXPECT_NEAR(low_depth, (0.1 - cam.extrinsics.z_m) / d.z(), 0.004);
-}
-
-// The walk over a bin's runs started where the pixel below stopped gives the image the walk from
-// the first run gives, bit for bit, noise included: in a room of random boxes (low steps whose
-// tops are seen, boxes under the camera, tall walls) seen from many poses.
-TEST(DepthCamera, TheCarriedWalkGivesTheImageOfTheWalkFromTheFirstRun) {
-  HeightGrid room = empty_grid(-6.0, -6.0, 6.0, 6.0);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> pos(-5.5, 5.0), size(0.1, 0.8);
-  const double heights[] = {0.05, 0.1, 0.2, 0.3, 0.6, 2.5};
-  for (int k = 0; k < 60; ++k) {
-    const double x = pos(rng), y = pos(rng);
-    add_box(room, x, y, x + size(rng), y + size(rng), heights[k % 6]);
-  }
-  DepthCamera carried(CameraConfig{}, DepthNoiseConfig{}, 5);
-  DepthCamera plain(CameraConfig{}, DepthNoiseConfig{}, 5);
-  plain.set_column_carry(false);
-  std::uniform_real_distribution<double> yaw(-3.14, 3.14);
-  std::size_t hits = 0;
-  for (int k = 0; k < 20; ++k) {
-    const Pose2 pose{pos(rng), pos(rng), yaw(rng)};
-    carried.render(room, pose);
-    plain.render(room, pose);
-    ASSERT_EQ(carried.buffer(), plain.buffer()) << "pose " << k;
-    for (const std::uint16_t d : carried.buffer()) hits += d != 0 ? 1 : 0;
-  }
-  EXPECT_GT(hits, 20u * 640u * 100u);  // the frames are not empty
 }
 
 }  // namespace
