@@ -82,11 +82,15 @@ void BM_CoverageObserve(benchmark::State& state) {
 }
 BENCHMARK(BM_CoverageObserve)->Unit(benchmark::kMicrosecond);
 
-// The camera's noise pass over one 640-pixel row: the portable build (Arg 0) and the AVX2 one
-// (Arg 1, where the CPU has it).
+// The camera's noise pass over one 640-pixel row: the portable build (Arg 0), the AVX2 one
+// (Arg 1) and the AVX-512 one (Arg 2), each where the CPU has it.
 void BM_NoiseRow(benchmark::State& state) {
   if (state.range(0) == 1 && !rb5::sim::avx2_available()) {
     state.SkipWithError("no AVX2 on this CPU");
+    return;
+  }
+  if (state.range(0) == 2 && !rb5::sim::avx512_available()) {
+    state.SkipWithError("no AVX-512 on this CPU");
     return;
   }
   const std::vector<float> table = rb5::sim::make_gaussian_table();
@@ -102,7 +106,9 @@ void BM_NoiseRow(benchmark::State& state) {
   row.inv_scale = 1000.0f;
   for (auto _ : state) {
     row.first_key += 640 * rb5::sim::kNoiseGolden;
-    if (state.range(0) == 1) {
+    if (state.range(0) == 2) {
+      rb5::sim::noisy_row_avx512(row, z.data(), out.data(), z.size());
+    } else if (state.range(0) == 1) {
       rb5::sim::noisy_row_avx2(row, z.data(), out.data(), z.size());
     } else {
       rb5::sim::noisy_row_portable(row, z.data(), out.data(), z.size());
@@ -110,7 +116,7 @@ void BM_NoiseRow(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
 }
-BENCHMARK(BM_NoiseRow)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NoiseRow)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // A single read pass over a 640 x 480 uint16 image, for scale.
 void BM_ReadPass(benchmark::State& state) {
