@@ -760,6 +760,8 @@ WheelCommand Explorer::make_safe(const WheelCommand& wanted, const Pose2& pose_m
   const bool recovering = output_.state == ExplorerState::kRecovering;
   const SafetyVerdict v = m.safety.filter(wanted, pose_map, !recovering);
   control_output_.safety_stop = v.stopped;
+  control_output_.safety_held =
+      v.stopped && v.command.linear_mps == 0.0 && v.command.angular_radps == 0.0;
   if (v.stopped && recovering) m.recover.refused(pose_map);
   return v.command;
 }
@@ -783,7 +785,7 @@ WheelCommand Explorer::apply_freshness(const WheelCommand& cmd, double pose_time
 // Standing still while exploring (held by the safety check or by an obstacle under the stop
 // distance): after blocked_recovery_s the next planning step starts a recovery. Ticks slowed by
 // stale information neither start nor end that wait (no recovery for a late frame). Travelling
-// counts the safety filter's stops.
+// counts the ticks the safety filter held the robot.
 void Explorer::watch_progress(const WheelCommand& cmd, double time_s) {
   Impl& m = *impl_;
   const ControlOutput& out = control_output_;
@@ -795,7 +797,12 @@ void Explorer::watch_progress(const WheelCommand& cmd, double time_s) {
       m.blocked_since_s = time_s;
     }
   }
-  if (output_.state == ExplorerState::kTravelling) m.travel.filtered(out.safety_stop, time_s);
+  // With room-making on, a trip counts the ticks it is held, not those merely changed (making
+  // room for its turn, it moves); off, every changed tick (as before the key).
+  if (output_.state == ExplorerState::kTravelling) {
+    const bool room_on = m.config.explorer.safety_room_max_m > 0.0;
+    m.travel.filtered(room_on ? out.safety_held : out.safety_stop, time_s);
+  }
 }
 
 WheelCommand Explorer::control(const Pose2& pose_map, double pose_time_s, double time_s) {

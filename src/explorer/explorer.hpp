@@ -96,7 +96,10 @@ struct ControlOutput {
   WheelCommand command;
   double obstacle_ahead_m = 0.0;  ///< free distance ahead of the front (last scan + P) [m]
   bool safety_stop = false;       ///< the safety check cut the tracking command
-  bool pose_jump = false;         ///< a SLAM jump was detected at this tick
+  /// The safety check found no safe motion at all: the robot stands (a substitute, e.g. making
+  /// room for a turn, is not held).
+  bool safety_held = false;
+  bool pose_jump = false;  ///< a SLAM jump was detected at this tick
   /// Stale information (ExplorerConfig::planning_period_s etc.): the age of the last update()'s
   /// frame and of the pose at this tick [s] (frame age 0 before the first update), and the
   /// factor the command's speeds were scaled by (1 fresh, 0 too old).

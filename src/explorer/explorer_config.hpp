@@ -106,6 +106,12 @@ struct ExplorerConfig {
   /// of the robot; an occupied cell of P holding one counts by that point, exactly, instead of
   /// by its (inflated) centre (0: the last scan's points only) [m].
   double safety_scan_memory_m = 2.0;
+  /// A turn the safety filter refuses where the robot stands: it drives straight on or back at
+  /// safety_room_speed_mps to the nearest pose within safety_room_max_m from which the turn
+  /// passes, rather than stand (0, the default: stand; see docs/core.md for why it is off) [m,
+  /// m/s].
+  double safety_room_max_m = 0.0;
+  double safety_room_speed_mps = 0.15;
   /// Frontier search (frontier_search.hpp): a target at least this far from the robot [m]; none
   /// within blacklist_radius_m of a given-up target [m]; a first pass keeps the planning
   /// clearance plus path_comfort_margin_m [m]; each step costs 1 + path_wall_penalty x (1 -

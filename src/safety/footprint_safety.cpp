@@ -23,6 +23,8 @@ constexpr double kKeptScanTurnRad = 0.2;
 constexpr double kTrailSpacingM = 0.05;
 constexpr double kTrailTurnRad = 0.1;
 constexpr double kTrailShrinkM = 0.03;
+// Room for a refused turn is looked for this finely along the robot's heading.
+constexpr double kRoomStepM = 0.1;
 }  // namespace
 
 double footprint_distance(const Vec2& q, double half_length, double half_width) {
@@ -44,6 +46,8 @@ FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,
   p.memory_radius_m = explorer.safety_memory_radius_m;
   p.memory_inflation_cells = explorer.safety_memory_inflation_cells;
   p.scan_memory_m = explorer.safety_scan_memory_m;
+  p.room_max_m = explorer.safety_room_max_m;
+  p.room_speed_mps = explorer.safety_room_speed_mps;
   return p;
 }
 
@@ -160,8 +164,9 @@ bool FootprintSafety::on_trail(const Vec2& p_map) const {
 void FootprintSafety::gather_unknown(const Pose2& pose_map, const ExploredGrid& grid,
                                      const GridIndex& c) {
   const double half_length = params_.half_length_m, half_width = params_.half_width_m;
-  const double reach =
-      std::hypot(half_length, half_width) + params_.turn_margin_m + kUnknownReachExtraM;
+  // The corners' sweep from here, or from as far on or back as the room for a turn is sought.
+  const double reach = std::hypot(half_length, half_width) + params_.turn_margin_m +
+                       kUnknownReachExtraM + params_.room_max_m;
   const int ru = static_cast<int>(std::ceil(reach / grid.cell_m()));
   for (int iy = c.iy - ru; iy <= c.iy + ru; ++iy) {
     for (int ix = c.ix - ru; ix <= c.ix + ru; ++ix) {
@@ -323,8 +328,38 @@ SafetyVerdict FootprintSafety::filter(const WheelCommand& wanted, const Pose2& p
   if (wanted.angular_radps != 0.0 && safe(turn_only, pose_map, d)) {
     v.command = turn_only;
     v.clearance_m = d;
+    return v;
   }
+  if (wanted.angular_radps != 0.0) room_to_turn(wanted.angular_radps, pose_map, v);
   return v;
+}
+
+// A turn refused here (a corner would swing into a wall beside or behind the robot) may pass a
+// little further on or back: drive straight there, the nearest first, on before back (the camera
+// sees ahead). Both the straight move (its whole length, as one sweep) and the turn from its end
+// must be safe. Asked again every tick, the move ends where the turn passes.
+bool FootprintSafety::room_to_turn(double turn_radps, const Pose2& pose_map,
+                                   SafetyVerdict& v) const {
+  if (params_.room_max_m <= 0.0 || params_.horizon_s <= 0.0) return false;
+  const WheelCommand turn{0.0, turn_radps};
+  const int steps = static_cast<int>(std::floor(params_.room_max_m / kRoomStepM + 1e-9));
+  for (int k = 1; k <= steps; ++k) {
+    const double dist = k * kRoomStepM;
+    for (const double sign : {1.0, -1.0}) {
+      const WheelCommand move{sign * dist / params_.horizon_s, 0.0};
+      double clear = 0.0, unused = 0.0;
+      if (!safe(move, pose_map, clear)) continue;
+      Pose2 there = pose_map;
+      there.x_m += sign * dist * std::cos(pose_map.yaw_rad);
+      there.y_m += sign * dist * std::sin(pose_map.yaw_rad);
+      if (!safe(turn, there, unused)) continue;
+      v.command = WheelCommand{sign * params_.room_speed_mps, 0.0};
+      v.clearance_m = clear;
+      v.making_room = true;
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace rb5

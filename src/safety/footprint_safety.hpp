@@ -13,8 +13,11 @@
 // count as obstacles too
 // (`unknown_blocks_sweep`), except under the footprint itself; driving straight on is checked
 // against seen obstacles only. An unsafe command is replaced by the nearest safe one (half, a
-// quarter of the turn rate, none; then half the speed; then turning in place) or by standing
-// still. Used by Explorer::control() and by the baselines.
+// quarter of the turn rate, none; then half the speed; then turning in place); a turn refused
+// where it stands is made room for: straight on or back, at `room_speed_mps`, towards the nearest
+// pose within `room_max_m` from which the turn passes (the robot never stands where it could
+// move to where the turn is allowed); else by standing still. Used by Explorer::control() and by
+// the baselines.
 //
 // Units SI, poses are base_link in map. Buffers are reserved up front: no allocation per tick
 // for scans up to a few thousand points.
@@ -46,6 +49,8 @@ struct FootprintSafetyParams {
   double memory_radius_m = 2.0;         ///< explorer.safety_memory_radius_m
   double memory_inflation_cells = 1.0;  ///< explorer.safety_memory_inflation_cells
   double scan_memory_m = 2.0;           ///< explorer.safety_scan_memory_m
+  double room_max_m = 0.0;              ///< explorer.safety_room_max_m (0: no room-making)
+  double room_speed_mps = 0.15;         ///< explorer.safety_room_speed_mps
 };
 FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,
                                               const ControlConfig& control,
@@ -57,6 +62,8 @@ struct SafetyVerdict {
   /// Of `command` over the horizon to seen obstacles [m]; +inf when not computed (standing
   /// still, or no obstacle); for a refused command with no substitute, the clearance now.
   double clearance_m = 0.0;
+  /// The substitute drives straight on or back to where the wanted turn passes.
+  bool making_room = false;
 };
 
 class FootprintSafety {
@@ -110,6 +117,7 @@ class FootprintSafety {
                        double inflation_m = 0.0) const;
   double obstacle_clearance(const WheelCommand& c, const Pose2& pose_map) const;
   bool safe(const WheelCommand& c, const Pose2& pose_map, double& clearance_m) const;
+  bool room_to_turn(double turn_radps, const Pose2& pose_map, SafetyVerdict& v) const;
 
   /// One kept scan: where it was taken and its obstacle points (map frame).
   struct KeptScan {

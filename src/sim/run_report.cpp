@@ -107,6 +107,8 @@ nlohmann::json metrics_json(const Simulation& sim) {
           {"t99_s", optional_json(m.t99_s)},
           {"distance_to_90_m", optional_json(m.distance_to_90_m)},
           {"interventions_per_hour", m.interventions_per_hour},
+          {"standing_s", m.standing_s},
+          {"standing_max_s", m.standing_max_s},
           {"planning_rate_hz", m.planning_rate_hz},
           {"planning_steps", m.planning_steps},
           {"planning_skipped", m.planning_skipped},

@@ -180,6 +180,7 @@ void Simulation::control_tick() {
     check_state();
     if (manual_ || finished_) command = {};
   }
+  count_standing(command);
   const double dt_control = 1.0 / config_.control_rate_hz;
   const int substeps =
       std::max(1, static_cast<int>(std::lround(dt_control / config_.physics_dt_s)));
@@ -194,6 +195,26 @@ void Simulation::control_tick() {
     if (pose_.jumped() && !manual_) planner_->notify_pose_jump();
   }
   metrics_.max_pose_error_m = std::max(metrics_.max_pose_error_m, pose_.position_error_m());
+}
+
+// Standing where the explorer drives itself: the time the robot could have been moving.
+void Simulation::count_standing(const WheelCommand& command) {
+  const ExplorerState state = planner_->state();
+  const bool driving_itself =
+      !manual_ && !finished_ &&
+      (state == ExplorerState::kExploring || state == ExplorerState::kRecovering ||
+       state == ExplorerState::kTravelling);
+  constexpr double kStillMps = 1e-3, kStillRadps = 1e-3;
+  const bool still =
+      std::abs(command.linear_mps) < kStillMps && std::abs(command.angular_radps) < kStillRadps;
+  if (!driving_itself || !still) {
+    standing_since_s_ = -1.0;
+    return;
+  }
+  const double dt = 1.0 / config_.control_rate_hz;
+  if (standing_since_s_ < 0.0) standing_since_s_ = time_s_;
+  metrics_.standing_s += dt;
+  metrics_.standing_max_s = std::max(metrics_.standing_max_s, time_s_ + dt - standing_since_s_);
 }
 
 bool Simulation::step() {

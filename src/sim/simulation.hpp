@@ -108,6 +108,10 @@ struct RunMetrics {
   std::optional<double> t99_s;
   std::optional<double> distance_to_90_m;  ///< distance driven when coverage first reached 90 %
   double interventions_per_hour = 0.0;     ///< interventions per hour of simulated time
+  /// Commanded to stand (|v| and |w| ~ 0) while Exploring, Recovering or Travelling (not
+  /// Manual, Stuck or Done): in total, and the longest such stand [s].
+  double standing_s = 0.0;
+  double standing_max_s = 0.0;
   std::size_t planning_steps = 0;
   long planning_skipped = 0;
   double planning_ms_mean = 0.0;
@@ -156,6 +160,7 @@ class Simulation {
   void planning_tick();
   void apply_plan();
   void control_tick();
+  void count_standing(const WheelCommand& command);
   void check_state();  ///< stuck -> the operator takes over; done -> the run ends
   void finish(const std::string& reason);
   void record_sample();
@@ -183,6 +188,7 @@ class Simulation {
   Pose2 pending_pose_map_;
   std::vector<std::size_t> pending_detections_;
   ExplorerState last_state_ = ExplorerState::kExploring;
+  double standing_since_s_ = -1.0;  ///< the current stand's start (-1: moving)
   double planning_ms_sum_ = 0.0;
   double wall_start_s_ = 0.0;
   RunMetrics metrics_;

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "config/config.hpp"
 
 namespace rb5 {
@@ -35,6 +38,13 @@ void paint_free(ExploredGrid& grid, double x0, double y0, double x1, double y1) 
 }
 
 const Pose2 kOrigin{0.0, 0.0, 0.0};
+
+// With room-making for refused turns (explorer.safety_room_max_m, off by default).
+FootprintSafetyParams room_params(bool unknown_blocks_sweep = true) {
+  FootprintSafetyParams p = params(unknown_blocks_sweep);
+  p.room_max_m = 0.5;
+  return p;
+}
 
 TEST(FootprintSafety, StraightAheadBlockedIsSlowedAndAFarWallIsNot) {
   const WheelCommand forward{0.5, 0.0};
@@ -102,6 +112,12 @@ TEST(FootprintSafety, TurnInPlaceBlockedByAnUnseenCorner) {
   EXPECT_FALSE(check.filter({0.0, 0.5}, kOrigin, true).stopped);
   // Straight on is checked against seen obstacles only.
   EXPECT_FALSE(check.filter({0.5, 0.0}, kOrigin, true).stopped);
+  // With room-making, the right turn drives on, away from the pocket, to where it passes.
+  FootprintSafety roomy(room_params());
+  roomy.gather(kOrigin, grid);
+  const SafetyVerdict room = roomy.filter({0.0, -0.5}, kOrigin, true);
+  EXPECT_TRUE(room.making_room);
+  EXPECT_GT(room.command.linear_mps, 0.0);
   // Without the sweep rule the pocket is not an obstacle.
   FootprintSafety lax(params(false));
   lax.gather(kOrigin, grid);
@@ -307,6 +323,106 @@ TEST(FootprintSafety, AnArcTowardsAWallIsStraightenedFirst) {
   EXPECT_DOUBLE_EQ(v.command.linear_mps, arc.linear_mps);  // full speed kept
   EXPECT_LT(v.command.angular_radps, arc.angular_radps);   // less turning
   EXPECT_TRUE(check.is_safe(v.command, kOrigin));
+}
+
+// Obstacle points (base_link) on a segment from `a` to `b`, 5 cm apart.
+Scan points_along(const Vec2& a, const Vec2& b) {
+  Scan scan;
+  const int n = static_cast<int>(std::ceil((b - a).norm() / 0.05));
+  for (int i = 0; i <= n; ++i) {
+    ScanPoint p{};
+    p.point_base = a + (b - a) * (static_cast<double>(i) / std::max(n, 1));
+    scan.points.push_back(p);
+  }
+  return scan;
+}
+
+Pose2 drive(const Pose2& pose, const WheelCommand& c, double dt_s) {
+  Pose2 p = pose;
+  p.x_m += c.linear_mps * dt_s * std::cos(pose.yaw_rad);
+  p.y_m += c.linear_mps * dt_s * std::sin(pose.yaw_rad);
+  p.yaw_rad += c.angular_radps * dt_s;
+  return p;
+}
+
+// Ticks of the filter on `wanted` from kOrigin (20 Hz), the kept points fixed in the map: the
+// distance driven until `wanted` passes unchanged (-1: it never did in `ticks`); every command
+// the filter gives on the way is safe at its pose.
+double driven_until_it_passes(FootprintSafety& check, const ExploredGrid& grid,
+                              const WheelCommand& wanted, int ticks) {
+  Pose2 pose = kOrigin;
+  for (int k = 0; k < ticks; ++k) {
+    check.gather(pose, grid);
+    const SafetyVerdict v = check.filter(wanted, pose, true);
+    if (!v.stopped) return (pose.position() - kOrigin.position()).norm();
+    EXPECT_TRUE(check.is_safe(v.command, pose)) << "tick " << k;
+    if (v.command == WheelCommand{}) return -1.0;
+    EXPECT_TRUE(v.making_room);
+    EXPECT_EQ(v.command.angular_radps, 0.0);  // straight on or back only
+    pose = drive(pose, v.command, 0.05);
+  }
+  return -1.0;
+}
+
+TEST(FootprintSafety, ARefusedTurnDrivesOnToWhereItPasses) {
+  // A wall post 0.2 m beside the right rear corner (intel_lab seed 1, 84 s: the trip's turn
+  // towards a frontier behind was refused 10 s, then given up, again and again): turning left
+  // in place swings that corner into it, while 10 cm further on the turn keeps the margin. The
+  // old filter had no substitute for a turn in place: the robot stood.
+  FootprintSafety check(room_params(false));
+  check.set_scan(points_along({-0.55, -0.581}, {-0.45, -0.581}), kOrigin);
+  check.gather(kOrigin, ExploredGrid{});
+  const WheelCommand turn{0.0, 0.8};
+  const SafetyVerdict v = check.filter(turn, kOrigin, true);
+  EXPECT_TRUE(v.stopped);
+  EXPECT_TRUE(v.making_room);
+  EXPECT_GT(v.command.linear_mps, 0.0);
+  const double driven = driven_until_it_passes(check, ExploredGrid{}, turn, 100);
+  EXPECT_GT(driven, 0.0);
+  EXPECT_LE(driven, check.params().room_max_m);
+  // Without room-making (explorer.safety_room_max_m 0, the default) the robot stands.
+  FootprintSafety old(params(false));
+  old.set_scan(points_along({-0.55, -0.581}, {-0.45, -0.581}), kOrigin);
+  old.gather(kOrigin, ExploredGrid{});
+  EXPECT_EQ(old.filter(turn, kOrigin, true).command, WheelCommand{});
+}
+
+TEST(FootprintSafety, ARefusedTurnBacksOffWhenAWallIsAhead) {
+  // A wall across the path 0.1 m ahead of the front: the front corners swing into it turning in
+  // place; behind is seen free, so the robot backs off until the turn keeps the margin.
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -3.0, -3.0, 3.0, 3.0);
+  FootprintSafety check(room_params());
+  check.set_scan(points_along({0.5955, -1.0}, {0.5955, 1.0}), kOrigin);
+  check.gather(kOrigin, grid);
+  const WheelCommand turn{0.0, 0.8};
+  const SafetyVerdict v = check.filter(turn, kOrigin, true);
+  EXPECT_TRUE(v.making_room);
+  EXPECT_LT(v.command.linear_mps, 0.0);
+  const double driven = driven_until_it_passes(check, grid, turn, 100);
+  EXPECT_GT(driven, 0.1);
+  EXPECT_LE(driven, check.params().room_max_m);
+  // Never seen behind: backing off is as blind as turning, and the robot stands.
+  ExploredGrid unseen_behind(Vec2::Zero(), 20.0, 0.1);
+  paint_free(unseen_behind, -0.5, -3.0, 3.0, 3.0);
+  check.gather(kOrigin, unseen_behind);
+  EXPECT_EQ(check.filter(turn, kOrigin, true).command, WheelCommand{});
+}
+
+TEST(FootprintSafety, NoRoomToTurnInANarrowCorridorStandsStill) {
+  // Walls 0.22 m beside each side along the whole corridor (1.2 m wide): no pose within reach
+  // lets the corners turn with the margin; nothing is substituted.
+  Scan scan = points_along({-3.0, 0.6}, {3.0, 0.6});
+  const Scan right = points_along({-3.0, -0.6}, {3.0, -0.6});
+  scan.points.insert(scan.points.end(), right.points.begin(), right.points.end());
+  FootprintSafety check(room_params(false));
+  check.set_scan(scan, kOrigin);
+  check.gather(kOrigin, ExploredGrid{});
+  const SafetyVerdict v = check.filter({0.0, 0.8}, kOrigin, true);
+  EXPECT_TRUE(v.stopped);
+  EXPECT_FALSE(v.making_room);
+  EXPECT_EQ(v.command, WheelCommand{});
+  EXPECT_TRUE(check.is_safe({0.3, 0.0}, kOrigin));  // driving along it stays allowed
 }
 
 TEST(FootprintSafety, KeptPointsFollowASlamCorrection) {

@@ -60,9 +60,9 @@ TEST(Simulation, ShortCorridorEndToEnd) {
   write_run_report(sim, dir.file("out"));
   std::ifstream in(dir.file("out/metrics.json"));
   const nlohmann::json j = nlohmann::json::parse(in);
-  for (const char* key :
-       {"coverage", "collisions", "interventions", "stuck_events", "distance_m", "sim_time_s",
-        "wall_time_s", "t90_s", "t99_s", "planning_steps", "planning_ms_mean", "planning_ms_max"}) {
+  for (const char* key : {"coverage", "collisions", "interventions", "stuck_events", "distance_m",
+                          "sim_time_s", "wall_time_s", "t90_s", "t99_s", "planning_steps",
+                          "planning_ms_mean", "planning_ms_max", "standing_s", "standing_max_s"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_DOUBLE_EQ(j["coverage"].get<double>(), m.coverage);
@@ -75,6 +75,27 @@ TEST(Simulation, ShortCorridorEndToEnd) {
   const nlohmann::json stack =
       nlohmann::json::parse(std::ifstream(dir.file("out/coverage_stack.json")));
   EXPECT_EQ(stack.size(), sim.explorer().coverage_stack().size());
+}
+
+// Standing is the time the explorer, driving itself, commands neither speed nor turn: the first
+// plan 3 s late (a slow computer) is 3 s standing at the start, one stand of at least that long.
+TEST(Simulation, CountsTheTimeTheExplorerStandsStill) {
+  TempDir dir;
+  const World world = load_world(dir.write("corridor.yaml", kCorridor));
+  SimulationConfig config;
+  config.max_time_s = 20.0;
+  config.compute.busy_probability = 0.0;
+  config.compute.latency_jitter_s = 0.0;
+  Simulation prompt(world, config);
+  prompt.run();
+  config.compute.latency_mean_s = 3.0;
+  Simulation late(world, config);
+  late.run();
+  EXPECT_LT(prompt.metrics().standing_max_s, 1.0);
+  EXPECT_GE(late.metrics().standing_max_s, 2.9);
+  EXPECT_GE(late.metrics().standing_s, late.metrics().standing_max_s - 1e-9);
+  EXPECT_LE(late.metrics().standing_s, late.metrics().sim_time_s);
+  EXPECT_GT(late.metrics().standing_s, prompt.metrics().standing_s + 2.5);
 }
 
 TEST(Simulation, SameSeedSameRun) {
