@@ -83,7 +83,7 @@ TEST(Simulation, CountsTheTimeTheExplorerStandsStill) {
   TempDir dir;
   const World world = load_world(dir.write("corridor.yaml", kCorridor));
   SimulationConfig config;
-  config.max_time_s = 20.0;
+  config.max_time_s = 8.0;
   config.compute.busy_probability = 0.0;
   config.compute.latency_jitter_s = 0.0;
   Simulation prompt(world, config);
