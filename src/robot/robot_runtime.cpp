@@ -47,6 +47,18 @@ radio::RobotActivity activity_of(ExplorerState state) {
   return radio::RobotActivity::idle;
 }
 
+Driver driver_of(const radio::TeleopOutput& out) {
+  if (out.estop_latched || out.mode == radio::TeleopMode::emergency_stop) return Driver::kEstop;
+  switch (out.mode) {
+    case radio::TeleopMode::autonomous:
+      return out.goal ? Driver::kHold : Driver::kAutonomy;
+    case radio::TeleopMode::manual:
+      return Driver::kManual;
+    default:
+      return Driver::kHold;
+  }
+}
+
 }  // namespace
 
 const char* to_string(Driver driver) {
@@ -145,17 +157,29 @@ void RobotRuntime::run_update(const SensorFrame& frame, const Pose2& pose_map) {
 }
 
 Driver RobotRuntime::decide_driver() {
-  if (!teleop_) return Driver::kAutonomy;
-  const auto& out = teleop_->link.output();
-  if (out.estop_latched || out.mode == radio::TeleopMode::emergency_stop) return Driver::kEstop;
-  switch (out.mode) {
-    case radio::TeleopMode::autonomous:
-      return out.goal ? Driver::kHold : Driver::kAutonomy;
-    case radio::TeleopMode::manual:
-      return Driver::kManual;
-    default:
-      return Driver::kHold;
+  if (!teleop_ && !local_teleop_) return Driver::kAutonomy;
+  // The more cautious of the two sources: e-stop, then manual (a person drives), hold, autonomy.
+  const auto rank = [](Driver d) {
+    return d == Driver::kEstop ? 3 : d == Driver::kManual ? 2 : d == Driver::kHold ? 1 : 0;
+  };
+  Driver driver = Driver::kAutonomy;
+  if (teleop_) driver = driver_of(teleop_->link.output());
+  if (local_teleop_) {
+    const Driver local = driver_of(local_teleop_->output());
+    if (!teleop_ || rank(local) > rank(driver)) driver = local;
   }
+  return driver;
+}
+
+void RobotRuntime::set_local_teleop(radio::TeleopStateMachine* teleop) {
+  local_teleop_ = teleop;
+  driver_ = decide_driver();
+}
+
+WheelCommand RobotRuntime::manual_command() const {
+  if (teleop_ && teleop_->link.output().mode == radio::TeleopMode::manual)
+    return teleop_->link.output().command;
+  return local_teleop_ ? local_teleop_->output().command : WheelCommand{};
 }
 
 void RobotRuntime::step(double now_s) {
@@ -426,6 +450,7 @@ void RobotRuntime::note_faults(double now_s) {
 void RobotRuntime::control_tick(double now_s) {
   ++counters_.control_ticks;
   note_faults(now_s);
+  if (local_teleop_) local_teleop_->update(now_s);
   const Driver driver = decide_driver();
   if (driver != driver_) {
     log_.write(now_s, "driver", {{"from", to_string(driver_)}, {"to", to_string(driver)}});
@@ -442,7 +467,7 @@ void RobotRuntime::control_tick(double now_s) {
       command = from_explorer;
       break;
     case Driver::kManual:
-      command = teleop_->link.output().command;
+      command = manual_command();
       break;
     case Driver::kHold:
     case Driver::kEstop:

@@ -123,6 +123,12 @@ class RobotRuntime {
   /// step(), before that step's control tick, so planning takes no simulated time and a control
   /// tick never races the job's start (runs repeat exactly). Off: planning runs freely.
   void set_lockstep_planning(bool on) { lockstep_planning_ = on; }
+  /// A teleoperation source on the robot's own side (the ROS node's take-over services and
+  /// teleop topic): the same state machine, rules and joystick mapping as the radio link's, fed
+  /// by the caller on the runtime's thread; the runtime updates it at each control tick. With a
+  /// radio link too, the more cautious decides: an e-stop of either, else manual mode of either
+  /// (the radio's joystick first), else a hold of either, else autonomy. nullptr: none.
+  void set_local_teleop(radio::TeleopStateMachine* teleop);
   /// Called on the planning thread before each update() (fault injection: a slow computer).
   void set_before_update(std::function<void()> hook) { before_update_ = std::move(hook); }
   const RuntimeCounters& counters() const { return counters_; }
@@ -144,6 +150,7 @@ class RobotRuntime {
   void control_tick(double now_s);
   void note_faults(double now_s);
   Driver decide_driver();
+  WheelCommand manual_command() const;
   void note_explorer_state(double now_s);
   radio::Telemetry telemetry() const;
   /// The map message due now for the base station (planning idle), or nullopt.
@@ -156,6 +163,7 @@ class RobotRuntime {
   EventLog& log_;
   RuntimeOptions options_;
   std::optional<TeleopPorts> teleop_;
+  radio::TeleopStateMachine* local_teleop_ = nullptr;
   std::optional<MapReporter> map_reporter_;
 
   std::optional<PoseSample> pose_;

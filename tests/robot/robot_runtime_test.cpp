@@ -15,26 +15,7 @@
 namespace rb5::robot {
 namespace {
 
-constexpr double kStep = 0.01;  // loop iteration [s]
-
-struct Loop {
-  test::CorridorWorld world;
-  test::WorldCamera camera{world};
-  test::WorldPose pose{world};
-  test::FakeMotors motors;
-  std::ostringstream log_text;
-  EventLog log{&log_text};
-  double max_abs_speed = 0.0;
-
-  void run(RobotRuntime& runtime, double until_s, const std::function<void()>& each = {}) {
-    while (world.time_s < until_s - 1e-9) {
-      runtime.step(world.time_s);
-      if (each) each();
-      max_abs_speed = std::max(max_abs_speed, std::abs(motors.current.linear_mps));
-      world.integrate(motors.current, kStep);
-    }
-  }
-};
+using Loop = test::ClosedLoop;
 
 TEST(RobotRuntime, WithoutRadioAutonomyExploresTheCorridor) {
   Loop loop;

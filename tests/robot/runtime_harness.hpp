@@ -4,15 +4,20 @@
 // The corridor is rendered axis-aligned in base_link (the robot's yaw is ignored for the walls):
 // good enough for a robot driving along it, which is all these tests need.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <limits>
+#include <sstream>
 #include <vector>
 
 #include "config/config.hpp"
 #include "perception/synthetic_scene.hpp"
 #include "radio/frame_transport.hpp"
+#include "robot/event_log.hpp"
 #include "robot/motor_output.hpp"
+#include "robot/robot_runtime.hpp"
 #include "robot/sensor_source.hpp"
 
 namespace rb5::robot::test {
@@ -98,6 +103,28 @@ struct WorldPose : PoseSource {
     jump_next = false;
     if (world.pose_nan) s.pose_map.x_m = std::numeric_limits<double>::quiet_NaN();
     return s;
+  }
+};
+
+/// The runtime's world, camera, pose, motors and event log, stepped together in 10 ms steps.
+struct ClosedLoop {
+  static constexpr double kStep = 0.01;  ///< loop iteration [s]
+  CorridorWorld world;
+  WorldCamera camera{world};
+  WorldPose pose{world};
+  FakeMotors motors;
+  std::ostringstream log_text;
+  EventLog log{&log_text};
+  double max_abs_speed = 0.0;
+
+  /// Steps to `until_s`; `each` runs after every step (a test's base station or person).
+  void run(RobotRuntime& runtime, double until_s, const std::function<void()>& each = {}) {
+    while (world.time_s < until_s - 1e-9) {
+      runtime.step(world.time_s);
+      if (each) each();
+      max_abs_speed = std::max(max_abs_speed, std::abs(motors.current.linear_mps));
+      world.integrate(motors.current, kStep);
+    }
   }
 };
 
