@@ -7,7 +7,7 @@
   <arg name="serial_device" default="/dev/rb5-teensy" doc="output motor_link: the Teensy"/>
   <arg name="cloud" default="false" doc="plan on the PointCloud2 instead of the depth image"/>
   <arg name="use_sim_time" default="false"/>
-  <arg name="rviz" default="false" doc="also start RViz with launch/rb5.rviz (grid, plan, path, tf, camera)"/>
+  <arg name="rviz" default="false" doc="also start RViz with rviz/rb5.rviz (grid, plan, path, tf, camera)"/>
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
   <node pkg="rb5" type="rb5_ros_node" name="rb5" output="screen" required="true">
@@ -25,5 +25,5 @@
     <param name="control_rate_hz" value="20"/>
   </node>
 
-  <node pkg="rviz" type="rviz" name="rb5_rviz" args="-d $(dirname)/rb5.rviz" if="$(arg rviz)"/>
+  <node pkg="rviz" type="rviz" name="rb5_rviz" args="-d $(dirname)/../rviz/rb5.rviz" if="$(arg rviz)"/>
 </launch>

@@ -14,7 +14,7 @@
   <arg name="output" default="motor_link"/>
   <!-- The camera mount on the robot: x y z yaw pitch roll (pitch positive = down). -->
   <arg name="camera_mount" default="0.25 0 0.45 0 0.2269 0"/>
-  <arg name="rviz" default="false" doc="also start RViz with launch/rb5.rviz"/>
+  <arg name="rviz" default="false" doc="also start RViz with rviz/rb5.rviz"/>
 
   <include file="$(find realsense2_camera)/launch/rs_camera.launch">
     <arg name="align_depth" value="true"/>

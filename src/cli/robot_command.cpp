@@ -1,5 +1,6 @@
 // `rb5 robot`: the robot-side program (docs/robot.md). Opens the motor controller, the radio
-// (RN2903 or UDP) and the sources, then runs RobotRuntime on the wall clock until SIGINT/SIGTERM
+// (RN2903 or UDP) and the sources (a recording, or a ROS graph with --ros), then runs
+// RobotRuntime on the wall clock (ROS time with --ros) until SIGINT/SIGTERM
 // (or --duration, or the end of a --replay recording): motors stopped first on the way out.
 #include <stdlib.h>
 #include <unistd.h>
@@ -10,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -33,6 +35,9 @@
 #include "sim/run_report.hpp"
 #include "sim/world_loader.hpp"
 #include "sim/world_paths.hpp"
+#if RB5_WITH_ROS
+#include "robot/ros_robot_io.hpp"
+#endif
 
 namespace rb5::cli {
 namespace {
@@ -46,6 +51,7 @@ struct RobotArgs {
   std::string config_path;
   bool print_config = false;
   std::string replay_dir;
+  bool ros = false;
   std::string out_dir;
   double duration_s = 0.0;
   std::string sim_world;
@@ -193,19 +199,35 @@ void run(const RobotArgs& a) {
     std::printf("%s", robot::to_yaml(file).c_str());
     return;
   }
-  if (a.replay_dir.empty()) {
-    // The live camera and SLAM pose come through ROS (issue: ROS adapter), not built yet.
+  if (a.replay_dir.empty() == !a.ros) {
     throw std::runtime_error(
-        "no sensor source: give --replay DIR (the live RealSense/RTAB-Map source is the ROS "
-        "adapter, not built yet)");
+        "rb5 robot: give one sensor source: --replay DIR (a recording) or --ros (the RealSense "
+        "driver and RTAB-Map on a ROS 1 graph)");
   }
-  const robot::Recording recording = robot::load_recording(a.replay_dir);
-  // The recording's intrinsics.json describes the camera that took it: it replaces the
-  // configured intrinsics and depth unit (Perception refuses frames that differ).
   Config core = file.core;
-  core.camera.intrinsics = recording.stream.intrinsics;
-  core.camera.depth_scale_m = recording.stream.depth_unit_m;
-  validate(core, a.replay_dir + "/intrinsics.json");
+  std::optional<robot::Recording> recording;
+#if RB5_WITH_ROS
+  std::unique_ptr<robot::RosRobotIo> ros_io;
+  if (a.ros) {
+    // The camera's intrinsics, depth unit and mount come from its ROS messages and tf.
+    ros_io = std::make_unique<robot::RosRobotIo>(core, [] { return g_stop_signal != 0; });
+    validate(core, a.config_path + " with the ROS camera");
+  }
+#else
+  if (a.ros) {
+    throw std::runtime_error(
+        "rb5 robot --ros: this rb5 was built without ROS 1 (RB5_ROS=OFF, or ROS not found when "
+        "configured; docs/ros.md)");
+  }
+#endif
+  if (!a.ros) {
+    recording = robot::load_recording(a.replay_dir);
+    // The recording's intrinsics.json describes the camera that took it: it replaces the
+    // configured intrinsics and depth unit (Perception refuses frames that differ).
+    core.camera.intrinsics = recording->stream.intrinsics;
+    core.camera.depth_scale_m = recording->stream.depth_unit_m;
+    validate(core, a.replay_dir + "/intrinsics.json");
+  }
 
   std::ofstream log_file;
   std::ostream* log_out = &std::cout;
@@ -247,24 +269,50 @@ void run(const RobotArgs& a) {
   options.control_period_s = 1.0 / file.io.control_rate_hz;
   options.planning_period_s = file.core.explorer.planning_period_s;
   options.planning_thread = true;
-  robot::RecordedSensorSource camera(recording);
-  robot::RecordedPoseSource pose(recording);
-  robot::RobotRuntime runtime(core, camera, pose, motor_output, log, options, teleop);
-
+  std::optional<robot::RecordedSensorSource> recorded_camera;
+  std::optional<robot::RecordedPoseSource> recorded_pose;
+  robot::SensorSource* camera = nullptr;
+  robot::PoseSource* pose = nullptr;
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  auto since_start = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-  // A replay ends 2 s after its last sample (the robot has stopped on stale frames by then).
-  const double replay_end_s =
-      std::max(recording.frames.back().t_s, recording.poses.back().stamp_s) + 2.0;
-  const double end_s = a.duration_s > 0.0 ? a.duration_s : replay_end_s;
+  // The runtime's clock: the wall clock since the start, or ROS time with --ros.
+  std::function<double()> clock_s = [&] {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  std::function<void(double, const robot::RobotRuntime&)> before_step = [](double, const auto&) {};
+  double end_s = a.duration_s > 0.0 ? a.duration_s : 1e300;
+#if RB5_WITH_ROS
+  if (ros_io) {
+    // On ROS time, as the frames' and poses' stamps (/clock under use_sim_time).
+    camera = &ros_io->sensor();
+    pose = &ros_io->pose();
+    clock_s = [&ros_io] { return ros_io->now_s(); };
+    if (a.duration_s > 0.0) end_s = ros_io->now_s() + a.duration_s;
+    before_step = [&ros_io, &options](double now_s, const robot::RobotRuntime& r) {
+      if (!ros_io->ok()) g_stop_signal = SIGTERM;  // the master shut us down
+      ros_io->before_step(now_s, r, options.planning_period_s);
+    };
+  }
+#endif
+  if (recording) {
+    recorded_camera.emplace(*recording);
+    recorded_pose.emplace(*recording);
+    camera = &*recorded_camera;
+    pose = &*recorded_pose;
+    // A replay ends 2 s after its last sample (the robot has stopped on stale frames by then).
+    if (a.duration_s <= 0.0)
+      end_s = std::max(recording->frames.back().t_s, recording->poses.back().stamp_s) + 2.0;
+  }
+  robot::RobotRuntime runtime(core, *camera, *pose, motor_output, log, options, teleop);
+
   double next_status_s = 0.0;
   // The status line (rewritten in place with \r) only on a terminal: under systemd stderr is the
   // journal, where it would pile up into one endless line; the events log has the same facts.
   const bool status_line = ::isatty(STDERR_FILENO) == 1;
   double now_s = 0.0;
-  while (!g_stop_signal && (now_s = since_start()) < end_s) {
+  while (!g_stop_signal && (now_s = clock_s()) < end_s) {
     try {
+      before_step(now_s, runtime);
       runtime.step(now_s);
     } catch (const std::exception& e) {
       // A source that fails (a bad PNG in the recording) ends the run, motors stopped first.
@@ -277,11 +325,11 @@ void run(const RobotArgs& a) {
       next_status_s = now_s + 1.0;
     }
     // Sleep until the next control tick, reading the motor link meanwhile (at most 5 ms).
-    const double wait_s = std::clamp(runtime.next_control_s() - since_start(), 0.0, 0.005);
+    const double wait_s = std::clamp(runtime.next_control_s() - clock_s(), 0.0, 0.005);
     motors.update(std::chrono::milliseconds(static_cast<int>(wait_s * 1000.0)));
   }
-  if (g_stop_signal) log.write(since_start(), "signal", {{"signal", int(g_stop_signal)}});
-  runtime.shutdown(since_start());
+  if (g_stop_signal) log.write(clock_s(), "signal", {{"signal", int(g_stop_signal)}});
+  runtime.shutdown(clock_s());
   // Give the STOP time on the wire (and the board time to confirm it).
   const auto stop_end = Clock::now() + std::chrono::milliseconds(200);
   while (Clock::now() < stop_end) motors.update(std::chrono::milliseconds(20));
@@ -317,6 +365,10 @@ void add_robot_command(CLI::App& app) {
   cmd->add_option("--replay", args->replay_dir,
                   "sensor and pose source: a recording folder (frames.csv, poses.csv, "
                   "intrinsics.json, depth PNGs)");
+  cmd->add_flag("--ros", args->ros,
+                "sensor and pose source: a ROS 1 graph (the RealSense driver's depth stream, "
+                "RTAB-Map's tf; node rb5_robot, rb5_ros_node's input parameters; docs/ros.md); "
+                "on ROS time. Only where rb5 was built with ROS");
   cmd->add_option("--out", args->out_dir,
                   "run folder: events.jsonl (else the events go to stdout); with --sim also "
                   "metrics.json, trajectory.csv, coverage_stack.json");

@@ -36,13 +36,21 @@ add_library(rb5_ros STATIC
   problem_log.cpp
   rtabmap_info.cpp
   ros_sources.cpp
-  teleop_gate.cpp
+  ros_inputs.cpp
+  ros_teleop.cpp
   node_params.cpp
   node_diagnostics.cpp
 )
 add_library(rb5::ros ALIAS rb5_ros)
 target_link_libraries(rb5_ros PUBLIC rb5::robot rb5::explorer rb5::config rb5::ros_deps
   PRIVATE rb5::options nlohmann_json::nlohmann_json)
+
+# `rb5 robot --ros` (src/robot/ros_robot_io.hpp): the robot program's ROS sources. Its source
+# sits with the robot runtime; it is built here, where ROS is found, and src/cli links it when
+# the target exists.
+add_library(rb5_robot_ros STATIC ${CMAKE_SOURCE_DIR}/src/robot/ros_robot_io.cpp)
+add_library(rb5::robot_ros ALIAS rb5_robot_ros)
+target_link_libraries(rb5_robot_ros PUBLIC rb5::robot PRIVATE rb5::ros rb5::options)
 
 add_executable(rb5_ros_node rb5_ros_node.cpp)
 target_link_libraries(rb5_ros_node PRIVATE rb5::ros rb5::robot rb5::drive rb5::config_yaml rb5::options)
@@ -54,3 +62,4 @@ target_link_libraries(rb5_sim_node PRIVATE rb5::ros rb5::sim rb5::config_yaml rb
 install(TARGETS rb5_ros_node rb5_sim_node RUNTIME DESTINATION lib/rb5)
 install(FILES package.xml DESTINATION share/rb5)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/launch/ DESTINATION share/rb5/launch)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/rviz/ DESTINATION share/rb5/rviz)

@@ -54,12 +54,10 @@ DiagnosticStatus camera_status(const SourceCounters& c, const ProblemLog& proble
 
 }  // namespace
 
-diagnostic_msgs::DiagnosticArray node_diagnostics(const robot::RobotRuntime& runtime,
-                                                  const SourceCounters& sources,
-                                                  const ProblemLog& problems,
-                                                  const NodeTimings& timings, GateMode gate,
-                                                  const robot::MotorOutput& motors,
-                                                  const ros::Time& stamp) {
+diagnostic_msgs::DiagnosticArray node_diagnostics(
+    const robot::RobotRuntime& runtime, const SourceCounters& sources, const ProblemLog& problems,
+    const NodeTimings& timings, radio::TeleopMode ros_teleop, const robot::MotorOutput& motors,
+    const ros::Time& stamp) {
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = stamp;
   array.status.push_back(camera_status(sources, problems, timings));
@@ -73,11 +71,11 @@ diagnostic_msgs::DiagnosticArray node_diagnostics(const robot::RobotRuntime& run
 
   const bool up = motors.link_up();
   DiagnosticStatus m = status("motor output", up ? DiagnosticStatus::OK : DiagnosticStatus::ERROR,
-                              up ? to_string(gate)
+                              up ? radio::to_string(ros_teleop)
                                  : "link down (no listener on /cmd_vel, or the "
                                    "motor link lost)");
   add(m, "driver", robot::to_string(runtime.driver()));
-  add(m, "ros_teleop", to_string(gate));
+  add(m, "ros_teleop", radio::to_string(ros_teleop));
   add(m, "link_up", up ? "true" : "false");
   add(m, "battery_v", std::isfinite(motors.battery_v()) ? num(motors.battery_v()) : "unknown");
   add(m, "linear_mps", num(runtime.last_command().linear_mps));
@@ -99,12 +97,12 @@ diagnostic_msgs::DiagnosticArray node_diagnostics(const robot::RobotRuntime& run
 }
 
 std::string state_json(const robot::RobotRuntime& runtime, const SourceCounters& sources,
-                       GateMode gate, double now_s) {
+                       radio::TeleopMode ros_teleop, double now_s) {
   const Explorer& explorer = runtime.explorer();
   const auto& c = runtime.counters();
   nlohmann::json j = {{"t_s", now_s},
                       {"driver", robot::to_string(runtime.driver())},
-                      {"ros_teleop", to_string(gate)},
+                      {"ros_teleop", radio::to_string(ros_teleop)},
                       {"explorer_state", to_string(explorer.state())},
                       {"stuck_reason", to_string(explorer.stuck_reason())},
                       {"planning_steps", c.planning_steps},

@@ -7,10 +7,10 @@
 #include <cstddef>
 #include <string>
 
+#include "radio/messages.hpp"
 #include "robot/robot_runtime.hpp"
 #include "ros/problem_log.hpp"
 #include "ros/ros_sources.hpp"
-#include "ros/teleop_gate.hpp"
 
 namespace rb5::ros1 {
 
@@ -34,17 +34,15 @@ struct NodeTimings {
   RunningMean planning_step;
 };
 
-/// `motors`: the output behind the teleop gate (its link state and battery).
-diagnostic_msgs::DiagnosticArray node_diagnostics(const robot::RobotRuntime& runtime,
-                                                  const SourceCounters& sources,
-                                                  const ProblemLog& problems,
-                                                  const NodeTimings& timings, GateMode gate,
-                                                  const robot::MotorOutput& motors,
-                                                  const ros::Time& stamp);
+/// `ros_teleop`: the mode of the ROS-side teleop; `motors`: the motor output (link, battery).
+diagnostic_msgs::DiagnosticArray node_diagnostics(
+    const robot::RobotRuntime& runtime, const SourceCounters& sources, const ProblemLog& problems,
+    const NodeTimings& timings, radio::TeleopMode ros_teleop, const robot::MotorOutput& motors,
+    const ros::Time& stamp);
 
 /// {"t_s", "driver", "ros_teleop", "explorer_state", "stuck_reason", "planning_steps",
 ///  "explored_area_m2", "frames_in", "frames_refused", "loop_closures", "help_requests"}.
 std::string state_json(const robot::RobotRuntime& runtime, const SourceCounters& sources,
-                       GateMode gate, double now_s);
+                       radio::TeleopMode ros_teleop, double now_s);
 
 }  // namespace rb5::ros1

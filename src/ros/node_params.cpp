@@ -71,7 +71,9 @@ NodeParams read_node_params(const ros::NodeHandle& nh) {
   nh.param("control_rate_hz", p.control_rate_hz, p.control_rate_hz);
   nh.param("grid_period_s", p.grid_period_s, p.grid_period_s);
   nh.param("diagnostics_period_s", p.diagnostics_period_s, p.diagnostics_period_s);
+  nh.param("state_period_s", p.state_period_s, p.state_period_s);
   nh.param("teleop_command_lifetime_s", p.teleop_command_lifetime_s, p.teleop_command_lifetime_s);
+  nh.param("teleop_quiet_timeout_s", p.teleop_quiet_timeout_s, p.teleop_quiet_timeout_s);
   nh.param("min_planning_interval_s", p.min_planning_interval_s, p.min_planning_interval_s);
   validate(p);
   return p;
@@ -107,6 +109,10 @@ void validate(const NodeParams& p) {
   check_param_range("rb5 ROS node", "control_rate_hz", p.control_rate_hz, 2.0, 200.0);
   check_param_range("rb5 ROS node", "grid_period_s", p.grid_period_s, 0.1, 60.0);
   check_param_range("rb5 ROS node", "diagnostics_period_s", p.diagnostics_period_s, 0.1, 60.0);
+  check_param_range("rb5 ROS node", "state_period_s", p.state_period_s, 0.1, 60.0);
+  check_param_range("rb5 ROS node", "teleop_command_lifetime_s", p.teleop_command_lifetime_s, 0.05,
+                    5.0);
+  check_param_range("rb5 ROS node", "teleop_quiet_timeout_s", p.teleop_quiet_timeout_s, 0.5, 60.0);
   if (p.min_planning_interval_s != 0.0) {
     check_param_range("rb5 ROS node", "min_planning_interval_s", p.min_planning_interval_s, 0.01,
                       60.0);

@@ -30,10 +30,13 @@ struct NodeParams {
   std::string cmd_vel_topic = "/cmd_vel";
   std::string serial_device;  ///< output motor_link: the Teensy's serial port
   int serial_baud = 115200;
-  double control_rate_hz = 20.0;      ///< [Hz; 2 .. 200]
-  double grid_period_s = 1.0;         ///< /rb5/explored every [s; 0.1 .. 60]
-  double diagnostics_period_s = 1.0;  ///< /diagnostics every [s; 0.1 .. 60]
-  double teleop_command_lifetime_s = 0.5;
+  double control_rate_hz = 20.0;           ///< [Hz; 2 .. 200]
+  double grid_period_s = 1.0;              ///< /rb5/explored every [s; 0.1 .. 60]
+  double diagnostics_period_s = 1.0;       ///< /diagnostics every [s; 0.1 .. 60]
+  double state_period_s = 1.0;             ///< rb5/state every (and after each plan) [s; 0.1 .. 60]
+  double teleop_command_lifetime_s = 0.5;  ///< a teleop Twist expires after [s; 0.05 .. 5]
+  /// Manual mode with no teleop Twist or service call for this long: hold [s; 0.5 .. 60].
+  double teleop_quiet_timeout_s = 3.0;
   /// Planning at most this often [s; 0.01 .. 60; 0 = the config's explorer.planning_period_s].
   double min_planning_interval_s = 0.0;
 };

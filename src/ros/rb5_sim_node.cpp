@@ -7,6 +7,11 @@
 // tests: /rb5_sim/coverage (std_msgs/Float64), /rb5_sim/collisions (std_msgs/Int32),
 // /rb5_sim/status (JSON, latched, at the end). Exits after max_time_s of simulated time.
 //
+// The person at the base station, as `rb5 explore` scripts it (sim::ScriptedOperator, `~person`):
+// when the rb5 node asks for help (a help_request on rb5/events) it looks at the true map, takes
+// over with the node's ~take_over service, drives with rb5/teleop/cmd_vel (its joystick, through
+// the rb5 node's teleop rules to /cmd_vel) and hands back with ~hand_back.
+//
 // The robot's planning computer is simulated as `rb5 explore` simulates it (sim::ComputeModel,
 // the same seed): a frame the busy computer would not plan on is not published (nor counted by
 // the coverage truth, as in sim::Simulation), and a published frame arrives its latency after
@@ -21,6 +26,7 @@
 #include <std_msgs/Float64.h>
 #include <std_msgs/Int32.h>
 #include <std_msgs/String.h>
+#include <std_srvs/Trigger.h>
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2_msgs/TFMessage.h>
 
@@ -45,6 +51,7 @@
 #include "sim/depth_camera.hpp"
 #include "sim/pose_source.hpp"
 #include "sim/reachable_space.hpp"
+#include "sim/scripted_operator.hpp"
 #include "sim/sim_setup.hpp"
 #include "sim/skid_steer_robot.hpp"
 #include "sim/world_loader.hpp"
@@ -77,6 +84,11 @@ struct SimParams {
   /// +- 0.6 of it (rb5 explore's): at most 0.4 s, inside the rb5 node's frame age limit (0.5 s).
   double busy_probability = sim::ComputeModelConfig{}.busy_probability;
   double latency_s = sim::ComputeModelConfig{}.latency_mean_s;
+  /// The scripted person answers the rb5 node's help requests (as in `rb5 explore`).
+  bool person = true;
+  /// The rb5 node's name: its services (<rb5_node>/take_over, /hand_back) and topics
+  /// (<rb5_node>/events, <rb5_node>/teleop/cmd_vel) with the default remappings.
+  std::string rb5_node = "/rb5";
 };
 
 /// ROS time 0 means "not set" (use_sim_time nodes wait for a valid time): start after it.
@@ -97,6 +109,8 @@ SimParams read_params(const ros::NodeHandle& nh) {
   nh.param("wait_for_subscribers", p.wait_for_subscribers, p.wait_for_subscribers);
   nh.param("busy_probability", p.busy_probability, p.busy_probability);
   nh.param("latency_s", p.latency_s, p.latency_s);
+  nh.param("person", p.person, p.person);
+  nh.param("rb5_node", p.rb5_node, p.rb5_node);
   if (p.pose != "slam" && p.pose != "perfect") {
     throw std::invalid_argument("rb5_sim_node: ~pose = '" + p.pose + "' is not slam or perfect");
   }
@@ -186,6 +200,8 @@ class SimNode {
   void publish_pose(const ros::Time& stamp);
   void publish_status(bool final_status);
   void wait_for_subscribers();
+  void person_tick();
+  bool call_rb5(const std::string& service);
 
   SimParams p_;
   Config core_;
@@ -197,10 +213,17 @@ class SimNode {
   sim::SkidSteerRobot robot_;
   sim::PoseSource pose_;
   sim::ComputeModel compute_;
+  sim::ScriptedOperator person_;
   std::optional<sensor_msgs::Image> pending_image_;  ///< captured, out at compute_.ready_at_s()
   ros::Publisher clock_pub_, tf_pub_, tf_static_pub_, image_pub_, info_pub_, coverage_pub_,
       collisions_pub_, status_pub_;
-  ros::Subscriber cmd_sub_;
+  ros::Subscriber cmd_sub_, events_sub_;
+  ros::Publisher teleop_pub_;
+  bool help_pending_ = false;
+  bool person_driving_ = false;
+  bool nothing_left_ = false;
+  int help_requests_ = 0;
+  int interventions_ = 0;
   WheelCommand command_;
   double command_t_s_ = -1e300;
   double t_s_ = 0.0;
@@ -225,7 +248,8 @@ SimNode::SimNode(ros::NodeHandle& nh, const SimParams& p, const Config& core,
       pose_(p.pose == "perfect" ? sim::PoseMode::kPerfect : sim::PoseMode::kSlam,
             sim::SlamDriftConfig{}, world.start_map,
             sim::sim_seeds(static_cast<std::uint64_t>(p.seed)).pose),
-      compute_(compute_config(p), sim::sim_seeds(static_cast<std::uint64_t>(p.seed)).compute) {
+      compute_(compute_config(p), sim::sim_seeds(static_cast<std::uint64_t>(p.seed)).compute),
+      person_(collision_, reachable_, sim::OperatorConfig{}) {
   camera_.set_blocking_height(core.robot.clearance_m);
   clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
   tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
@@ -242,6 +266,17 @@ SimNode::SimNode(ros::NodeHandle& nh, const SimParams& p, const Config& core,
             command_ = {t->linear.x, t->angular.z};
             command_t_s_ = t_s_;  // on the simulated clock
           }));
+  if (p_.person) {
+    teleop_pub_ = nh.advertise<geometry_msgs::Twist>(p_.rb5_node + "/teleop/cmd_vel", 10);
+    events_sub_ = nh.subscribe<std_msgs::String>(
+        p_.rb5_node + "/events", 100,
+        boost::function<void(const std_msgs::String::ConstPtr&)>(
+            [this](const std_msgs::String::ConstPtr& m) {
+              const auto event = nlohmann::json::parse(m->data, nullptr, false);
+              if (!event.is_discarded() && event.value("event", "") == "help_request")
+                help_pending_ = true;
+            }));
+  }
   tf_static_pub_.publish(camera_tree(core.camera.extrinsics));
   // Latched before the first frame: a node can set itself up from it (the driver does the same).
   sensor_msgs::CameraInfo info = camera_info(core_.camera);
@@ -302,9 +337,63 @@ void SimNode::publish_status(bool final_status) {
                           {"loop_closures", pose_.loop_closures()},
                           {"distance_m", distance_m_},
                           {"frames", frames_},
-                          {"frames_not_taken", compute_.skipped_steps()}}
+                          {"frames_not_taken", compute_.skipped_steps()},
+                          {"help_requests", help_requests_},
+                          {"interventions", interventions_},
+                          {"nothing_left", nothing_left_},
+                          {"pose_true",
+                           {{"x_m", robot_.pose_map().x_m},
+                            {"y_m", robot_.pose_map().y_m},
+                            {"yaw_rad", robot_.pose_map().yaw_rad}}}}
                .dump();
   status_pub_.publish(s);
+}
+
+// A service of the rb5 node (std_srvs/Trigger), waited for on the wall clock while the
+// simulated clock stands (a person's call takes no simulated time).
+bool SimNode::call_rb5(const std::string& service) {
+  const std::string name = p_.rb5_node + "/" + service;
+  std_srvs::Trigger srv;
+  if (!ros::service::waitForService(name, ros::Duration(5.0)) || !ros::service::call(name, srv)) {
+    ROS_WARN("rb5_sim: the person could not call %s", name.c_str());
+    return false;
+  }
+  if (!srv.response.success)
+    ROS_WARN("rb5_sim: %s refused: %s", name.c_str(), srv.response.message.c_str());
+  return srv.response.success;
+}
+
+// As sim::Simulation: a help request (while nobody drives) makes the person take over if there
+// is anything left to see; it drives until its target is reached (or it gives up), then hands
+// back. Its joystick goes out at the control rate (it changes at the radio's command rate).
+void SimNode::person_tick() {
+  if (help_pending_ && !person_driving_) {
+    help_pending_ = false;
+    ++help_requests_;
+    if (!person_.begin(robot_.pose_map(), coverage_.seen(), t_s_)) {
+      nothing_left_ = true;
+      ROS_INFO("rb5_sim: help request at %.1f s: the person sees nothing left to explore", t_s_);
+    } else if (call_rb5("take_over")) {
+      person_driving_ = true;
+      ++interventions_;
+      ROS_INFO("rb5_sim: help request at %.1f s: the person takes over", t_s_);
+    }
+  }
+  help_pending_ = false;  // asked again while driving: already being helped
+  if (!person_driving_) return;
+  const sim::JoystickCommand js = person_.step(robot_.pose_map(), t_s_);
+  if (person_.done()) {
+    person_driving_ = false;
+    ROS_INFO("rb5_sim: the person hands back at %.1f s after %.1f m%s", t_s_, person_.driven_m(),
+             person_.gave_up() ? " (gave up)" : "");
+    call_rb5("hand_back");
+    return;
+  }
+  const WheelCommand w = sim::to_wheel_command(js, core_.robot);
+  geometry_msgs::Twist twist;
+  twist.linear.x = w.linear_mps;
+  twist.angular.z = w.angular_radps;
+  teleop_pub_.publish(twist);
 }
 
 void SimNode::tick() {
@@ -335,6 +424,7 @@ void SimNode::tick() {
     next_frame_s_ += 1.0 / p_.frame_rate_hz;
     if (pending_image_ && t_s_ + 1e-9 >= compute_.ready_at_s()) publish_frame();
   }
+  if (p_.person) person_tick();
   if (tick_ % static_cast<long>(p_.control_rate_hz) == 0) publish_status(false);
 }
 
@@ -363,10 +453,9 @@ void SimNode::run() {
   publish_status(true);
   ROS_INFO(
       "rb5_sim: %s after %.1f s (after the preroll): coverage %.1f %%, collisions %d, loop "
-      "closures %d, "
-      "distance %.1f m",
+      "closures %d, distance %.1f m, help requests %d, interventions %d",
       world_.name.c_str(), t_s_ - p_.preroll_s, 100.0 * coverage_.coverage(), robot_.collisions(),
-      pose_.loop_closures(), distance_m_);
+      pose_.loop_closures(), distance_m_, help_requests_, interventions_);
   ros::WallDuration(0.5).sleep();  // latched status out before the node goes
 }
 

@@ -42,6 +42,10 @@ struct Graph {
   geometry_msgs::Twist cmd_vel;  ///< the last /cmd_vel the node sent
   std::size_t cmd_vels = 0;
   int failures = 0;
+  /// The node's ~state_period_s and ~diagnostics_period_s (argv[1]): a wait of this plus a
+  /// margin sees the state and diagnostics after a change [s].
+  double period_s = 1.0;
+  double settle_s() const { return period_s + 0.2; }
 };
 
 sensor_msgs::CameraInfo info_msg(int w, int h) {
@@ -114,19 +118,19 @@ void spin_for(Graph& g, double seconds, const std::function<void(const ros::Time
 // Sends `bad` five times over a second (with tf running) and checks it was refused.
 void expect_refused(Graph& g, const std::string& name, const std::string& diag_text,
                     const std::function<void(const ros::Time&)>& bad) {
-  spin_for(g, 0.5);
+  spin_for(g, g.settle_s());
   const int planned = g.state.value("planning_steps", -1);
   const int refused = g.state.value("frames_refused", -1);
   int sent = 0;
   double next = 0.0;
-  spin_for(g, 1.5, [&](const ros::Time& now) {
+  spin_for(g, 1.1, [&](const ros::Time& now) {
     if (sent < 5 && now.toSec() >= next) {
       bad(now);
       ++sent;
       next = now.toSec() + 0.2;
     }
   });
-  spin_for(g, 1.2);  // the state and diagnostics come at 1 Hz
+  spin_for(g, g.settle_s());  // the state and diagnostics come periodically
   const int planned_after = g.state.value("planning_steps", -1);
   const int refused_after = g.state.value("frames_refused", -1);
   const bool named = g.diagnostics.find(diag_text) != std::string::npos;
@@ -173,7 +177,7 @@ void check_rtabmap_info(Graph& g) {
       pub.publish(message(definition, ids));
       spin_for(g, 0.3);
     }
-    spin_for(g, 1.2);  // the state and diagnostics come at 1 Hz
+    spin_for(g, g.settle_s());  // the state and diagnostics come periodically
   };
   const char* broken = "std_msgs/Header header\nint32 ref_id\n";
   const int closures0 = g.state.value("loop_closures", 0);
@@ -187,7 +191,7 @@ void check_rtabmap_info(Graph& g) {
   std::printf("%s undecodable /rtabmap/info: loop_closures %d -> %d, diagnostics %s it\n",
               broken_ok ? "PASS" : "FAIL", closures0, closures1, named ? "name" : "do not name");
   if (!broken_ok) ++g.failures;
-  spin_for(g, 1.5);  // the broken publisher gone before the next one comes up
+  spin_for(g, 1.0);  // the broken publisher gone before the next one comes up
   ros::Publisher pub = publisher(test::kInfoDefinitionSnakeCase);
   send(pub, test::kInfoDefinitionSnakeCase, {12, 0, 0, 0});
   const int closures2 = g.state.value("loop_closures", 0);
@@ -234,7 +238,19 @@ void expect_cmd_vel(Graph& g, const std::string& name, double linear, double ang
   if (!ok) ++g.failures;
 }
 
-// ROS-side take-over / hold / e-stop through the node's services.
+// The state's who-drives fields are `driver`, `ros_teleop` and `explorer_state`.
+void expect_state(Graph& g, const std::string& name, const std::string& driver,
+                  const std::string& ros_teleop, bool explorer_manual) {
+  const std::string d = g.state.value("driver", ""), t = g.state.value("ros_teleop", "");
+  const std::string e = g.state.value("explorer_state", "");
+  const bool ok = d == driver && t == ros_teleop && (e == "manual") == explorer_manual;
+  std::printf("%s %s: driver '%s', ros_teleop '%s', explorer '%s'\n", ok ? "PASS" : "FAIL",
+              name.c_str(), d.c_str(), t.c_str(), e.c_str());
+  if (!ok) ++g.failures;
+}
+
+// ROS-side take-over / hold / e-stop through the node's services: the runtime's local teleop
+// (the LoRa rules), so a take-over puts the explorer into Manual and a hand-back resumes it.
 void check_teleop(Graph& g) {
   auto good = [&](const ros::Time& now) {
     if (now.toSec() >= g.last_good.toSec() + 0.2) {
@@ -244,6 +260,8 @@ void check_teleop(Graph& g) {
   };
   call(g, "hold");
   expect_cmd_vel(g, "hold", 0.0, 0.0, good);
+  spin_for(g, g.settle_s(), good);  // the state comes periodically
+  expect_state(g, "hold", "hold", "hold", true);
   std::string message;
   const bool estop = call(g, "estop");
   const bool refused = !call(g, "hand_back", &message);
@@ -252,29 +270,34 @@ void check_teleop(Graph& g) {
   if (!(estop && refused)) ++g.failures;
   call(g, "release_estop");
   call(g, "take_over");
+  // 40 % of the top speed (0.5 m/s) and 20 % of the top turn rate (0.8 rad/s) to the right: the
+  // joystick command that gives exactly this Twist.
   geometry_msgs::Twist teleop;
   teleop.linear.x = 0.2;
-  teleop.angular.z = -0.1;
+  teleop.angular.z = -0.16;
   ros::Publisher teleop_pub = g.nh.advertise<geometry_msgs::Twist>("/rb5/teleop/cmd_vel", 1);
   spin_for(g, 0.5);
-  expect_cmd_vel(g, "take_over drives with the teleop's command", 0.2, -0.1,
-                 [&](const ros::Time& now) {
-                   good(now);
-                   teleop_pub.publish(teleop);
-                 });
+  auto drive = [&](const ros::Time& now) {
+    good(now);
+    teleop_pub.publish(teleop);
+  };
+  expect_cmd_vel(g, "take_over drives with the teleop's command", 0.2, -0.16, drive);
+  spin_for(g, g.settle_s(), drive);
+  expect_state(g, "take_over", "manual", "manual", true);
+  // Beyond the robot's top speed: clamped as a joystick at its stop.
+  teleop.linear.x = 3.0;
+  expect_cmd_vel(g, "teleop command clamped to the top speed", 0.5, -0.16, drive);
   // The node's teleop_command_lifetime_s is 0.5 s.
   expect_cmd_vel(g, "teleop command expired", 0.0, 0.0, good, 0.7);
   call(g, "hand_back");
-  spin_for(g, 1.2, good);
-  const bool back = g.state.value("ros_teleop", "") == "autonomous";
-  std::printf("%s hand_back: state ros_teleop '%s'\n", back ? "PASS" : "FAIL",
-              g.state.value("ros_teleop", "").c_str());
-  if (!back) ++g.failures;
+  spin_for(g, g.settle_s(), good);
+  expect_state(g, "hand_back", "autonomy", "autonomous", false);
 }
 
 int run(int argc, char** argv) {
   ros::init(argc, argv, "rb5_ros_bad_input");
   Graph g;
+  if (argc > 1) g.period_s = std::stod(argv[1]);
   auto state_sub = g.nh.subscribe<std_msgs::String>(
       "/rb5/state", 10,
       boost::function<void(const std_msgs::String::ConstPtr&)>(
@@ -303,7 +326,8 @@ int run(int argc, char** argv) {
                                     "camera_depth_optical_frame", ros::Time(0)));
   g.tf_static.publish(tree);
 
-  good_frames(g, 4.0);
+  good_frames(g, 2.0);
+  spin_for(g, g.settle_s());
   const int planned0 = g.state.value("planning_steps", 0);
   std::printf("%s good frames: planning_steps %d\n", planned0 > 0 ? "PASS" : "FAIL", planned0);
   if (planned0 == 0) ++g.failures;
@@ -348,8 +372,8 @@ int run(int argc, char** argv) {
   const int closures = g.state.value("loop_closures", 0);
   const int planned1 = g.state.value("planning_steps", 0);
   g.map_odom_x_m = 5.0;
-  good_frames(g, 3.0);
-  spin_for(g, 1.2);
+  good_frames(g, 2.0);
+  spin_for(g, g.settle_s());
   const int closures_after = g.state.value("loop_closures", 0);
   const int planned2 = g.state.value("planning_steps", 0);
   const bool jump_ok = closures_after == closures + 1 && planned2 > planned1 &&

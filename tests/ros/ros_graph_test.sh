@@ -6,14 +6,27 @@
 #     `rb5 explore` over the same time (the range of seeds 1-3), with 0 collisions;
 #  2. replay: the run's inputs (and /clock), recorded with rosbag, played into a fresh rb5 node
 #     (no simulator): its first RB5_ROS_TEST_PHIS chosen path functions must be the live run's;
-#  3. bad messages: rb5_ros_bad_input against another fresh node (wall clock).
-# Usage: ros_graph_test.sh RB5 RB5_ROS_NODE RB5_SIM_NODE RB5_ROS_CHECKER RB5_ROS_BAD_INPUT
+#     (the bag is played only up to a little after the live run chose them);
+#  3. the person: tests/ros/data/constriction.yaml, where the explorer starts in a passage it
+#     refuses and asks for help; the simulator node's scripted person answers through the rb5
+#     node's services and teleop topic, and the explorer goes on in the hallway beyond; and on
+#     the same simulator run `rb5 robot --ros` (the robot program, its wheel command to the
+#     emulated Teensy on a pty) plans on the ROS frames;
+#  4. bad messages: rb5_ros_bad_input against another fresh node (wall clock).
+# One rosmaster for all. Usage:
+#   ros_graph_test.sh RB5 RB5_ROS_NODE RB5_SIM_NODE RB5_ROS_CHECKER RB5_ROS_BAD_INPUT MOTOR_EMULATOR
 set -euo pipefail
-RB5=$1 NODE=$2 SIM=$3 CHECKER=$4 BAD=$5
+RB5=$1 NODE=$2 SIM=$3 CHECKER=$4 BAD=$5 EMU=$6
 SIM_TIME_S=${RB5_ROS_TEST_TIME_S:-60}
 FACTOR=${RB5_ROS_TEST_REALTIME_FACTOR:-2}
 PHIS=${RB5_ROS_TEST_PHIS:-20}
 WORLD=${RB5_ROS_TEST_WORLD:-hallway-loop}
+PERSON_TIME_S=${RB5_ROS_TEST_PERSON_TIME_S:-40}
+PERSON_FACTOR=${RB5_ROS_TEST_PERSON_REALTIME_FACTOR:-3}
+here=$(cd "$(dirname "$0")" && pwd)
+SECONDS=0
+phase_start=0
+phase_done() { echo "[$1: $((SECONDS - phase_start)) s]"; phase_start=$SECONDS; }
 
 work=$(mktemp -d /tmp/rb5-ros-test.XXXXXX)
 pids=()
@@ -46,18 +59,27 @@ stop() {  # stop one process of ours by pid and wait for it
   kill -TERM "$1" 2>/dev/null || true
   wait "$1" 2>/dev/null || true
 }
-# The world's boundary V, as `rb5 explore` gives it to the explorer.
-world_file="$(dirname "$0")/../../worlds/$WORLD.yaml"
-[ -f "$world_file" ] || world_file=$WORLD
-boundary=$(/usr/bin/python3 -c "import sys, yaml; b = yaml.safe_load(open(sys.argv[1])).get('boundary') or []; print('[' + ','.join(str(float(v)) for p in b for v in p) + ']')" "$world_file")
-node_args=(_min_planning_interval_s:=0.3)
+# The world's boundary V, as `rb5 explore` gives it to the explorer (the simulator node does not
+# publish it).
+boundary_of() {
+  local file="$here/../../worlds/$1.yaml"
+  [ -f "$file" ] || file=$1
+  /usr/bin/python3 -c "import sys, yaml; b = yaml.safe_load(open(sys.argv[1])).get('boundary') or []; print('[' + ','.join(str(float(v)) for p in b for v in p) + ']')" "$file"
+}
+boundary=$(boundary_of "$WORLD")
+# A frame is refused when it is older than ~frame_age_limit_s of ROS time when planned: on a
+# starved machine the node falls that far behind the simulator's (or the bag's) clock and plans
+# on other frames than a fresh node would, so the graph runs with 2 s (the refusal itself is
+# checked in phase 4 with 0.5 s).
+node_args=(_min_planning_interval_s:=0.3 _frame_age_limit_s:=2.0)
 if [ "$boundary" != "[]" ]; then node_args+=(_boundary:="$boundary"); fi
+json_field() { /usr/bin/python3 -c "import json,sys; v = json.loads(sys.argv[1]); [v := v[k] for k in sys.argv[2].split('.')]; print(v)" "$1" "$2"; }
 inputs=(/camera/depth/image_rect_raw /camera/depth/camera_info /tf /tf_static)
 
-# launch/rb5.rviz shows only what the graph publishes: each topic it names has a publisher, and the
+# rviz/rb5.rviz shows only what the graph publishes: each topic it names has a publisher, and the
 # rb5/ ones are the rb5 node's (asked of the master while the graph runs, up to 60 s wall).
 rviz_topics_check() {
-  /usr/bin/python3 - "$(dirname "$0")/../../launch/rb5.rviz" <<'PY'
+  /usr/bin/python3 - "$here/../../rviz/rb5.rviz" <<'PY'
 import os, sys, time, xmlrpc.client, yaml
 def topics(node):
     if isinstance(node, dict):
@@ -74,7 +96,7 @@ for _ in range(120):
     if names and not bad: break
     time.sleep(0.5)
 print(("rviz: topics without a publisher (or not the rb5 node's): " + " ".join(bad)) if bad or not names
-      else "rviz: every topic in launch/rb5.rviz is published: " + " ".join(names))
+      else "rviz: every topic in rviz/rb5.rviz is published: " + " ".join(names))
 PY
 }
 
@@ -101,14 +123,15 @@ echo "$rviz_check"
 case "$rviz_check" in "rviz: every"*) ;; *) fail "$rviz_check" ;; esac
 sleep 1
 stop "$node"; stop "$record"; stop "$checker"
+phase_done "live run"
 status=$(grep '^/rb5_sim/status ' "$work/live.txt" | tail -n 1 | cut -d' ' -f2- || true)
 [ -n "$status" ] || fail "no /rb5_sim/status from the simulator"
 if [ "$boundary" != "[]" ]; then
   grep -q 'exploration boundary from ~boundary' "$work/node_live.log" || fail "the node did not take ~boundary"
 fi
-ros_cov=$(/usr/bin/python3 -c "import json,sys; print(100*json.loads(sys.argv[1])['coverage'])" "$status")
-collisions=$(/usr/bin/python3 -c "import json,sys; print(json.loads(sys.argv[1])['collisions'])" "$status")
-sim_frames=$(/usr/bin/python3 -c "import json,sys; print(json.loads(sys.argv[1])['frames'])" "$status")
+ros_cov=$(/usr/bin/python3 -c "print(100 * $(json_field "$status" coverage))")
+collisions=$(json_field "$status" collisions)
+sim_frames=$(json_field "$status" frames)
 phis_live=$(grep -c '^/rb5/chosen_phi ' "$work/live.txt" || true)
 grep -q 'rb5: per frame' "$work/node_live.log" && grep 'rb5: per frame' "$work/node_live.log" | sed 's/^.*rb5: /rb5 node: /; s/\x1b\[[0-9;]*m//g'
 
@@ -116,10 +139,16 @@ grep -q 'rb5: per frame' "$work/node_live.log" && grep 'rb5: per frame' "$work/n
 # frames as rb5 explore's compute model does, with the same seed). Over 60 s the coverage depends
 # on early choices, and the graph's timing (ROS scheduling on the wall clock) is one more source
 # of them, so the graph is compared with the range rb5 explore spans over seeds 1-3.
-explore_min=1000 explore_max=-1
+# The three runs at once (they are independent; the graph is stopped by now).
+explore_pids=()
 for seed in 1 2 3; do
   "$RB5" explore --world "$WORLD" --seed "$seed" --max-time "$SIM_TIME_S" --quiet \
-    --out "$work/explore$seed" >"$work/explore$seed.log" 2>&1 || fail "rb5 explore (seed $seed) failed"
+    --out "$work/explore$seed" >"$work/explore$seed.log" 2>&1 &
+  explore_pids+=($!); pids+=($!)
+done
+explore_min=1000 explore_max=-1
+for seed in 1 2 3; do
+  wait "${explore_pids[$((seed - 1))]}" || fail "rb5 explore (seed $seed) failed"
   c=$(sed -n 's/.*coverage \([0-9.]*\) %.*/\1/p;T;q' "$work/explore$seed.log")
   [ -n "$c" ] || fail "no coverage in rb5 explore's output (seed $seed)"
   if [ "$seed" = 1 ]; then
@@ -128,6 +157,7 @@ for seed in 1 2 3; do
   explore_min=$(/usr/bin/python3 -c "print(min($explore_min, $c))")
   explore_max=$(/usr/bin/python3 -c "print(max($explore_max, $c))")
 done
+phase_done "rb5 explore, seeds 1-3"
 printf 'live ROS graph: %s, %s s simulated in %.1f s wall: coverage %.1f %% (rb5 explore seeds 1-3: %s-%s %%), collisions %s, %s phis chosen\n' \
   "$WORLD" "$SIM_TIME_S" "$(/usr/bin/python3 -c "print($t1 - $t0)")" "$ros_cov" "$explore_min" "$explore_max" "$collisions" "$phis_live"
 [ "$collisions" = 0 ] || fail "$collisions collisions in the ROS graph"
@@ -140,13 +170,26 @@ printf 'live ROS graph: %s, %s s simulated in %.1f s wall: coverage %.1f %% (rb5
   fail "ROS coverage $ros_cov % is more than 3 points outside rb5 explore's $explore_min-$explore_max % (seeds 1-3)"
 [ "$phis_live" -ge "$PHIS" ] || fail "only $phis_live chosen path functions in the live run"
 
-# 2. The replay: the bag into a fresh node, no simulator.
+# 2. The replay: the bag into a fresh node, no simulator, played up to 2 s (of ROS time) after
+# the live run chose its PHIS-th phi (the decisions after that are not compared).
+phi_last_s=$(grep -m "$PHIS" '^/rb5/chosen_phi ' "$work/live.txt" | tail -n 1 | cut -d' ' -f2)
+play_s=$(/usr/bin/python3 - "$work/run.bag" "$phi_last_s" <<'PY'
+import sys, rosbag
+bag = rosbag.Bag(sys.argv[1])
+target_s, start_s = float(sys.argv[2]) + 2.0, bag.get_start_time()
+for _, msg, t in bag.read_messages(topics=["/clock"]):
+    if msg.clock.to_sec() >= target_s:
+        print(round(t.to_sec() - start_s + 0.5, 1)); break
+else:
+    print(round(bag.get_end_time() - start_s + 1.0, 1))
+PY
+)
 "$CHECKER" "$work/replay.txt" __name:=checker_replay >"$work/checker_replay.log" 2>&1 &
 checker=$!; pids+=("$checker")
 "$NODE" "${node_args[@]}" __name:=rb5 >"$work/node_replay.log" 2>&1 &
 node=$!; pids+=("$node")
 sleep 1
-rosbag play -q "$work/run.bag" >"$work/play.log" 2>&1 || fail "rosbag play failed"
+rosbag play -q -u "$play_s" "$work/run.bag" >"$work/play.log" 2>&1 || fail "rosbag play failed"
 sleep 1
 stop "$node"; stop "$checker"
 # grep -m, not a pipe into head: head's early exit would fail the pipeline (set -o pipefail).
@@ -156,13 +199,77 @@ if ! diff "$work/phis_live.txt" "$work/phis_replay.txt" >"$work/phis.diff"; then
   cat "$work/phis.diff" >&2
   fail "the replay's first $PHIS chosen path functions differ from the live run's"
 fi
-echo "replay: the first $PHIS chosen path functions are the live run's (stamps and parameters)"
+echo "replay ($play_s s of the bag): the first $PHIS chosen path functions are the live run's (stamps and parameters)"
+phase_done "replay"
 
-# 3. Bad messages into a fresh node on the wall clock.
-master_call 'p.setParam("/t", "/use_sim_time", False)' >/dev/null
-"$NODE" _frame_age_limit_s:=0.5 __name:=rb5 >"$work/node_bad.log" 2>&1 &
+# 3. The person. The explorer starts in a passage narrower than it plans through and asks for
+# help; the simulator node's scripted person (rb5 explore's) takes over through ~take_over,
+# drives with rb5/teleop/cmd_vel through the rb5 node (its /cmd_vel moves the body) and hands
+# back; the explorer leaves Manual and the robot ends out of the passage (it ends at x = 4 m) in
+# the hallway, 0 collisions. rb5 explore on the same world: the same help at 1.1 s (seeds 1-3).
+# The robot program on the same run: `rb5 robot --ros` for 20 s of ROS time (the simulated clock),
+# its motors the emulated Teensy (the body is the rb5 node's): it takes its frames and poses
+# from ROS and plans on them.
+person_world="$here/data/constriction.yaml"
+"$EMU" --link "$work/tty" --exit-after-s 300 >"$work/emu.log" 2>&1 &
+emu=$!; pids+=("$emu")
+for _ in $(seq 50); do [ -e "$work/tty" ] && break; sleep 0.1; done
+[ -e "$work/tty" ] || fail "the motor emulator's pty did not appear"
+printf 'robot_io: {serial_device: %s/tty}\n' "$work" >"$work/robot.yaml"
+"$RB5" robot --config "$work/robot.yaml" --ros --duration 20 --out "$work/robot_ros" \
+  >"$work/robot_ros.log" 2>&1 &
+robot=$!; pids+=("$robot")
+"$CHECKER" "$work/person.txt" __name:=checker_person >"$work/checker_person.log" 2>&1 &
+checker=$!; pids+=("$checker")
+"$NODE" _min_planning_interval_s:=0.3 _frame_age_limit_s:=2.0 \
+  _boundary:="$(boundary_of "$person_world")" __name:=rb5 \
+  >"$work/node_person.log" 2>&1 &
 node=$!; pids+=("$node")
-"$BAD" >"$work/bad.txt" 2>"$work/bad.log" || { cat "$work/bad.txt"; fail "bad-message cases"; }
+"$SIM" _world:="$person_world" _seed:=1 _max_time_s:="$PERSON_TIME_S" \
+  _realtime_factor:="$PERSON_FACTOR" _wait_for_subscribers:=2 __name:=rb5_sim \
+  >"$work/sim_person.log" 2>&1 &
+sim=$!; pids+=("$sim")
+wait "$sim" || fail "rb5_sim_node (person) failed"
+wait "$robot" || fail "rb5 robot --ros failed"
+sleep 1
+stop "$node"; stop "$checker"
+status=$(grep '^/rb5_sim/status ' "$work/person.txt" | tail -n 1 | cut -d' ' -f2- || true)
+[ -n "$status" ] || fail "no /rb5_sim/status from the simulator (person)"
+events=$(grep '^/rb5/events ' "$work/person.txt" | cut -d' ' -f2- || true)
+count_events() { printf '%s\n' "$events" | /usr/bin/python3 -c "import json, sys; want = json.loads(sys.argv[1]); print(sum(1 for l in sys.stdin if l.strip() and all(json.loads(l).get(k) == v for k, v in want.items())))" "$1"; }
+help_events=$(count_events '{"event": "help_request"}')
+take_overs=$(count_events '{"event": "ros_teleop", "requested": "take_over", "ack": "accepted"}')
+hand_backs=$(count_events '{"event": "ros_teleop", "requested": "hand_back", "ack": "accepted"}')
+to_manual=$(count_events '{"event": "explorer_state", "to": "manual"}')
+from_manual=$(count_events '{"event": "explorer_state", "from": "manual"}')
+person_x=$(json_field "$status" pose_true.x_m)
+printf 'person: %s s of the constriction world: help requests %s, take-overs %s, hand-backs %s, explorer to / from Manual %s / %s, interventions %s, coverage %.1f %%, true x %.2f m, collisions %s\n' \
+  "$PERSON_TIME_S" "$help_events" "$take_overs" "$hand_backs" "$to_manual" "$from_manual" \
+  "$(json_field "$status" interventions)" "$(/usr/bin/python3 -c "print(100 * $(json_field "$status" coverage))")" \
+  "$person_x" "$(json_field "$status" collisions)"
+[ "$help_events" -ge 1 ] || fail "the explorer never asked for help in front of the constriction"
+[ "$take_overs" -ge 1 ] && [ "$to_manual" -ge 1 ] || fail "the person's take-over did not put the explorer into Manual"
+[ "$hand_backs" -ge 1 ] && [ "$from_manual" -ge 1 ] || fail "no hand-back out of Manual"
+[ "$(json_field "$status" collisions)" = 0 ] || fail "collisions in the person run"
+/usr/bin/python3 -c "import sys; sys.exit(0 if $person_x > 4.5 else 1)" ||
+  fail "the robot ended at x = $person_x m, not out of the passage (0-4 m)"
+stop "$emu"
+shutdown_event=$(grep '"event":"shutdown"' "$work/robot_ros/events.jsonl" | tail -n 1 || true)
+[ -n "$shutdown_event" ] || fail "rb5 robot --ros logged no shutdown"
+robot_steps=$(json_field "$shutdown_event" planning_steps)
+robot_frames=$(json_field "$shutdown_event" frames_received)
+echo "rb5 robot --ros: 20 s of ROS time: $robot_frames frames received, $robot_steps planning steps"
+# 2 Hz frames, less the simulated computer's busy periods, over 20 s.
+[ "$robot_steps" -ge 20 ] || fail "rb5 robot --ros planned only $robot_steps times on the ROS frames"
+! grep -q '"what":"source"' "$work/robot_ros/events.jsonl" || fail "rb5 robot --ros: a source failed"
+phase_done "person"
+
+# 4. Bad messages into a fresh node on the wall clock (state and diagnostics at 4 Hz).
+master_call 'p.setParam("/t", "/use_sim_time", False)' >/dev/null
+"$NODE" _frame_age_limit_s:=0.5 _state_period_s:=0.25 _diagnostics_period_s:=0.25 __name:=rb5 \
+  >"$work/node_bad.log" 2>&1 &
+node=$!; pids+=("$node")
+"$BAD" 0.25 >"$work/bad.txt" 2>"$work/bad.log" || { cat "$work/bad.txt"; fail "bad-message cases"; }
 cat "$work/bad.txt"
 kill -0 "$node" 2>/dev/null || fail "the rb5 node died on bad messages"
 for text in "encoding 'rgb8'" "empty image" "camera_info is 32x24" "no tf map -> base_link" \
@@ -171,4 +278,5 @@ for text in "encoding 'rgb8'" "empty image" "camera_info is 32x24" "no tf map ->
   grep -q "$text" "$work/node_bad.log" || fail "no ROS warning naming '$text' in the node's log"
 done
 stop "$node"
-echo "PASS"
+phase_done "bad messages"
+echo "PASS ($SECONDS s)"
