@@ -52,10 +52,24 @@ double wall_ms_since(const std::chrono::steady_clock::time_point& t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The node's outputs, advertised before it waits for the camera: a subscriber (a recorder, RViz,
+// a test's checker) connects while rb5 sets up and misses none of the first decisions.
+struct OutputTopics {
+  explicit OutputTopics(ros::NodeHandle& nh)
+      : grid(nh.advertise<nav_msgs::OccupancyGrid>("rb5/explored", 1, /*latch=*/true)),
+        markers(nh.advertise<visualization_msgs::MarkerArray>("rb5/plan_markers", 1)),
+        stack(nh.advertise<nav_msgs::Path>("rb5/coverage_stack", 1, true)),
+        state(nh.advertise<std_msgs::String>("rb5/state", 10, true)),
+        phi(nh.advertise<std_msgs::String>("rb5/chosen_phi", 100)),
+        events(nh.advertise<std_msgs::String>("rb5/events", 100)),
+        diag(nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10)) {}
+  ros::Publisher grid, markers, stack, state, phi, events, diag;
+};
+
 class Rb5Node {
  public:
   Rb5Node(ros::NodeHandle& nh, ros::NodeHandle& pnh, const NodeParams& params, const Config& core,
-          RosInputs& inputs);
+          RosInputs& inputs, OutputTopics& topics);
   void run();
 
  private:
@@ -74,7 +88,7 @@ class Rb5Node {
   robot::EventLog log_{nullptr, 1000};
   std::unique_ptr<robot::RobotRuntime> runtime_;
 
-  ros::Publisher grid_pub_, markers_pub_, stack_pub_, state_pub_, phi_pub_, events_pub_, diag_pub_;
+  OutputTopics& topics_;
   std::vector<ros::Subscriber> subs_;
   std::vector<ros::ServiceServer> services_;
   std::size_t planned_ = 0;
@@ -84,10 +98,11 @@ class Rb5Node {
 };
 
 Rb5Node::Rb5Node(ros::NodeHandle& nh, ros::NodeHandle& pnh, const NodeParams& params,
-                 const Config& core, RosInputs& inputs)
+                 const Config& core, RosInputs& inputs, OutputTopics& topics)
     : params_(params),
       core_(core),
       inputs_(inputs),
+      topics_(topics),
       teleop_(ros_teleop_config(params.teleop_command_lifetime_s, params.teleop_quiet_timeout_s,
                                 core.robot)) {
   if (params_.output == "motor_link") {
@@ -111,14 +126,6 @@ Rb5Node::Rb5Node(ros::NodeHandle& nh, ros::NodeHandle& pnh, const NodeParams& pa
   // Autonomy drives until a ROS teleop takes over (the state machine itself boots holding).
   teleop_.on_message(radio::ModeCommand{radio::TeleopMode::autonomous}, ros::Time::now().toSec());
   runtime_->set_local_teleop(&teleop_);
-
-  grid_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("rb5/explored", 1, /*latch=*/true);
-  markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("rb5/plan_markers", 1);
-  stack_pub_ = nh.advertise<nav_msgs::Path>("rb5/coverage_stack", 1, true);
-  state_pub_ = nh.advertise<std_msgs::String>("rb5/state", 10, true);
-  phi_pub_ = nh.advertise<std_msgs::String>("rb5/chosen_phi", 100);
-  events_pub_ = nh.advertise<std_msgs::String>("rb5/events", 100);
-  diag_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
 
   subs_.push_back(nh.subscribe<geometry_msgs::Twist>(
       "rb5/teleop/cmd_vel", 1,
@@ -170,15 +177,15 @@ void Rb5Node::step(double now_s) {
     publish_plan(now_s);
   }
   if (now_s >= next_grid_s_) {
-    grid_pub_.publish(occupancy_grid(runtime_->explorer().explored(), params_.sources.map_frame,
-                                     ros::Time(now_s)));
+    topics_.grid.publish(occupancy_grid(runtime_->explorer().explored(), params_.sources.map_frame,
+                                        ros::Time(now_s)));
     next_grid_s_ = now_s + params_.grid_period_s;
   }
   if (now_s >= next_state_s_) publish_state(now_s);
   if (now_s >= next_diag_s_) {
-    diag_pub_.publish(node_diagnostics(*runtime_, inputs_.counters(), inputs_.problems(),
-                                       inputs_.timings(), teleop_.output().mode, *output_,
-                                       ros::Time(now_s)));
+    topics_.diag.publish(node_diagnostics(*runtime_, inputs_.counters(), inputs_.problems(),
+                                          inputs_.timings(), teleop_.output().mode, *output_,
+                                          ros::Time(now_s)));
     next_diag_s_ = now_s + params_.diagnostics_period_s;
   }
   publish_events();
@@ -187,15 +194,15 @@ void Rb5Node::step(double now_s) {
 void Rb5Node::publish_plan(double now_s) {
   const Explorer& explorer = runtime_->explorer();
   const ros::Time stamp(now_s);
-  markers_pub_.publish(plan_markers(explorer, params_.sources.map_frame, stamp));
-  stack_pub_.publish(
+  topics_.markers.publish(plan_markers(explorer, params_.sources.map_frame, stamp));
+  topics_.stack.publish(
       coverage_stack_path(explorer.coverage_stack(), params_.sources.map_frame, stamp));
   if (explorer.output().new_phi) {
     std_msgs::String msg;
     char head[64];
     std::snprintf(head, sizeof head, "%.3f ", inputs_.last_stamp_s());
     msg.data = head + describe(explorer.output().phi);
-    phi_pub_.publish(msg);
+    topics_.phi.publish(msg);
   }
   publish_state(now_s);
 }
@@ -203,7 +210,7 @@ void Rb5Node::publish_plan(double now_s) {
 void Rb5Node::publish_state(double now_s) {
   std_msgs::String msg;
   msg.data = state_json(*runtime_, inputs_.counters(), teleop_.output().mode, now_s);
-  state_pub_.publish(msg);
+  topics_.state.publish(msg);
   next_state_s_ = now_s + params_.state_period_s;
 }
 
@@ -214,7 +221,7 @@ void Rb5Node::publish_events() {
   for (std::size_t i = recent.size() - fresh; i < recent.size(); ++i) {
     std_msgs::String msg;
     msg.data = recent[i].dump();
-    events_pub_.publish(msg);
+    topics_.events.publish(msg);
     if (recent[i].value("event", "") == "help_request")
       ROS_WARN("rb5: help request: %s", msg.data.c_str());
   }
@@ -253,12 +260,13 @@ int run_node(int argc, char** argv) {
       core.explorer.boundary_map.emplace_back(params.boundary_m[i], params.boundary_m[i + 1]);
     }
   }
+  OutputTopics topics(nh);
   const auto stop = [] { return g_stop_signal != 0; };
   // Under use_sim_time, ROS time is 0 until the first /clock.
   if (!wait_for_ros_time(stop)) return 0;
   RosInputs inputs(nh, params, core, stop);
   validate(core, params.config_path.empty() ? "<defaults>" : params.config_path);
-  Rb5Node node(nh, pnh, params, core, inputs);
+  Rb5Node node(nh, pnh, params, core, inputs, topics);
   ROS_INFO("rb5: exploring (camera %dx%d, frame '%s', output %s)", core.camera.intrinsics.width_px,
            core.camera.intrinsics.height_px, inputs.camera_frame().c_str(), params.output.c_str());
   node.run();

@@ -53,6 +53,19 @@ master_call() {
 for _ in $(seq 100); do master_call 'p.getSystemState("/t")' 2>/dev/null && break; sleep 0.1; done
 master_call 'p.getSystemState("/t")' >/dev/null || fail "rosmaster did not start on port $port"
 
+# Waits (up to 60 s) until the master has the rb5 node publishing TOPIC and SUBSCRIBER
+# subscribed to it, then a little more for the connection: no decision goes unrecorded.
+wait_linked() {
+  master_call "import time
+for _ in range(600):
+    s = p.getSystemState('/t')[2]
+    pubs, subs = dict(s[0]), dict(s[1])
+    if '/rb5' in pubs.get('$1', []) and '$2' in subs.get('$1', []): break
+    time.sleep(0.1)
+else:
+    sys.exit('$2 is not linked to the rb5 node on $1')" || fail "$2 is not linked to the rb5 node on $1"
+  sleep 0.5
+}
 stop() {  # stop one process of ours by pid and wait for it
   kill -INT "$1" 2>/dev/null || true
   for _ in $(seq 50); do kill -0 "$1" 2>/dev/null || return 0; sleep 0.1; done
@@ -112,6 +125,7 @@ master_call 'p.setParam("/t", "/use_sim_time", True)' >/dev/null
 checker=$!; pids+=("$checker")
 "$NODE" "${node_args[@]}" __name:=rb5 >"$work/node_live.log" 2>&1 &
 node=$!; pids+=("$node")
+wait_linked /rb5/chosen_phi /checker_live
 t0=$(date +%s.%N)
 "$SIM" _world:="$WORLD" _seed:=1 _max_time_s:="$SIM_TIME_S" _realtime_factor:="$FACTOR" \
   _wait_for_subscribers:=2 __name:=rb5_sim >"$work/sim.log" 2>&1 &
@@ -188,7 +202,7 @@ PY
 checker=$!; pids+=("$checker")
 "$NODE" "${node_args[@]}" __name:=rb5 >"$work/node_replay.log" 2>&1 &
 node=$!; pids+=("$node")
-sleep 1
+wait_linked /rb5/chosen_phi /checker_replay
 rosbag play -q -u "$play_s" "$work/run.bag" >"$work/play.log" 2>&1 || fail "rosbag play failed"
 sleep 1
 stop "$node"; stop "$checker"
@@ -225,6 +239,7 @@ checker=$!; pids+=("$checker")
   _boundary:="$(boundary_of "$person_world")" __name:=rb5 \
   >"$work/node_person.log" 2>&1 &
 node=$!; pids+=("$node")
+wait_linked /rb5/events /checker_person
 "$SIM" _world:="$person_world" _seed:=1 _max_time_s:="$PERSON_TIME_S" \
   _realtime_factor:="$PERSON_FACTOR" _wait_for_subscribers:=2 __name:=rb5_sim \
   >"$work/sim_person.log" 2>&1 &
