@@ -102,9 +102,9 @@ Rb5Node::Rb5Node(ros::NodeHandle& nh, ros::NodeHandle& pnh, const NodeParams& pa
     : params_(params),
       core_(core),
       inputs_(inputs),
-      topics_(topics),
       teleop_(ros_teleop_config(params.teleop_command_lifetime_s, params.teleop_quiet_timeout_s,
-                                core.robot)) {
+                                core.robot)),
+      topics_(topics) {
   if (params_.output == "motor_link") {
     MotorLinkOptions options;
     options.serial.device = params_.serial_device;

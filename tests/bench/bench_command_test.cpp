@@ -260,9 +260,12 @@ TEST_F(BenchCommand, ConfigIsGivenToEveryRunAndRecorded) {
           .get<double>();
   EXPECT_GT(d_plain, 0.5);
   EXPECT_LT(d_slow, 0.8 * d_plain);
-  EXPECT_NE(read(dir_->file("cfg_slow/results.csv"))
-                .find("," + run_slow.at("config").get<std::string>() + ","),
-            std::string::npos);
+  // The config's path as one CSV field (built by appending: GCC 12's -Wrestrict misreads
+  // "," + std::string&&).
+  std::string config_field = ",";
+  config_field += run_slow.at("config").get<std::string>();
+  config_field += ",";
+  EXPECT_NE(read(dir_->file("cfg_slow/results.csv")).find(config_field), std::string::npos);
   EXPECT_NE(read(dir_->file("cfg_slow/report.md")).find(" --config "), std::string::npos);
   // Resuming with another config is not "already done".
   const Result again =
