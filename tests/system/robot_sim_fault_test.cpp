@@ -5,6 +5,7 @@
 // Nothing may leave the motors running without a fresh command; NaN never reaches them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <variant>
@@ -172,17 +173,28 @@ TEST_F(SystemTest, RadioQuietWhileAPersonDrivesStopsOneDriveTimeoutAfterTheLastF
       run_until([&] { return run_->runtime().driver() == Driver::kManual && moving(); }, 10.0))
       << "manual drive never arrived over LoRa";
   // Driven for 5 s: the drive stream holds (no expiry while frames arrive every 206 ms).
-  int steps = 0, steps_without_drive = 0;
+  // Judged on the link (the age of the last drive frame heard, and who drives), not on the
+  // wheels: the safety filter may still cut a forward command near a wall (a few steps, seen
+  // under load when the take-over came later in the corridor).
+  int steps = 0, steps_without_drive = 0, steps_not_manual = 0;
+  double max_drive_age_s = 0.0;
   run_until(
       [&] {
         ++steps;
         if (run_->runtime().last_command().linear_mps <= 0.0) ++steps_without_drive;
+        if (run_->runtime().driver() != Driver::kManual) ++steps_not_manual;
+        if (const auto last = run_->robot_link()->teleop().last_drive_s())
+          max_drive_age_s = std::max(max_drive_age_s, run_->time_s() - *last);
         return false;
       },
       5.0);
-  std::printf("driven over LoRa for 5 s: %d of %d 10 ms steps without a forward command\n",
-              steps_without_drive, steps);
-  EXPECT_EQ(steps_without_drive, 0) << "a drive command expired while the person was driving";
+  std::printf(
+      "driven over LoRa for 5 s: %d of %d 10 ms steps without a forward command, oldest drive "
+      "frame %.2f s\n",
+      steps_without_drive, steps, max_drive_age_s);
+  EXPECT_EQ(steps_not_manual, 0) << "the person lost the drive while driving";
+  EXPECT_LT(max_drive_age_s, radio::TeleopConfig{}.drive_timeout_s)
+      << "a drive command expired while the person was driving";
   ASSERT_GT(run_->runtime().last_command().linear_mps, 0.0);
   run_->base_station()->set_silent(true);
   const double quiet_s = run_->time_s();
