@@ -3,6 +3,8 @@
 // the coarse summary's cells; the messages' codec; and the page messages the station pushes.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include "../radio/test_support.hpp"
 #include "radio/airtime.hpp"
 #include "radio/frame.hpp"
@@ -15,6 +17,24 @@ namespace {
 
 using robot::MapReportConfig;
 using robot::MapReporter;
+
+// One step of a lossless link between the robot and the station: the robot's frame (if any)
+// reaches the station and its reply comes back, the station's next frame reaches the robot and
+// its reply goes back, then both ends run their timers.
+template <typename Frame>
+void exchange(radio::RobotLink& robot, Station& station, const std::optional<Frame>& frame,
+              double t) {
+  if (frame) {
+    auto in = station.on_frame(0, {*frame, {}, {}}, t);
+    if (in.reply) robot.on_frame(*in.reply, t);
+  }
+  if (auto up = station.next_frame(0, t)) {
+    auto in = robot.on_frame(*up, t);
+    if (in.reply) station.on_frame(0, {*in.reply, {}, {}}, t);
+  }
+  robot.update(t);
+  station.tick(t);
+}
 
 /// An 8 m grid of 10 cm cells around (1, 1): a free room 3 x 2 m with an occupied wall.
 ExploredGrid room_grid() {
@@ -95,16 +115,7 @@ TEST(MapReport, TheGridAndPathReachTheStationTileForTile) {
         if (auto m = reporter.next(grid, path, t)) frame = robot.map_frame(t, *m);
         if (frame) ++map_frames;
       }
-      if (frame) {
-        auto in = station.on_frame(0, {*frame, {}, {}}, t);
-        if (in.reply) robot.on_frame(*in.reply, t);
-      }
-      if (auto up = station.next_frame(0, t)) {
-        auto in = robot.on_frame(*up, t);
-        if (in.reply) station.on_frame(0, {*in.reply, {}, {}}, t);
-      }
-      robot.update(t);
-      station.tick(t);
+      exchange(robot, station, frame, t);
     }
   };
   run(0.0, 10.0);
@@ -214,16 +225,7 @@ TEST(MapReport, TheLoraSummaryReachesTheStationWithinItsAirtime) {
         }
       }
     }
-    if (frame) {
-      auto in = station.on_frame(0, {*frame, {}, {}}, t);
-      if (in.reply) robot.on_frame(*in.reply, t);
-    }
-    if (auto up = station.next_frame(0, t)) {
-      auto in = robot.on_frame(*up, t);
-      if (in.reply) station.on_frame(0, {*in.reply, {}, {}}, t);
-    }
-    robot.update(t);
-    station.tick(t);
+    exchange(robot, station, frame, t);
   }
   ASSERT_TRUE(robot.has_session());
   // 4 tiles at one per 30 s: all there, each as the robot summarised it.
