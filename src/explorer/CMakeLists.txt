@@ -1,5 +1,5 @@
 # The explored region P (a map-frame grid), on its own: the safety filter reads it too.
-add_library(rb5_explored_grid explored_grid.cpp)
+add_library(rb5_explored_grid explored_grid.cpp unknown_pocket.cpp)
 add_library(rb5::explored_grid ALIAS rb5_explored_grid)
 target_link_libraries(rb5_explored_grid PUBLIC rb5::common rb5::perception PRIVATE rb5::options)
 

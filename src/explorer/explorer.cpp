@@ -52,6 +52,26 @@ const char* to_string(StuckReason r) {
   return "?";
 }
 
+const char* to_string(HelpCause c) {
+  switch (c) {
+    case HelpCause::kNone:
+      return "none";
+    case HelpCause::kHeldInPlace:
+      return "held in place";
+    case HelpCause::kNoProgress:
+      return "no new area";
+    case HelpCause::kUnseenFromApproach:
+      return "frontier unreachable, unseen from the nearest cell";
+    case HelpCause::kNoApproach:
+      return "frontier unreachable, no cell to look from";
+    case HelpCause::kNoWayOn:
+      return "no way on after recovery";
+    case HelpCause::kBlind:
+      return "camera blind";
+  }
+  return "?";
+}
+
 namespace {
 
 void require_finite(const Pose2& pose, double time_s, const char* where) {
@@ -152,7 +172,13 @@ struct Explorer::Impl {
   GlobalLayer global;      // frontier map, target choice, global path, failure memory
   // global.enabled off: the nearest reachable frontier and a permanent blacklist, as before.
   FrontierSearchBuffers frontier_buffers;
-  std::vector<Vec2> blacklist;
+  std::vector<Vec2> blacklist;  // tried: a trip there moved the robot and failed
+  std::vector<Vec2> asked;      // frontiers a person was asked for (not asked for again)
+  // Targets of trips that never moved the robot (held where it stands): skipped as targets
+  // while it stays there, not tried (still worth a person's help); forgotten once it moved.
+  std::vector<Vec2> held_targets;
+  Vec2 held_at_map = Vec2::Zero();
+  std::vector<Vec2> skip_targets, skip_help;  // the search's lists (reused)
   RecoverBehaviour recover;
   TravelBehaviour travel;
 
@@ -194,6 +220,8 @@ struct Explorer::Impl {
         travel(travel_params(c)) {
     memory_base.reserve(8192);
     gains.reserve(1024);
+    skip_targets.reserve(256);
+    skip_help.reserve(256);
   }
 };
 
@@ -265,6 +293,7 @@ void Explorer::hand_back() {
   impl_->help_since_s = -1.0;
   impl_->stale_since_s = -1.0;
   impl_->travel.stop();
+  impl_->held_targets.clear();             // driven out: those may be reachable now
   impl_->global.chooser().clear_target();  // from the new pose, choose afresh
 }
 
@@ -286,14 +315,16 @@ void Explorer::remember_failure(const Vec2& target_map, double time_s) {
 
 // Line 6: a person is asked for help, remembered by place and reason (not asked again for the
 // same thing: the target choice skips it, and the penalty keeps the robot from going back).
-void Explorer::ask_for_help(StuckReason reason, const Vec2& place_map, double time_s,
-                            StuckReason remembered_as) {
+void Explorer::ask_for_help(StuckReason reason, HelpCause cause, const Vec2& place_map,
+                            double time_s, StuckReason remembered_as) {
   Impl& m = *impl_;
   output_.state = ExplorerState::kStuck;
   output_.stuck_reason = reason;
+  output_.help_cause = cause;
   m.hold = true;
   m.travel.stop();
   const StuckReason key = remembered_as == StuckReason::kNone ? reason : remembered_as;
+  if (key == StuckReason::kNoReachableFrontier) m.asked.push_back(place_map);
   m.global.memory().record(place_map, FailureKind::kHelpRequested, static_cast<int>(key), time_s);
   m.global.chooser().clear_target();
 }
@@ -384,6 +415,7 @@ bool Explorer::settle_without_planning() {
     if (++m.blind_frames >= e.blind_frames_to_stuck && state != ExplorerState::kStuck) {
       out.state = ExplorerState::kStuck;
       out.stuck_reason = StuckReason::kBlind;
+      out.help_cause = HelpCause::kBlind;
     }
     return true;
   }
@@ -436,7 +468,7 @@ bool Explorer::watchdog(const Pose2& pose_map, double time_s) {
                     pose_map.position(), static_cast<int>(StuckReason::kNoFeasiblePath), time_s);
   // Held in place the whole window (every command refused, e.g. by the safety filter): choosing
   // another target changes nothing, only a person can get the robot out.
-  const bool held = global && (pose_map.position() - m.help_from_map).norm() < e.travel_progress_m;
+  const bool held = (pose_map.position() - m.help_from_map).norm() < e.travel_progress_m;
   if (!held &&
       ((out.state == ExplorerState::kTravelling && !m.travel.approaching()) || asked_here)) {
     // A long trip to a remembered frontier that has not paid off (or a person already helped
@@ -454,7 +486,9 @@ bool Explorer::watchdog(const Pose2& pose_map, double time_s) {
     m.global.memory().record(pose_map.position(), FailureKind::kStuckHere, 0, time_s);
     if (out.state == ExplorerState::kTravelling) remember_failure(out.target_map, time_s);
   }
-  ask_for_help(StuckReason::kNoFeasiblePath, pose_map.position(), time_s);
+  ask_for_help(StuckReason::kNoFeasiblePath,
+               held ? HelpCause::kHeldInPlace : HelpCause::kNoProgress, pose_map.position(),
+               time_s);
   return true;
 }
 
@@ -486,16 +520,20 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
   const PlanResult& p = plan(scan, pose_map);  // Lines 5-8
   Impl& m = *impl_;
   // A trip the travel behaviour gave up (no progress, held by the safety filter): that frontier
-  // is not tried again. With the global layer, a trip that never moved the robot says nothing
-  // about its target: the place is the problem (the watchdog asks for help there). Blaming the
-  // targets gave up every frontier around a held robot, one every 10.5 s (kth_50052750 seed 2
-  // in a doorway), and sent it back to ask for them after a person had driven it out.
+  // is not tried again. A trip that never moved the robot says nothing about its target: the
+  // place is the problem (the watchdog asks for help there). Blaming the targets gave up every
+  // frontier around a held robot, one every 10.5 s (kth_50052750 seed 2 in a doorway;
+  // hallway-loop seed 1 held at (1.0, 3.6) gave up two frontiers 20 m away), and then, with
+  // nothing left untried, sent it to ask for them or ended exploration.
   const bool moved_on_trip =
       (pose_map.position() - m.trip_from_map).norm() >= m.config.explorer.travel_progress_m;
   if (output_.state == ExplorerState::kTravelling &&
-      m.travel.status() == BehaviourStatus::kFailed &&
-      (!m.config.global.enabled || moved_on_trip)) {
+      m.travel.status() == BehaviourStatus::kFailed && moved_on_trip) {
     remember_failure(output_.target_map, time_s);
+  } else if (output_.state == ExplorerState::kTravelling &&
+             m.travel.status() == BehaviourStatus::kFailed && !m.config.global.enabled) {
+    m.held_targets.push_back(output_.target_map);
+    m.held_at_map = m.trip_from_map;
   }
   if (watchdog(pose_map, time_s)) return output_;
   switch (output_.state) {
@@ -604,8 +642,8 @@ void Explorer::step_travelling(const PlanResult& plan, const Pose2& pose_map, do
     if (f && grid_.is_frontier(*f)) {
       // Shown as before (no feasible path on from here), remembered as the frontier that no
       // path reaches: the target choice does not ask for it again.
-      ask_for_help(StuckReason::kNoFeasiblePath, travel.frontier_map(), time_s,
-                   StuckReason::kNoReachableFrontier);
+      ask_for_help(StuckReason::kNoFeasiblePath, HelpCause::kUnseenFromApproach,
+                   travel.frontier_map(), time_s, StuckReason::kNoReachableFrontier);
     } else {
       resume_exploring(plan, pose_map, time_s);
     }
@@ -651,7 +689,8 @@ void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_rec
   // Line 6: a frontier only a person can get the robot to (no cell to look at it from), or no
   // way on after recovery.
   ask_for_help(after_recovery ? StuckReason::kNoFeasiblePath : StuckReason::kNoReachableFrontier,
-               choice.target_map, time_s, StuckReason::kNoReachableFrontier);
+               after_recovery ? HelpCause::kNoWayOn : HelpCause::kNoApproach, choice.target_map,
+               time_s, StuckReason::kNoReachableFrontier);
 }
 
 // global.enabled off: the nearest reachable frontier (find_frontier) with the blacklist, or help,
@@ -659,8 +698,16 @@ void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_rec
 void Explorer::start_travel_nearest(const Pose2& pose_map, double time_s, bool after_recovery) {
   Impl& m = *impl_;
   ExplorerOutput& out = output_;
+  if ((pose_map.position() - m.held_at_map).norm() >= m.config.explorer.travel_progress_m) {
+    m.held_targets.clear();  // it moved: the targets it was held from count again
+  }
+  // Targets: neither tried nor held from here; help: neither tried nor asked for already.
+  m.skip_targets.assign(m.blacklist.begin(), m.blacklist.end());
+  m.skip_targets.insert(m.skip_targets.end(), m.held_targets.begin(), m.held_targets.end());
+  m.skip_help.assign(m.blacklist.begin(), m.blacklist.end());
+  m.skip_help.insert(m.skip_help.end(), m.asked.begin(), m.asked.end());
   const FrontierTarget found =
-      find_frontier(grid_, pose_map, m.config, m.blacklist, m.frontier_buffers);
+      find_frontier(grid_, pose_map, m.config, m.skip_targets, m.skip_help, m.frontier_buffers);
   out.frontier_cells = found.reachable_frontier_cells;
   const bool approaching = !found.found && found.approach_found;
   if (found.found || approaching) {
@@ -674,9 +721,10 @@ void Explorer::start_travel_nearest(const Pose2& pose_map, double time_s, bool a
     out.state = ExplorerState::kDone;  // Line 2: nothing left to see that is within reach
     return;
   }
-  out.state = ExplorerState::kStuck;
-  out.stuck_reason =
-      after_recovery ? StuckReason::kNoFeasiblePath : StuckReason::kNoReachableFrontier;
+  // Line 6: a frontier is left that no reachable cell looks at (remembered: not asked twice).
+  ask_for_help(after_recovery ? StuckReason::kNoFeasiblePath : StuckReason::kNoReachableFrontier,
+               after_recovery ? HelpCause::kNoWayOn : HelpCause::kNoApproach, found.frontier_map,
+               time_s, StuckReason::kNoReachableFrontier);
 }
 
 // Travelling to out.target_map along `path_map` (the first leg a line from the robot).

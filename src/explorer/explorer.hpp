@@ -69,6 +69,18 @@ const char* to_string(ExplorerState state);
 enum class StuckReason { kNone, kNoFeasiblePath, kBlind, kNoReachableFrontier };
 const char* to_string(StuckReason reason);
 
+/// Why the planner could not go on when it asked for help (the log's detail of a StuckReason).
+enum class HelpCause {
+  kNone,
+  kHeldInPlace,  ///< watchdog: no new area and the robot did not move (every command refused)
+  kNoProgress,   ///< watchdog: no new area for help_after_s although the robot moved
+  kUnseenFromApproach,  ///< at the cell nearest an unreachable frontier, it is still unseen
+  kNoApproach,          ///< a frontier is left but no cell to look at it from is reachable
+  kNoWayOn,             ///< after a recovery the global layer found no target, only help
+  kBlind,               ///< the camera sees too little
+};
+const char* to_string(HelpCause cause);
+
 /// One entry of the coverage stack <phi, t> (paper Definition 2).
 struct CoverageEntry {
   double time_s = 0.0;
@@ -80,6 +92,7 @@ struct CoverageEntry {
 struct ExplorerOutput {
   ExplorerState state = ExplorerState::kExploring;
   StuckReason stuck_reason = StuckReason::kNone;
+  HelpCause help_cause = HelpCause::kNone;  ///< Stuck: why (kept until the next request)
   bool new_phi = false;         ///< a phi was chosen at this step (pushed on the coverage stack)
   bool blind = false;           ///< this frame had too little valid depth to plan on
   PathFunction phi;             ///< the phi control() tracks now (map frame)
@@ -176,7 +189,7 @@ class Explorer {
   void resume_exploring(const PlanResult& plan, const Pose2& pose_map, double time_s);
   bool heading_into_seen_space(const PlanResult& plan, const Pose2& pose_map, double time_s);
   void remember_failure(const Vec2& target_map, double time_s);
-  void ask_for_help(StuckReason reason, const Vec2& place_map, double time_s,
+  void ask_for_help(StuckReason reason, HelpCause cause, const Vec2& place_map, double time_s,
                     StuckReason remembered_as = StuckReason::kNone);
   void start_travel(const Pose2& pose_map, double time_s, bool after_recovery);
   void start_travel_nearest(const Pose2& pose_map, double time_s, bool after_recovery);

@@ -65,6 +65,10 @@ struct ExplorerConfig {
   /// robot's width: a way on that the robot fits through has a frontier that long); smaller
   /// leftovers in corners are not worth it, and with only those left exploration is done [m].
   double help_frontier_min_m = 0.7;
+  /// A frontier counts (as a target, or for help) only when the unseen cells behind it are not
+  /// an enclosed pocket smaller than this (a wedge at the inner corner of two seen walls): with
+  /// only those left exploration is done. 0 = every frontier counts [m^2].
+  double frontier_min_unknown_m2 = 0.5;
   /// Frontier clusters smaller than this are ignored (speckle at wall feet) [cells].
   int frontier_min_cells = 5;
   /// Travel to a remembered frontier: waypoint reached within this [m]; give up after [s].

@@ -33,15 +33,17 @@ struct Params {
 class Search {
  public:
   Search(const ExploredGrid& grid, const Params& p, const std::vector<Vec2>& blacklist,
-         FrontierSearchBuffers& b, GridIndex lo, GridIndex hi)
+         const std::vector<Vec2>& asked, FrontierSearchBuffers& b, GridIndex lo, GridIndex hi)
       : grid_(grid),
         p_(p),
         blacklist_(blacklist),
+        asked_(asked),
         b_(b),
         lo_(lo),
         hi_(hi),
         w_(hi.ix - lo.ix + 1),
-        n_(static_cast<std::size_t>(w_) * static_cast<std::size_t>(hi.iy - lo.iy + 1)) {}
+        n_(static_cast<std::size_t>(w_) * static_cast<std::size_t>(hi.iy - lo.iy + 1)),
+        pocket_cells_(unknown_pocket_cells(p.e.frontier_min_unknown_m2, grid.cell_m())) {}
 
   FrontierTarget run(const Pose2& pose_map);
 
@@ -57,18 +59,22 @@ class Search {
   void compute_clearance();
   bool real_frontier(int ix, int iy) const;
   bool cluster_at_least(int ix, int iy, int cap);
-  int dijkstra(double min_clearance_m, bool use_blacklist, int min_cluster_cells);
+  int dijkstra(double min_clearance_m, bool help_pass, int min_cluster_cells);
   int nearest_in_line(int help_cells);
   int approach_cell(const Vec2& frontier) const;
   void extract_path(int target, std::vector<Vec2>& path) const;
 
   const ExploredGrid& grid_;
   const Params& p_;
+  bool near_any(const std::vector<Vec2>& places, const Vec2& p_map) const;
+
   const std::vector<Vec2>& blacklist_;
+  const std::vector<Vec2>& asked_;  // frontiers not to ask a person for (asked or tried already)
   FrontierSearchBuffers& b_;
   GridIndex lo_, hi_;
   int w_;
   std::size_t n_;
+  int pocket_cells_;  // frontier_min_unknown_m2 in cells
   int start_local_ = 0;
   Vec2 start_map_ = Vec2::Zero();
   std::size_t reachable_frontier_cells_ = 0;
@@ -95,7 +101,8 @@ void Search::compute_clearance() {
   }
 }
 
-// A real frontier: a frontier cell the robot's body fits at (the margin aside), in a cluster.
+// A real frontier: a frontier cell the robot's body fits at (the margin aside), in a cluster,
+// with more unseen behind it than a small enclosed pocket.
 bool Search::real_frontier(int ix, int iy) const {
   if (!grid_.is_frontier(GridIndex{ix, iy}) || static_cast<double>(b_.clearance[local(ix, iy)]) <=
                                                    p_.half_width_m + p_.e.body_clearance_margin_m) {
@@ -109,7 +116,8 @@ bool Search::real_frontier(int ix, int iy) const {
       neighbours += grid_.is_frontier(GridIndex{jx, jy}) ? 1 : 0;
     }
   }
-  return neighbours >= p_.e.frontier_min_cells;
+  return neighbours >= p_.e.frontier_min_cells &&
+         unknown_open_behind(grid_, GridIndex{ix, iy}, pocket_cells_, b_.pocket);
 }
 
 // Frontier cells 8-connected to (ix, iy), counted up to `cap` (cluster size test).
@@ -137,7 +145,7 @@ bool Search::cluster_at_least(int ix, int iy, int cap) {
 // less: the robot has to be able to leave where it stands): step length times a penalty growing
 // as the clearance falls under path_wall_distance_m. Returns the first real frontier settled
 // (-1: none; then every reachable cell is settled, in order, in b_.settled).
-int Search::dijkstra(double min_clearance_m, bool use_blacklist, int min_cluster_cells) {
+int Search::dijkstra(double min_clearance_m, bool help_pass, int min_cluster_cells) {
   b_.parent.assign(n_, -1);
   b_.cost.assign(n_, std::numeric_limits<float>::infinity());
   std::priority_queue<std::pair<float, int>, std::vector<std::pair<float, int>>, std::greater<>>
@@ -158,12 +166,8 @@ int Search::dijkstra(double min_clearance_m, bool use_blacklist, int min_cluster
     const Vec2 c_map = grid_.centre_of(c);
     if ((c_map - start_map_).norm() >= p_.e.frontier_min_distance_m && real_frontier(c.ix, c.iy) &&
         (min_cluster_cells <= 1 || cluster_at_least(c.ix, c.iy, min_cluster_cells))) {
-      bool banned = false;
-      if (use_blacklist) {
-        for (const Vec2& b : blacklist_)
-          banned = banned || (b - c_map).norm() < p_.e.blacklist_radius_m;
-      }
-      if (!banned) {
+      // A target pass skips the given-up targets, a help pass the ones not to ask for.
+      if (!near_any(help_pass ? asked_ : blacklist_, c_map)) {
         ++reachable_frontier_cells_;
         return cur;
       }
@@ -191,6 +195,11 @@ int Search::dijkstra(double min_clearance_m, bool use_blacklist, int min_cluster
   return -1;
 }
 
+bool Search::near_any(const std::vector<Vec2>& places, const Vec2& p_map) const {
+  return std::any_of(places.begin(), places.end(),
+                     [&](const Vec2& b) { return (b - p_map).norm() < p_.e.blacklist_radius_m; });
+}
+
 // P may show a passage narrower than it is (drift doubles walls): the nearest frontier worth a
 // person's help in a straight line (-1: only leftovers too small for that).
 int Search::nearest_in_line(int help_cells) {
@@ -199,7 +208,11 @@ int Search::nearest_in_line(int help_cells) {
   for (int iy = lo_.iy; iy <= hi_.iy; ++iy) {
     for (int ix = lo_.ix; ix <= hi_.ix; ++ix) {
       const double d = (grid_.centre_of(GridIndex{ix, iy}) - start_map_).norm();
-      if (d >= best || !real_frontier(ix, iy) || !cluster_at_least(ix, iy, help_cells)) continue;
+      // Nearer than frontier_min_distance_m: in view, the local planner's (as in dijkstra()).
+      if (d >= best || d < p_.e.frontier_min_distance_m || !real_frontier(ix, iy) || !cluster_at_least(ix, iy, help_cells) ||
+          near_any(asked_, grid_.centre_of(GridIndex{ix, iy}))) {
+        continue;
+      }
       best = d;
       target = static_cast<int>(local(ix, iy));
     }
@@ -246,8 +259,8 @@ FrontierTarget Search::run(const Pose2& pose_map) {
   start_map_ = pose_map.position();
   // A first pass keeps a comfortable distance from walls (paths through the middle); the second
   // allows the planning clearance itself.
-  int target = dijkstra(p_.planning_clearance_m + p_.e.path_comfort_margin_m, true, 1);
-  if (target < 0) target = dijkstra(p_.planning_clearance_m, true, 1);
+  int target = dijkstra(p_.planning_clearance_m + p_.e.path_comfort_margin_m, false, 1);
+  if (target < 0) target = dijkstra(p_.planning_clearance_m, false, 1);
   result.reachable_frontier_cells = reachable_frontier_cells_;
   result.real_frontier = target >= 0;
   if (target < 0) {
@@ -258,19 +271,19 @@ FrontierTarget Search::run(const Pose2& pose_map) {
     b_.reached = b_.settled;
     const int help_cells =
         std::max(1, static_cast<int>(std::ceil(p_.e.help_frontier_min_m / grid_.cell_m())));
-    target = dijkstra(p_.half_width_m + p_.e.body_clearance_margin_m, false, help_cells);
+    target = dijkstra(p_.half_width_m + p_.e.body_clearance_margin_m, true, help_cells);
     if (target < 0) target = nearest_in_line(help_cells);
     result.real_frontier = target >= 0;
     result.reachable_frontier_cells = 0;
     if (target < 0) return result;
     const Vec2 frontier = grid_.centre_of(global(target));
+    result.frontier_map = frontier;
     target = approach_cell(frontier);
     if (target < 0) return result;
     result.approach_found = true;
-    result.frontier_map = frontier;
     result.approach_map = grid_.centre_of(global(target));
     // The path to the approach cell over the cells reached with the planning clearance.
-    dijkstra(p_.planning_clearance_m, true, 1);  // reaches no frontier: settles every cell
+    dijkstra(p_.planning_clearance_m, false, 1);  // reaches no frontier: settles every cell
     const GridIndex a = *grid_.index_of(result.approach_map);
     const int al = static_cast<int>(local(a.ix, a.iy));
     if (b_.parent[static_cast<std::size_t>(al)] < 0) return result;
@@ -287,13 +300,19 @@ FrontierTarget Search::run(const Pose2& pose_map) {
 FrontierTarget find_frontier(const ExploredGrid& grid, const Pose2& pose_map, const Config& config,
                              const std::vector<Vec2>& blacklist_map,
                              FrontierSearchBuffers& buffers) {
+  return find_frontier(grid, pose_map, config, blacklist_map, {}, buffers);
+}
+
+FrontierTarget find_frontier(const ExploredGrid& grid, const Pose2& pose_map, const Config& config,
+                             const std::vector<Vec2>& blacklist_map,
+                             const std::vector<Vec2>& asked_map, FrontierSearchBuffers& buffers) {
   if (grid.empty() || grid.touched_min().ix > grid.touched_max().ix) return {};
   const GridIndex lo{std::max(0, grid.touched_min().ix - 1),
                      std::max(0, grid.touched_min().iy - 1)};
   const GridIndex hi{std::min(grid.width() - 1, grid.touched_max().ix + 1),
                      std::min(grid.height() - 1, grid.touched_max().iy + 1)};
   const Params params(config);
-  Search search(grid, params, blacklist_map, buffers, lo, hi);
+  Search search(grid, params, blacklist_map, asked_map, buffers, lo, hi);
   return search.run(pose_map);
 }
 

@@ -7,11 +7,13 @@
 // weighted by a penalty that grows as the clearance falls under `path_wall_distance_m`, so paths
 // run down the middle of corridors. A target is a frontier cell the robot's body fits at (half
 // width + body_clearance_margin_m), at least `frontier_min_cells` frontier cells in its 5 x 5
-// window, `frontier_min_distance_m` from the robot and not within `blacklist_radius_m` of a
-// given-up target. With none reachable: the nearest frontier cluster at least `help_frontier_min_m`
-// long that the body reaches (else the nearest in a straight line), and the reachable cell nearest
-// to it where the robot's front stands short of control.stop_distance_m from obstacles (the
-// approach cell). The explorer keys are documented in explorer_config.hpp.
+// window, not opening only onto an enclosed unknown pocket under `frontier_min_unknown_m2`
+// (unknown_pocket.hpp), `frontier_min_distance_m` from the robot and not within
+// `blacklist_radius_m` of a given-up target. With none reachable: the nearest frontier cluster at
+// least `help_frontier_min_m` long, not within `blacklist_radius_m` of one not to ask for (asked or
+// tried already), that the body reaches (else the nearest such in a straight line), and
+// the reachable cell nearest to it where the robot's front stands short of control.stop_distance_m
+// from obstacles (the approach cell). The explorer keys are documented in explorer_config.hpp.
 #pragma once
 
 #include <cstddef>
@@ -19,6 +21,7 @@
 
 #include "common/geometry.hpp"
 #include "explorer/explored_grid.hpp"
+#include "explorer/unknown_pocket.hpp"
 
 namespace rb5 {
 
@@ -36,7 +39,7 @@ struct FrontierTarget {
   /// goes there before asking for help, e.g. right at a too-narrow tunnel entrance).
   bool approach_found = false;
   Vec2 approach_map = Vec2::Zero();
-  Vec2 frontier_map = Vec2::Zero();  ///< the frontier the approach is for
+  Vec2 frontier_map = Vec2::Zero();  ///< the frontier help is needed for (real_frontier, !found)
   /// Waypoints every ~path_waypoint_spacing_m from the robot to the target (or approach cell).
   std::vector<Vec2> path_map;
 };
@@ -49,6 +52,7 @@ struct FrontierSearchBuffers {
   std::vector<int> settled;
   std::vector<int> reached;
   std::vector<int> cluster;
+  UnknownPocketBuffers pocket;
 };
 
 /// The search with the robot, planning, control and explorer keys of `config` (the ones named
@@ -58,5 +62,11 @@ FrontierTarget find_frontier(const ExploredGrid& grid, const Pose2& pose_map, co
                              FrontierSearchBuffers& buffers);
 FrontierTarget find_frontier(const ExploredGrid& grid, const Pose2& pose_map, const Config& config,
                              const std::vector<Vec2>& blacklist_map = {});
+/// `asked_map`: frontiers not to ask a person for (asked already, or tried already: the robot
+/// got there itself and it stayed unseen); none within blacklist_radius_m is asked for (with
+/// only those left and no target, exploration is done). The shorter forms ask for any.
+FrontierTarget find_frontier(const ExploredGrid& grid, const Pose2& pose_map, const Config& config,
+                             const std::vector<Vec2>& blacklist_map,
+                             const std::vector<Vec2>& asked_map, FrontierSearchBuffers& buffers);
 
 }  // namespace rb5

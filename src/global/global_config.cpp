@@ -13,6 +13,7 @@ GlobalConfig global_config_of(const Config& c) {
   GlobalConfig g = c.global;
   g.min_cluster_cells = e.frontier_min_cells;
   g.help_min_size_m = e.help_frontier_min_m;
+  g.min_unknown_m2 = e.frontier_min_unknown_m2;
   g.prefer_clearance_m = e.path_wall_distance_m;
   g.centre_weight = e.path_wall_penalty;
   g.waypoint_spacing_m = e.path_waypoint_spacing_m;
@@ -31,6 +32,7 @@ void validate_global_config(const GlobalConfig& g, const std::string& source) {
   ExplorerConfig& e = c.explorer;
   e.frontier_min_cells = g.min_cluster_cells;
   e.help_frontier_min_m = g.help_min_size_m;
+  e.frontier_min_unknown_m2 = g.min_unknown_m2;
   e.path_wall_distance_m = g.prefer_clearance_m;
   e.path_wall_penalty = g.centre_weight;
   e.path_waypoint_spacing_m = g.waypoint_spacing_m;
@@ -39,9 +41,10 @@ void validate_global_config(const GlobalConfig& g, const std::string& source) {
   e.blacklist_radius_m = g.memory_radius_m;
   validate_keys(c,
                 {"global.", "explorer.frontier_min_cells", "explorer.help_frontier_min_m",
-                 "explorer.path_wall_distance_m", "explorer.path_wall_penalty",
-                 "explorer.path_waypoint_spacing_m", "explorer.frontier_min_distance_m",
-                 "planning.safety_margin_m", "explorer.blacklist_radius_m"},
+                 "explorer.frontier_min_unknown_m2", "explorer.path_wall_distance_m",
+                 "explorer.path_wall_penalty", "explorer.path_waypoint_spacing_m",
+                 "explorer.frontier_min_distance_m", "planning.safety_margin_m",
+                 "explorer.blacklist_radius_m"},
                 source);
 }
 

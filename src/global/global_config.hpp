@@ -61,6 +61,11 @@ struct GlobalConfig {
   /// explorer.help_frontier_min_m.
   double help_min_size_m = 0.7;
 
+  /// A frontier cell counts (target or help) only when the unseen cells behind it are not an
+  /// enclosed pocket smaller than this (unknown_pocket.hpp: a wedge at an inner corner) [m^2].
+  /// [explorer] explorer.frontier_min_unknown_m2.
+  double min_unknown_m2 = 0.5;
+
   // --- failure memory ---
   /// A target whose approach failed adds `failure_penalty_m`, a place where a person helped
   /// `help_penalty_m`, to the travel cost of frontiers within `memory_radius_m` of it; each

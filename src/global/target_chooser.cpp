@@ -56,6 +56,7 @@ const TargetChoice& TargetChooser::choose(FrontierMap& frontier, TravelCostField
   const double follow2 = config_.follow_radius_m * config_.follow_radius_m;
   double current_d2 = std::numeric_limits<double>::infinity();
   Retry retry;
+  const int pocket_cells = unknown_pocket_cells(config_.min_unknown_m2, grid.cell_m());
   GridIndex cell;
   double cost = 0.0;
   while (field.next(cell, cost)) {
@@ -66,7 +67,7 @@ const TargetChoice& TargetChooser::choose(FrontierMap& frontier, TravelCostField
     if (bound < best_u && (!current_pending || bound + config_.switch_margin_m < best_u)) break;
     if (!frontier.is_frontier(cell)) continue;
     const int k = frontier.cluster_of(cell);
-    if (k < 0) continue;
+    if (k < 0 || !unknown_open_behind(grid, cell, pocket_cells, pocket_)) continue;
     const Vec2 c_map = grid.centre_of(cell);
     const double u =
         gain_[static_cast<std::size_t>(k)] - cost - memory.penalty_m(c_map, request.time_s);
@@ -150,13 +151,17 @@ void TargetChooser::choose_help(FrontierMap& frontier, TravelCostField& field,
   const std::vector<FrontierCluster>& clusters = frontier.clusters(config_.min_cluster_cells);
   double best_d2 = std::numeric_limits<double>::infinity();
   bool found = false;
+  const int pocket_cells = unknown_pocket_cells(config_.min_unknown_m2, grid.cell_m());
   for (const GridIndex& c : frontier.cells()) {
     const int k = frontier.cluster_of(c);
     if (k < 0 || clusters[static_cast<std::size_t>(k)].size_m < config_.help_min_size_m) continue;
     const Vec2 c_map = grid.centre_of(c);
     const double d2 = (c_map - request.robot_map).squaredNorm();
     if (d2 >= best_d2 || clearance.clearance_m(c) < request.body_clearance_m) continue;
-    if (memory.help_requested(c_map, request.help_reason, request.time_s)) continue;
+    if (memory.help_requested(c_map, request.help_reason, request.time_s) ||
+        !unknown_open_behind(grid, c, pocket_cells, pocket_)) {
+      continue;
+    }
     best_d2 = d2;
     choice_.target_cell = c;
     choice_.target_map = c_map;

@@ -11,6 +11,7 @@
 
 #include "common/geometry.hpp"
 #include "explorer/explored_grid.hpp"
+#include "explorer/unknown_pocket.hpp"
 #include "global/failure_memory.hpp"
 #include "global/frontier_map.hpp"
 #include "global/global_config.hpp"
@@ -100,6 +101,7 @@ class TargetChooser {
   bool has_target_ = false;
   Vec2 target_map_ = Vec2::Zero();
   std::vector<double> gain_;  ///< per cluster
+  UnknownPocketBuffers pocket_;
 };
 
 }  // namespace rb5

@@ -77,6 +77,8 @@ nlohmann::json metrics_json(const Simulation& sim) {
                              {"end_s", iv.end_s},
                              {"start_true_map", pose_json(iv.start_true_map)},
                              {"reason", iv.reason},
+                             {"cause", iv.cause},
+                             {"start_map", pose_json(iv.start_map)},
                              {"driven_m", iv.driven_m},
                              {"gave_up", iv.gave_up}});
   }

@@ -149,6 +149,8 @@ void Simulation::check_state() {
       iv.start_s = time_s_;
       iv.start_true_map = robot_.pose_map();
       iv.reason = planner_->stuck_reason();
+      if (rb5_ != nullptr) iv.cause = to_string(rb5_->output().help_cause);
+      iv.start_map = pose_.estimate_map();
       interventions_.push_back(iv);
       planner_->take_manual();
       manual_ = true;

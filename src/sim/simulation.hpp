@@ -76,6 +76,8 @@ struct Intervention {
   double end_s = 0.0;
   Pose2 start_true_map;
   std::string reason;  ///< the explorer's stuck reason
+  std::string cause;   ///< why the planner could not go on (rb5: HelpCause; empty otherwise)
+  Pose2 start_map;     ///< the explorer's own pose estimate at the request
   double driven_m = 0.0;
   bool gave_up = false;
 };

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "config/config.hpp"
 
 namespace rb5 {
@@ -65,6 +67,26 @@ TEST(FrontierSearch, ABlacklistedTargetIsSkipped) {
   EXPECT_LT(second.target_map.x(), -1.5);
 }
 
+// Both ends of the corridor given up (trips there failed) and passed as not to ask for (tried
+// already: the robot reaches them by itself): done. Passed as given up only, as the Explorer did
+// before: help for the nearer end.
+TEST(FrontierSearch, FrontiersTriedAlreadyAreNotAskedForDone) {
+  const ExploredGrid grid = corridor();
+  std::vector<Vec2> blacklist;
+  for (double y = -1.5; y <= 1.5; y += 0.5)
+    blacklist.emplace_back(8.0, y), blacklist.emplace_back(-2.0, y);
+  FrontierSearchBuffers buffers;
+  const FrontierTarget asked =
+      find_frontier(grid, Pose2{5.0, 0.0, 0.0}, Config{}, blacklist, blacklist, buffers);
+  EXPECT_FALSE(asked.real_frontier);
+  // Given up as targets but still worth asking for (the shorter form): help for the nearer end.
+  const FrontierTarget t = find_frontier(grid, Pose2{5.0, 0.0, 0.0}, Config{}, blacklist);
+  EXPECT_TRUE(t.real_frontier);
+  EXPECT_FALSE(t.found);
+  EXPECT_TRUE(t.approach_found);
+  EXPECT_GT(t.frontier_map.x(), 7.5);
+}
+
 TEST(FrontierSearch, NothingLeftWhenEverythingIsSeen) {
   ExploredGrid grid(Vec2::Zero(), 10.0, 0.1);
   paint_free(grid, -5.0, -5.0, 5.0, 5.0);  // the whole grid: no unknown neighbour anywhere
@@ -72,6 +94,72 @@ TEST(FrontierSearch, NothingLeftWhenEverythingIsSeen) {
   EXPECT_FALSE(t.found);
   EXPECT_FALSE(t.real_frontier);
   EXPECT_TRUE(t.path_map.empty());
+}
+
+// A 7 m x 7 m room, walls seen all round, every cell free except an unseen square in the middle
+// of `side_m` (the floor under a table the camera never hit).
+ExploredGrid room_with_unseen_patch(double side_m) {
+  ExploredGrid grid(Vec2::Zero(), 12.0, 0.1);
+  paint_free(grid, -3.5, -3.5, 3.5, 3.5);
+  for (int iy = 0; iy < grid.height(); ++iy) {
+    for (int ix = 0; ix < grid.width(); ++ix) {
+      const Vec2 c = grid.centre_of({ix, iy});
+      if (std::abs(c.x() - 1.5) < 0.5 * side_m && std::abs(c.y()) < 0.5 * side_m)
+        grid.set_cell({ix, iy}, CellState::kUnknown);
+    }
+  }
+  std::vector<Vec2> walls;
+  for (double s = -3.6; s <= 3.6; s += 0.05) {
+    walls.emplace_back(s, 3.55), walls.emplace_back(s, -3.55);
+    walls.emplace_back(3.55, s), walls.emplace_back(-3.55, s);
+  }
+  paint_occupied(grid, walls);
+  return grid;
+}
+
+TEST(FrontierSearch, AnEnclosedUnseenPatchUnderTheMinimumIsNothingLeft) {
+  const ExploredGrid grid = room_with_unseen_patch(0.4);  // 16 cells: 0.16 m^2
+  Config c;
+  ASSERT_GT(c.explorer.frontier_min_unknown_m2, 0.16);
+  const FrontierTarget t = find_frontier(grid, Pose2{-2.0, 0.0, 0.0}, c);
+  EXPECT_FALSE(t.found);
+  EXPECT_FALSE(t.real_frontier);  // done, not a request for help
+  // The rule off: the patch is a target (the old answer).
+  c.explorer.frontier_min_unknown_m2 = 0.0;
+  const FrontierTarget old = find_frontier(grid, Pose2{-2.0, 0.0, 0.0}, c);
+  EXPECT_TRUE(old.found);
+  // A patch of 1.4 m x 1.4 m is worth going to with the rule on.
+  const FrontierTarget large =
+      find_frontier(room_with_unseen_patch(1.4), Pose2{-2.0, 0.0, 0.0}, Config{});
+  ASSERT_TRUE(large.found);
+  EXPECT_NEAR(large.target_map.x(), 0.8, 0.2);
+}
+
+// The corridor's east end closed by a wall with a 0.4 m gap (narrower than the robot) into a
+// seen strip and unknown beyond: not reachable, worth a person's help once.
+TEST(FrontierSearch, AFrontierAPersonWasAskedForIsNotAskedForAgain) {
+  ExploredGrid grid = corridor();
+  paint_free(grid, 8.0, -1.0, 9.5, 1.0);
+  std::vector<Vec2> wall;
+  for (double y = -1.6; y <= 1.6; y += 0.05)
+    if (std::abs(y) > 0.2) wall.emplace_back(8.05, y);
+  for (double x = 8.0; x <= 9.6; x += 0.05) wall.emplace_back(x, 1.05), wall.emplace_back(x, -1.05);
+  paint_occupied(grid, wall);
+  std::vector<Vec2> west;  // the west end given up
+  for (double y = -1.5; y <= 1.5; y += 0.5) west.emplace_back(-2.0, y);
+  const Config c;
+  FrontierSearchBuffers buffers;
+  const FrontierTarget first = find_frontier(grid, Pose2{5.0, 0.0, 0.0}, c, west, west, buffers);
+  ASSERT_FALSE(first.found);
+  ASSERT_TRUE(first.real_frontier);  // help is needed for the east frontier
+  EXPECT_GT(first.frontier_map.x(), 8.0);
+  // Every frontier asked for once: nothing left to ask for, done.
+  std::vector<Vec2> asked = west;
+  asked.push_back(first.frontier_map);
+  for (double y = -0.9; y <= 0.9; y += 0.3) asked.emplace_back(9.5, y);
+  const FrontierTarget again = find_frontier(grid, Pose2{5.0, 0.0, 0.0}, c, west, asked, buffers);
+  EXPECT_FALSE(again.found);
+  EXPECT_FALSE(again.real_frontier);
 }
 
 }  // namespace

@@ -36,7 +36,14 @@ class TargetChoiceTest : public ::testing::Test {
     grid.clear_changed();
     return layer.choose(grid, robot, t, reason);
   }
-  GlobalConfig config;
+  // The hand-drawn pockets here are the frontiers under test, most smaller than the default
+  // min_unknown_m2: that rule is tested on its own (EnclosedPocket* below).
+  static GlobalConfig every_pocket_counts() {
+    GlobalConfig c;
+    c.min_unknown_m2 = 0.0;
+    return c;
+  }
+  GlobalConfig config = every_pocket_counts();
   RobotBody body;
   GlobalLayer layer{config, body};
 };
@@ -233,6 +240,36 @@ TEST_F(TargetChoiceTest, SmallLeftoversAreNotWorthHelp) {
   pocket(grid, 60, 25, 60, 25);  // one cell: 4 frontier cells around it, too small a cluster
   const TargetChoice& c = choose(grid, cell_centre(20, 24));
   EXPECT_EQ(c.kind, ChoiceKind::kNothingLeft) << to_string(c.kind);
+}
+
+// Only an enclosed unseen patch under the robot's footprint is left (a cell the camera never hit
+// under a table, a wedge at an inner corner): nothing left, not a target nor a request for help.
+// A patch as large as a small room is still a target.
+TEST_F(TargetChoiceTest, EnclosedPocketSmallerThanMinUnknownIsNothingLeft) {
+  GlobalConfig defaults;
+  ASSERT_GT(defaults.min_unknown_m2, 0.0);
+  GlobalLayer with_rule{defaults, body};
+  const auto choose_with_rule = [&](ExploredGrid& grid) -> const TargetChoice& {
+    with_rule.update(grid);
+    grid.clear_changed();
+    return with_rule.choose(grid, cell_centre(20, 24), 0.0, 1);
+  };
+  ExploredGrid small = open_room();
+  pocket(small, 50, 20, 53, 23);  // 0.16 m^2, under the default 0.5
+  EXPECT_EQ(choose_with_rule(small).kind, ChoiceKind::kNothingLeft);
+  // Without the rule the same patch is a target (the old answer).
+  ExploredGrid same = open_room();
+  pocket(same, 50, 20, 53, 23);
+  EXPECT_EQ(choose(same, cell_centre(20, 24)).kind, ChoiceKind::kTarget);
+
+  GlobalLayer fresh{defaults, body};
+  ExploredGrid large = open_room();
+  pocket(large, 50, 15, 59, 34);  // 2 m^2
+  fresh.update(large);
+  large.clear_changed();
+  const TargetChoice& c = fresh.choose(large, cell_centre(20, 24), 0.0, 1);
+  EXPECT_EQ(c.kind, ChoiceKind::kTarget);
+  EXPECT_NEAR(c.target_map.x(), 5.0, 0.2);  // the pocket's west side
 }
 
 TEST_F(TargetChoiceTest, SearchStopsOnceNoFartherFrontierCanWin) {

@@ -181,7 +181,8 @@ TEST(Explorer, ClosedRoomEndsDone) {
   world.walls = test::box(-2.0, -2.0, 4.0, 2.0);
   world.run(explorer, config, 300.0, 0.5,
             [](const Explorer& e) { return e.state() == ExplorerState::kDone; });
-  EXPECT_EQ(explorer.state(), ExplorerState::kDone);
+  EXPECT_EQ(explorer.state(), ExplorerState::kDone)
+      << "stuck: " << to_string(explorer.output().help_cause) << " at t " << world.time_s;
   EXPECT_EQ(world.collisions, 0);
   EXPECT_GT(explorer.explored().explored_area_m2(), 0.6 * 6.0 * 4.0);
 }
