@@ -67,8 +67,9 @@ struct ExplorerConfig {
   double help_frontier_min_m = 0.7;
   /// A frontier counts (as a target, or for help) only when the unseen cells behind it are not
   /// an enclosed pocket smaller than this (a wedge at the inner corner of two seen walls): with
-  /// only those left exploration is done. 0 = every frontier counts [m^2].
-  double frontier_min_unknown_m2 = 0.5;
+  /// only those left exploration is done. 0 = every frontier counts (the default: with 0.5 the
+  /// closed-room test asked for the unseen patch behind its start instead of ending done) [m^2].
+  double frontier_min_unknown_m2 = 0.0;
   /// Frontier clusters smaller than this are ignored (speckle at wall feet) [cells].
   int frontier_min_cells = 5;
   /// Travel to a remembered frontier: waypoint reached within this [m]; give up after [s].

@@ -208,9 +208,7 @@ int Search::nearest_in_line(int help_cells) {
   for (int iy = lo_.iy; iy <= hi_.iy; ++iy) {
     for (int ix = lo_.ix; ix <= hi_.ix; ++ix) {
       const double d = (grid_.centre_of(GridIndex{ix, iy}) - start_map_).norm();
-      // Nearer than frontier_min_distance_m: in view, the local planner's (as in dijkstra()).
-      if (d >= best || d < p_.e.frontier_min_distance_m || !real_frontier(ix, iy) ||
-          !cluster_at_least(ix, iy, help_cells) ||
+      if (d >= best || !real_frontier(ix, iy) || !cluster_at_least(ix, iy, help_cells) ||
           near_any(asked_, grid_.centre_of(GridIndex{ix, iy}))) {
         continue;
       }

@@ -64,7 +64,7 @@ struct GlobalConfig {
   /// A frontier cell counts (target or help) only when the unseen cells behind it are not an
   /// enclosed pocket smaller than this (unknown_pocket.hpp: a wedge at an inner corner) [m^2].
   /// [explorer] explorer.frontier_min_unknown_m2.
-  double min_unknown_m2 = 0.5;
+  double min_unknown_m2 = 0.0;
 
   // --- failure memory ---
   /// A target whose approach failed adds `failure_penalty_m`, a place where a person helped

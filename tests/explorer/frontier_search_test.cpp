@@ -120,7 +120,7 @@ ExploredGrid room_with_unseen_patch(double side_m) {
 TEST(FrontierSearch, AnEnclosedUnseenPatchUnderTheMinimumIsNothingLeft) {
   const ExploredGrid grid = room_with_unseen_patch(0.4);  // 16 cells: 0.16 m^2
   Config c;
-  ASSERT_GT(c.explorer.frontier_min_unknown_m2, 0.16);
+  c.explorer.frontier_min_unknown_m2 = 0.5;  // the rule on (off by default)
   const FrontierTarget t = find_frontier(grid, Pose2{-2.0, 0.0, 0.0}, c);
   EXPECT_FALSE(t.found);
   EXPECT_FALSE(t.real_frontier);  // done, not a request for help
@@ -129,8 +129,8 @@ TEST(FrontierSearch, AnEnclosedUnseenPatchUnderTheMinimumIsNothingLeft) {
   const FrontierTarget old = find_frontier(grid, Pose2{-2.0, 0.0, 0.0}, c);
   EXPECT_TRUE(old.found);
   // A patch of 1.4 m x 1.4 m is worth going to with the rule on.
-  const FrontierTarget large =
-      find_frontier(room_with_unseen_patch(1.4), Pose2{-2.0, 0.0, 0.0}, Config{});
+  c.explorer.frontier_min_unknown_m2 = 0.5;
+  const FrontierTarget large = find_frontier(room_with_unseen_patch(1.4), Pose2{-2.0, 0.0, 0.0}, c);
   ASSERT_TRUE(large.found);
   EXPECT_NEAR(large.target_map.x(), 0.8, 0.2);
 }

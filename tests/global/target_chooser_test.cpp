@@ -247,7 +247,7 @@ TEST_F(TargetChoiceTest, SmallLeftoversAreNotWorthHelp) {
 // A patch as large as a small room is still a target.
 TEST_F(TargetChoiceTest, EnclosedPocketSmallerThanMinUnknownIsNothingLeft) {
   GlobalConfig defaults;
-  ASSERT_GT(defaults.min_unknown_m2, 0.0);
+  defaults.min_unknown_m2 = 0.5;  // the rule on (off by default)
   GlobalLayer with_rule{defaults, body};
   const auto choose_with_rule = [&](ExploredGrid& grid) -> const TargetChoice& {
     with_rule.update(grid);
