@@ -7,19 +7,18 @@
 #   scripts/soak.sh [SECONDS] [SEED]
 # RB5_SOAK_BUILDS: the builds to run (default "release asan"); RB5_SOAK_RELEASE_DIR /
 # RB5_SOAK_ASAN_DIR: their folders (default build-soak-release / build-soak-asan, so an existing
-# build with the same options can be reused); RB5_SOAK_RADIO=0: without the LoRa pair.
+# build with the same options can be reused); RB5_SOAK_RADIO=0: without the LoRa pair;
+# RB5_SOAK_NICE: the soak's nice level (default 5: the machine is shared).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-7200}"
 seed="${2:-7}"
 export CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
-world="${RB5_SOAK_WORLD:-}"
-if [[ -z "$world" ]]; then
-  # The largest map_server map (by its image's size) and its YAML.
-  image=$(ls -S ../shared/data/maps/*/*.pgm ../shared/data/maps/*/*.png 2>/dev/null | head -n 1 || true)
-  world=$(ls "$(dirname "${image:-.}")"/*.yaml 2>/dev/null | head -n 1 || true)
-  [[ -n "$world" ]] || world=hallway-tunnel
-fi
+# The largest world of ../shared/data/maps by reachable free area: mine_bruceton (3348 m^2,
+# `reachable_free_area_m2` in `rb5 bench`'s results.csv; willow_garage_full is next at 2531 m^2).
+# Not the largest image file: a PNG's size says nothing of its area (mine_bruceton's is 16 kB).
+world="${RB5_SOAK_WORLD:-../shared/data/maps/mine_bruceton/map.yaml}"
+[[ -f "$world" || -n "${RB5_SOAK_WORLD:-}" ]] || world=hallway-tunnel
 echo "soak: $seconds s simulated on $world, seed $seed"
 for kind in ${RB5_SOAK_BUILDS:-release asan}; do
   if [[ $kind == asan ]]; then
@@ -31,9 +30,9 @@ for kind in ${RB5_SOAK_BUILDS:-release asan}; do
     opts=(-DCMAKE_BUILD_TYPE=Release -DRB5_BUILD_BENCH=OFF -DRB5_BUILD_FIRMWARE=OFF)
   fi
   cmake -S . -B "$build" "${opts[@]}" >/dev/null
-  cmake --build "$build" -j2 --target rb5_system_soak_test
+  nice -n "${RB5_SOAK_NICE:-5}" cmake --build "$build" -j2 --target rb5_system_soak_test
   RB5_SOAK_S="$seconds" RB5_SOAK_SEED="$seed" RB5_SOAK_WORLD="$world" \
     ASAN_OPTIONS=detect_leaks=1 \
-    /usr/bin/time -v "$build/tests/system/rb5_system_soak_test" --gtest_filter='*Soak*' \
+    nice -n "${RB5_SOAK_NICE:-5}" /usr/bin/time -v "$build/tests/system/rb5_system_soak_test" --gtest_filter='*Soak*' \
     2> >(tee "$build/soak.time" >&2) | tee "$build/soak.log"
 done

@@ -193,6 +193,17 @@ BaseLink::Incoming BaseLink::on_frame(std::span<const std::uint8_t> frame, doubl
     if (auto report = commands_.on_ack(*ack)) reports_.push_back(*report);
   } else if (const auto* t = std::get_if<Telemetry>(&opened.message)) {
     telemetry_ = *t;
+    // The robot's keep-alive: only when nothing else is due (a command or the joystick's frames
+    // show the link anyway) and the air is free now (a late answer is not worth a queue).
+    if (config_.ack_telemetry && commands_.idle() && !joystick_ &&
+        may_send(now_s, MessageType::ack)) {
+      if (auto reply = current_->sealer.seal(
+              Ack{static_cast<std::uint16_t>(opened.counter & 0xFFFF), AckStatus::accepted})) {
+        in.reply = std::move(*reply);
+        sending(now_s, MessageType::ack);
+        ++stats_.telemetry_acks_sent;
+      }
+    }
   } else if (const auto* help = std::get_if<HelpRequest>(&opened.message)) {
     help_.push_back(*help);
     auto reply = current_->sealer.seal(  // current_: the frame confirmed it if it was pending

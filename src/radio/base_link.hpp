@@ -26,6 +26,11 @@ struct BaseLinkConfig {
   LinkSecurityConfig security;
   /// LoRa: every frame under the dwell limit (checked at construction) and the duty cycle.
   std::optional<LoraAirtime> lora;
+  /// Acknowledge each telemetry frame heard when nothing else goes to the robot (no command on
+  /// its way, no joystick held) and the air allows it now: a robot exploring on its own then
+  /// hears the base station every telemetry period and can tell a lost link
+  /// (RobotLink::quiet()). False: silent while the robot explores (the robot raises no alarm).
+  bool ack_telemetry = true;
 };
 
 struct BaseLinkStats {
@@ -36,6 +41,7 @@ struct BaseLinkStats {
   int join_accepts_sent = 0;
   int rejoins_sent = 0;
   int sessions = 0;  ///< sessions confirmed (the robot's first frame in them arrived)
+  int telemetry_acks_sent = 0;
 };
 
 class BaseLink {

@@ -19,6 +19,8 @@ RobotLink::RobotLink(const Key128& root_key, RobotLinkConfig config, EstopLatchS
   if (auto error = validate(config_.security); !error.empty())
     throw std::invalid_argument("robot link: " + error);
   if (!nonces_) throw std::invalid_argument("robot link: no nonce source");
+  if (config_.quiet_after_telemetry < 1 || config_.quiet_after_telemetry > 100)
+    throw std::invalid_argument("robot link: quiet_after_telemetry must be in [1, 100]");
   if (config_.lora) {
     scheduler_.emplace(*config_.lora);
     // Heard more often than this, the base station is streaming drive frames (and a little
@@ -111,6 +113,7 @@ RobotLink::Incoming RobotLink::on_join_frame(std::span<const std::uint8_t> frame
   if (!opened.message)
     return reject(frame, RejectReason::bad_mic, opened.error, now_s);  // includes old accepts
   ++stats_.accepted;
+  unanswered_telemetry_ = 0;
   Incoming in{OpenResult{OpenedFrame{header, 0, *opened.message}, RejectReason::malformed, {}},
               std::nullopt};
   if (const auto* accept = std::get_if<JoinAccept>(&*opened.message)) {
@@ -156,11 +159,17 @@ RobotLink::Incoming RobotLink::on_frame(std::span<const std::uint8_t> frame, dou
   Incoming in{session_->opener.open(frame), std::nullopt};
   if (!in.result.frame) return reject(frame, in.result.reason, in.result.error, now_s);
   ++stats_.accepted;
+  unanswered_telemetry_ = 0;
   if (rssi_dbm) last_rssi_dbm_ = *rssi_dbm;
   if (snr_db) last_snr_db_ = *snr_db;
   const OpenedFrame& opened = *in.result.frame;
   if (const auto* ack = std::get_if<Ack>(&opened.message)) {
-    if (auto report = help_.on_ack(*ack)) help_reports_.push_back(*report);
+    if (auto report = help_.on_ack(*ack)) {
+      help_reports_.push_back(*report);
+    } else if (last_telemetry_counter_low_ &&
+               ack->acked_counter_low == *last_telemetry_counter_low_) {
+      ++stats_.telemetry_acks_heard;  // the base station answers telemetry: quiet() can tell
+    }
     teleop_.on_message(opened.message, now_s);  // still proof the link is alive
     return in;
   }
@@ -237,8 +246,13 @@ std::optional<std::vector<std::uint8_t>> RobotLink::next_frame(double now_s, Tel
       static_cast<int>(std::min<std::uint64_t>(session_->opener.lost_frames(), 255));
   status.forgery_alarm = guard_.alarm(now_s);
   status.uplink_bad_mic = static_cast<int>(std::min<std::uint64_t>(guard_.bad_mic_count(), 255));
-  auto frame = seal(status);
-  if (frame) ++stats_.telemetry_sent;
+  std::uint32_t counter = 0;
+  auto frame = seal(status, &counter);
+  if (frame) {
+    ++stats_.telemetry_sent;
+    ++unanswered_telemetry_;
+    last_telemetry_counter_low_ = static_cast<std::uint16_t>(counter & 0xFFFF);
+  }
   return frame;
 }
 

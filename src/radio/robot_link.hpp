@@ -27,6 +27,10 @@ struct RobotLinkConfig {
   LinkSecurityConfig security;
   /// LoRa: every frame under the dwell limit (checked at construction) and the duty cycle.
   std::optional<LoraAirtime> lora;
+  /// quiet(): this many telemetry frames in a row without an authentic frame back [1 .. 100].
+  /// Counted in frames, not seconds, so a telemetry period stretched by the duty cycle cannot
+  /// raise it (3 at the default 2 s period: an outage shows after about 6 s).
+  int quiet_after_telemetry = 3;
 };
 
 struct RobotLinkStats {
@@ -39,8 +43,9 @@ struct RobotLinkStats {
   int acks_sent = 0;
   int telemetry_sent = 0;
   int join_requests_sent = 0;
-  int sessions = 0;             ///< sessions joined since start
-  int latch_save_failures = 0;  ///< EstopLatchStore::save threw (the latch still holds in memory)
+  int sessions = 0;              ///< sessions joined since start
+  int latch_save_failures = 0;   ///< EstopLatchStore::save threw (the latch still holds in memory)
+  int telemetry_acks_heard = 0;  ///< the base station's keep-alive (BaseLinkConfig::ack_telemetry)
 };
 
 class RobotLink {
@@ -78,6 +83,15 @@ class RobotLink {
   bool has_session() const { return session_.has_value(); }
   bool joining() const { return join_nonce_.has_value(); }
   bool forgery_alarm(double now_s) const { return guard_.alarm(now_s); }
+  /// The link is quiet: the last quiet_after_telemetry telemetry frames got no authentic frame
+  /// back, and the base station has acknowledged telemetry before (one that never does, or no
+  /// session yet, raises nothing). In autonomy nothing else shows a lost link.
+  bool quiet() const {
+    return stats_.telemetry_acks_heard > 0 &&
+           unanswered_telemetry_ >= config_.quiet_after_telemetry;
+  }
+  /// Telemetry frames sent since the last authentic frame heard.
+  int unanswered_telemetry() const { return unanswered_telemetry_; }
   std::size_t mic_bytes() const { return mic_bytes_; }
   std::vector<DeliveryReport> take_help_reports();
 
@@ -119,6 +133,8 @@ class RobotLink {
   double next_telemetry_s_ = 0.0;
   double last_heard_s_ = -1e300;    ///< the last frame from the base station (any)
   double base_stream_gap_s_ = 0.0;  ///< see in_turn()
+  int unanswered_telemetry_ = 0;    ///< see quiet()
+  std::optional<std::uint16_t> last_telemetry_counter_low_;  ///< to know its ack
   int last_rssi_dbm_ = 0;
   int last_snr_db_ = 0;
   RobotLinkStats stats_;

@@ -260,6 +260,12 @@ void RobotRuntime::service_radio(double now_s) {
       ++counters_.radio_send_failures;
     }
   }
+  // A lost link shows in the log whoever drives (in autonomy nothing else would show it).
+  if (link.quiet() != radio_quiet_) {
+    radio_quiet_ = link.quiet();
+    log_.write(now_s, radio_quiet_ ? "fault" : "recovered",
+               {{"what", "radio_link"}, {"telemetry_unanswered", link.unanswered_telemetry()}});
+  }
 }
 
 std::optional<radio::Message> RobotRuntime::map_message(double now_s) {

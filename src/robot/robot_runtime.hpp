@@ -203,6 +203,7 @@ class RobotRuntime {
   double last_frame_received_s_ = 0.0;
   bool camera_stale_ = false;
   bool motor_link_up_ = false;
+  bool radio_quiet_ = false;  ///< RobotLink::quiet() as last logged
   WheelCommand last_explorer_command_;
   double last_explorer_command_s_ = -1e300;
 };

@@ -52,6 +52,12 @@ sim::PoseMode checked(const SimRunOptions& o) {
   if (!(o.max_speed >= 1.0 && o.max_speed <= 1000.0)) {
     throw std::invalid_argument("rb5 robot --sim: max_speed must be in [1, 1000]");
   }
+  if (!(o.trajectory_period_s >= 0.01 && o.trajectory_period_s <= 60.0)) {
+    throw std::invalid_argument("rb5 robot --sim: trajectory_period_s must be in [0.01, 60] s");
+  }
+  if (o.max_trajectory_samples < 16) {
+    throw std::invalid_argument("rb5 robot --sim: max_trajectory_samples must be at least 16");
+  }
   if (!std::filesystem::is_directory(o.work_dir)) {
     throw std::invalid_argument("rb5 robot --sim: work folder '" + o.work_dir +
                                 "' is not a folder");
@@ -110,13 +116,21 @@ SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOpti
     teleop.emplace(TeleopPorts{*robot_link_, *station_udp_});
     ro.map_report = options_.station->map;
   } else if (robot_link_) {
-    teleop.emplace(TeleopPorts{*robot_link_, radios_->robot()});
+    robot_tap_ = std::make_unique<FrameTap>(radios_->robot());
+    teleop.emplace(TeleopPorts{*robot_link_, *robot_tap_});
   }
   runtime_ = std::make_unique<RobotRuntime>(core_, world_.camera(), world_.pose(), motor_output_,
                                             log_, ro, teleop);
   runtime_->set_lockstep_planning(lockstep_planning_);
+  sample_period_s_ = options_.trajectory_period_s;
+  trajectory_.reserve(options_.max_trajectory_samples);
   wall_start_s_ = wall_now_s();
   record_sample();
+  next_sample_s_ = sample_period_s_;  // the sample at 0 is taken
+}
+
+void SimRobotRun::set_robot_frame_observer(FrameTap::Observer observer) {
+  if (robot_tap_) robot_tap_->set_observer(std::move(observer));
 }
 
 void SimRobotRun::set_lockstep_planning(bool on) {
@@ -199,7 +213,7 @@ bool SimRobotRun::step() {
   if (!t99_s_ && c >= 0.99) t99_s_ = time_s_;
   if (time_s_ + 1e-9 >= next_sample_s_) {
     record_sample();
-    next_sample_s_ += options_.trajectory_period_s;
+    next_sample_s_ += sample_period_s_;
   }
   if (options_.end_when_explored && runtime_->explorer_status().state == ExplorerState::kDone) {
     end_reason_ = "done";
@@ -244,6 +258,13 @@ void SimRobotRun::record_sample() {
   s.distance_m = world_.distance_m();
   s.state = runtime_ ? runtime_->explorer_status().state : ExplorerState::kExploring;
   s.manual = runtime_ && runtime_->driver() == Driver::kManual;
+  if (trajectory_.size() >= options_.max_trajectory_samples) {
+    // Bounded memory on a long run: every other sample goes, the period doubles.
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < trajectory_.size(); i += 2) trajectory_[kept++] = trajectory_[i];
+    trajectory_.resize(kept);
+    sample_period_s_ *= 2.0;
+  }
   trajectory_.push_back(s);
 }
 

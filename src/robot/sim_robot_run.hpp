@@ -24,6 +24,7 @@
 #include "radio/udp_transport.hpp"
 #include "robot/emulated_teensy.hpp"
 #include "robot/event_log.hpp"
+#include "robot/frame_tap.hpp"
 #include "robot/map_report.hpp"
 #include "robot/motor_output.hpp"
 #include "robot/robot_runtime.hpp"
@@ -59,7 +60,11 @@ struct SimRunOptions {
   std::string work_dir = ".";
   sim::PoseMode pose_mode = sim::PoseMode::kSlam;
   radio::ChannelConfig channel;
-  double trajectory_period_s = 0.25;
+  double trajectory_period_s = 0.25;  ///< trajectory.csv's period [s] (0.01 .. 60)
+  /// The trajectory kept in memory is at most this many samples [16 ..]: at the cap every other
+  /// sample is dropped and the period doubles, so a run of any length keeps a bounded
+  /// trajectory (16384 x 0.25 s = 68 min at full resolution; a 2-hour run ends at 0.5 s).
+  std::size_t max_trajectory_samples = 16384;
   /// Without a radio nobody can help a stuck robot: end the run then (false: keep standing).
   bool end_when_stuck = true;
   /// The explorer done, or the person finding nothing left to explore, ends the run (false: it
@@ -95,6 +100,11 @@ class SimRobotRun {
   MotorLink& motor_link() { return motor_link_; }
   SimBaseStation* base_station() { return base_.get(); }
   radio::Rn2903EmulatorHost* radio_host() { return radios_ ? &radios_->host() : nullptr; }
+  /// The emulated RN2903 pair (null without it): a test injects raw frames from the base side.
+  radio::EmulatedRadioPair* radios() { return radios_.get(); }
+  /// Shows every frame the robot's radio delivered to the runtime (with the emulated pair; on
+  /// the simulation's thread, in the runtime's step). Empty: none.
+  void set_robot_frame_observer(FrameTap::Observer observer);
   const radio::RobotLink* robot_link() const { return robot_link_.get(); }
   /// The command the board has in force now (for checks: never NaN, zero when it should be).
   WheelCommand wheel_motion() const { return teensy_.wheel_motion(); }
@@ -125,6 +135,7 @@ class SimRobotRun {
   MotorLinkOutput motor_output_;
 
   std::unique_ptr<radio::EmulatedRadioPair> radios_;
+  std::unique_ptr<FrameTap> robot_tap_;  ///< between the robot's radio worker and the runtime
   std::unique_ptr<radio::RobotLink> robot_link_;
   std::unique_ptr<radio::UdpTransport> station_udp_;  ///< options_.station
   std::unique_ptr<radio::BaseLink> base_link_;
@@ -135,6 +146,7 @@ class SimRobotRun {
   long radio_hold_limits_ = 0;  ///< steps whose wait for the radio threads hit its guard
   double time_s_ = 0.0;
   double next_sample_s_ = 0.0;
+  double sample_period_s_ = 0.25;  ///< options_.trajectory_period_s, doubled at each thinning
   bool lockstep_planning_ = true;
   bool shut_down_ = false;
   std::string end_reason_;

@@ -5,6 +5,7 @@
 // machine's load. Fast settings (SF7 / 500 kHz: a drive frame is 10.3 ms on air).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -61,6 +62,7 @@ class LinkOverEmulators : public ::testing::Test {
     base.command_lifetime_s = std::min(2.5, 0.8 * link_timeout_s);
     base.lora = LoraAirtime{fast_lora(), TxPolicy{}};
     base.security.join_interval_s = 0.2;
+    base.ack_telemetry = base_acks_telemetry_;
     base_ =
         std::make_unique<BaseLink>(test_key(), base, testing::counting_nonces(testing::kBaseNonce));
     // The robot joins first (its join request goes out at once); the session's first telemetry
@@ -115,11 +117,17 @@ class LinkOverEmulators : public ::testing::Test {
     }
   }
   const TeleopOutput& output() const { return robot_->output(); }
+  /// Frames the robot accepted other than acks (the base station acks telemetry: a keep-alive).
+  std::size_t accepted_except_acks() const {
+    return static_cast<std::size_t>(
+        std::count_if(record_.accepted.begin(), record_.accepted.end(),
+                      [](const Message& m) { return !std::holds_alternative<Ack>(m); }));
+  }
   /// Sends raw bytes from the base station's module until the robot has processed them
   /// (accepted or rejected). A frame that started while the robot was not listening (half
   /// duplex) never arrived, so sending it again is not a replay.
   void inject(const std::vector<std::uint8_t>& frame) {
-    auto processed = [&] { return record_.accepted.size() + record_.rejections.size(); };
+    auto processed = [&] { return accepted_except_acks() + record_.rejections.size(); };
     const std::size_t before = processed();
     for (int attempt = 0; attempt < 5; ++attempt) {
       ASSERT_TRUE(radios_->base().send(frame));
@@ -128,6 +136,7 @@ class LinkOverEmulators : public ::testing::Test {
     FAIL() << "the robot never heard the injected frame";
   }
 
+  bool base_acks_telemetry_ = true;  ///< BaseLinkConfig::ack_telemetry for start()
   ManualClock clock_;
   Clock::time_point epoch_;
   long steps_ = 0;
@@ -189,7 +198,7 @@ TEST_F(LinkOverEmulators, TamperedFramesAreRejectedAndDoNothing) {
   }
   ASSERT_TRUE(run_until([&] { return record_.rejections.size() == good.size(); }, 2.0))
       << record_.rejections.size();
-  EXPECT_TRUE(record_.accepted.empty());
+  EXPECT_EQ(accepted_except_acks(), 0u);
   EXPECT_EQ(output().mode, TeleopMode::hold);  // boot mode: the e-stop never took effect
   EXPECT_FALSE(output().estop_latched);
   EXPECT_EQ(robot_->stats().acks_sent, 0);
@@ -217,7 +226,7 @@ TEST_F(LinkOverEmulators, ReplaysAndOldCountersAreRejected) {
   EXPECT_EQ(record_.rejections[0], RejectReason::replay);
   EXPECT_EQ(record_.rejections[1], RejectReason::too_old);
   EXPECT_EQ(output().mode, TeleopMode::hold);
-  EXPECT_EQ(record_.accepted.size(), 2u);
+  EXPECT_EQ(accepted_except_acks(), 2u);
 }
 
 TEST_F(LinkOverEmulators, ThirtyPercentLossStillDeliversEveryModeChange) {
@@ -309,6 +318,54 @@ TEST_F(LinkOverEmulators, HelpRequestReachesTheBaseStation) {
   EXPECT_EQ(help[0].reason, HelpReason::stuck);
   EXPECT_NEAR(help[0].x_m, 12.5, 0.01);
   EXPECT_NEAR(help[0].y_m, -3.0, 0.01);
+}
+
+// A lost link in autonomy (the base station sends no commands then): the base station acks
+// telemetry, so the robot's link goes quiet after RobotLinkConfig::quiet_after_telemetry (3)
+// telemetry frames without an answer, and clears at the first authentic frame after the outage;
+// never on a good link. Telemetry every 0.5 s here.
+TEST_F(LinkOverEmulators, AnOutageInAutonomyMakesTheLinkQuietUntilTheBaseIsHeardAgain) {
+  start(ChannelConfig{}, 3.0, 0.5);
+  base_->send_command(ModeCommand{TeleopMode::autonomous});
+  ASSERT_TRUE(run_until([&] { return output().mode == TeleopMode::autonomous; }, 2.0));
+  int quiet_steps = 0;
+  run_until(
+      [&] {
+        quiet_steps += robot_->quiet() ? 1 : 0;
+        return false;
+      },
+      20.0);
+  EXPECT_EQ(quiet_steps, 0) << "a good link went quiet";
+  EXPECT_GE(robot_->stats().telemetry_acks_heard, 30);  // 40 sent in 20 s
+  radios_->host().with_channel([](SimulatedChannel& c) { c.set_loss_probability(1.0); });
+  const double lost_s = now_s();
+  ASSERT_TRUE(run_until([&] { return robot_->quiet(); }, 5.0)) << "the outage never showed";
+  const double noticed_s = now_s() - lost_s;
+  EXPECT_EQ(output().mode, TeleopMode::autonomous);  // autonomy goes on
+  run_for(2.0);
+  radios_->host().with_channel([](SimulatedChannel& c) { c.set_loss_probability(0.0); });
+  const double back_s = now_s();
+  ASSERT_TRUE(run_until([&] { return !robot_->quiet(); }, 3.0)) << "the link never came back";
+  std::printf(
+      "outage in autonomy: link quiet %.2f s after it began (3 telemetry frames of 0.5 s "
+      "unanswered), clear %.2f s after it ended; %d telemetry acks heard\n",
+      noticed_s, now_s() - back_s, robot_->stats().telemetry_acks_heard);
+  EXPECT_GT(noticed_s, 2 * 0.5);        // not before the third frame went unanswered
+  EXPECT_LT(noticed_s, 3 * 0.5 + 0.5);  // the third frame after the last answer
+}
+
+// A base station that never acks telemetry (BaseLinkConfig::ack_telemetry false, an older one):
+// the robot cannot tell an outage from a quiet base station, and raises nothing.
+TEST_F(LinkOverEmulators, WithoutTelemetryAcksTheLinkNeverCountsAsQuiet) {
+  base_acks_telemetry_ = false;
+  start(ChannelConfig{}, 3.0, 0.5);
+  base_->send_command(ModeCommand{TeleopMode::autonomous});
+  ASSERT_TRUE(run_until([&] { return output().mode == TeleopMode::autonomous; }, 2.0));
+  run_for(5.0);
+  EXPECT_GE(robot_->unanswered_telemetry(), 5);
+  EXPECT_FALSE(robot_->quiet());
+  EXPECT_EQ(robot_->stats().telemetry_acks_heard, 0);
+  EXPECT_EQ(base_->stats().telemetry_acks_sent, 0);
 }
 
 }  // namespace

@@ -1,15 +1,19 @@
 // The faults of issue 12 on the whole system (`rb5 robot --sim`), each measured on the
 // simulation's clock and printed: the motor pty unplugged and back, the radio quiet while a
 // person drives, the e-stop over 30 % packet loss, the camera stopping or blind, the pose NaN or
-// jumping 5 m, a 3 s planning step.
+// jumping 5 m, a 3 s planning step, replayed and forged radio frames.
 // Nothing may leave the motors running without a fresh command; NaN never reaches them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <functional>
+#include <optional>
 #include <variant>
+#include <vector>
 
+#include "radio/frame.hpp"
 #include "system_harness.hpp"
 
 namespace rb5::robot {
@@ -273,6 +277,151 @@ TEST_F(SystemTest, EstopOverThirtyPercentLossIsLatchedUntilReleased) {
   ASSERT_TRUE(
       run_until([&] { return run_->runtime().driver() == Driver::kAutonomy && moving(); }, 30.0))
       << "never explored again after the release";
+  EXPECT_EQ(run_->world().collisions(), 0);
+}
+
+// "A replayed or forged frame has no effect": frames injected into the base station's RN2903
+// emulator (as an attacker's radio on the channel would send them) while the whole robot runs.
+// Replays: the very frames the robot heard while a person drove it (mode commands, drive frames),
+// sent again once it explores (they would make it manual) and again with the e-stop latched
+// (they would move it). Forgeries: a heard frame with its MIC or payload changed, frames sealed
+// with another key (manual, full-speed drive, e-stop release, autonomy) and bytes that are no
+// frame. Each is heard by the robot, refused, counted and logged; the mode stays, the wheels
+// stay as they were.
+TEST_F(SystemTest, ReplayedAndForgedRadioFramesHaveNoEffectOnModeOrWheels) {
+  SimRunOptions o;
+  o.max_time_s = 600.0;
+  start("hallway-loop", o);
+  ASSERT_TRUE(
+      run_until([&] { return run_->runtime().driver() == Driver::kAutonomy && moving(); }, 60.0))
+      << "never explored over LoRa: " << run_->metrics()["radio"].dump();
+  // What the robot hears while the person takes over, drives 2 s and hands back.
+  std::vector<std::vector<std::uint8_t>> heard;
+  bool recording = true;
+  run_->set_robot_frame_observer([&](const radio::ReceivedFrame& f) {
+    if (recording) heard.push_back(f.bytes);
+  });
+  SimBaseStation& base = *run_->base_station();
+  base.drive_manually(radio::DriveCommand{0, 20});
+  ASSERT_TRUE(
+      run_until([&] { return run_->runtime().driver() == Driver::kManual && moving(); }, 10.0));
+  run_for(2.0);
+  base.drive_manually(std::nullopt);
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() == Driver::kAutonomy; }, 10.0));
+  run_for(1.0);  // the hand-back's ack and any repeat are heard too
+  ASSERT_GE(heard.size(), 5u) << "too few frames heard while driven";
+
+  // Sends raw bytes from the base station's module until the robot heard them (it may not have
+  // been listening: half duplex), calling `watch` at every step. True if they were refused: the
+  // base station's genuine frames go on meanwhile, but only injected ones can be refused.
+  recording = false;
+  const auto& counters = run_->runtime().counters();
+  std::function<void()> watch = [] {};
+  const std::vector<std::uint8_t>* injecting = nullptr;
+  bool injected_heard = false;
+  run_->set_robot_frame_observer([&](const radio::ReceivedFrame& f) {
+    if (injecting != nullptr && f.bytes == *injecting) injected_heard = true;
+  });
+  int injected = 0;
+  const auto inject = [&](const std::vector<std::uint8_t>& frame) {
+    const auto rejected0 = counters.radio_frames_rejected;
+    injecting = &frame;
+    injected_heard = false;
+    for (int attempt = 0; attempt < 5 && !injected_heard; ++attempt) {
+      EXPECT_TRUE(run_->radios()->base().send(frame));
+      run_until(
+          [&] {
+            watch();
+            return injected_heard;
+          },
+          0.5);
+    }
+    run_for(0.02);  // the runtime's step that took it has logged it
+    injecting = nullptr;
+    ++injected;
+    EXPECT_TRUE(injected_heard) << "the robot never heard injected frame " << injected;
+    return injected_heard && counters.radio_frames_rejected == rejected0 + 1;
+  };
+  const radio::Key128 wrong_key{0x42, 0x13, 0x37};
+  const auto forged = [&](const radio::Message& m) {
+    // A counter just above the last one heard (its low 16 bits are in the header).
+    const std::vector<std::uint8_t>& last = heard.back();
+    const std::uint32_t counter = (last[2] | (last[3] << 8)) + 7u;
+    return radio::seal_frame(wrong_key, 1, radio::Direction::uplink, counter, m);
+  };
+  std::vector<std::vector<std::uint8_t>> forgeries;
+  for (const std::size_t at : {std::size_t{4}, heard.front().size() - 1}) {
+    std::vector<std::uint8_t> f = heard.front();  // a payload byte / a MIC byte changed
+    f[at] ^= 0x5A;
+    forgeries.push_back(f);
+  }
+  forgeries.push_back(forged(radio::ModeCommand{radio::TeleopMode::manual}));
+  forgeries.push_back(forged(radio::DriveCommand{0, 100}));
+  forgeries.push_back(forged(radio::EstopRelease{}));
+  forgeries.push_back(forged(radio::ModeCommand{radio::TeleopMode::autonomous}));
+  forgeries.push_back({0x01, 0x02, 0x03, 0x04, 0x05, 0x06, 0x07, 0x08, 0x09, 0x0A});
+  int refused = 0;
+  const auto inject_all = [&] {
+    for (const auto& f : heard) refused += inject(f) ? 1 : 0;
+    for (const auto& f : forgeries) refused += inject(f) ? 1 : 0;
+    run_until(
+        [&] {
+          watch();
+          return false;
+        },
+        1.0);
+  };
+  const int logged0 = count_events("\"radio_rejected\"");
+  const auto rejected0 = counters.radio_frames_rejected;
+
+  // While it explores: nothing makes it manual (or anything else).
+  int steps_not_autonomous = 0;
+  watch = [&] {
+    if (run_->runtime().driver() != Driver::kAutonomy) ++steps_not_autonomous;
+  };
+  inject_all();
+  const int refused_exploring = refused;
+
+  // With the e-stop latched: nothing releases it or moves a wheel.
+  watch = [] {};
+  base.press_estop(run_->time_s());
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() == Driver::kEstop; }, 5.0));
+  ASSERT_TRUE(run_until([&] { return !moving(); }, 1.0));
+  run_for(1.0);
+  int steps_moving = 0;
+  int steps_not_estop = 0;
+  watch = [&] {
+    if (moving() || !(run_->wheel_motion() == WheelCommand{})) ++steps_moving;
+    if (run_->runtime().driver() != Driver::kEstop) ++steps_not_estop;
+  };
+  inject_all();
+  watch = [] {};
+
+  const auto refused_counted = counters.radio_frames_rejected - rejected0;
+  const int logged = count_events("\"radio_rejected\"") - logged0;
+  const radio::RobotLinkStats& ls = run_->robot_link()->stats();
+  std::printf(
+      "replayed and forged frames: %zu heard frames and %zu forgeries injected twice (exploring, "
+      "e-stop latched): %d of %d refused (%d while exploring), %lu counted, %d logged; the link: "
+      "%d replays or too old, %d bad MIC; steps not autonomous %d; with the e-stop: %d steps "
+      "moving, %d unlatched\n",
+      heard.size(), forgeries.size(), refused, injected, refused_exploring,
+      static_cast<unsigned long>(refused_counted), logged, ls.rejected_replay, ls.rejected_bad_mic,
+      steps_not_autonomous, steps_moving, steps_not_estop);
+  EXPECT_EQ(refused, injected) << "an injected frame was accepted (or never heard)";
+  EXPECT_EQ(static_cast<int>(refused_counted), injected);
+  EXPECT_EQ(logged, injected) << "a refusal was not logged";
+  EXPECT_GE(ls.rejected_replay, 2 * static_cast<int>(heard.size()));
+  EXPECT_GE(ls.rejected_bad_mic, 2 * 6);
+  EXPECT_EQ(steps_not_autonomous, 0) << "a replay or forgery changed the mode";
+  EXPECT_EQ(steps_moving, 0) << "a wheel turned with the e-stop latched";
+  EXPECT_EQ(steps_not_estop, 0);
+  // The genuine link still works: released, the robot explores again.
+  base.release_estop();
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() != Driver::kEstop; }, 10.0));
+  ASSERT_TRUE(
+      run_until([&] { return run_->runtime().driver() == Driver::kAutonomy && moving(); }, 30.0))
+      << "the genuine link did not recover after the attack";
   EXPECT_EQ(run_->world().collisions(), 0);
 }
 

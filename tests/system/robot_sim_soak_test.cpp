@@ -5,13 +5,16 @@
 // outages among the faults. CI runs 10 simulated minutes; scripts/soak.sh sets RB5_SOAK_S=7200
 // and RB5_SOAK_WORLD.
 #include <gtest/gtest.h>
+#include <malloc.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "system_harness.hpp"
@@ -46,6 +49,25 @@ long rss_kb() {
   return 0;
 }
 
+/// Heap bytes in use [kB] (glibc's own count, so growth that is only fragmentation or freed
+/// memory not given back shows as RSS without it; 0 where the allocator does not say, ASan).
+long heap_in_use_kb() {
+  const struct mallinfo2 mi = ::mallinfo2();
+  return static_cast<long>((mi.uordblks + mi.hblkhd) / 1024);
+}
+
+/// One memory sample of the soak, with the sizes of what a run keeps as it goes.
+struct MemorySample {
+  double t_s = 0.0;
+  long rss_kb = 0;
+  long heap_kb = 0;
+  std::size_t trajectory = 0;      ///< trajectory.csv rows kept
+  std::size_t coverage_stack = 0;  ///< the explorer's coverage stack entries
+  std::size_t log_kb = 0;          ///< the test's in-memory event log
+  double explored_m2 = 0.0;        ///< the explorer's explored area (its grids' work grows with it)
+  const char* next_fault = "";     ///< injected right after the sample
+};
+
 enum class Fault {
   kMotorUnplug,
   kCameraStop,
@@ -54,9 +76,12 @@ enum class Fault {
   kPoseJump,
   kSlowPlan,
   kEstop,        ///< the person's e-stop, released 3 s later (radio only)
-  kRadioOutage,  ///< every frame lost for 3 s (radio only)
+  kRadioOutage,  ///< every frame lost for kOutageS (radio only)
 };
 constexpr int kFaultKinds = 8;
+/// A radio outage: long enough for the robot to notice it in autonomy too (3 telemetry frames of
+/// 2 s unanswered, RobotLinkConfig::quiet_after_telemetry), with a frame of slack.
+constexpr double kOutageS = 10.0;
 constexpr int kRadioFaultKinds = 2;  ///< the last ones
 const char* name(Fault f) {
   switch (f) {
@@ -102,17 +127,26 @@ TEST_F(SystemTest, SoakWithSeededRandomFaults) {
   int injected[kFaultKinds] = {};
   int estop_moving_steps = 0;  ///< steps with the e-stop latched and the wheels turning
   const auto wall0 = std::chrono::steady_clock::now();
-  long rss_first = 0;
-  long rss_last = 0;
+  std::vector<MemorySample> memory;
+  const auto sample_memory = [&] {
+    MemorySample s{run_->time_s(),
+                   rss_kb(),
+                   heap_in_use_kb(),
+                   run_->trajectory().size(),
+                   0,
+                   events_.tellp() > 0 ? static_cast<std::size_t>(events_.tellp()) / 1024 : 0};
+    run_->runtime().wait_planning_idle();
+    s.coverage_stack = run_->runtime().explorer().coverage_stack().size();
+    s.explored_m2 = run_->runtime().explorer_status().explored_area_m2;
+    memory.push_back(s);
+  };
   double next_fault_s = gap_s(rng);
   while (!run_->finished() && run_->time_s() < duration_s) {
     run_until([&] { return run_->time_s() >= next_fault_s; }, duration_s);
     if (run_->finished()) break;
-    // Resident set: after the first 10 minutes (a tenth of a soak shorter than 20 minutes),
-    // against the end.
-    const double rss_first_s = duration_s >= 1200.0 ? 600.0 : 0.1 * duration_s;
-    if (rss_first == 0 && run_->time_s() >= rss_first_s) rss_first = rss_kb();
+    sample_memory();
     const Fault f = static_cast<Fault>(kind(rng));
+    memory.back().next_fault = name(f);
     ++injected[static_cast<int>(f)];
     switch (f) {
       case Fault::kMotorUnplug:
@@ -164,24 +198,23 @@ TEST_F(SystemTest, SoakWithSeededRandomFaults) {
       case Fault::kRadioOutage:
         run_->radio_host()->with_channel(
             [](radio::SimulatedChannel& c) { c.set_loss_probability(1.0); });
-        run_for(3.0);
+        run_for(kOutageS);
         run_->radio_host()->with_channel(
             [](radio::SimulatedChannel& c) { c.set_loss_probability(0.0); });
         break;
     }
     next_fault_s = run_->time_s() + gap_s(rng);
   }
-  rss_last = rss_kb();
+  sample_memory();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   run_->shutdown();
   const nlohmann::json m = run_->metrics();
   std::printf(
       "soak %s seed %llu%s: %.0f s simulated in %.0f s wall, %s, coverage %.3f, %d "
-      "collisions, rss %ld -> %ld kB; faults:",
+      "collisions; faults:",
       world.c_str(), static_cast<unsigned long long>(seed), radio ? " (radio)" : "", run_->time_s(),
-      wall_s, run_->end_reason().c_str(), m["coverage"].get<double>(), m["collisions"].get<int>(),
-      rss_first, rss_last);
+      wall_s, run_->end_reason().c_str(), m["coverage"].get<double>(), m["collisions"].get<int>());
   for (int k = 0; k < kFaultKinds; ++k)
     std::printf(" %s %d", name(static_cast<Fault>(k)), injected[k]);
   std::printf("\n");
@@ -208,11 +241,44 @@ TEST_F(SystemTest, SoakWithSeededRandomFaults) {
     EXPECT_GE(count_events("\"to\":\"estop\""), injected[static_cast<int>(Fault::kEstop)]);
   }
   EXPECT_EQ(estop_moving_steps, 0) << "the wheels turned with the e-stop latched";
+  // Every outage noticed (whoever drove), and no alarm on a good link: one quiet spell each.
+  const int outages = injected[static_cast<int>(Fault::kRadioOutage)];
+  int quiet_spells = 0;
+  {
+    std::istringstream lines(events());
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find("\"event\":\"fault\"") != std::string::npos &&
+          line.find("\"what\":\"radio_link\"") != std::string::npos)
+        ++quiet_spells;
+    }
+  }
+  std::printf("soak radio outages: %d injected, %d quiet spells logged\n", outages, quiet_spells);
+  if (radio) {
+    EXPECT_EQ(quiet_spells, outages) << "a radio outage went unnoticed, or a good link alarmed";
+  }
   if (radio) {
     std::printf("soak radio: %s\n", m["radio"].dump().c_str());
     EXPECT_EQ(m["radio"]["robot_driver"]["resets"].get<int>(), 0);
     EXPECT_EQ(m["radio"]["base_driver"]["resets"].get<int>(), 0);
   }
+  // Memory: the largest resident set of the first 10 minutes against that of the last 10
+  // (a tenth of the run each for a soak shorter than 20 minutes: warm-up dominates those).
+  const double window_s = duration_s >= 1200.0 ? 600.0 : 0.1 * duration_s;
+  const double end_s = run_->time_s();
+  long rss_first = 0;
+  long rss_last = 0;
+  for (const MemorySample& s : memory) {
+    if (s.t_s <= window_s) rss_first = std::max(rss_first, s.rss_kb);
+    if (s.t_s >= end_s - window_s) rss_last = std::max(rss_last, s.rss_kb);
+    std::printf(
+        "soak memory t %.0f s: rss %ld kB, heap %ld kB, trajectory %zu, stack %zu, log %zu kB, "
+        "explored %.0f m^2, then %s\n",
+        s.t_s, s.rss_kb, s.heap_kb, s.trajectory, s.coverage_stack, s.log_kb, s.explored_m2,
+        s.next_fault);
+  }
+  std::printf("soak rss: first %.0f s max %ld kB, last %.0f s max %ld kB (%+.1f %%)\n", window_s,
+              rss_first, window_s, rss_last,
+              rss_first > 0 ? 100.0 * (static_cast<double>(rss_last) / rss_first - 1.0) : 0.0);
   if (rss_first > 0 && duration_s >= 1800.0) {
     // Memory growth under 10 % over a long soak (a short one is dominated by warm-up).
     EXPECT_LT(static_cast<double>(rss_last), 1.1 * static_cast<double>(rss_first));

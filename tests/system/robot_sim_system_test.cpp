@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -98,6 +99,35 @@ TEST_F(SystemTest, HallwayLoopExploredThroughTheEmulators) {
 TEST_F(SystemTest, HallwayTunnelExploredThroughTheEmulators) {
   const nlohmann::json m = explore_world(*this, "hallway-tunnel", 1200.0, true);
   EXPECT_GT(m["interventions"].get<int>(), 0);
+}
+
+// A long run keeps a bounded trajectory: at max_trajectory_samples every other sample goes and
+// the period doubles (the soak's memory; 2 h at 0.25 s would be 28800 samples).
+TEST_F(SystemTest, TheTrajectoryKeptStaysBoundedOnALongRun) {
+  SimRunOptions o;
+  o.radio = false;
+  o.end_when_stuck = false;
+  o.max_time_s = 30.0;
+  o.max_speed = 1000.0;
+  o.trajectory_period_s = 0.25;
+  o.max_trajectory_samples = 3;
+  EXPECT_THROW(start("hallway-loop", o), std::invalid_argument);  // [16 ..]
+  o.max_trajectory_samples = 16;
+  start("hallway-loop", o);
+  while (run_->step()) {
+  }
+  const auto& t = run_->trajectory();
+  ASSERT_GE(t.size(), 8u);
+  EXPECT_LE(t.size(), 16u);
+  EXPECT_DOUBLE_EQ(t.front().time_s, 0.0);
+  EXPECT_GE(t.back().time_s, 30.0 - 1e-9);
+  // 121 samples at 0.25 s thinned to one period 0.25 x 2^k apart (the final sample aside).
+  const double period_s = t[1].time_s - t[0].time_s;
+  EXPECT_GE(period_s, 2.0 - 1e-6);  // 16 samples cover 30 s at 2 s (0.25 x 2^3) or more
+  const double doublings = std::log2(period_s / 0.25);
+  EXPECT_NEAR(doublings, std::round(doublings), 1e-9);
+  for (std::size_t i = 1; i + 1 < t.size(); ++i)
+    EXPECT_NEAR(t[i].time_s - t[i - 1].time_s, period_s, 1e-6) << i;
 }
 
 }  // namespace
