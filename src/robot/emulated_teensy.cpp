@@ -35,12 +35,23 @@ WheelCommand EmulatedTeensy::wheel_motion() const {
   return {(left_mps + right_mps) / 2.0, (right_mps - left_mps) / track_m};
 }
 
-void EmulatedTeensy::step(std::uint32_t now_ms) {
+bool EmulatedTeensy::step(std::uint32_t now_ms, std::uint64_t frames_due,
+                          std::chrono::milliseconds wall_limit) {
   using std::chrono::milliseconds;
+  bool arrived = true;
   if (pty_) {
     std::size_t n = 0;
     while ((n = pty_->read_master(buffer_, milliseconds(0))) > 0) {
       core_.receive(buffer_.data(), n, now_ms);
+    }
+    const auto until = std::chrono::steady_clock::now() + wall_limit;
+    while (frames_heard() < frames_due) {
+      if (std::chrono::steady_clock::now() >= until) {
+        arrived = false;
+        break;
+      }
+      if ((n = pty_->read_master(buffer_, milliseconds(1))) > 0)
+        core_.receive(buffer_.data(), n, now_ms);
     }
   }
   // Encoders from the wheels' motion since the last step (the stall check needs counts).
@@ -59,7 +70,9 @@ void EmulatedTeensy::step(std::uint32_t now_ms) {
   core_.step(in);
   std::size_t tx = 0;
   while ((tx = core_.read_tx(buffer_.data(), buffer_.size())) > 0) {
-    if (pty_) pty_->write_master({buffer_.data(), tx});
+    if (!pty_) continue;
+    pty_->write_master({buffer_.data(), tx});
+    for (std::size_t i = 0; i < tx; ++i) frames_written_ += buffer_[i] == 0 ? 1 : 0;
   }
   motor::Event event;
   while (core_.pop_event(event)) {
@@ -71,6 +84,7 @@ void EmulatedTeensy::step(std::uint32_t now_ms) {
     last_stop_since_valid_ms_ = now_ms - core_.last_valid_ms();
   }
   was_moving_ = moving;
+  return arrived;
 }
 
 }  // namespace rb5::robot

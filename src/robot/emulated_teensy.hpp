@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -22,7 +23,18 @@ class EmulatedTeensy {
   explicit EmulatedTeensy(std::string link_path);
 
   /// Bytes from the host in, one control step of the core at `now_ms`, STATUS bytes out.
-  void step(std::uint32_t now_ms);
+  /// `frames_due`: the board's frame count (frames_heard()) the host's writes so far add up to;
+  /// the step waits (wall time, at most `wall_limit`) until they have crossed the pty, which
+  /// delivers asynchronously: so a frame written before the step is in it on any machine. False
+  /// if the wait hit its limit (then the caller resynchronises to frames_heard()).
+  bool step(std::uint32_t now_ms, std::uint64_t frames_due = 0,
+            std::chrono::milliseconds wall_limit = std::chrono::milliseconds(200));
+  /// Frames the board's parser took from the host (valid or not) since boot.
+  std::uint64_t frames_heard() const {
+    return core_.rx_counters().ok + core_.rx_counters().errors();
+  }
+  /// Frames the board wrote to the host (COBS delimiters) since boot.
+  std::uint64_t frames_written() const { return frames_written_; }
   /// The body velocity the wheels drive now: the board's side duties after ramp and watchdog,
   /// at the board's full-duty ground speed and track width.
   WheelCommand wheel_motion() const;
@@ -55,6 +67,7 @@ class EmulatedTeensy {
   double encoder_right_m_ = 0.0;
   std::uint32_t last_ms_ = 0;
   bool was_moving_ = false;
+  std::uint64_t frames_written_ = 0;
   std::uint32_t last_stop_ms_ = 0;
   std::uint32_t last_stop_since_valid_ms_ = 0;
 };

@@ -21,6 +21,9 @@ constexpr double kTickS = 0.01;  ///< the board's control tick and the body's st
 /// that a module that never answers still sees its reply timeout come (then 10 ms simulated per
 /// this much wall).
 constexpr std::chrono::milliseconds kRadioHoldLimit{1000};
+/// The longest wall time a step waits for frames to cross the motor pty (a guard: a frame lost
+/// with an unplugged pty never arrives).
+constexpr std::chrono::milliseconds kPtyWaitLimit{200};
 
 double wall_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -43,6 +46,19 @@ radio::Key128 sim_key(std::uint64_t seed) {
     key[i] = static_cast<std::uint8_t>((seed * 2654435761u + i * 40503u) >> (i % 8));
   }
   return key;
+}
+
+// The links' nonces from the run's seed, not RAND_bytes: the join's retry spread comes from the
+// robot's nonce, so a random one made each run hand over at another time. A simulation only: the
+// nonces' secrecy protects nothing there.
+radio::NonceSource seeded_nonces(std::uint64_t seed, std::uint64_t stream) {
+  return [state = seed * 0x9E3779B97F4A7C15ull + stream]() mutable {
+    state += 0x9E3779B97F4A7C15ull;  // splitmix64
+    std::uint64_t z = state;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
 }
 
 sim::PoseMode checked(const SimRunOptions& o) {
@@ -156,12 +172,13 @@ void SimRobotRun::open_radio(const Config& core) {
   rl.robot_id = 1;
   rl.teleop.robot = core.robot;
   rl.lora = radio::LoraAirtime{lora, radio::TxPolicy{}};
-  robot_link_ = std::make_unique<radio::RobotLink>(key, rl);
+  robot_link_ =
+      std::make_unique<radio::RobotLink>(key, rl, nullptr, seeded_nonces(options_.seed, 1));
   radio::BaseLinkConfig bl;
   bl.robot_id = 1;
   bl.timing = radio::lora_link_timing(lora, radio::TxPolicy{});
   bl.lora = radio::LoraAirtime{lora, radio::TxPolicy{}};
-  base_link_ = std::make_unique<radio::BaseLink>(key, bl);
+  base_link_ = std::make_unique<radio::BaseLink>(key, bl, seeded_nonces(options_.seed, 2));
   base_ =
       std::make_unique<SimBaseStation>(*base_link_, radios_->base(), world_, sim::OperatorConfig{});
 }
@@ -200,7 +217,7 @@ bool SimRobotRun::step() {
   if (finished() || shut_down_) return false;
   set_clock();
   runtime_->step(time_s_);
-  teensy_.step(static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0)));
+  step_board();
   world_.advance(teensy_.wheel_motion(), time_s_, kTickS);
   if (base_) base_->step(time_s_);
   ++tick_;
@@ -231,6 +248,38 @@ bool SimRobotRun::step() {
     record_sample();
   }
   return !finished();
+}
+
+std::uint64_t SimRobotRun::host_frames_heard() const {
+  const MotorLinkStats& st = motor_link_.stats();
+  return st.status_received + st.unexpected + st.rx.errors();
+}
+
+void SimRobotRun::step_board() {
+  const auto now_ms = static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0));
+  const std::uint64_t sent = motor_link_.stats().frames_sent;
+  board_frames_due_ += sent - link_frames_sent_;
+  link_frames_sent_ = sent;
+  if (!teensy_.plugged()) board_frames_due_ = teensy_.frames_heard();  // written into nothing
+  const std::uint64_t written0 = teensy_.frames_written();
+  if (!teensy_.step(now_ms, board_frames_due_, kPtyWaitLimit)) ++pty_waits_timed_out_;
+  // A frame lost on the way (the pty closed under it) or the board counting a stray delimiter:
+  // from here on, what the board has.
+  board_frames_due_ = teensy_.frames_heard();
+  if (!motor_link_.connected() || !teensy_.plugged()) {
+    host_frames_due_ = host_frames_heard();
+    return;
+  }
+  host_frames_due_ += teensy_.frames_written() - written0;
+  const auto until = std::chrono::steady_clock::now() + kPtyWaitLimit;
+  while (host_frames_heard() < host_frames_due_ && motor_link_.connected()) {
+    if (std::chrono::steady_clock::now() >= until) {
+      ++pty_waits_timed_out_;
+      break;
+    }
+    motor_link_.update(1ms);  // reads STATUS at this step's time, as the next step would
+  }
+  host_frames_due_ = host_frames_heard();
 }
 
 void SimRobotRun::shutdown() {
@@ -332,6 +381,7 @@ nlohmann::json SimRobotRun::metrics() const {
         {"disconnects", ms.disconnects},
         {"commands_expired", ms.commands_expired},
         {"board_watchdog_trips", teensy_.watchdog_trips()},
+        {"pty_waits_timed_out", pty_waits_timed_out_},
         {"wheels_driven_now", teensy_.moving()}}},
   };
   if (robot_link_ && station_udp_) {

@@ -122,6 +122,11 @@ class SimRobotRun {
   void pace();
   /// Moves the clock to the run's time (the radios: once their threads are done at it).
   void set_clock();
+  /// The board's step once the host's frames crossed the pty, then the host reads what the board
+  /// wrote in it: the pty delivers asynchronously, and this makes a step see the same bytes on
+  /// any machine (bounded in wall time: a lost frame resynchronises, counted).
+  void step_board();
+  std::uint64_t host_frames_heard() const;
 
   const sim::World& world_ref_;
   Config core_;
@@ -143,7 +148,11 @@ class SimRobotRun {
 
   std::unique_ptr<RobotRuntime> runtime_;
   long tick_ = 0;
-  long radio_hold_limits_ = 0;  ///< steps whose wait for the radio threads hit its guard
+  long radio_hold_limits_ = 0;          ///< steps whose wait for the radio threads hit its guard
+  std::uint64_t link_frames_sent_ = 0;  ///< MotorLink's frames_sent as last seen
+  std::uint64_t board_frames_due_ = 0;  ///< the board's frames_heard() once those have crossed
+  std::uint64_t host_frames_due_ = 0;   ///< host_frames_heard() once the board's have crossed
+  long pty_waits_timed_out_ = 0;        ///< waits for the motor pty that hit their guard
   double time_s_ = 0.0;
   double next_sample_s_ = 0.0;
   double sample_period_s_ = 0.25;  ///< options_.trajectory_period_s, doubled at each thinning

@@ -173,13 +173,19 @@ TEST_F(SystemTest, RadioQuietWhileAPersonDrivesStopsOneDriveTimeoutAfterTheLastF
       << "the base station never handed over to autonomy: " << run_->metrics()["radio"].dump();
   // The person takes over and drives slowly ahead, over the radio.
   run_->base_station()->drive_manually(radio::DriveCommand{0, 20});
-  ASSERT_TRUE(
-      run_until([&] { return run_->runtime().driver() == Driver::kManual && moving(); }, 10.0))
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() == Driver::kManual; }, 10.0))
+      << "the take-over never arrived over LoRa";
+  // In manual mode the command is zero until the first drive frame: the base station sends the
+  // joystick only once its mode command is acknowledged (one round trip), while the wheels still
+  // ramp down from autonomy. (Measured from "manual and moving", those steps were the "wheel
+  // cut" seen before: 10 of 501 under ASan, with the link fine.)
+  const double manual_s = run_->time_s();
+  ASSERT_TRUE(run_until([&] { return run_->runtime().last_command().linear_mps > 0.0; }, 5.0))
       << "manual drive never arrived over LoRa";
-  // Driven for 5 s: the drive stream holds (no expiry while frames arrive every 206 ms).
-  // Judged on the link (the age of the last drive frame heard, and who drives), not on the
-  // wheels: the safety filter may still cut a forward command near a wall (a few steps, seen
-  // under load when the take-over came later in the corridor).
+  std::printf("take-over: manual, first drive command in force %.2f s later\n",
+              run_->time_s() - manual_s);
+  // Driven for 5 s from the first drive command: the drive stream holds (no expiry while frames
+  // arrive every 206 ms), at every 10 ms step.
   int steps = 0, steps_without_drive = 0, steps_not_manual = 0;
   double max_drive_age_s = 0.0;
   run_until(
@@ -197,6 +203,7 @@ TEST_F(SystemTest, RadioQuietWhileAPersonDrivesStopsOneDriveTimeoutAfterTheLastF
       "frame %.2f s\n",
       steps_without_drive, steps, max_drive_age_s);
   EXPECT_EQ(steps_not_manual, 0) << "the person lost the drive while driving";
+  EXPECT_EQ(steps_without_drive, 0) << "the forward command was cut while the person drove";
   EXPECT_LT(max_drive_age_s, radio::TeleopConfig{}.drive_timeout_s)
       << "a drive command expired while the person was driving";
   ASSERT_GT(run_->runtime().last_command().linear_mps, 0.0);

@@ -10,6 +10,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "sim/simulation.hpp"
 #include "system_harness.hpp"
@@ -128,6 +129,50 @@ TEST_F(SystemTest, TheTrajectoryKeptStaysBoundedOnALongRun) {
   EXPECT_NEAR(doublings, std::round(doublings), 1e-9);
   for (std::size_t i = 1; i + 1 < t.size(); ++i)
     EXPECT_NEAR(t[i].time_s - t[i - 1].time_s, period_s, 1e-6) << i;
+}
+
+// Run to run, the same seed gives the same whole-system run with the radio: the radios' holds
+// (docs/robot.md), the motor pty waited for at each step (frame counts both ways), the links'
+// nonces from the seed. Only a wall-clock guard firing (a thread starved for 1 s, or 200 ms on
+// the pty) can make two runs differ; the test says so instead of comparing then.
+TEST_F(SystemTest, TwoRunsWithTheSameSeedAreIdentical) {
+  const auto run_once = [&](std::string& events_out, nlohmann::json& metrics_out) {
+    SimRunOptions o;
+    o.max_time_s = 60.0;
+    o.max_speed = 1000.0;
+    o.seed = 3;
+    start("hallway-loop", o);
+    while (run_->step()) {
+    }
+    run_->shutdown();
+    std::vector<sim::TrajectorySample> trajectory = run_->trajectory();
+    events_out = events();
+    metrics_out = run_->metrics();
+    run_.reset();
+    events_.str("");
+    return trajectory;
+  };
+  std::string events_a, events_b;
+  nlohmann::json metrics_a, metrics_b;
+  const auto a = run_once(events_a, metrics_a);
+  const auto b = run_once(events_b, metrics_b);
+  const long guards = metrics_a["radio"]["hold_limits_hit"].get<long>() +
+                      metrics_b["radio"]["hold_limits_hit"].get<long>() +
+                      metrics_a["motor_link"]["pty_waits_timed_out"].get<long>() +
+                      metrics_b["motor_link"]["pty_waits_timed_out"].get<long>();
+  std::printf("two runs, seed 3, 60 s: %zu / %zu samples, %zu / %zu bytes of events, %ld guards\n",
+              a.size(), b.size(), events_a.size(), events_b.size(), guards);
+  if (guards > 0) GTEST_SKIP() << "a wall-clock guard fired (machine starved): not comparable";
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].true_map.x_m, b[i].true_map.x_m) << "sample " << i;
+    ASSERT_EQ(a[i].true_map.y_m, b[i].true_map.y_m) << "sample " << i;
+    ASSERT_EQ(a[i].true_map.yaw_rad, b[i].true_map.yaw_rad) << "sample " << i;
+    ASSERT_EQ(a[i].state, b[i].state) << "sample " << i;
+  }
+  EXPECT_EQ(events_a, events_b);
+  EXPECT_EQ(metrics_a["radio"].dump(), metrics_b["radio"].dump());
+  EXPECT_GT(a.back().distance_m, 1.0);  // it did drive
 }
 
 }  // namespace
