@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/explore_station.hpp"
 #include "cli/option_checks.hpp"
 #include "config/config.hpp"
 #include "config/config_yaml.hpp"
@@ -41,6 +42,8 @@ struct ExploreOptions {
   bool outside_from_border = false;
   double outside_gap_m = sim::WorldLoadOptions{}.map_outside_gap_m;
   bool quiet = false;
+  std::string station;  ///< [ADDR]:PORT: the base station's page attached (explore_station.hpp)
+  std::string station_users;  ///< its users file ("": a one-off user)
 };
 
 double wall_s() {
@@ -80,6 +83,13 @@ int run_explore(const ExploreOptions& o) {
     sim::check_start_pose(world, core.robot);
   }
 
+  if (!o.station.empty()) {
+    if (o.planner != "rb5")
+      throw std::runtime_error("rb5 explore --station runs the rb5 robot program, not --planner " +
+                               o.planner);
+    return run_explore_station(
+        world, core, {o.station, o.station_users, o.seed, o.max_time_s, o.out_dir, o.quiet});
+  }
   sim::SimulationConfig config;
   config.core = core;
   config.compute.planning_rate_hz = o.rate_hz;
@@ -183,6 +193,16 @@ void add_explore_command(CLI::App& app) {
       ->check(CLI::Range(0.05, 20.0))
       ->capture_default_str();
   cmd->add_flag("--quiet", options->quiet, "no progress bar");
+  cmd->add_option("--station", options->station,
+                  "[ADDR]:PORT (e.g. :8080): real time, with the base station's page at that "
+                  "address, joined through the emulated RN2903 pair; a person watches the robot "
+                  "and takes over when it asks for help (docs/station.md). The robot program of "
+                  "`rb5 robot --sim` (--config's planning period; --rate, --latency, --busy, "
+                  "--pose do not apply)");
+  cmd->add_option("--station-users", options->station_users,
+                  "with --station: the users file (rb5 station adduser); default: a one-off "
+                  "user 'operator' with a random password printed at the start")
+      ->check(CLI::ExistingFile);
   cmd->callback([options] {
     const int rc = run_explore(*options);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -37,14 +37,6 @@ radio::Rn2903DriverConfig sim_driver_config() {
   return c;
 }
 
-radio::Key128 sim_key(std::uint64_t seed) {
-  radio::Key128 key{};
-  for (std::size_t i = 0; i < key.size(); ++i) {
-    key[i] = static_cast<std::uint8_t>((seed * 2654435761u + i * 40503u) >> (i % 8));
-  }
-  return key;
-}
-
 sim::PoseMode checked(const SimRunOptions& o) {
   if (!(o.max_time_s > 0.0 && o.max_time_s <= 1e6)) {
     throw std::invalid_argument("rb5 robot --sim: max_time_s must be in (0, 1e6] s");
@@ -84,6 +76,18 @@ MotorLinkOptions motor_options(const std::string& device) {
 
 }  // namespace
 
+radio::Key128 sim_radio_key(std::uint64_t seed) {
+  radio::Key128 key{};
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    key[i] = static_cast<std::uint8_t>((seed * 2654435761u + i * 40503u) >> (i % 8));
+  }
+  return key;
+}
+
+radio::LoraParams SimRobotRun::radio_lora() const {
+  return sim_driver_config().lora;
+}
+
 SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOptions options,
                          EventLog& log)
     : world_ref_(world),
@@ -111,6 +115,7 @@ SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOpti
     ro.map_report = options_.station->map;
   } else if (robot_link_) {
     teleop.emplace(TeleopPorts{*robot_link_, radios_->robot()});
+    ro.map_report = options_.radio_map;
   }
   runtime_ = std::make_unique<RobotRuntime>(core_, world_.camera(), world_.pose(), motor_output_,
                                             log_, ro, teleop);
@@ -137,12 +142,14 @@ void SimRobotRun::open_radio(const Config& core) {
   clock_start_ = clock_.now();
 
   const radio::LoraParams lora = pair.driver.lora;
-  const radio::Key128 key = sim_key(options_.seed);
+  const radio::Key128 key = sim_radio_key(options_.seed);
   radio::RobotLinkConfig rl;
   rl.robot_id = 1;
+  rl.telemetry_interval_s = options_.telemetry_interval_s;
   rl.teleop.robot = core.robot;
   rl.lora = radio::LoraAirtime{lora, radio::TxPolicy{}};
   robot_link_ = std::make_unique<radio::RobotLink>(key, rl);
+  if (!options_.scripted_person) return;  // the caller's station takes the base module
   radio::BaseLinkConfig bl;
   bl.robot_id = 1;
   bl.timing = radio::lora_link_timing(lora, radio::TxPolicy{});
@@ -156,7 +163,7 @@ void SimRobotRun::open_station_link(const Config& core) {
   station_udp_ = std::make_unique<radio::UdpTransport>(options_.station->udp);
   radio::RobotLinkConfig rl;  // no LoRa: the UDP link's 8-byte MIC, as the station expects
   rl.robot_id = options_.station->robot_id;
-  rl.telemetry_interval_s = options_.station->telemetry_interval_s;
+  rl.telemetry_interval_s = options_.telemetry_interval_s;
   rl.teleop.robot = core.robot;
   robot_link_ = std::make_unique<radio::RobotLink>(options_.station->key, rl);
   clock_start_ = clock_.now();
@@ -205,7 +212,7 @@ bool SimRobotRun::step() {
     end_reason_ = "done";
   } else if (options_.end_when_explored && base_ && base_->nothing_left()) {
     end_reason_ = "nothing_left";
-  } else if (!base_ && !station_udp_ && options_.end_when_stuck &&
+  } else if (!robot_link_ && options_.end_when_stuck &&
              runtime_->explorer_status().state == ExplorerState::kStuck) {
     end_reason_ = "stuck_without_radio";  // nobody to ask for help
   } else if (time_s_ >= options_.max_time_s) {
@@ -313,26 +320,27 @@ nlohmann::json SimRobotRun::metrics() const {
         {"board_watchdog_trips", teensy_.watchdog_trips()},
         {"wheels_driven_now", teensy_.moving()}}},
   };
-  if (robot_link_ && station_udp_) {
+  if (robot_link_) {
     m["radio"] = {{"robot_sessions", robot_link_->stats().sessions},
                   {"robot_accepted", robot_link_->stats().accepted},
                   {"robot_rejected", robot_link_->stats().rejected}};
-  } else if (robot_link_) {
+  }
+  if (base_) {  // the scripted person's side of the emulated pair
+    m["radio"]["base_drive_frames"] = base_link_->drive_frames_sent();
+    m["radio"]["help_requests_heard"] = base_->help_requests();
+  }
+  if (radios_) {
     const radio::RadioWorker& robot_radio = radios_->robot();
     const radio::RadioWorker& base_radio = radios_->base();
-    m["radio"] = {{"robot_sessions", robot_link_->stats().sessions},
-                  {"robot_accepted", robot_link_->stats().accepted},
-                  {"robot_rejected", robot_link_->stats().rejected},
-                  {"base_drive_frames", base_link_->drive_frames_sent()},
-                  {"help_requests_heard", base_->help_requests()},
-                  {"hold_limits_hit", radio_hold_limits_},
-                  {"robot_radio_sent", robot_radio.stats().sent},
-                  {"robot_radio_send_failures", robot_radio.stats().send_failures},
-                  {"robot_radio_received", robot_radio.stats().received},
-                  {"base_radio_sent", base_radio.stats().sent},
-                  {"base_radio_send_failures", base_radio.stats().send_failures},
-                  {"base_radio_received", base_radio.stats().received},
-                  {"base_radio_dropped_outgoing", base_radio.stats().dropped_outgoing}};
+    m["radio"].update(
+        nlohmann::json{{"hold_limits_hit", radio_hold_limits_},
+                       {"robot_radio_sent", robot_radio.stats().sent},
+                       {"robot_radio_send_failures", robot_radio.stats().send_failures},
+                       {"robot_radio_received", robot_radio.stats().received},
+                       {"base_radio_sent", base_radio.stats().sent},
+                       {"base_radio_send_failures", base_radio.stats().send_failures},
+                       {"base_radio_received", base_radio.stats().received},
+                       {"base_radio_dropped_outgoing", base_radio.stats().dropped_outgoing}});
     for (const int node : {radio::EmulatedRadioPair::kRobot, radio::EmulatedRadioPair::kBase}) {
       const radio::Rn2903Stats& d = radios_->driver(node).stats();
       m["radio"][node == radio::EmulatedRadioPair::kRobot ? "robot_driver" : "base_driver"] = {

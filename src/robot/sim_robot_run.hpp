@@ -45,7 +45,6 @@ struct SimStationLink {
   /// The station reads this run's clock (in the same process, stepped with it): the run may go
   /// faster than real time. False: the station is on the wall clock, max_speed must be 1.
   bool station_on_sim_clock = false;
-  double telemetry_interval_s = 2.0;  ///< the robot's telemetry period [s] (RobotLinkConfig)
 };
 
 struct SimRunOptions {
@@ -68,7 +67,19 @@ struct SimRunOptions {
   /// Set: the link goes to a real station over UDP (a person drives from the page); `radio` is
   /// ignored and max_speed must be 1 unless the station shares the simulated clock.
   std::optional<SimStationLink> station;
+  /// With `radio`: the scripted person drives the base module. False: nobody does; the caller
+  /// hands base_radio() to a real station (`rb5 explore --station`, station/sim_station_run.hpp).
+  bool scripted_person = true;
+  /// With `radio`: what the robot sends of its map over the emulated LoRa (none: nothing; a
+  /// real station listening: lora_map_report()).
+  std::optional<MapReportConfig> radio_map;
+  /// The robot's telemetry period over either link [s] (RobotLinkConfig; shorter in tests that
+  /// wait for what it reports).
+  double telemetry_interval_s = 2.0;
 };
+
+/// The root key of the emulated RN2903 pair's link for `seed` (the robot's and the base's).
+radio::Key128 sim_radio_key(std::uint64_t seed);
 
 class SimRobotRun {
  public:
@@ -95,6 +106,10 @@ class SimRobotRun {
   MotorLink& motor_link() { return motor_link_; }
   SimBaseStation* base_station() { return base_.get(); }
   radio::Rn2903EmulatorHost* radio_host() { return radios_ ? &radios_->host() : nullptr; }
+  /// The base module's worker when no scripted person uses it (scripted_person false), else null.
+  radio::RadioWorker* base_radio() { return radios_ && !base_ ? &radios_->base() : nullptr; }
+  /// The emulated modules' LoRa settings (a station on base_radio() must use the same).
+  radio::LoraParams radio_lora() const;
   const radio::RobotLink* robot_link() const { return robot_link_.get(); }
   /// The command the board has in force now (for checks: never NaN, zero when it should be).
   WheelCommand wheel_motion() const { return teensy_.wheel_motion(); }

@@ -21,4 +21,8 @@ target_link_libraries(rb5_station_server PUBLIC rb5::station Boost::headers Open
   PRIVATE rb5::options)
 # GCC 12 reports -Wnull-dereference inside Asio's scheduler when inlined here (a false positive in
 # Boost 1.74's headers, not in this code).
+# The simulated robot and the station in one process (`rb5 explore --station`, the tests).
+add_library(rb5_station_sim STATIC sim_station_run.cpp)
+add_library(rb5::station_sim ALIAS rb5_station_sim)
+target_link_libraries(rb5_station_sim PUBLIC rb5::station_server rb5::robot_sim PRIVATE rb5::options)
 set_source_files_properties(web_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

@@ -138,4 +138,15 @@ bool verify_password(const std::string& password, const std::string& stored) {
   return CRYPTO_memcmp(hash.data(), parsed->hash.data(), hash.size()) == 0;
 }
 
+std::string random_password(int chars) {
+  if (chars < 8 || chars > 64) throw std::invalid_argument("random_password: 8..64 characters");
+  // 32 symbols (no 0/o, 1/l/i): each byte's low 5 bits pick one, uniformly.
+  static constexpr char kSymbols[] = "abcdefghjkmnpqrstuvwxyz23456789A";
+  std::string bytes(static_cast<std::size_t>(chars), '\0');
+  if (RAND_bytes(reinterpret_cast<unsigned char*>(bytes.data()), chars) != 1)
+    throw std::runtime_error("random password: RAND_bytes failed");
+  for (char& c : bytes) c = kSymbols[static_cast<unsigned char>(c) & 31u];
+  return bytes;
+}
+
 }  // namespace rb5::station

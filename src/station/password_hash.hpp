@@ -18,6 +18,10 @@ struct ScryptCost {
 /// or an empty password, std::runtime_error when OpenSSL fails.
 std::string hash_password(const std::string& password, ScryptCost cost = {});
 
+/// A fresh random password of `chars` (8..64) letters and digits without look-alikes (RAND_bytes),
+/// for a one-off user (`rb5 explore --station`).
+std::string random_password(int chars = 12);
+
 /// Empty when `stored` is a well-formed hash, else what is wrong with it.
 std::string check_password_hash_format(const std::string& stored);
 

@@ -32,17 +32,6 @@ std::string resolve(const std::string& path, const std::string& base_dir) {
   return (std::filesystem::path(base_dir) / path).string();
 }
 
-void check_host_port(const std::string& text, const std::string& source, const std::string& key) {
-  const auto colon = text.rfind(':');
-  bool ok = colon != std::string::npos && colon + 1 < text.size();
-  if (ok) {
-    const std::string port = text.substr(colon + 1);
-    ok = port.find_first_not_of("0123456789") == std::string::npos && port.size() <= 5 &&
-         std::stoul(port) <= 65535;
-  }
-  if (!ok) fail(source, key, "must be address:port, got '" + text + "'");
-}
-
 StationRobotEntry parse_robot(const YAML::Node& node, const std::string& source,
                               const std::string& key, StationRadio radio,
                               const std::string& base_dir) {
@@ -74,6 +63,17 @@ StationRobotEntry parse_robot(const YAML::Node& node, const std::string& source,
 }
 
 }  // namespace
+
+void check_host_port(const std::string& text, const std::string& source, const std::string& key) {
+  const auto colon = text.rfind(':');
+  bool ok = colon != std::string::npos && colon + 1 < text.size();
+  if (ok) {
+    const std::string port = text.substr(colon + 1);
+    ok = port.find_first_not_of("0123456789") == std::string::npos && port.size() <= 5 &&
+         std::stoul(port) <= 65535;
+  }
+  if (!ok) fail(source, key, "must be address:port, got '" + text + "'");
+}
 
 StationFileConfig parse_station_config(const std::string& yaml, const std::string& source,
                                        const std::string& base_dir) {

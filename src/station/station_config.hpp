@@ -43,6 +43,10 @@ class StationConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Throws StationConfigError "<source>: <key>: must be address:port, got '...'" unless `text`
+/// is [address]:port with a port 0..65535 (an empty address: localhost for `listen`).
+void check_host_port(const std::string& text, const std::string& source, const std::string& key);
+
 /// Parses the text of a station.yaml; relative paths are taken relative to `base_dir`.
 StationFileConfig parse_station_config(const std::string& yaml, const std::string& source,
                                        const std::string& base_dir);

@@ -40,16 +40,19 @@ StationProcess::StationProcess(const StationFileConfig& config, std::vector<User
   if (config.radio == StationRadio::rn2903) {
     core.lora = radio::LoraAirtime{config.lora, radio::TxPolicy{}};
     core.timing = radio::lora_link_timing(config.lora, radio::TxPolicy{});
-    serial_ = std::make_unique<SerialPort>();
-    serial_->open({config.radio_device, config.radio_baud});
-    radio::Rn2903DriverConfig driver_config;
-    driver_config.lora = config.lora;
-    auto driver = std::make_unique<radio::Rn2903Driver>(*serial_, driver_config);
-    driver->start();
-    RadioRoute route{driver.get(), {}};
+    RadioRoute route{options_.base_radio, {}};
+    if (!route.transport) {
+      serial_ = std::make_unique<SerialPort>();
+      serial_->open({config.radio_device, config.radio_baud});
+      radio::Rn2903DriverConfig driver_config;
+      driver_config.lora = config.lora;
+      auto driver = std::make_unique<radio::Rn2903Driver>(*serial_, driver_config);
+      driver->start();
+      route.transport = driver.get();
+      transports_.push_back(std::move(driver));
+    }
     for (std::size_t i = 0; i < config.robots.size(); ++i) route.robots.push_back(i);
     routes.push_back(route);
-    transports_.push_back(std::move(driver));
   } else {
     core.timing = wifi_link_timing();
     for (std::size_t i = 0; i < config.robots.size(); ++i) {

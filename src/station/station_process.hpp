@@ -36,6 +36,9 @@ struct StationProcessOptions {
   /// false: no radio thread; the caller calls step_radio() (one pass, no waiting on the
   /// transports), e.g. after each simulation tick.
   bool radio_thread = true;
+  /// Set, with radio rn2903: the base module behind this transport (an emulated RN2903 in the
+  /// same process, `rb5 explore --station`) instead of radio_device; it must outlive the process.
+  radio::FrameTransport* base_radio = nullptr;
 };
 
 class StationProcess {

@@ -9,7 +9,7 @@ target_compile_definitions(rb5_station_tests PRIVATE
 
 # `rb5 robot --sim` against the station over UDP, in one process on the simulated clock.
 rb5_add_test(NAME rb5_station_robot_sim_test LABEL station
-  SOURCES station_robot_sim_test.cpp LIBS rb5::station_server rb5::robot_sim)
+  SOURCES station_robot_sim_test.cpp LIBS rb5::station_sim)
 target_compile_definitions(rb5_station_robot_sim_test PRIVATE
   RB5_STATION_VENDOR_DIR="${CMAKE_BINARY_DIR}/web/node_modules")
 
@@ -17,7 +17,7 @@ target_compile_definitions(rb5_station_robot_sim_test PRIVATE
 find_program(RB5_NODE node)
 if(RB5_NODE)
   rb5_add_test(NAME rb5_station_browser_test LABEL station browser
-    SOURCES browser_test.cpp LIBS rb5::station_server rb5::robot_sim)
+    SOURCES browser_test.cpp LIBS rb5::station_sim)
   target_compile_definitions(rb5_station_browser_test PRIVATE
     RB5_STATION_VENDOR_DIR="${CMAKE_BINARY_DIR}/web/node_modules"
     RB5_NODE="${RB5_NODE}" RB5_NODE_MODULES="${CMAKE_BINARY_DIR}/web/node_modules"
@@ -30,3 +30,8 @@ if(RB5_NODE)
 endif()
 # The TLS test's Beast client: the same GCC 12 false positive inside Asio as web_server.cpp.
 set_source_files_properties(station_tls_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+
+# `rb5 explore --station` through the real program, for a few seconds of real time.
+add_test(NAME explore_station_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/explore_station_cli_test.sh
+  $<TARGET_FILE:rb5> ${CMAKE_CURRENT_SOURCE_DIR}/worlds/slot-dead-end.yaml)
+set_tests_properties(explore_station_cli PROPERTIES LABELS station TIMEOUT 90)

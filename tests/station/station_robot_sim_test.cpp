@@ -15,6 +15,25 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 
+/// A WebSocket logged in as alice.
+WsClient open_page(StationWithSimRobot& t) {
+  const auto r = request(t.process_->port(), "POST", "/api/login",
+                         R"({"user":"alice","password":"alice-password"})");
+  return WsClient(t.process_->port(), session_cookie(r));
+}
+
+/// Sends one drive message, runs `s` simulated seconds and returns how far the true pose moved
+/// along the heading it had [m].
+double drive_along_m(StationWithSimRobot& t, WsClient& ws, int forward, double s) {
+  const Pose2 before = t.run_->world().true_pose();
+  EXPECT_EQ(t.ask(ws, {{"type", "drive"}, {"robot", 1}, {"turn", 0}, {"forward", forward}})["type"],
+            "result");
+  t.run_until([] { return false; }, s);
+  const Pose2 after = t.run_->world().true_pose();
+  return (after.x_m - before.x_m) * std::cos(before.yaw_rad) +
+         (after.y_m - before.y_m) * std::sin(before.yaw_rad);
+}
+
 TEST(StationRobotSim, StateMapHelpAndDrivingReachTheSimulatedRobot) {
   StationWithSimRobot t(world_file("slot-dead-end.yaml"));
   robot::SimRobotRun& run = *t.run_;
@@ -32,13 +51,7 @@ TEST(StationRobotSim, StateMapHelpAndDrivingReachTheSimulatedRobot) {
     EXPECT_NEAR(tm.y_m, run.world().true_pose().y_m, 0.05);
   });
 
-  const std::string cookie = [&] {
-    const auto r = request(t.process_->port(), "POST", "/api/login",
-                           R"({"user":"alice","password":"alice-password"})");
-    return session_cookie(r);
-  }();
-  ASSERT_FALSE(cookie.empty());
-  WsClient ws(t.process_->port(), cookie);
+  WsClient ws = open_page(t);
   ASSERT_EQ(ws.status(), 101);
   EXPECT_EQ(t.ask(ws, {{"type", "hand_back"}, {"robot", 1}})["type"], "result");
   ASSERT_TRUE(t.run_until([&] { return run.runtime().driver() == robot::Driver::kAutonomy; }, 5.0));
@@ -83,19 +96,14 @@ TEST(StationRobotSim, StateMapHelpAndDrivingReachTheSimulatedRobot) {
   // robot's heading; then turning right (positive turn) turns it clockwise.
   EXPECT_EQ(t.ask(ws, {{"type", "take_over"}, {"robot", 1}})["type"], "result");
   ASSERT_TRUE(t.run_until([&] { return run.runtime().driver() == robot::Driver::kManual; }, 5.0));
-  const Pose2 before = run.world().true_pose();
-  EXPECT_EQ(t.ask(ws, {{"type", "drive"}, {"robot", 1}, {"turn", 0}, {"forward", -50}})["type"],
-            "result");
-  t.run_until([] { return false; }, 2.0);
-  const Pose2 after = run.world().true_pose();
-  const double along_m = (after.x_m - before.x_m) * std::cos(before.yaw_rad) +
-                         (after.y_m - before.y_m) * std::sin(before.yaw_rad);
+  const double along_m = drive_along_m(t, ws, -50, 2.0);
   EXPECT_LT(along_m, -0.3) << "backwards 0.25 m/s for 2 s (the first 0.1 s to reach the robot)";
   EXPECT_GT(along_m, -0.6);
   EXPECT_EQ(t.ask(ws, {{"type", "drive"}, {"robot", 1}, {"turn", 50}, {"forward", 0}})["type"],
             "result");
+  const double yaw_before = run.world().true_pose().yaw_rad;
   t.run_until([] { return false; }, 1.0);
-  const double turned_rad = wrap_angle(run.world().true_pose().yaw_rad - after.yaw_rad);
+  const double turned_rad = wrap_angle(run.world().true_pose().yaw_rad - yaw_before);
   EXPECT_LT(turned_rad, -0.1) << "a positive turn is clockwise";
   EXPECT_EQ(t.ask(ws, {{"type", "drive"}, {"robot", 1}, {"turn", 0}, {"forward", 0}})["type"],
             "result");
@@ -104,6 +112,69 @@ TEST(StationRobotSim, StateMapHelpAndDrivingReachTheSimulatedRobot) {
   t.with_station([&](Station& s) {
     std::printf("slot-dead-end: help (%s) at %.1f s simulated, %zu map tiles at the station\n",
                 radio::to_string(s.status(0).help.back().request.reason), help_s, s.map(0).size());
+  });
+}
+
+// `rb5 explore --station`'s run (SimStationRun over the emulated RN2903 pair at SF7/125 kHz,
+// the field setting, in lock-step): the robot joins over LoRa, the page is told the LoRa drive
+// rate, the hand-back starts exploring, the help request comes over the air, a take-over and a
+// drive message move the true pose, the e-stop latches and, released and handed back, the robot
+// explores again.
+TEST(StationRobotSim, ExploreStationRunsOverTheEmulatedLora) {
+  StationWithSimRobot t(world_file("slot-dead-end.yaml"), 1000.0, 2.0, SimStationLinkKind::lora);
+  robot::SimRobotRun& run = *t.run_;
+  ASSERT_TRUE(t.run_until(
+      [&] { return t.with_station([](Station& s) { return s.link(0).has_session(); }); }, 20.0))
+      << t.events_.str();
+  WsClient ws = open_page(t);
+  ASSERT_EQ(ws.status(), 101);
+  const json hello = json::parse(*ws.next());
+  EXPECT_EQ(hello["link"]["radio"], "lora");
+  // SF7/125: a drive frame is 41.2 ms on air, 20 % of the channel: one per 206 ms.
+  EXPECT_NEAR(hello["link"]["drive_rate_hz"].get<double>(), 4.85, 0.05);
+  EXPECT_EQ(t.ask(ws, {{"type", "hand_back"}, {"robot", 1}})["type"], "result");
+  ASSERT_TRUE(
+      t.run_until([&] { return run.runtime().driver() == robot::Driver::kAutonomy; }, 10.0));
+  ASSERT_TRUE(t.run_until(
+      [&] { return t.with_station([](Station& s) { return s.status(0).help_active; }); }, 120.0))
+      << "no help request over LoRa by t = " << run.time_s() << " s; robot "
+      << to_string(run.runtime().explorer_status().state);
+  const double help_s = run.time_s();
+
+  EXPECT_EQ(t.ask(ws, {{"type", "take_over"}, {"robot", 1}})["type"], "result");
+  ASSERT_TRUE(t.run_until([&] { return run.runtime().driver() == robot::Driver::kManual; }, 10.0));
+  const double along_m = drive_along_m(t, ws, -50, 2.0);
+  EXPECT_LT(along_m, -0.25) << "backwards 0.25 m/s for 2 s (the first frame within 0.3 s)";
+  EXPECT_GT(along_m, -0.6);
+
+  EXPECT_EQ(t.ask(ws, {{"type", "estop"}})["type"], "result");
+  ASSERT_TRUE(t.run_until([&] { return !run.teensy().moving(); }, 1.0))
+      << "the e-stop stops the wheels within 1 s";
+  ASSERT_TRUE(t.run_until(
+      [&] {
+        return t.with_station([](Station& s) {
+          return s.status(0).telemetry && s.status(0).telemetry->estop_latched;
+        });
+      },
+      10.0));
+  EXPECT_EQ(t.ask(ws, {{"type", "estop_release"}, {"robot", 1}})["type"], "result");
+  ASSERT_TRUE(t.run_until([&] { return run.runtime().driver() == robot::Driver::kHold; }, 10.0));
+  EXPECT_EQ(t.ask(ws, {{"type", "hand_back"}, {"robot", 1}})["type"], "result");
+  ASSERT_TRUE(
+      t.run_until([&] { return run.runtime().driver() == robot::Driver::kAutonomy; }, 10.0));
+  const Pose2 handed_back = run.world().true_pose();
+  ASSERT_TRUE(t.run_until(
+      [&] {
+        const Pose2 p = run.world().true_pose();
+        return std::hypot(p.x_m - handed_back.x_m, p.y_m - handed_back.y_m) > 0.3;
+      },
+      60.0))
+      << "the robot explores again after the release and the hand-back";
+  t.with_station([&](Station& s) {
+    std::printf(
+        "explore --station over LoRa SF7/125: help at %.1f s, %zu map tiles, robot "
+        "exploring again at %.1f s\n",
+        help_s, s.map(0).size(), run.time_s());
   });
 }
 
