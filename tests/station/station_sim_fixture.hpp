@@ -5,6 +5,7 @@
 // stepped after each simulation tick, reading the simulation's clock).
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -43,6 +44,7 @@ class StationWithSimRobot {
     options.run.max_speed = max_speed;
     options.run.work_dir = dir_.path().string();
     options.run.telemetry_interval_s = telemetry_interval_s;
+    options.run.trajectory_period_s = 0.05;  // the true pose at the moments a test names
     log_ = std::make_unique<robot::EventLog>(&events_, 0);
     sim_ = std::make_unique<SimStationRun>(*world_, core_, options, *log_);
     process_ = &sim_->station();
@@ -52,12 +54,17 @@ class StationWithSimRobot {
 
   /// The station's clock: the simulation's [s].
   double sim_now_s() const { return sim_->now_s(); }
+  /// The run's time (run_->time_s()) as of the last step run_until() made: safe on any thread
+  /// [s]. (Not the ManualClock: radio threads held past their guard move it ahead.)
+  double run_time_s() const { return time_s_.load(); }
   /// Steps the robot and the station's radio until `condition` or `max_s` simulated seconds.
   bool run_until(const std::function<bool()>& condition, double max_s) {
     const double end_s = run_->time_s() + max_s;
     while (run_->time_s() < end_s) {
       if (condition()) return true;
-      if (!sim_->step()) return condition();
+      const bool more = sim_->step();
+      time_s_ = run_->time_s();
+      if (!more) return condition();
     }
     return condition();
   }
@@ -101,6 +108,7 @@ class StationWithSimRobot {
   std::unique_ptr<SimStationRun> sim_;
   StationProcess* process_ = nullptr;
   robot::SimRobotRun* run_ = nullptr;
+  std::atomic<double> time_s_{0.0};
   int next_id_ = 0;
 };
 
