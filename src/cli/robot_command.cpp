@@ -217,7 +217,8 @@ void run(const RobotArgs& a) {
   std::unique_ptr<robot::RosRobotIo> ros_io;
   if (a.ros) {
     // The camera's intrinsics, depth unit and mount come from its ROS messages and tf.
-    ros_io = std::make_unique<robot::RosRobotIo>(core, [] { return g_stop_signal != 0; });
+    ros_io = std::make_unique<robot::RosRobotIo>(core, file.io.serial_device,
+                                                 [] { return g_stop_signal != 0; });
     validate(core, a.config_path + " with the ROS camera");
   }
 #else
@@ -245,7 +246,8 @@ void run(const RobotArgs& a) {
     if (!log_file) throw std::runtime_error(path.string() + ": cannot open for writing");
     log_out = &log_file;
   }
-  robot::EventLog log(log_out, 0);
+  // With --ros the recent events go out on rb5/events too.
+  robot::EventLog log(log_out, a.ros ? 1000 : 0);
 
   MotorLinkOptions motor_options;
   motor_options.serial.device = file.io.serial_device;
@@ -288,6 +290,8 @@ void run(const RobotArgs& a) {
     return std::chrono::duration<double>(Clock::now() - start).count();
   };
   std::function<void(double, const robot::RobotRuntime&)> before_step = [](double, const auto&) {};
+  std::function<void(double)> after_step = [](double) {};
+  robot::MotorOutput* wheels = &motor_output;
   double end_s = a.duration_s > 0.0 ? a.duration_s : 1e300;
 #if RB5_WITH_ROS
   if (ros_io) {
@@ -300,6 +304,8 @@ void run(const RobotArgs& a) {
       if (!ros_io->ok()) g_stop_signal = SIGTERM;  // the master shut us down
       ros_io->before_step(now_s, r, options.planning_period_s);
     };
+    after_step = [&ros_io](double now_s) { ros_io->after_step(now_s); };
+    if (ros_io->cmd_vel_output()) wheels = ros_io->cmd_vel_output();  // ~output cmd_vel
   }
 #endif
   if (recording) {
@@ -311,7 +317,10 @@ void run(const RobotArgs& a) {
     if (a.duration_s <= 0.0)
       end_s = std::max(recording->frames.back().t_s, recording->poses.back().stamp_s) + 2.0;
   }
-  robot::RobotRuntime runtime(core, *camera, *pose, motor_output, log, options, teleop);
+  robot::RobotRuntime runtime(core, *camera, *pose, *wheels, log, options, teleop);
+#if RB5_WITH_ROS
+  if (ros_io) ros_io->attach(runtime, log, *wheels);
+#endif
 
   double next_status_s = 0.0;
   // The status line (rewritten in place with \r) only on a terminal: under systemd stderr is the
@@ -322,6 +331,7 @@ void run(const RobotArgs& a) {
     try {
       before_step(now_s, runtime);
       runtime.step(now_s);
+      after_step(now_s);
     } catch (const std::exception& e) {
       // A source that fails (a bad PNG in the recording) ends the run, motors stopped first.
       log.write(now_s, "fault", {{"what", "source"}, {"error", e.what()}});

@@ -38,6 +38,7 @@ add_library(rb5_ros STATIC
   ros_sources.cpp
   ros_inputs.cpp
   ros_teleop.cpp
+  ros_outputs.cpp
   node_params.cpp
   node_diagnostics.cpp
 )

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "ros/param_range.hpp"
 
@@ -45,8 +46,8 @@ std::vector<double> read_number_list(const ros::NodeHandle& nh, const std::strin
 
 }  // namespace
 
-NodeParams read_node_params(const ros::NodeHandle& nh) {
-  NodeParams p;
+NodeParams read_node_params(const ros::NodeHandle& nh, NodeParams defaults) {
+  NodeParams p = std::move(defaults);
   nh.param("config", p.config_path, p.config_path);
   p.boundary_m = read_number_list(nh, "boundary");
   nh.param("depth_topic", p.depth_topic, p.depth_topic);
@@ -75,6 +76,7 @@ NodeParams read_node_params(const ros::NodeHandle& nh) {
   nh.param("teleop_command_lifetime_s", p.teleop_command_lifetime_s, p.teleop_command_lifetime_s);
   nh.param("teleop_quiet_timeout_s", p.teleop_quiet_timeout_s, p.teleop_quiet_timeout_s);
   nh.param("min_planning_interval_s", p.min_planning_interval_s, p.min_planning_interval_s);
+  nh.param("lock_step", p.lock_step, p.lock_step);
   validate(p);
   return p;
 }

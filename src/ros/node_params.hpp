@@ -39,11 +39,16 @@ struct NodeParams {
   double teleop_quiet_timeout_s = 3.0;
   /// Planning at most this often [s; 0.01 .. 60; 0 = the config's explorer.planning_period_s].
   double min_planning_interval_s = 0.0;
+  /// Lock-step with a simulator (rb5_sim_node ~lock_step): publish rb5/lock_step, what the node
+  /// has taken in and put out, whenever it changes, so that the simulator holds its clock until
+  /// the node has taken every input of a tick and stepped on it.
+  bool lock_step = false;
 };
 
-/// Reads every parameter from `private_nh` (unset ones keep the defaults above); throws
-/// std::invalid_argument naming the parameter when a value is out of range or unknown.
-NodeParams read_node_params(const ros::NodeHandle& private_nh);
+/// Reads every parameter from `private_nh` (unset ones keep `defaults`: the values above for
+/// rb5_ros_node); throws std::invalid_argument naming the parameter when a value is out of range
+/// or unknown.
+NodeParams read_node_params(const ros::NodeHandle& private_nh, NodeParams defaults = {});
 void validate(const NodeParams& params);
 
 }  // namespace rb5::ros1

@@ -9,8 +9,17 @@
 //
 // The person at the base station, as `rb5 explore` scripts it (sim::ScriptedOperator, `~person`):
 // when the rb5 node asks for help (a help_request on rb5/events) it looks at the true map, takes
-// over with the node's ~take_over service, drives with rb5/teleop/cmd_vel (its joystick, through
-// the rb5 node's teleop rules to /cmd_vel) and hands back with ~hand_back.
+// over (take_over on the node's rb5/teleop/request), drives with rb5/teleop/cmd_vel (its
+// joystick, through the rb5 node's teleop rules to /cmd_vel) and hands back (hand_back). Topics,
+// not the node's services, so that a rosbag of the run holds the take-over too.
+//
+// Lock-step (`~lock_step`, with the rb5 node's ~lock_step): at each control tick the simulator
+// publishes tf, the frame when due and the person's messages, waits until the node's
+// rb5/lock_step says it has taken them, publishes /clock, and waits until the node has stepped at
+// that time; the body then drives on the node's command as rb5/lock_step repeats it (its /cmd_vel
+// Twist, which on its own topic could come late). So the graph decides the same however slow the
+// computer is; the real-time factor is then a top speed. The waits are on the wall clock, only
+// against a node that died (`~lock_step_timeout_s`).
 //
 // The robot's planning computer is simulated as `rb5 explore` simulates it (sim::ComputeModel,
 // the same seed): a frame the busy computer would not plan on is not published (nor counted by
@@ -19,6 +28,7 @@
 // and latency_s 0 leave the timing to the real computer alone.
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -26,7 +36,6 @@
 #include <std_msgs/Float64.h>
 #include <std_msgs/Int32.h>
 #include <std_msgs/String.h>
-#include <std_srvs/Trigger.h>
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2_msgs/TFMessage.h>
 
@@ -35,6 +44,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -86,9 +96,24 @@ struct SimParams {
   double latency_s = sim::ComputeModelConfig{}.latency_mean_s;
   /// The scripted person answers the rb5 node's help requests (as in `rb5 explore`).
   bool person = true;
-  /// The rb5 node's name: its services (<rb5_node>/take_over, /hand_back) and topics
-  /// (<rb5_node>/events, <rb5_node>/teleop/cmd_vel) with the default remappings.
+  /// The rb5 node's name: its topics (<rb5_node>/events, <rb5_node>/teleop/cmd_vel,
+  /// <rb5_node>/teleop/request, <rb5_node>/lock_step) with the default remappings.
   std::string rb5_node = "/rb5";
+  /// Hold the clock each tick until the rb5 node has stepped on it (see above).
+  bool lock_step = false;
+  /// A lock-step wait longer than this (wall clock) means the node is gone: the simulator stops
+  /// with an error [s; 1 .. 600].
+  double lock_step_timeout_s = 60.0;
+};
+
+/// The rb5 node's rb5/lock_step (ros_outputs.cpp).
+struct LockStepAck {
+  double t_s = -1e300;
+  std::size_t frames_in = 0;
+  std::size_t teleop_in = 0;
+  double tf_s = -1e300;
+  WheelCommand command;
+  std::size_t help_requests = 0;
 };
 
 /// ROS time 0 means "not set" (use_sim_time nodes wait for a valid time): start after it.
@@ -111,6 +136,8 @@ SimParams read_params(const ros::NodeHandle& nh) {
   nh.param("latency_s", p.latency_s, p.latency_s);
   nh.param("person", p.person, p.person);
   nh.param("rb5_node", p.rb5_node, p.rb5_node);
+  nh.param("lock_step", p.lock_step, p.lock_step);
+  nh.param("lock_step_timeout_s", p.lock_step_timeout_s, p.lock_step_timeout_s);
   if (p.pose != "slam" && p.pose != "perfect") {
     throw std::invalid_argument("rb5_sim_node: ~pose = '" + p.pose + "' is not slam or perfect");
   }
@@ -124,6 +151,7 @@ SimParams read_params(const ros::NodeHandle& nh) {
   check_param_range("rb5_sim_node", "wait_for_subscribers", p.wait_for_subscribers, 0, 100);
   check_param_range("rb5_sim_node", "busy_probability", p.busy_probability, 0.0, 1.0);
   check_param_range("rb5_sim_node", "latency_s", p.latency_s, 0.0, 0.25);
+  check_param_range("rb5_sim_node", "lock_step_timeout_s", p.lock_step_timeout_s, 1.0, 600.0);
   return p;
 }
 
@@ -194,14 +222,17 @@ class SimNode {
   void run();
 
  private:
-  void tick();
+  /// One control tick; its /clock goes out at `due` (wall clock) at the earliest.
+  void tick(const std::chrono::steady_clock::time_point& due);
   void capture_frame(const ros::Time& stamp);
   void publish_frame();
   void publish_pose(const ros::Time& stamp);
   void publish_status(bool final_status);
   void wait_for_subscribers();
   void person_tick();
-  bool call_rb5(const std::string& service);
+  void request_rb5(const char* request);
+  /// Lock-step: serves callbacks until the latest rb5/lock_step satisfies `ready`.
+  void wait_for_rb5(const char* what, const std::function<bool(const LockStepAck&)>& ready);
 
   SimParams p_;
   Config core_;
@@ -217,8 +248,11 @@ class SimNode {
   std::optional<sensor_msgs::Image> pending_image_;  ///< captured, out at compute_.ready_at_s()
   ros::Publisher clock_pub_, tf_pub_, tf_static_pub_, image_pub_, info_pub_, coverage_pub_,
       collisions_pub_, status_pub_;
-  ros::Subscriber cmd_sub_, events_sub_;
-  ros::Publisher teleop_pub_;
+  ros::Subscriber cmd_sub_, events_sub_, lock_step_sub_;
+  ros::Publisher teleop_pub_, request_pub_;
+  std::optional<LockStepAck> ack_;
+  std::size_t teleop_out_ = 0;
+  std::size_t help_requests_seen_ = 0;
   bool help_pending_ = false;
   bool person_driving_ = false;
   bool nothing_left_ = false;
@@ -263,19 +297,39 @@ SimNode::SimNode(ros::NodeHandle& nh, const SimParams& p, const Config& core,
       "/cmd_vel", 10,
       boost::function<void(const geometry_msgs::Twist::ConstPtr&)>(
           [this](const geometry_msgs::Twist::ConstPtr& t) {
+            if (p_.lock_step) return;  // the command comes with rb5/lock_step
             command_ = {t->linear.x, t->angular.z};
             command_t_s_ = t_s_;  // on the simulated clock
           }));
-  if (p_.person) {
-    teleop_pub_ = nh.advertise<geometry_msgs::Twist>(p_.rb5_node + "/teleop/cmd_vel", 10);
-    events_sub_ = nh.subscribe<std_msgs::String>(
-        p_.rb5_node + "/events", 100,
+  if (p_.lock_step) {
+    lock_step_sub_ = nh.subscribe<std_msgs::String>(
+        p_.rb5_node + "/lock_step", 100,
         boost::function<void(const std_msgs::String::ConstPtr&)>(
             [this](const std_msgs::String::ConstPtr& m) {
-              const auto event = nlohmann::json::parse(m->data, nullptr, false);
-              if (!event.is_discarded() && event.value("event", "") == "help_request")
-                help_pending_ = true;
+              const auto j = nlohmann::json::parse(m->data, nullptr, false);
+              if (j.is_discarded()) throw std::runtime_error("rb5/lock_step: not JSON: " + m->data);
+              LockStepAck a;
+              a.t_s = j.at("t_s").get<double>();
+              a.frames_in = j.at("frames_in").get<std::size_t>();
+              a.teleop_in = j.at("teleop_in").get<std::size_t>();
+              a.tf_s = j.at("tf_s").get<double>();
+              a.command = {j.at("linear_mps").get<double>(), j.at("angular_radps").get<double>()};
+              a.help_requests = j.at("help_requests").get<std::size_t>();
+              ack_ = a;
             }));
+  }
+  if (p_.person) {
+    teleop_pub_ = nh.advertise<geometry_msgs::Twist>(p_.rb5_node + "/teleop/cmd_vel", 10);
+    request_pub_ = nh.advertise<std_msgs::String>(p_.rb5_node + "/teleop/request", 10);
+    if (!p_.lock_step)
+      events_sub_ = nh.subscribe<std_msgs::String>(
+          p_.rb5_node + "/events", 100,
+          boost::function<void(const std_msgs::String::ConstPtr&)>(
+              [this](const std_msgs::String::ConstPtr& m) {
+                const auto event = nlohmann::json::parse(m->data, nullptr, false);
+                if (!event.is_discarded() && event.value("event", "") == "help_request")
+                  help_pending_ = true;
+              }));
   }
   tf_static_pub_.publish(camera_tree(core.camera.extrinsics));
   // Latched before the first frame: a node can set itself up from it (the driver does the same).
@@ -349,18 +403,28 @@ void SimNode::publish_status(bool final_status) {
   status_pub_.publish(s);
 }
 
-// A service of the rb5 node (std_srvs/Trigger), waited for on the wall clock while the
-// simulated clock stands (a person's call takes no simulated time).
-bool SimNode::call_rb5(const std::string& service) {
-  const std::string name = p_.rb5_node + "/" + service;
-  std_srvs::Trigger srv;
-  if (!ros::service::waitForService(name, ros::Duration(5.0)) || !ros::service::call(name, srv)) {
-    ROS_WARN("rb5_sim: the person could not call %s", name.c_str());
-    return false;
+// A request to the rb5 node's ROS teleop, on its rb5/teleop/request (its answer is on
+// rb5/events: an e-stop refuses a take-over).
+void SimNode::request_rb5(const char* request) {
+  std_msgs::String msg;
+  msg.data = request;
+  request_pub_.publish(msg);
+  ++teleop_out_;
+}
+
+void SimNode::wait_for_rb5(const char* what, const std::function<bool(const LockStepAck&)>& ready) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(p_.lock_step_timeout_s));
+  while (!(ack_ && ready(*ack_))) {
+    if (!ros::ok()) return;
+    if (Clock::now() > deadline) {
+      throw std::runtime_error(
+          std::string("lock-step: the rb5 node (") + p_.rb5_node + "/lock_step) did not confirm " +
+          what + " at t = " + std::to_string(t_s_) + " s within ~lock_step_timeout_s (wall)");
+    }
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
   }
-  if (!srv.response.success)
-    ROS_WARN("rb5_sim: %s refused: %s", name.c_str(), srv.response.message.c_str());
-  return srv.response.success;
 }
 
 // As sim::Simulation: a help request (while nobody drives) makes the person take over if there
@@ -373,7 +437,8 @@ void SimNode::person_tick() {
     if (!person_.begin(robot_.pose_map(), coverage_.seen(), t_s_)) {
       nothing_left_ = true;
       ROS_INFO("rb5_sim: help request at %.1f s: the person sees nothing left to explore", t_s_);
-    } else if (call_rb5("take_over")) {
+    } else {
+      request_rb5("take_over");
       person_driving_ = true;
       ++interventions_;
       ROS_INFO("rb5_sim: help request at %.1f s: the person takes over", t_s_);
@@ -386,7 +451,7 @@ void SimNode::person_tick() {
     person_driving_ = false;
     ROS_INFO("rb5_sim: the person hands back at %.1f s after %.1f m%s", t_s_, person_.driven_m(),
              person_.gave_up() ? " (gave up)" : "");
-    call_rb5("hand_back");
+    request_rb5("hand_back");
     return;
   }
   const WheelCommand w = sim::to_wheel_command(js, core_.robot);
@@ -394,9 +459,10 @@ void SimNode::person_tick() {
   twist.linear.x = w.linear_mps;
   twist.angular.z = w.angular_radps;
   teleop_pub_.publish(twist);
+  ++teleop_out_;
 }
 
-void SimNode::tick() {
+void SimNode::tick(const std::chrono::steady_clock::time_point& due) {
   const double dt_control = 1.0 / p_.control_rate_hz;
   const WheelCommand command =
       t_s_ - command_t_s_ <= p_.cmd_vel_timeout_s ? command_ : WheelCommand{};
@@ -410,10 +476,28 @@ void SimNode::tick() {
   ++tick_;
   t_s_ = static_cast<double>(tick_) * dt_control;
   const ros::Time stamp(kStartTimeS + t_s_);
+  const double stamp_s = stamp.toSec();
+  // The tick's pose first, then the clock (after the real-time pause), then what the tick
+  // publishes at that time: the node takes a frame or a teleop message at the time it comes out,
+  // and in a rosbag of the run they sit just after their /clock, a whole tick before the next.
+  publish_pose(stamp);
+  if (p_.lock_step) {
+    wait_for_rb5("the tick's tf", [&](const LockStepAck& a) { return a.tf_s >= stamp_s - 1e-6; });
+  }
+  std::this_thread::sleep_until(due);
   rosgraph_msgs::Clock clock;
   clock.clock = stamp;
   clock_pub_.publish(clock);
-  publish_pose(stamp);
+  if (p_.lock_step) {
+    wait_for_rb5("a step at the tick's time",
+                 [&](const LockStepAck& a) { return a.t_s >= stamp_s - 1e-6; });
+    command_ = ack_->command;  // the node's control at this tick drives the next physics step
+    command_t_s_ = t_s_;
+    if (ack_->help_requests > help_requests_seen_) {
+      help_requests_seen_ = ack_->help_requests;
+      help_pending_ = true;
+    }
+  }
   // As sim::Simulation::step(): a finished frame out, then a new one at the frame rate (out in
   // the same tick when its latency is 0).
   if (pending_image_ && t_s_ + 1e-9 >= compute_.ready_at_s()) publish_frame();
@@ -425,6 +509,12 @@ void SimNode::tick() {
     if (pending_image_ && t_s_ + 1e-9 >= compute_.ready_at_s()) publish_frame();
   }
   if (p_.person) person_tick();
+  if (p_.lock_step) {
+    // The node has taken them and stepped on them (its rb5/lock_step comes after that step).
+    wait_for_rb5("the tick's frame and teleop", [&](const LockStepAck& a) {
+      return a.frames_in >= frames_ && a.teleop_in >= teleop_out_;
+    });
+  }
   if (tick_ % static_cast<long>(p_.control_rate_hz) == 0) publish_status(false);
 }
 
@@ -432,7 +522,12 @@ void SimNode::wait_for_subscribers() {
   const auto n = static_cast<std::uint32_t>(p_.wait_for_subscribers);
   rosgraph_msgs::Clock clock;
   clock.clock = ros::Time(kStartTimeS);
-  while (ros::ok() && (image_pub_.getNumSubscribers() < n || tf_pub_.getNumSubscribers() < n)) {
+  // The person's topics too: a message before the node has connected would be lost.
+  const std::uint32_t teleop = p_.person ? 1 : 0;
+  while (ros::ok() && (image_pub_.getNumSubscribers() < n || tf_pub_.getNumSubscribers() < n ||
+                       (p_.person && (teleop_pub_.getNumSubscribers() < teleop ||
+                                      request_pub_.getNumSubscribers() < teleop)) ||
+                       (p_.lock_step && !ack_))) {
     clock_pub_.publish(clock);
     ros::spinOnce();
     ros::WallDuration(0.05).sleep();
@@ -443,12 +538,12 @@ void SimNode::run() {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   wait_for_subscribers();
+  const double dt_control = 1.0 / p_.control_rate_hz;
   while (ros::ok() && t_s_ < p_.preroll_s + p_.max_time_s) {
-    tick();
+    // The next tick's clock goes out at its time at the real-time factor (at most that fast).
+    tick(start + std::chrono::duration_cast<Clock::duration>(
+                     std::chrono::duration<double>((t_s_ + dt_control) / p_.realtime_factor)));
     ros::spinOnce();
-    const auto due = start + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(t_s_ / p_.realtime_factor));
-    std::this_thread::sleep_until(due);
   }
   publish_status(true);
   ROS_INFO(

@@ -163,4 +163,10 @@ void RosInputs::before_step(double now_s, const robot::RobotRuntime& runtime,
   timings_.resolve.add(wall_ms_since(t0));
 }
 
+double RosInputs::latest_pose_stamp_s() const {
+  const auto latest =
+      lookup_pose(tf_, sensor_->config().map_frame, sensor_->config().base_frame, 0.0);
+  return latest ? latest->stamp_s : -1e300;
+}
+
 }  // namespace rb5::ros1

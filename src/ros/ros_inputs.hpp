@@ -48,6 +48,8 @@ class RosInputs {
   NodeTimings& timings() { return timings_; }
   double last_stamp_s() const { return sensor_->last_stamp_s(); }
   const std::string& camera_frame() const { return camera_frame_; }
+  /// The stamp of the newest map -> base_link in tf (-inf when there is none) [s].
+  double latest_pose_stamp_s() const;
 
  private:
   tf2_ros::Buffer tf_{ros::Duration(30.0)};

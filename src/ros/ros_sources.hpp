@@ -65,6 +65,7 @@ class RosSensorSource : public robot::SensorSource {
   std::optional<robot::SensorFrame> poll(double now_s) override;
 
   const SourceCounters& counters() const { return counters_; }
+  const RosSourceConfig& config() const { return config_; }
   /// The newest stamp delivered (-inf before the first) [s].
   double last_stamp_s() const { return last_stamp_s_; }
 

@@ -21,6 +21,14 @@ const char* to_string(TeleopRequest request) {
   return "?";
 }
 
+std::optional<TeleopRequest> teleop_request_from(std::string_view name) {
+  for (auto r : {TeleopRequest::kTakeOver, TeleopRequest::kHandBack, TeleopRequest::kHold,
+                 TeleopRequest::kEstop, TeleopRequest::kReleaseEstop}) {
+    if (name == to_string(r)) return r;
+  }
+  return std::nullopt;
+}
+
 radio::Message teleop_message(TeleopRequest request) {
   switch (request) {
     case TeleopRequest::kTakeOver:

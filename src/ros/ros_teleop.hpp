@@ -7,6 +7,7 @@
 // clamped as a joystick's; a hand-back resumes autonomy from the new pose. No ROS types here.
 #pragma once
 #include <optional>
+#include <string_view>
 
 #include "common/robot_config.hpp"
 #include "radio/messages.hpp"
@@ -16,6 +17,9 @@ namespace rb5::ros1 {
 
 enum class TeleopRequest { kTakeOver, kHandBack, kHold, kEstop, kReleaseEstop };
 const char* to_string(TeleopRequest request);
+/// The request a name (to_string's: "take_over", ...) stands for; nullopt for any other text.
+/// The topic rb5/teleop/request carries these names: a rosbag records it, not a service call.
+std::optional<TeleopRequest> teleop_request_from(std::string_view name);
 
 /// The base station's message for a request.
 radio::Message teleop_message(TeleopRequest request);

@@ -10,8 +10,9 @@
 #  3. the person: tests/ros/data/constriction.yaml, where the explorer starts in a passage it
 #     refuses and asks for help; the simulator node's scripted person answers through the rb5
 #     node's services and teleop topic, and the explorer goes on in the hallway beyond; and on
-#     the same simulator run `rb5 robot --ros` (the robot program, its wheel command to the
-#     emulated Teensy on a pty) plans on the ROS frames;
+#     the same simulator run `rb5 robot --ros` (the robot program, under the namespace robot, its
+#     wheel command on /robot/cmd_vel) plans on the ROS frames and publishes rb5_ros_node's
+#     outputs;
 #  4. bad messages: rb5_ros_bad_input against another fresh node (wall clock).
 # One rosmaster for all. Usage:
 #   ros_graph_test.sh RB5 RB5_ROS_NODE RB5_SIM_NODE RB5_ROS_CHECKER RB5_ROS_BAD_INPUT MOTOR_EMULATOR
@@ -53,17 +54,19 @@ master_call() {
 for _ in $(seq 100); do master_call 'p.getSystemState("/t")' 2>/dev/null && break; sleep 0.1; done
 master_call 'p.getSystemState("/t")' >/dev/null || fail "rosmaster did not start on port $port"
 
-# Waits (up to 60 s) until the master has the rb5 node publishing TOPIC and SUBSCRIBER
-# subscribed to it, then a little more for the connection: no decision goes unrecorded.
+# Waits (up to 60 s) until the master has PUBLISHER (the rb5 node /rb5 unless given) publishing
+# TOPIC and SUBSCRIBER subscribed to it, then a little more for the connection: no decision goes
+# unrecorded.
 wait_linked() {
+  local publisher=${3:-/rb5}
   master_call "import time
 for _ in range(600):
     s = p.getSystemState('/t')[2]
     pubs, subs = dict(s[0]), dict(s[1])
-    if '/rb5' in pubs.get('$1', []) and '$2' in subs.get('$1', []): break
+    if '$publisher' in pubs.get('$1', []) and '$2' in subs.get('$1', []): break
     time.sleep(0.1)
 else:
-    sys.exit('$2 is not linked to the rb5 node on $1')" || fail "$2 is not linked to the rb5 node on $1"
+    sys.exit('$2 is not linked to $publisher on $1')" || fail "$2 is not linked to $publisher on $1"
   sleep 0.5
 }
 stop() {  # stop one process of ours by pid and wait for it
@@ -85,6 +88,10 @@ boundary=$(boundary_of "$WORLD")
 # on other frames than a fresh node would, so the graph runs with 2 s (the refusal itself is
 # checked in phase 4 with 0.5 s).
 node_args=(_min_planning_interval_s:=0.3 _frame_age_limit_s:=2.0)
+# The graphs run in lock-step (the simulator, or the bag's player, holds its clock each tick until
+# the rb5 node has taken the tick's inputs and stepped on them): a starved machine slows them, it
+# does not change their decisions.
+lock_step=(_lock_step:=true)
 if [ "$boundary" != "[]" ]; then node_args+=(_boundary:="$boundary"); fi
 json_field() { /usr/bin/python3 -c "import json,sys; v = json.loads(sys.argv[1]); [v := v[k] for k in sys.argv[2].split('.')]; print(v)" "$1" "$2"; }
 inputs=(/camera/depth/image_rect_raw /camera/depth/camera_info /tf /tf_static)
@@ -123,21 +130,73 @@ sleep 1
 master_call 'p.setParam("/t", "/use_sim_time", True)' >/dev/null
 "$CHECKER" "$work/live.txt" __name:=checker_live >"$work/checker_live.log" 2>&1 &
 checker=$!; pids+=("$checker")
-"$NODE" "${node_args[@]}" __name:=rb5 >"$work/node_live.log" 2>&1 &
+"$NODE" "${node_args[@]}" "${lock_step[@]}" __name:=rb5 >"$work/node_live.log" 2>&1 &
 node=$!; pids+=("$node")
 wait_linked /rb5/chosen_phi /checker_live
+# The robot program on the same run: `rb5 robot --ros` for 20 s of ROS time (the simulated
+# clock), its Teensy the emulated one on a pty (idle: ~output cmd_vel).
+"$EMU" --link "$work/tty" --exit-after-s 300 >"$work/emu.log" 2>&1 &
+emu=$!; pids+=("$emu")
+for _ in $(seq 50); do [ -e "$work/tty" ] && break; sleep 0.1; done
+[ -e "$work/tty" ] || fail "the motor emulator's pty did not appear"
+printf 'robot_io: {serial_device: %s/tty}\n' "$work" >"$work/robot.yaml"
+# The robot program under the namespace robot (ROS_NAMESPACE), its wheel command on /cmd_vel's
+# place there (~output cmd_vel, /robot/cmd_vel: the body is the rb5 node's); its private
+# parameters from the master (rb5 robot takes no ROS arguments).
+master_call 'p.setParam("/t", "/robot/rb5_robot/output", "cmd_vel"); p.setParam("/t", "/robot/rb5_robot/cmd_vel_topic", "/robot/cmd_vel"); p.setParam("/t", "/robot/rb5_robot/frame_age_limit_s", 2.0)' >/dev/null
+"$CHECKER" "$work/robot.txt" robot __name:=checker_robot >"$work/checker_robot.log" 2>&1 &
+checker_robot=$!; pids+=("$checker_robot")
+ROS_NAMESPACE=robot "$RB5" robot --config "$work/robot.yaml" --ros --duration 20 \
+  --out "$work/robot_ros" >"$work/robot_ros.log" 2>&1 &
+robot=$!; pids+=("$robot")
+wait_linked /robot/rb5/state /checker_robot /robot/rb5_robot
 t0=$(date +%s.%N)
+# Three on the depth topic and /tf: the rb5 node, the robot program and the recorder.
 "$SIM" _world:="$WORLD" _seed:=1 _max_time_s:="$SIM_TIME_S" _realtime_factor:="$FACTOR" \
-  _wait_for_subscribers:=2 __name:=rb5_sim >"$work/sim.log" 2>&1 &
+  _wait_for_subscribers:=3 "${lock_step[@]}" __name:=rb5_sim >"$work/sim.log" 2>&1 &
 sim=$!; pids+=("$sim")
 rviz_check=$(rviz_topics_check)
+# Every output of rb5_ros_node is the robot program's too (the same publishers), and its
+# take-over services are up once it runs (asked of the master while the graph runs, up to 60 s).
+master_call "import time
+for _ in range(120):
+    s = p.getSystemState('/t')[2]
+    pubs, srvs = dict(s[0]), dict(s[2])
+    want = ['/robot/rb5/' + t for t in ('explored', 'plan_markers', 'coverage_stack', 'state', 'chosen_phi', 'events')] + ['/robot/cmd_vel', '/diagnostics']
+    bad = [t for t in want if '/robot/rb5_robot' not in pubs.get(t, [])]
+    bad += [v for v in ('take_over', 'hand_back', 'hold', 'estop', 'release_estop') if '/robot/rb5_robot/' + v not in srvs]
+    if not bad: break
+    time.sleep(0.5)
+sys.exit('rb5 robot --ros does not publish / serve: ' + ' '.join(bad) if bad else 0)" ||
+  fail "rb5 robot --ros lacks some of rb5_ros_node's outputs"
 wait "$sim" || fail "rb5_sim_node failed"
+wait "$robot" || fail "rb5 robot --ros failed"
 t1=$(date +%s.%N)
 echo "$rviz_check"
 case "$rviz_check" in "rviz: every"*) ;; *) fail "$rviz_check" ;; esac
 sleep 1
 stop "$node"; stop "$record"; stop "$checker"
 phase_done "live run"
+stop "$emu"
+shutdown_event=$(grep '"event":"shutdown"' "$work/robot_ros/events.jsonl" | tail -n 1 || true)
+[ -n "$shutdown_event" ] || fail "rb5 robot --ros logged no shutdown"
+robot_steps=$(json_field "$shutdown_event" planning_steps)
+robot_frames=$(json_field "$shutdown_event" frames_received)
+stop "$checker_robot"
+robot_state=$(grep '^/robot/rb5/state ' "$work/robot.txt" | tail -n 1 | cut -d' ' -f2- || true)
+[ -n "$robot_state" ] || fail "no /robot/rb5/state from rb5 robot --ros"
+robot_state_steps=$(json_field "$robot_state" planning_steps)
+robot_phis=$(grep -c '^/robot/rb5/chosen_phi ' "$work/robot.txt" || true)
+robot_moving=$(awk '$1 == "/robot/cmd_vel" && ($2 > 0.01 || $2 < -0.01) {n++} END {print n + 0}' "$work/robot.txt")
+echo "rb5 robot --ros: 20 s of ROS time: $robot_frames frames received, $robot_steps planning steps; on ROS: state $robot_state_steps planning steps, $robot_phis phis chosen, $robot_moving moving /robot/cmd_vel"
+# 2 Hz frames, less the simulated computer's busy periods, over 20 s.
+[ "$robot_steps" -ge 20 ] || fail "rb5 robot --ros planned only $robot_steps times on the ROS frames"
+# Its outputs carry its decisions: the state counts the planning (the last one may come after
+# the last published state), phis are chosen, and its wheel command moves on /robot/cmd_vel.
+[ "$robot_state_steps" -ge 20 ] || fail "rb5 robot --ros: its rb5/state says $robot_state_steps planning steps"
+[ "$robot_phis" -ge 1 ] || fail "rb5 robot --ros chose no phi on /robot/rb5/chosen_phi"
+[ "$robot_moving" -ge 20 ] || fail "rb5 robot --ros: only $robot_moving moving commands on /robot/cmd_vel"
+! grep -q '"what":"source"' "$work/robot_ros/events.jsonl" || fail "rb5 robot --ros: a source failed"
 status=$(grep '^/rb5_sim/status ' "$work/live.txt" | tail -n 1 | cut -d' ' -f2- || true)
 [ -n "$status" ] || fail "no /rb5_sim/status from the simulator"
 if [ "$boundary" != "[]" ]; then
@@ -184,26 +243,19 @@ printf 'live ROS graph: %s, %s s simulated in %.1f s wall: coverage %.1f %% (rb5
   fail "ROS coverage $ros_cov % is more than 3 points outside rb5 explore's $explore_min-$explore_max % (seeds 1-3)"
 [ "$phis_live" -ge "$PHIS" ] || fail "only $phis_live chosen path functions in the live run"
 
-# 2. The replay: the bag into a fresh node, no simulator, played up to 2 s (of ROS time) after
-# the live run chose its PHIS-th phi (the decisions after that are not compared).
+# 2. The replay: the bag into a fresh node, no simulator, up to 2 s (of ROS time) after the live
+# run chose its PHIS-th phi (the decisions after that are not compared). The bag is played in
+# lock-step (lock_step_play.py: each /clock held until the node has taken what came before it),
+# so the node takes each message at the ROS time the live node took it however busy the machine.
 phi_last_s=$(grep -m "$PHIS" '^/rb5/chosen_phi ' "$work/live.txt" | tail -n 1 | cut -d' ' -f2)
-play_s=$(/usr/bin/python3 - "$work/run.bag" "$phi_last_s" <<'PY'
-import sys, rosbag
-bag = rosbag.Bag(sys.argv[1])
-target_s, start_s = float(sys.argv[2]) + 2.0, bag.get_start_time()
-for _, msg, t in bag.read_messages(topics=["/clock"]):
-    if msg.clock.to_sec() >= target_s:
-        print(round(t.to_sec() - start_s + 0.5, 1)); break
-else:
-    print(round(bag.get_end_time() - start_s + 1.0, 1))
-PY
-)
+play_until_s=$(/usr/bin/python3 -c "print($phi_last_s + 2.0)")
 "$CHECKER" "$work/replay.txt" __name:=checker_replay >"$work/checker_replay.log" 2>&1 &
 checker=$!; pids+=("$checker")
-"$NODE" "${node_args[@]}" __name:=rb5 >"$work/node_replay.log" 2>&1 &
+"$NODE" "${node_args[@]}" "${lock_step[@]}" __name:=rb5 >"$work/node_replay.log" 2>&1 &
 node=$!; pids+=("$node")
 wait_linked /rb5/chosen_phi /checker_replay
-rosbag play -q -u "$play_s" "$work/run.bag" >"$work/play.log" 2>&1 || fail "rosbag play failed"
+"$here/lock_step_play.py" "$work/run.bag" "$play_until_s" >"$work/play.log" 2>&1 ||
+  fail "lock_step_play.py failed: $(tail -n 3 "$work/play.log")"
 sleep 1
 stop "$node"; stop "$checker"
 # grep -m, not a pipe into head: head's early exit would fail the pipeline (set -o pipefail).
@@ -213,7 +265,7 @@ if ! diff "$work/phis_live.txt" "$work/phis_replay.txt" >"$work/phis.diff"; then
   cat "$work/phis.diff" >&2
   fail "the replay's first $PHIS chosen path functions differ from the live run's"
 fi
-echo "replay ($play_s s of the bag): the first $PHIS chosen path functions are the live run's (stamps and parameters)"
+echo "replay (the bag up to $play_until_s s of ROS time, lock-step): the first $PHIS chosen path functions are the live run's (stamps and parameters)"
 phase_done "replay"
 
 # 3. The person. The explorer starts in a passage narrower than it plans through and asks for
@@ -221,33 +273,30 @@ phase_done "replay"
 # drives with rb5/teleop/cmd_vel through the rb5 node (its /cmd_vel moves the body) and hands
 # back; the explorer leaves Manual and the robot ends out of the passage (it ends at x = 4 m) in
 # the hallway, 0 collisions. rb5 explore on the same world: the same help at 1.1 s (seeds 1-3).
-# The robot program on the same run: `rb5 robot --ros` for 20 s of ROS time (the simulated clock),
-# its motors the emulated Teensy (the body is the rb5 node's): it takes its frames and poses
-# from ROS and plans on them.
 person_world="$here/data/constriction.yaml"
-"$EMU" --link "$work/tty" --exit-after-s 300 >"$work/emu.log" 2>&1 &
-emu=$!; pids+=("$emu")
-for _ in $(seq 50); do [ -e "$work/tty" ] && break; sleep 0.1; done
-[ -e "$work/tty" ] || fail "the motor emulator's pty did not appear"
-printf 'robot_io: {serial_device: %s/tty}\n' "$work" >"$work/robot.yaml"
-"$RB5" robot --config "$work/robot.yaml" --ros --duration 20 --out "$work/robot_ros" \
-  >"$work/robot_ros.log" 2>&1 &
-robot=$!; pids+=("$robot")
+# The person's take-over and drive are topics (rb5/teleop/request, rb5/teleop/cmd_vel): the bag
+# holds them with the sensors, for the replay below. On the wall clock, as in phase 1.
+master_call 'p.setParam("/t", "/use_sim_time", False)' >/dev/null
+rosbag record -O "$work/person.bag" "${inputs[@]}" /clock /rb5/teleop/cmd_vel /rb5/teleop/request \
+  __name:=record_person >"$work/record_person.log" 2>&1 &
+record=$!; pids+=("$record")
+sleep 1
+master_call 'p.setParam("/t", "/use_sim_time", True)' >/dev/null
 "$CHECKER" "$work/person.txt" __name:=checker_person >"$work/checker_person.log" 2>&1 &
 checker=$!; pids+=("$checker")
-"$NODE" _min_planning_interval_s:=0.3 _frame_age_limit_s:=2.0 \
-  _boundary:="$(boundary_of "$person_world")" __name:=rb5 \
-  >"$work/node_person.log" 2>&1 &
+person_args=(_min_planning_interval_s:=0.3 _frame_age_limit_s:=2.0 _boundary:="$(boundary_of "$person_world")")
+"$NODE" "${person_args[@]}" "${lock_step[@]}" __name:=rb5 >"$work/node_person.log" 2>&1 &
 node=$!; pids+=("$node")
 wait_linked /rb5/events /checker_person
+wait_linked /rb5/chosen_phi /checker_person
+# Two on the depth topic and /tf: the rb5 node and the recorder.
 "$SIM" _world:="$person_world" _seed:=1 _max_time_s:="$PERSON_TIME_S" \
-  _realtime_factor:="$PERSON_FACTOR" _wait_for_subscribers:=2 __name:=rb5_sim \
+  _realtime_factor:="$PERSON_FACTOR" _wait_for_subscribers:=2 "${lock_step[@]}" __name:=rb5_sim \
   >"$work/sim_person.log" 2>&1 &
 sim=$!; pids+=("$sim")
 wait "$sim" || fail "rb5_sim_node (person) failed"
-wait "$robot" || fail "rb5 robot --ros failed"
 sleep 1
-stop "$node"; stop "$checker"
+stop "$node"; stop "$record"; stop "$checker"
 status=$(grep '^/rb5_sim/status ' "$work/person.txt" | tail -n 1 | cut -d' ' -f2- || true)
 [ -n "$status" ] || fail "no /rb5_sim/status from the simulator (person)"
 events=$(grep '^/rb5/events ' "$work/person.txt" | cut -d' ' -f2- || true)
@@ -268,16 +317,38 @@ printf 'person: %s s of the constriction world: help requests %s, take-overs %s,
 [ "$(json_field "$status" collisions)" = 0 ] || fail "collisions in the person run"
 /usr/bin/python3 -c "import sys; sys.exit(0 if $person_x > 4.5 else 1)" ||
   fail "the robot ended at x = $person_x m, not out of the passage (0-4 m)"
-stop "$emu"
-shutdown_event=$(grep '"event":"shutdown"' "$work/robot_ros/events.jsonl" | tail -n 1 || true)
-[ -n "$shutdown_event" ] || fail "rb5 robot --ros logged no shutdown"
-robot_steps=$(json_field "$shutdown_event" planning_steps)
-robot_frames=$(json_field "$shutdown_event" frames_received)
-echo "rb5 robot --ros: 20 s of ROS time: $robot_frames frames received, $robot_steps planning steps"
-# 2 Hz frames, less the simulated computer's busy periods, over 20 s.
-[ "$robot_steps" -ge 20 ] || fail "rb5 robot --ros planned only $robot_steps times on the ROS frames"
-! grep -q '"what":"source"' "$work/robot_ros/events.jsonl" || fail "rb5 robot --ros: a source failed"
 phase_done "person"
+
+# 3b. The person's run replayed: the bag (sensors, /clock and the person's teleop topics) into a
+# fresh node, no simulator: the same chosen path functions as the live run, all of them, across
+# the take-over and the hand-back (at least 3 chosen after the hand-back).
+"$CHECKER" "$work/person_replay.txt" __name:=checker_person_replay >"$work/checker_person_replay.log" 2>&1 &
+checker=$!; pids+=("$checker")
+"$NODE" "${person_args[@]}" "${lock_step[@]}" __name:=rb5 >"$work/node_person_replay.log" 2>&1 &
+node=$!; pids+=("$node")
+wait_linked /rb5/chosen_phi /checker_person_replay
+wait_linked /rb5/events /checker_person_replay
+"$here/lock_step_play.py" "$work/person.bag" >"$work/play_person.log" 2>&1 ||
+  fail "lock_step_play.py (person) failed: $(tail -n 3 "$work/play_person.log")"
+sleep 1
+stop "$node"; stop "$checker"
+grep '^/rb5/chosen_phi ' "$work/person.txt" >"$work/person_phis_live.txt" || true
+grep '^/rb5/chosen_phi ' "$work/person_replay.txt" >"$work/person_phis_replay.txt" || true
+hand_back_s=$(grep '^/rb5/events ' "$work/person.txt" | cut -d' ' -f2- | /usr/bin/python3 -c "import json, sys
+t = [e['t_s'] for e in map(json.loads, sys.stdin) if e.get('event') == 'ros_teleop' and e.get('requested') == 'hand_back']
+print(t[0] if t else 1e300)")
+phis_after=$(awk -v t="$hand_back_s" '$2 > t {n++} END {print n + 0}' "$work/person_phis_live.txt")
+replay_events=$(grep '^/rb5/events ' "$work/person_replay.txt" | cut -d' ' -f2- || true)
+replay_take_overs=$(printf '%s\n' "$replay_events" | grep -c '"requested":"take_over"' || true)
+replay_hand_backs=$(printf '%s\n' "$replay_events" | grep -c '"requested":"hand_back"' || true)
+echo "person replay: $(wc -l <"$work/person_phis_live.txt") chosen path functions live ($phis_after after the hand-back at $hand_back_s s), $(wc -l <"$work/person_phis_replay.txt") replayed; take-overs / hand-backs replayed $replay_take_overs / $replay_hand_backs"
+[ "$replay_take_overs" -ge 1 ] && [ "$replay_hand_backs" -ge 1 ] || fail "the replay did not take over and hand back"
+[ "$phis_after" -ge 3 ] || fail "only $phis_after path functions chosen after the hand-back"
+if ! diff "$work/person_phis_live.txt" "$work/person_phis_replay.txt" >"$work/person_phis.diff"; then
+  cat "$work/person_phis.diff" >&2
+  fail "the replay of the person's run chose other path functions than the live run"
+fi
+phase_done "person replay"
 
 # 4. Bad messages into a fresh node on the wall clock (state and diagnostics at 4 Hz).
 master_call 'p.setParam("/t", "/use_sim_time", False)' >/dev/null

@@ -23,6 +23,18 @@ TEST(RosTeleop, EachRequestIsTheBaseStationsMessage) {
   EXPECT_STREQ(to_string(TeleopRequest::kReleaseEstop), "release_estop");
 }
 
+// rb5/teleop/request carries the names: each reads back as its request, nothing else does.
+TEST(RosTeleop, RequestNamesReadBack) {
+  for (auto r : {TeleopRequest::kTakeOver, TeleopRequest::kHandBack, TeleopRequest::kHold,
+                 TeleopRequest::kEstop, TeleopRequest::kReleaseEstop}) {
+    EXPECT_EQ(teleop_request_from(to_string(r)), r) << to_string(r);
+  }
+  EXPECT_FALSE(teleop_request_from("take over"));
+  EXPECT_FALSE(teleop_request_from("TAKE_OVER"));
+  EXPECT_FALSE(teleop_request_from(""));
+  EXPECT_FALSE(teleop_request_from("take_over "));
+}
+
 TEST(RosTeleop, TwistBecomesTheJoystickCommandThatGivesIt) {
   const RobotConfig robot;  // 0.5 m/s, 0.8 rad/s
   const auto d = drive_from_twist(0.2, -0.16, robot);
