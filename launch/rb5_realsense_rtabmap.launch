@@ -15,6 +15,8 @@
   <!-- The camera mount on the robot: x y z yaw pitch roll (pitch positive = down). -->
   <arg name="camera_mount" default="0.25 0 0.45 0 0.2269 0"/>
   <arg name="rviz" default="false" doc="also start RViz with rviz/rb5.rviz"/>
+  <arg name="rb5" default="true"
+       doc="start rb5_ros_node; false: the sensors only, for `rb5 robot --ros` (deploy/rb5-ros.service)"/>
 
   <include file="$(find realsense2_camera)/launch/rs_camera.launch">
     <arg name="align_depth" value="true"/>
@@ -40,7 +42,7 @@
     <arg name="rtabmapviz" value="false"/>
   </include>
 
-  <include file="$(dirname)/rb5.launch">
+  <include file="$(dirname)/rb5.launch" if="$(arg rb5)">
     <arg name="config" value="$(arg config)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="rviz" value="$(arg rviz)"/>

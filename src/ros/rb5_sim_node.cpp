@@ -252,6 +252,8 @@ class SimNode {
   ros::Publisher teleop_pub_, request_pub_;
   std::optional<LockStepAck> ack_;
   std::size_t teleop_out_ = 0;
+  std::size_t teleop_requests_ = 0;  ///< of teleop_out_, on rb5/teleop/request
+  ros::Publisher tick_pub_;
   std::size_t help_requests_seen_ = 0;
   bool help_pending_ = false;
   bool person_driving_ = false;
@@ -302,6 +304,7 @@ SimNode::SimNode(ros::NodeHandle& nh, const SimParams& p, const Config& core,
             command_t_s_ = t_s_;  // on the simulated clock
           }));
   if (p_.lock_step) {
+    tick_pub_ = nh.advertise<std_msgs::String>("/rb5_sim/tick", 100);
     lock_step_sub_ = nh.subscribe<std_msgs::String>(
         p_.rb5_node + "/lock_step", 100,
         boost::function<void(const std_msgs::String::ConstPtr&)>(
@@ -410,6 +413,7 @@ void SimNode::request_rb5(const char* request) {
   msg.data = request;
   request_pub_.publish(msg);
   ++teleop_out_;
+  ++teleop_requests_;
 }
 
 void SimNode::wait_for_rb5(const char* what, const std::function<bool(const LockStepAck&)>& ready) {
@@ -514,6 +518,15 @@ void SimNode::tick(const std::chrono::steady_clock::time_point& due) {
     wait_for_rb5("the tick's frame and teleop", [&](const LockStepAck& a) {
       return a.frames_in >= frames_ && a.teleop_in >= teleop_out_;
     });
+    // What this tick published, in all, for a bag of the run (tests/ros/lock_step_play.py
+    // replays it tick by tick: the bag's receive times need not keep a tick's order).
+    std_msgs::String manifest;
+    manifest.data = nlohmann::json{{"t_s", stamp_s},
+                                   {"frames", frames_},
+                                   {"teleop_cmd_vel", teleop_out_ - teleop_requests_},
+                                   {"teleop_request", teleop_requests_}}
+                        .dump();
+    tick_pub_.publish(manifest);
   }
   if (tick_ % static_cast<long>(p_.control_rate_hz) == 0) publish_status(false);
 }

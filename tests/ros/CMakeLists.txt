@@ -14,6 +14,7 @@ target_link_libraries(rb5_ros_bad_input PRIVATE rb5::ros nlohmann_json::nlohmann
 add_test(NAME ros_graph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros_graph_test.sh $<TARGET_FILE:rb5>
   $<TARGET_FILE:rb5_ros_node> $<TARGET_FILE:rb5_sim_node> $<TARGET_FILE:rb5_ros_checker>
   $<TARGET_FILE:rb5_ros_bad_input> $<TARGET_FILE:rb5-motor-emulator>)
-# Alone: it runs on the wall clock (2x real time) and must not share the 2 cores with others.
+# Alone: its graphs run in lock-step (at most 4x real time), but rb5 robot --ros beside them,
+# the bad-message phase and the time limit are on the wall clock.
 # About 2 minutes on 2 busy cores (docs/ros.md); the timeout only guards against a hang.
 set_tests_properties(ros_graph PROPERTIES LABELS "ros" TIMEOUT 360 RUN_SERIAL TRUE)

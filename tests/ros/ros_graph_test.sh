@@ -3,27 +3,29 @@
 # simulated RealSense + RTAB-Map), rb5_ros_node and rb5_ros_checker (which records the topics).
 #  1. exploration: hallway-loop for RB5_ROS_TEST_TIME_S simulated seconds; the coverage truth
 #     and the collisions come from the simulator's topics; the coverage must be within 3 points of
-#     `rb5 explore` over the same time (the range of seeds 1-3), with 0 collisions;
+#     `rb5 explore` over the same time (the range of seeds 1-3), with 0 collisions; on the same
+#     simulator run `rb5 robot --ros` (the robot program, under the namespace robot, its wheel
+#     command on /robot/cmd_vel) plans on the ROS frames and publishes rb5_ros_node's outputs;
 #  2. replay: the run's inputs (and /clock), recorded with rosbag, played into a fresh rb5 node
-#     (no simulator): its first RB5_ROS_TEST_PHIS chosen path functions must be the live run's;
-#     (the bag is played only up to a little after the live run chose them);
+#     (no simulator) in lock-step: its first RB5_ROS_TEST_PHIS chosen path functions must be the
+#     live run's (the bag is played only up to a little after the live run chose them);
 #  3. the person: tests/ros/data/constriction.yaml, where the explorer starts in a passage it
 #     refuses and asks for help; the simulator node's scripted person answers through the rb5
-#     node's services and teleop topic, and the explorer goes on in the hallway beyond; and on
-#     the same simulator run `rb5 robot --ros` (the robot program, under the namespace robot, its
-#     wheel command on /robot/cmd_vel) plans on the ROS frames and publishes rb5_ros_node's
-#     outputs;
+#     node's teleop topics, and the explorer goes on in the hallway beyond; 3b. that run's bag
+#     (the teleop topics too) replayed: all its chosen path functions, across the hand-back;
 #  4. bad messages: rb5_ros_bad_input against another fresh node (wall clock).
+# Phases 1-3b run in lock-step (rb5_sim_node and lock_step_play.py hold /clock until the rb5
+# node has stepped: docs/ros.md, "Lock-step"); the real-time factors are top speeds.
 # One rosmaster for all. Usage:
 #   ros_graph_test.sh RB5 RB5_ROS_NODE RB5_SIM_NODE RB5_ROS_CHECKER RB5_ROS_BAD_INPUT MOTOR_EMULATOR
 set -euo pipefail
 RB5=$1 NODE=$2 SIM=$3 CHECKER=$4 BAD=$5 EMU=$6
 SIM_TIME_S=${RB5_ROS_TEST_TIME_S:-60}
-FACTOR=${RB5_ROS_TEST_REALTIME_FACTOR:-2}
+FACTOR=${RB5_ROS_TEST_REALTIME_FACTOR:-4}
 PHIS=${RB5_ROS_TEST_PHIS:-20}
 WORLD=${RB5_ROS_TEST_WORLD:-hallway-loop}
 PERSON_TIME_S=${RB5_ROS_TEST_PERSON_TIME_S:-40}
-PERSON_FACTOR=${RB5_ROS_TEST_PERSON_REALTIME_FACTOR:-3}
+PERSON_FACTOR=${RB5_ROS_TEST_PERSON_REALTIME_FACTOR:-6}
 here=$(cd "$(dirname "$0")" && pwd)
 SECONDS=0
 phase_start=0
@@ -120,11 +122,9 @@ print(("rviz: topics without a publisher (or not the rb5 node's): " + " ".join(b
 PY
 }
 
-# 1. The live run. rosbag record runs on the wall clock (started before use_sim_time is set) and
-# records /clock too: its receive times then follow the graph closely (on the simulated clock
-# they lag behind under load and bunch frames together), and the replay takes its clock from the
-# recorded /clock.
-rosbag record -O "$work/run.bag" "${inputs[@]}" /clock __name:=record >"$work/record.log" 2>&1 &
+# 1. The live run. rosbag record keeps the inputs, /clock and the simulator's tick manifests
+# (/rb5_sim/tick: what each tick published), from which the replay rebuilds the ticks.
+rosbag record -O "$work/run.bag" "${inputs[@]}" /clock /rb5_sim/tick __name:=record >"$work/record.log" 2>&1 &
 record=$!; pids+=("$record")
 sleep 1
 master_call 'p.setParam("/t", "/use_sim_time", True)' >/dev/null
@@ -269,19 +269,16 @@ echo "replay (the bag up to $play_until_s s of ROS time, lock-step): the first $
 phase_done "replay"
 
 # 3. The person. The explorer starts in a passage narrower than it plans through and asks for
-# help; the simulator node's scripted person (rb5 explore's) takes over through ~take_over,
-# drives with rb5/teleop/cmd_vel through the rb5 node (its /cmd_vel moves the body) and hands
+# help; the simulator node's scripted person (rb5 explore's) takes over through
+# rb5/teleop/request, drives with rb5/teleop/cmd_vel through the rb5 node (its /cmd_vel moves the body) and hands
 # back; the explorer leaves Manual and the robot ends out of the passage (it ends at x = 4 m) in
 # the hallway, 0 collisions. rb5 explore on the same world: the same help at 1.1 s (seeds 1-3).
 person_world="$here/data/constriction.yaml"
 # The person's take-over and drive are topics (rb5/teleop/request, rb5/teleop/cmd_vel): the bag
-# holds them with the sensors, for the replay below. On the wall clock, as in phase 1.
-master_call 'p.setParam("/t", "/use_sim_time", False)' >/dev/null
-rosbag record -O "$work/person.bag" "${inputs[@]}" /clock /rb5/teleop/cmd_vel /rb5/teleop/request \
+# holds them with the sensors and the simulator's tick manifests, for the replay below.
+rosbag record -O "$work/person.bag" "${inputs[@]}" /clock /rb5_sim/tick /rb5/teleop/cmd_vel /rb5/teleop/request \
   __name:=record_person >"$work/record_person.log" 2>&1 &
 record=$!; pids+=("$record")
-sleep 1
-master_call 'p.setParam("/t", "/use_sim_time", True)' >/dev/null
 "$CHECKER" "$work/person.txt" __name:=checker_person >"$work/checker_person.log" 2>&1 &
 checker=$!; pids+=("$checker")
 person_args=(_min_planning_interval_s:=0.3 _frame_age_limit_s:=2.0 _boundary:="$(boundary_of "$person_world")")
