@@ -414,6 +414,12 @@ void SimNode::request_rb5(const char* request) {
   request_pub_.publish(msg);
   ++teleop_out_;
   ++teleop_requests_;
+  // Taken before the Twist that may follow in this tick: on two topics they could come to the
+  // node in either order (a Twist before the take-over is not a manual command).
+  if (p_.lock_step) {
+    wait_for_rb5("the teleop request",
+                 [&](const LockStepAck& a) { return a.teleop_in >= teleop_out_; });
+  }
 }
 
 void SimNode::wait_for_rb5(const char* what, const std::function<bool(const LockStepAck&)>& ready) {

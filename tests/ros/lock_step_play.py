@@ -123,12 +123,14 @@ def main():
             pubs[IMAGE].publish(image)
             pos[IMAGE] += 1
             sent["frames"] += 1
-        for key, topic in teleop.items():
-            msgs = queues.get(topic, [])
+        # A request before the tick's Twist, taken before it, as the simulator sends them.
+        for key in ("teleop_request", "teleop_cmd_vel"):
+            topic, msgs = teleop[key], queues.get(teleop[key], [])
             while pos.get(topic, 0) < min(counts[key], len(msgs)):
                 pubs[topic].publish(msgs[pos[topic]])
                 pos[topic] += 1
                 sent["teleop"] += 1
+            wait("the %s of %.3f s" % (key, c), lambda a: a["teleop_in"] >= sent["teleop"])
         wait("the frames and teleop of %.3f s" % c,
              lambda a: a["frames_in"] >= sent["frames"] and a["teleop_in"] >= sent["teleop"])
     print("lock_step_play: %d ticks, %d frames, %d teleop messages" %
