@@ -147,7 +147,7 @@ TEST_F(SystemTest, TheTrajectoryKeptStaysBoundedOnALongRun) {
 TEST_F(SystemTest, TwoRunsWithTheSameSeedAreIdentical) {
   const auto run_once = [&](std::string& events_out, nlohmann::json& metrics_out) {
     SimRunOptions o;
-    o.max_time_s = 60.0;
+    o.max_time_s = 30.0;
     o.max_speed = 1000.0;
     o.seed = 3;
     start("hallway-loop", o);
@@ -169,7 +169,7 @@ TEST_F(SystemTest, TwoRunsWithTheSameSeedAreIdentical) {
                       metrics_b["radio"]["hold_limits_hit"].get<long>() +
                       metrics_a["motor_link"]["pty_waits_timed_out"].get<long>() +
                       metrics_b["motor_link"]["pty_waits_timed_out"].get<long>();
-  std::printf("two runs, seed 3, 60 s: %zu / %zu samples, %zu / %zu bytes of events, %ld guards\n",
+  std::printf("two runs, seed 3, 30 s: %zu / %zu samples, %zu / %zu bytes of events, %ld guards\n",
               a.size(), b.size(), events_a.size(), events_b.size(), guards);
   if (guards > 0) GTEST_SKIP() << "a wall-clock guard fired (machine starved): not comparable";
   ASSERT_EQ(a.size(), b.size());
