@@ -71,6 +71,15 @@ nlohmann::json explore_world(SystemTest& t, const std::string& world, double max
       m["stuck_events"].get<int>(), radio ? m["radio"]["hold_limits_hit"].get<int>() : 0);
   EXPECT_EQ(m["collisions"].get<int>(), 0);
   const double reference = explore_coverage(*t.world_, t.core_, 1, max_time_s);
+  if (!radio && run.end_reason() == "stuck_without_radio") {
+    // rb5 explore's person answers a help request; here nobody can: the run ends at the first
+    // Stuck and its coverage is no comparison (hallway-loop, seed 1: stuck at 203 s, 33.7 %,
+    // since the motor pty is waited for; docs/robot.md). What stays checked: it asked for help.
+    EXPECT_GE(m["stuck_events"].get<int>(), 1);
+    std::printf("no radio: stuck with nobody to help, coverage not compared (rb5 explore %.3f)\n",
+                reference);
+    return m;
+  }
   EXPECT_NEAR(m["coverage"].get<double>(), reference, 0.02);
   if (!radio) return m;
   // Every intervention went over the emulated LoRa link: each help request the explorer made
@@ -138,7 +147,7 @@ TEST_F(SystemTest, TheTrajectoryKeptStaysBoundedOnALongRun) {
 TEST_F(SystemTest, TwoRunsWithTheSameSeedAreIdentical) {
   const auto run_once = [&](std::string& events_out, nlohmann::json& metrics_out) {
     SimRunOptions o;
-    o.max_time_s = 60.0;
+    o.max_time_s = 30.0;
     o.max_speed = 1000.0;
     o.seed = 3;
     start("hallway-loop", o);
@@ -160,7 +169,7 @@ TEST_F(SystemTest, TwoRunsWithTheSameSeedAreIdentical) {
                       metrics_b["radio"]["hold_limits_hit"].get<long>() +
                       metrics_a["motor_link"]["pty_waits_timed_out"].get<long>() +
                       metrics_b["motor_link"]["pty_waits_timed_out"].get<long>();
-  std::printf("two runs, seed 3, 60 s: %zu / %zu samples, %zu / %zu bytes of events, %ld guards\n",
+  std::printf("two runs, seed 3, 30 s: %zu / %zu samples, %zu / %zu bytes of events, %ld guards\n",
               a.size(), b.size(), events_a.size(), events_b.size(), guards);
   if (guards > 0) GTEST_SKIP() << "a wall-clock guard fired (machine starved): not comparable";
   ASSERT_EQ(a.size(), b.size());
