@@ -29,6 +29,11 @@ class CollisionMap {
   /// edge as blocking (0 outside the grid).
   double clearance_m(const Vec2& p_map) const;
   double clearance_m(int ix, int iy) const;
+  /// The clearance (to the nearest blocking cell's centre, as clearance_m() measures it) at which
+  /// the footprint's width fits [m]: half the width plus half a cell. collides() counts a cell as
+  /// the square it is, so a centre nearer than this to a blocking cell's centre collides at every
+  /// heading (the cell lies within the rectangle grown by half a cell, whichever way it turns).
+  double fit_clearance_m() const { return robot_.half_width_m() + 0.5 * grid_.resolution_m; }
   /// True for blocking cells and beyond the grid's edge.
   bool blocked(int ix, int iy) const {
     return !grid_.contains(ix, iy) || (*blocking_)[grid_.index(ix, iy)] != 0;

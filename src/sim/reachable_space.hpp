@@ -1,6 +1,8 @@
 // The ground truth of "what there is to explore": the free space reachable by the robot's
-// footprint from the start. Centre positions where the footprint fits (clearance >= half width,
-// so the robot fits lengthwise in any passage at least as wide as it is) are flood-filled
+// footprint from the start. Centre positions where the footprint's width fits (fitting_centres():
+// no blocking cell centre nearer than half the width plus half a cell, as the body's collision
+// check counts cells; the robot then fits lengthwise in any passage at least as wide as it is)
+// are flood-filled
 // (8-connected) from the start; the reachable free space is every non-blocking cell within half
 // the width of a reachable centre (the reachable centres dilated by the footprint), inside the
 // world's boundary V when it has one, and that the camera can see from somewhere reachable: a
@@ -28,6 +30,7 @@ struct ViewLimits {
 };
 
 struct ReachableSpace {
+  std::vector<std::uint8_t> fits;    ///< per cell: 1 = the footprint's width fits there
   std::vector<std::uint8_t> centre;  ///< per cell: 1 = a reachable centre position
   std::vector<std::uint8_t> free;    ///< per cell: 1 = reachable free space (the coverage truth)
   std::size_t centre_cells = 0;
@@ -41,7 +44,14 @@ ReachableSpace compute_reachable_space(const CollisionMap& collision, const Vec2
                                        const std::vector<Vec2>& boundary_map = {},
                                        const ViewLimits& view = {});
 
-/// Cells with clearance >= half width, labelled by 8-connected component (0 = not a centre).
+/// Per cell: 1 where the footprint's width fits, at the cell's centre or at a point of its edge or
+/// corner: no blocking cell's centre nearer than CollisionMap::fit_clearance_m() (the body counts
+/// a cell as its square, so a nearer point collides at every heading). Sampling the cell's edge
+/// too keeps a doorway of an even number of cells, which the body passes between two centres.
+std::vector<std::uint8_t> fitting_centres(const CollisionMap& collision);
+
+/// The fitting_centres() cells, labelled by 8-connected component (0 =
+/// not a centre).
 std::vector<int> label_centre_components(const CollisionMap& collision, int& component_count);
 
 }  // namespace rb5::sim

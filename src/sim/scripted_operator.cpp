@@ -36,8 +36,9 @@ ScriptedOperator::ScriptedOperator(const CollisionMap& collision, const Reachabl
 
 bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_t>& seen) {
   const HeightGrid& g = collision_.grid();
-  const double need = collision_.robot().half_width_m() + config_.clearance_margin_m;
-  const double fits = collision_.robot().half_width_m();  // the reachable space's own rule
+  // Where the width fits is the reachable space's own rule (ReachableSpace::fits); the person
+  // prefers this much room.
+  const double need = collision_.fit_clearance_m() + config_.clearance_margin_m;
   const GridIndex s = g.cell_of(true_map.position());
   if (!g.contains(s.ix, s.iy)) return false;
   std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());
@@ -81,7 +82,7 @@ bool ScriptedOperator::plan(const Pose2& true_map, const std::vector<std::uint8_
         if (!g.contains(nx, ny) || collision_.blocked(nx, ny)) continue;
         // The start cell may be tight (the robot is stuck in a tight spot): let it leave.
         const double clearance_m = collision_.clearance_m(nx, ny);
-        if (clearance_m < fits && d > 0.5f) continue;
+        if (!reachable_.fits[static_cast<std::size_t>(g.index(nx, ny))] && d > 0.5f) continue;
         const int j = static_cast<int>(g.index(nx, ny));
         // Prefer the middle of passages (as a person does): steps near walls cost more, and a
         // passage the robot only just fits (it may have driven itself in there) costs much more

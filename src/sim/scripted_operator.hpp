@@ -29,7 +29,8 @@ struct JoystickCommand {
 WheelCommand to_wheel_command(const JoystickCommand& command, const RobotConfig& robot);
 
 struct OperatorConfig {
-  double clearance_margin_m = 0.03;  ///< the path keeps half width + this from blocking cells
+  double clearance_margin_m =
+      0.03;  ///< the path keeps fit_clearance_m() + this from blocking cells
   /// Cost per metre of path through a passage with less than that (but at least half the
   /// robot's width: where it fits) relative to a roomy one, >= 1.
   double tight_passage_cost_factor = 20.0;

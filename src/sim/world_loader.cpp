@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <variant>
@@ -436,6 +437,47 @@ World world_from_occupancy(const OccupancyGrid& occupancy, const WorldLoadOption
   return world;
 }
 
+namespace {
+
+// How far [m] the footprint can drive straight on from `pose_map`, in steps of half a cell, up
+// to `limit_m`.
+double free_run_ahead_m(const CollisionMap& collision, const Pose2& pose_map, double limit_m) {
+  const double step = 0.5 * collision.grid().resolution_m;
+  const Vec2 ahead{std::cos(pose_map.yaw_rad), std::sin(pose_map.yaw_rad)};
+  double run = 0.0;
+  while (run + step <= limit_m) {
+    const Vec2 p = pose_map.position() + (run + step) * ahead;
+    if (collision.collides(Pose2{p.x(), p.y(), pose_map.yaw_rad})) break;
+    run += step;
+  }
+  return run;
+}
+
+// Of 16 headings at `centre_map`, the collision-free one the footprint can drive farthest along
+// (counted up to kStartViewM; ties: the first from east, anticlockwise). A person sets the robot
+// down facing into the room, not a wall a metre away: facing one, a robot that must not turn
+// into ground it has not seen (the safety filter's unknown-sweep rule) can neither turn nor
+// drive (willow_garage_2010's first start faced its corridor's side wall: the frontier
+// explorer stood still until it gave up, rb5 asked for help after 3 s).
+std::optional<Pose2> most_open_heading(const CollisionMap& collision, const Vec2& centre_map) {
+  constexpr int kHeadings = 16;
+  std::optional<Pose2> best;
+  double best_run = -1.0;
+  for (int k = 0; k < kHeadings; ++k) {
+    const Pose2 pose{centre_map.x(), centre_map.y(),
+                     wrap_angle(k * 2.0 * std::numbers::pi / kHeadings)};
+    if (collision.collides(pose)) continue;
+    const double run = free_run_ahead_m(collision, pose, kStartViewM);
+    if (run > best_run + 1e-9) {
+      best_run = run;
+      best = pose;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
 Pose2 automatic_start(const World& world, const RobotConfig& robot) {
   const CollisionMap collision(world.grid, robot);
   int count = 0;
@@ -476,10 +518,7 @@ Pose2 automatic_start(const World& world, const RobotConfig& robot) {
       }
     }
     if (best_d == std::numeric_limits<double>::max()) continue;
-    for (int k = 0; k < 16; ++k) {
-      const Pose2 pose{best.x(), best.y(), wrap_angle(k * std::numbers::pi / 8.0)};
-      if (!collision.collides(pose)) return pose;
-    }
+    if (const std::optional<Pose2> pose = most_open_heading(collision, best)) return *pose;
   }
   throw WorldError(
       world.source_path +

@@ -34,8 +34,13 @@ void check_start_pose(const World& world, const RobotConfig& robot);
 World world_from_occupancy(const OccupancyGrid& occupancy, const WorldLoadOptions& options,
                            const std::string& name, const std::string& source_path);
 
-/// Picks a start for a map without one: the cell with the largest clearance in the largest
-/// region the footprint can reach. Throws WorldError when the footprint fits nowhere.
+/// The automatic start's heading looks for open floor up to this far ahead [m] (the camera's
+/// 3 m perception range: beyond it a longer run shows the robot nothing more at the start).
+inline constexpr double kStartViewM = 3.0;
+
+/// Picks a start for a map without one: in the largest region the footprint can reach, the cell
+/// nearest the region's centroid with room to turn, facing the heading (of 16) the footprint can
+/// drive farthest along, up to kStartViewM. Throws WorldError when the footprint fits nowhere.
 Pose2 automatic_start(const World& world, const RobotConfig& robot);
 
 }  // namespace rb5::sim

@@ -73,6 +73,31 @@ TEST(CoverageTruth, SpaceOnlyEverInTheBlindZoneIsNotCounted) {
   EXPECT_FALSE(seen2.free[longer.index(middle.ix, middle.iy)]);
 }
 
+// Two rooms joined by a straight corridor, on a 0.1 m grid (willow_garage's): the body counts a
+// blocking cell as its square, so a corridor whose free cells span 0.7 m (jamb cell centres
+// 0.8 m apart, 0.40 m from the middle: more than half the 0.762 m width, less than half of it
+// plus half a cell) stops the body at every heading; 0.9 m of free cells lets it through.
+TEST(CoverageTruth, ACorridorTheBodyCannotEnterDoesNotJoinTheRooms) {
+  for (const double corridor_m : {0.7, 0.9}) {
+    SCOPED_TRACE(corridor_m);
+    HeightGrid g = empty_grid(0.0, 0.0, 10.0, 4.0, 0.1);
+    add_box(g, 0.0, 0.0, 10.0, 4.0, 2.5);
+    add_box(g, 0.1, 0.1, 3.9, 3.9, 0.0);               // room A
+    add_box(g, 6.1, 0.1, 9.9, 3.9, 0.0);               // room B
+    add_box(g, 3.9, 1.6, 6.1, 1.6 + corridor_m, 0.0);  // the corridor between them
+    const CollisionMap collision(g, RobotConfig{});
+    const ReachableSpace truth = compute_reachable_space(collision, {2.0, 2.0});
+    const GridIndex b = g.cell_of({8.0, 2.0});
+    const GridIndex mid = g.cell_of({5.0, 1.6 + 0.5 * corridor_m});
+    const bool body_passes = corridor_m > 0.8;
+    EXPECT_EQ(truth.centre[g.index(b.ix, b.iy)] != 0, body_passes);
+    // The truth's verdict is the body's: in the corridor's middle, facing along it.
+    const Pose2 along{g.centre_of(mid.ix, mid.iy).x(), g.centre_of(mid.ix, mid.iy).y(), 0.0};
+    EXPECT_EQ(!collision.collides(along), body_passes);
+    EXPECT_EQ(truth.centre[g.index(mid.ix, mid.iy)] != 0, body_passes);
+  }
+}
+
 TEST(CoverageTruth, TheTrackerDoesNotMarkTheBlindZone) {
   World world;
   world.grid = room(6.0, 4.0);

@@ -163,7 +163,9 @@ TEST(ScriptedOperator, WillowGarageTakeOversFromAWallContactAreCollisionFree) {
   const World world = load_world(map);
   const RobotConfig robot;
   const CollisionMap collision(world.grid, robot);
-  const ReachableSpace reachable = compute_reachable_space(collision, world.start_map.position());
+  // The run started in this room (the then automatic start); its doorways are too tight for the
+  // body (the coverage truth counts what the body fits), so the reachable space is the room's.
+  const ReachableSpace reachable = compute_reachable_space(collision, {27.15, 29.95});
   int contacts = 0, takeovers = 0;
   // The true poses of that take-over (its start, on the way, where it touched).
   for (const Pose2 start : {Pose2{22.1179, 36.1401, -1.9105}, Pose2{22.0992, 36.0871, -1.9105},
