@@ -3,9 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "planning/planning_config.hpp"
 #include "sim/collision_map.hpp"
 #include "sim/reachable_space.hpp"
+#include "sim_scenes.hpp"
 #include "test_files.hpp"
 
 namespace rb5::sim {
@@ -137,6 +141,21 @@ TEST(WorldLoader, DistanceTransformIsEuclidean) {
   EXPECT_FLOAT_EQ(d[static_cast<std::size_t>(10 * 50 + 20)], 0.0f);
   EXPECT_NEAR(d[static_cast<std::size_t>(14 * 50 + 23)], 0.5, 1e-5);  // 3-4-5 triangle
   EXPECT_NEAR(d[static_cast<std::size_t>(0 * 50 + 0)], 0.1 * std::hypot(20.0, 10.0), 1e-5);
+}
+
+// A corridor 2 m wide running north: the automatic start faces along it, not (as it did, east
+// first) into the side wall 1 m away, where a robot that may not turn into unseen ground can
+// neither turn nor drive.
+TEST(WorldLoader, TheAutomaticStartFacesTheOpenWay) {
+  World world;
+  world.grid = testing::empty_grid(0.0, 0.0, 3.0, 12.0);
+  testing::add_box(world.grid, 0.0, 0.0, 0.5, 12.0, 2.5);
+  testing::add_box(world.grid, 2.5, 0.0, 3.0, 12.0, 2.5);
+  const RobotConfig robot;
+  const Pose2 start = automatic_start(world, robot);
+  EXPECT_NEAR(std::abs(start.yaw_rad), std::numbers::pi / 2.0, 1e-9);
+  const CollisionMap collision(world.grid, robot);
+  EXPECT_FALSE(collision.collides(start));
 }
 
 }  // namespace
