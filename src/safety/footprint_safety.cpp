@@ -25,19 +25,8 @@ constexpr double kTrailTurnRad = 0.1;
 constexpr double kTrailShrinkM = 0.03;
 // Room for a refused turn is looked for this finely along the robot's heading.
 constexpr double kRoomStepM = 0.1;
-
-// Pose2::to_child with the pose's cos and sin computed once for many points (the same values,
-// the same arithmetic: bit for bit the same result; sincos per point was a sixth of a run).
-struct ChildFrame {
-  ChildFrame() = default;
-  explicit ChildFrame(const Pose2& pose)
-      : x_m(pose.x_m), y_m(pose.y_m), c(std::cos(pose.yaw_rad)), s(std::sin(pose.yaw_rad)) {}
-  Vec2 operator()(const Vec2& point_parent) const {
-    const double dx = point_parent.x() - x_m, dy = point_parent.y() - y_m;
-    return {c * dx + s * dy, -s * dx + c * dy};
-  }
-  double x_m = 0.0, y_m = 0.0, c = 1.0, s = 0.0;
-};
+// A kept point outside the grid (index_of's nullopt; the grid's indices are never negative).
+constexpr GridIndex kNoCell{-1, -1};
 }  // namespace
 
 double footprint_distance(const Vec2& q, double half_length, double half_width) {
@@ -71,7 +60,10 @@ FootprintSafety::FootprintSafety(const FootprintSafetyParams& params) : params_(
   scan_map_.reserve(4096);
   nearby_map_.reserve(8192);
   unknown_map_.reserve(1024);
-  for (KeptScan& k : kept_) k.points_map.reserve(2048);
+  for (KeptScan& k : kept_) {
+    k.points_map.reserve(2048);
+    k.cells.reserve(2048);
+  }
 }
 
 void FootprintSafety::set_scan(const Scan& scan, const Pose2& pose_map) {
@@ -87,6 +79,7 @@ void FootprintSafety::set_scan(const Scan& scan, const Pose2& pose_map) {
   KeptScan& k = kept_[newest_kept_];
   k.pose_map = pose_map;
   k.points_map.assign(scan_map_.begin(), scan_map_.end());
+  k.cells_valid = false;
   k.used = true;
 }
 
@@ -95,6 +88,7 @@ void FootprintSafety::reanchor(const Pose2& correction) {
   for (KeptScan& k : kept_) {
     k.pose_map = correction.compose(k.pose_map);
     for (Vec2& p : k.points_map) p = correction.to_parent(p);
+    k.cells_valid = false;
   }
   for (std::size_t i = 0; i < trail_size_; ++i) trail_[i] = correction.compose(trail_[i]);
 }
@@ -127,27 +121,49 @@ void FootprintSafety::gather_memory(const Pose2& pose_map, const ExploredGrid& g
                                     const GridIndex& c, int r) {
   const int side = 2 * r + 1;
   const ChildFrame to_robot(pose_map);
-  window_point_.assign(static_cast<std::size_t>(side) * static_cast<std::size_t>(side), 0u);
-  for (const KeptScan& k : kept_) {
+  const std::size_t window = static_cast<std::size_t>(side) * static_cast<std::size_t>(side);
+  window_point_.assign(window, 0u);
+  window_distance_m_.resize(window);
+  const GridGeometry geometry{grid.origin_map(), grid.cell_m(), grid.width(), grid.height()};
+  const auto distance = [&](const Vec2& p) {
+    return footprint_distance(to_robot(p), params_.half_length_m, params_.half_width_m);
+  };
+  for (KeptScan& k : kept_) {
     if (!k.used || (k.pose_map.position() - pose_map.position()).norm() > params_.scan_memory_m) {
       continue;
     }
-    for (const Vec2& p : k.points_map) {
-      const auto i = grid.index_of(p);
-      if (!i || std::abs(i->ix - c.ix) > r || std::abs(i->iy - c.iy) > r ||
-          grid.at(*i) != CellState::kOccupied) {
+    // The points' cells change only with the points (a new scan, a SLAM correction) or the
+    // grid's geometry, not every tick: index_of per point per tick was 3 % of a run.
+    if (!k.cells_valid || !(k.cells_for == geometry)) {
+      k.cells.clear();
+      for (const Vec2& p : k.points_map) k.cells.push_back(grid.index_of(p).value_or(kNoCell));
+      k.cells_for = geometry;
+      k.cells_valid = true;
+    }
+    for (std::size_t n = 0; n < k.points_map.size(); ++n) {
+      const GridIndex& i = k.cells[n];
+      if (i == kNoCell || std::abs(i.ix - c.ix) > r || std::abs(i.iy - c.iy) > r ||
+          grid.at(i) != CellState::kOccupied) {
         continue;
       }
-      const std::size_t w = static_cast<std::size_t>(i->iy - c.iy + r) * side +
-                            static_cast<std::size_t>(i->ix - c.ix + r);
-      const double d = footprint_distance(to_robot(p), params_.half_length_m, params_.half_width_m);
+      const Vec2& p = k.points_map[n];
+      const std::size_t w = static_cast<std::size_t>(i.iy - c.iy + r) * side +
+                            static_cast<std::size_t>(i.ix - c.ix + r);
       std::uint32_t& slot = window_point_[w];
+      double& slot_d = window_distance_m_[w];
       if (slot == 0u) {
         nearby_map_.push_back(p);
         slot = static_cast<std::uint32_t>(nearby_map_.size());
-      } else if (d < footprint_distance(to_robot(nearby_map_[slot - 1u]), params_.half_length_m,
-                                        params_.half_width_m)) {
+        slot_d = std::numeric_limits<double>::quiet_NaN();  // computed when a rival comes
+        continue;
+      }
+      // The point nearest the footprint stands for the cell (the first of equals); each
+      // distance is computed once, and only for a cell that holds several points.
+      if (std::isnan(slot_d)) slot_d = distance(nearby_map_[slot - 1u]);
+      const double d = distance(p);
+      if (d < slot_d) {
         nearby_map_[slot - 1u] = p;
+        slot_d = d;
       }
     }
   }
@@ -166,7 +182,7 @@ void FootprintSafety::gather_memory(const Pose2& pose_map, const ExploredGrid& g
 
 bool FootprintSafety::on_trail(const Vec2& p_map) const {
   for (std::size_t i = 0; i < trail_size_; ++i) {
-    if (footprint_distance(trail_[i].to_child(p_map), params_.half_length_m - kTrailShrinkM,
+    if (footprint_distance(trail_frames_[i](p_map), params_.half_length_m - kTrailShrinkM,
                            params_.half_width_m - kTrailShrinkM) < 0.0) {
       return true;
     }
@@ -184,6 +200,9 @@ void FootprintSafety::gather_unknown(const Pose2& pose_map, const ExploredGrid& 
   const double reach = std::hypot(half_length, half_width) + params_.turn_margin_m +
                        kUnknownReachExtraM + params_.room_max_m;
   const int ru = static_cast<int>(std::ceil(reach / grid.cell_m()));
+  // The trail's cos and sin once here, not once per cell and trail pose (on_trail).
+  for (std::size_t i = 0; i < trail_size_; ++i) trail_frames_[i] = ChildFrame(trail_[i]);
+  const ChildFrame to_robot(pose_map);
   for (int iy = c.iy - ru; iy <= c.iy + ru; ++iy) {
     for (int ix = c.ix - ru; ix <= c.ix + ru; ++ix) {
       const GridIndex i{ix, iy};
@@ -194,7 +213,7 @@ void FootprintSafety::gather_unknown(const Pose2& pose_map, const ExploredGrid& 
       const Vec2 p = grid.centre_of(i);
       // Under the footprint the robot stands: not an obstacle, whatever the grid says. Ahead of
       // the front the camera looks (and the planner decides).
-      const Vec2 q = pose_map.to_child(p);
+      const Vec2 q = to_robot(p);
       if ((p - pose_map.position()).norm() <= reach && q.x() <= half_length &&
           footprint_distance(q, half_length, half_width) >= 0.0 && !on_trail(p)) {
         unknown_map_.push_back(p);
@@ -205,8 +224,9 @@ void FootprintSafety::gather_unknown(const Pose2& pose_map, const ExploredGrid& 
 
 double FootprintSafety::obstacle_ahead_m(const Pose2& pose_map, double side_margin_m) const {
   double ahead = std::numeric_limits<double>::infinity();
+  const ChildFrame to_robot(pose_map);
   for (const Vec2& p : nearby_map_) {
-    const Vec2 q = pose_map.to_child(p);
+    const Vec2 q = to_robot(p);
     if (q.x() > 0.0 && std::abs(q.y()) <= params_.half_width_m + side_margin_m) {
       ahead = std::min(ahead, std::max(0.0, q.x() - params_.half_length_m));
     }

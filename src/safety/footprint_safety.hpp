@@ -24,6 +24,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -95,6 +96,18 @@ class FootprintSafety {
   const FootprintSafetyParams& params() const { return params_; }
 
  private:
+  /// Pose2::to_child with the pose's cos and sin computed once for many points (the same values,
+  /// the same arithmetic: bit for bit the same result; sincos per point was a sixth of a run).
+  struct ChildFrame {
+    ChildFrame() = default;
+    explicit ChildFrame(const Pose2& pose)
+        : x_m(pose.x_m), y_m(pose.y_m), c(std::cos(pose.yaw_rad)), s(std::sin(pose.yaw_rad)) {}
+    Vec2 operator()(const Vec2& point_parent) const {
+      const double dx = point_parent.x() - x_m, dy = point_parent.y() - y_m;
+      return {c * dx + s * dy, -s * dx + c * dy};
+    }
+    double x_m = 0.0, y_m = 0.0, c = 1.0, s = 0.0;
+  };
   static constexpr int kHorizonPoses = 7;  // footprint poses checked along the horizon (0: now)
   /// One command's sweep over a point set: the smallest distance over the horizon of all
   /// points; of the points outside the footprint now, per side of the robot (left, right), the
@@ -119,10 +132,22 @@ class FootprintSafety {
   bool safe(const WheelCommand& c, const Pose2& pose_map, double& clearance_m) const;
   bool room_to_turn(double turn_radps, const Pose2& pose_map, SafetyVerdict& v) const;
 
-  /// One kept scan: where it was taken and its obstacle points (map frame).
+  /// What a grid cell index depends on (a kept scan's cached cells stay valid while it holds).
+  struct GridGeometry {
+    Vec2 origin_map = Vec2::Zero();
+    double cell_m = 0.0;
+    int width = 0, height = 0;
+    bool operator==(const GridGeometry&) const = default;
+  };
+  /// One kept scan: where it was taken and its obstacle points (map frame), and each point's
+  /// grid cell (ExploredGrid::index_of's, {-1, -1} outside the grid), valid while the grid's
+  /// geometry is `cells_for` and the points are unchanged (`cells_valid`).
   struct KeptScan {
     Pose2 pose_map;
     std::vector<Vec2> points_map;
+    std::vector<GridIndex> cells;
+    GridGeometry cells_for;
+    bool cells_valid = false;
     bool used = false;
   };
   static constexpr std::size_t kKeptScans = 24;
@@ -142,6 +167,10 @@ class FootprintSafety {
   // Per cell of the memory window: the index (+1) into nearby_map_ of the kept point standing
   // for an occupied cell, 0 for none.
   std::vector<std::uint32_t> window_point_;
+  // Per cell of the memory window: that point's footprint distance, NaN until first needed.
+  std::vector<double> window_distance_m_;
+  // The trail's poses as child frames (cos and sin once per gather, not per cell checked).
+  std::array<ChildFrame, kTrailPoses> trail_frames_;
   std::vector<Vec2> nearby_map_;  // the scan points, then (from memory_from_) grid cells
   std::size_t memory_from_ = 0;
   double memory_inflation_m_ = 0.0;

@@ -515,3 +515,145 @@ TEST(FootprintSafety, DistanceAndClearanceAreBitForBitThePlainFormulas) {
 
 }  // namespace
 }  // namespace rb5
+
+namespace rb5 {
+namespace {
+
+// The obstacles and never-seen cells gather() collects, by the plain rule (scan_memory_m and
+// memory_radius_m hold every scan and point here; the trail holds every gather pose):
+// per occupied cell of the memory window the kept point nearest the footprint (the first of
+// equals), then the window's other occupied cells by centre; the unknown cells by
+// Pose2::to_child per cell and per trail pose.
+struct Gathered {
+  std::vector<Vec2> obstacles, unknown;
+};
+Gathered reference_gather(const std::vector<Scan>& scans, const std::vector<Pose2>& scan_poses,
+                          const Pose2& correction, const std::vector<Pose2>& trail,
+                          const Pose2& pose, const ExploredGrid& grid,
+                          const FootprintSafetyParams& p) {
+  Gathered g;
+  const auto dist = [&](const Vec2& q_base) {
+    return footprint_distance(q_base, p.half_length_m, p.half_width_m);
+  };
+  for (const ScanPoint& sp : scans.back().points) {
+    g.obstacles.push_back(correction.to_parent(scan_poses.back().to_parent(sp.point_base)));
+  }
+  const auto c = *grid.index_of(pose.position());
+  const int r = static_cast<int>(p.memory_radius_m / grid.cell_m());
+  std::vector<std::pair<GridIndex, std::size_t>> cell_point;
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    for (const ScanPoint& sp : scans[s].points) {
+      const Vec2 pt = correction.to_parent(scan_poses[s].to_parent(sp.point_base));
+      const auto i = grid.index_of(pt);
+      if (!i || std::abs(i->ix - c.ix) > r || std::abs(i->iy - c.iy) > r ||
+          grid.at(*i) != CellState::kOccupied) {
+        continue;
+      }
+      const auto it = std::find_if(cell_point.begin(), cell_point.end(),
+                                   [&](const auto& e) { return e.first == *i; });
+      if (it == cell_point.end()) {
+        g.obstacles.push_back(pt);
+        cell_point.emplace_back(*i, g.obstacles.size() - 1);
+      } else if (dist(pose.to_child(pt)) < dist(pose.to_child(g.obstacles[it->second]))) {
+        g.obstacles[it->second] = pt;
+      }
+    }
+  }
+  for (int iy = c.iy - r; iy <= c.iy + r; ++iy) {
+    for (int ix = c.ix - r; ix <= c.ix + r; ++ix) {
+      const GridIndex i{ix, iy};
+      const bool has_point = std::any_of(cell_point.begin(), cell_point.end(),
+                                         [&](const auto& e) { return e.first == i; });
+      if (!has_point && grid.inside_bounds(i) && grid.at(i) == CellState::kOccupied) {
+        g.obstacles.push_back(grid.centre_of(i));
+      }
+    }
+  }
+  constexpr double kUnknownReachExtraM = 0.1, kTrailShrinkM = 0.03;  // footprint_safety.cpp's
+  const double reach =
+      std::hypot(p.half_length_m, p.half_width_m) + p.turn_margin_m + kUnknownReachExtraM;
+  const int ru = static_cast<int>(std::ceil(reach / grid.cell_m()));
+  for (int iy = c.iy - ru; iy <= c.iy + ru; ++iy) {
+    for (int ix = c.ix - ru; ix <= c.ix + ru; ++ix) {
+      const GridIndex i{ix, iy};
+      if (!grid.inside_bounds(i) || grid.at(i) == CellState::kOccupied) continue;
+      if (grid.at(i) == CellState::kFree && grid.is_current(i)) continue;
+      const Vec2 pt = grid.centre_of(i);
+      const Vec2 q = pose.to_child(pt);
+      const bool on_trail = std::any_of(trail.begin(), trail.end(), [&](const Pose2& t) {
+        return footprint_distance(correction.compose(t).to_child(pt),
+                                  p.half_length_m - kTrailShrinkM,
+                                  p.half_width_m - kTrailShrinkM) < 0.0;
+      });
+      if ((pt - pose.position()).norm() <= reach && q.x() <= p.half_length_m && dist(q) >= 0.0 &&
+          !on_trail) {
+        g.unknown.push_back(pt);
+      }
+    }
+  }
+  return g;
+}
+
+// Random occupied, free and never-seen cells around the origin of a grid centred at `centre`.
+ExploredGrid random_grid(const Vec2& centre, std::mt19937_64& rng) {
+  ExploredGrid grid(centre, 12.0, 0.1);
+  std::uniform_int_distribution<int> state(0, 3);
+  const GridIndex c = *grid.index_of(Vec2::Zero());
+  for (int iy = c.iy - 30; iy <= c.iy + 30; ++iy) {
+    for (int ix = c.ix - 30; ix <= c.ix + 30; ++ix) {
+      const int s = state(rng);
+      if (s == 0) continue;  // never seen
+      grid.set_cell({ix, iy}, s == 1 ? CellState::kFree : CellState::kOccupied);
+    }
+  }
+  return grid;
+}
+
+// The cached cells of the kept points, the per-cell distances and the trail's frames give the
+// plain rule's obstacles and unknown cells exactly, also after a SLAM correction (the points
+// move: their cells are looked up again) and on a grid of another geometry.
+TEST(FootprintSafety, GatherIsTheSameAsThePlainRuleAcrossCorrectionsAndGrids) {
+  FootprintSafetyParams p = params(true);
+  p.scan_memory_m = 5.0;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> coord(-2.2, 2.2);
+  std::vector<Scan> scans;
+  std::vector<Pose2> poses;
+  FootprintSafety check(p);
+  for (int s = 0; s < 12; ++s) {
+    Scan scan;
+    // Points on a 0.04 m lattice: several in most cells, equal distances among them.
+    for (int k = 0; k < 300; ++k) {
+      ScanPoint sp{};
+      sp.point_base =
+          Vec2(std::round(coord(rng) / 0.04) * 0.04, std::round(coord(rng) / 0.04) * 0.04);
+      scan.points.push_back(sp);
+    }
+    const Pose2 pose{-0.9 + 0.15 * s, 0.02 * s, 0.05 * s};  // each kept beside the last
+    scans.push_back(scan);
+    poses.push_back(pose);
+    check.set_scan(scan, pose);
+  }
+  const Pose2 here{0.05, 0.1, 0.3};
+  const std::vector<Pose2> trail{poses[0], poses[5], poses[11], here};
+  const ExploredGrid grid_a = random_grid(Vec2::Zero(), rng);
+  const ExploredGrid grid_b = random_grid(Vec2(0.37, -0.21), rng);  // another cell raster
+  for (const Pose2& t : trail) check.gather(t, grid_a);
+  const auto expect_same = [&](const Pose2& correction, const ExploredGrid& grid, const Pose2& pose,
+                               const char* what) {
+    check.gather(pose, grid);
+    const Gathered want = reference_gather(scans, poses, correction, trail, pose, grid, p);
+    ASSERT_GT(want.obstacles.size(), scans.back().points.size() + 50) << what;
+    ASSERT_GT(want.unknown.size(), 20u) << what;
+    ASSERT_EQ(check.obstacles_map(), want.obstacles) << what;
+    ASSERT_EQ(check.unknown_map(), want.unknown) << what;
+  };
+  expect_same(Pose2{}, grid_a, here, "first");
+  expect_same(Pose2{}, grid_b, here, "another grid");
+  const Pose2 correction{0.03, -0.02, 0.01};
+  check.reanchor(correction);
+  expect_same(correction, grid_b, correction.compose(here), "after a correction");
+}
+
+}  // namespace
+}  // namespace rb5
