@@ -25,6 +25,15 @@ Config core_for(const Config& core, const World& world, const ComputeModelConfig
   return c;
 }
 
+std::unique_ptr<baselines::ExplorationPlanner> planner_for(const SimulationConfig& config,
+                                                           const World& world) {
+  const Config core = core_for(config.core, world, config.compute);
+  std::unique_ptr<baselines::ExplorationPlanner> planner =
+      baselines::make_planner(config.planner, core);
+  if (config.wrap_planner) return config.wrap_planner(std::move(planner), core);
+  return planner;
+}
+
 }  // namespace
 
 Simulation::Simulation(const World& world, const SimulationConfig& config)
@@ -39,8 +48,7 @@ Simulation::Simulation(const World& world, const SimulationConfig& config)
       pose_(config.pose_mode, config.slam, world.start_map, sim_seeds(config.seed).pose),
       compute_(config.compute, sim_seeds(config.seed).compute),
       human_(collision_, reachable_, config.human),
-      planner_(
-          baselines::make_planner(config.planner, core_for(config.core, world, config.compute))) {
+      planner_(planner_for(config, world)) {
   if (auto* rb5 = dynamic_cast<baselines::Rb5Planner*>(planner_.get())) rb5_ = &rb5->explorer();
   if (!(config_.control_rate_hz >= 1.0 && config_.control_rate_hz <= 200.0)) {
     throw std::invalid_argument("control rate must be in [1, 200] Hz");

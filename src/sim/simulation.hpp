@@ -45,6 +45,11 @@ struct SimulationConfig {
   double max_time_s = 1200.0;         ///< simulated time limit [s]
   double trajectory_period_s = 0.25;  ///< trajectory sample spacing [s]
   std::uint64_t seed = 1;
+  /// Benchmarks: wraps the planner the run drives (to record its calls, rb5_bench_planning),
+  /// given the planner as made and the core configuration it was made with. Empty: unwrapped.
+  std::function<std::unique_ptr<baselines::ExplorationPlanner>(
+      std::unique_ptr<baselines::ExplorationPlanner>, const Config&)>
+      wrap_planner;
 };
 
 /// One row of trajectory.csv.
