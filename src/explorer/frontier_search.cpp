@@ -75,21 +75,31 @@ class Search {
 };
 
 // Distance to the nearest occupied cell, known up to path_wall_distance_m (brute-force
-// inflation; farther is +inf).
+// inflation; farther is +inf). Each offset's distance is computed once per search, not once per
+// occupied cell (the same float: a hypot per offset and occupied cell made the slowest steps on
+// large maps), and each cell's stamp is clipped to the box instead of tested per offset.
 void Search::compute_clearance() {
   const double cell = grid_.cell_m();
   b_.clearance.assign(n_, std::numeric_limits<float>::infinity());
   const int r_cells = static_cast<int>(std::ceil(p_.e.path_wall_distance_m / cell)) + 1;
+  const int side = 2 * r_cells + 1;
+  b_.clearance_stamp.resize(static_cast<std::size_t>(side) * static_cast<std::size_t>(side));
+  for (int dy = -r_cells; dy <= r_cells; ++dy) {
+    for (int dx = -r_cells; dx <= r_cells; ++dx) {
+      b_.clearance_stamp[static_cast<std::size_t>((dy + r_cells) * side + dx + r_cells)] =
+          static_cast<float>(cell * std::hypot(dx, dy));
+    }
+  }
   for (int iy = lo_.iy; iy <= hi_.iy; ++iy) {
     for (int ix = lo_.ix; ix <= hi_.ix; ++ix) {
       if (grid_.at(GridIndex{ix, iy}) != CellState::kOccupied) continue;
-      for (int dy = -r_cells; dy <= r_cells; ++dy) {
-        for (int dx = -r_cells; dx <= r_cells; ++dx) {
-          const int jx = ix + dx, jy = iy + dy;
-          if (!in_box(jx, jy)) continue;
-          float& c = b_.clearance[local(jx, jy)];
-          c = std::min(c, static_cast<float>(cell * std::hypot(dx, dy)));
-        }
+      const int x0 = std::max(lo_.ix, ix - r_cells), x1 = std::min(hi_.ix, ix + r_cells);
+      const int y0 = std::max(lo_.iy, iy - r_cells), y1 = std::min(hi_.iy, iy + r_cells);
+      for (int jy = y0; jy <= y1; ++jy) {
+        float* c = &b_.clearance[local(x0, jy)];
+        const float* d = &b_.clearance_stamp[static_cast<std::size_t>((jy - iy + r_cells) * side +
+                                                                      x0 - ix + r_cells)];
+        for (int k = 0; k <= x1 - x0; ++k) c[k] = std::min(c[k], d[k]);
       }
     }
   }

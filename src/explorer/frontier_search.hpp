@@ -44,6 +44,7 @@ struct FrontierTarget {
 /// Reused working memory of the search (bounding box of the touched cells).
 struct FrontierSearchBuffers {
   std::vector<float> clearance;
+  std::vector<float> clearance_stamp;  ///< one occupied cell's clearance per offset
   std::vector<int> parent;
   std::vector<float> cost;
   std::vector<int> settled;

@@ -4,6 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
 #include "config/config.hpp"
 
 namespace rb5 {
@@ -72,6 +77,47 @@ TEST(FrontierSearch, NothingLeftWhenEverythingIsSeen) {
   EXPECT_FALSE(t.found);
   EXPECT_FALSE(t.real_frontier);
   EXPECT_TRUE(t.path_map.empty());
+}
+
+// The clearance the search plans with is the plain brute-force inflation, bit for bit: for each
+// cell of the touched box, min over the occupied cells within path_wall_distance_m + a cell of
+// float(cell * hypot(dx, dy)), +inf beyond (the search stamps a precomputed offset table).
+TEST(FrontierSearch, ClearanceIsThePlainInflationBitForBit) {
+  ExploredGrid grid = corridor();
+  // Pillars and a jagged wall piece inside the corridor, and walls at the grid's touched edge.
+  std::vector<Vec2> extra;
+  for (double x = 0.0; x <= 6.0; x += 1.37) extra.emplace_back(x, 0.31 * x - 0.9);
+  for (double y = -1.5; y <= 1.5; y += 0.05) extra.emplace_back(-2.45, y);
+  paint_occupied(grid, extra);
+  const Config config;
+  FrontierSearchBuffers buffers;
+  const FrontierTarget t = find_frontier(grid, Pose2{3.0, 0.2, 0.0}, config, {}, buffers);
+  EXPECT_TRUE(t.found);
+  const GridIndex lo{grid.touched_min().ix - 1, grid.touched_min().iy - 1};
+  const GridIndex hi{grid.touched_max().ix + 1, grid.touched_max().iy + 1};
+  const int w = hi.ix - lo.ix + 1;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(hi.iy - lo.iy + 1);
+  std::vector<float> want(n, std::numeric_limits<float>::infinity());
+  const int r = static_cast<int>(std::ceil(config.explorer.path_wall_distance_m / 0.1)) + 1;
+  std::size_t occupied = 0;
+  for (int iy = lo.iy; iy <= hi.iy; ++iy) {
+    for (int ix = lo.ix; ix <= hi.ix; ++ix) {
+      if (grid.at(GridIndex{ix, iy}) != CellState::kOccupied) continue;
+      ++occupied;
+      for (int dy = -r; dy <= r; ++dy) {
+        for (int dx = -r; dx <= r; ++dx) {
+          const int jx = ix + dx, jy = iy + dy;
+          if (jx < lo.ix || jy < lo.iy || jx > hi.ix || jy > hi.iy) continue;
+          float& c = want[static_cast<std::size_t>(jy - lo.iy) * static_cast<std::size_t>(w) +
+                          static_cast<std::size_t>(jx - lo.ix)];
+          c = std::min(c, static_cast<float>(grid.cell_m() * std::hypot(dx, dy)));
+        }
+      }
+    }
+  }
+  ASSERT_GT(occupied, 200u);
+  ASSERT_EQ(buffers.clearance.size(), n);
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(buffers.clearance[i], want[i]) << "cell " << i;
 }
 
 }  // namespace
