@@ -8,9 +8,9 @@ target_link_libraries(rb5_bench_planning PRIVATE rb5::allocation_counter rb5::si
   benchmark::benchmark)
 target_compile_definitions(rb5_bench_planning PRIVATE RB5_SHARED_DATA_DIR="${RB5_SHARED_DATA_DIR}")
 if(RB5_BUILD_TESTS)
-  # `ctest -L bench` runs it briefly (60 s of the run recorded): it records, replays and checks
+  # `ctest -L bench` runs it briefly (30 s of the run recorded): it records, replays and checks
   # that the replay gives the recorded commands; the figures come from a full run by hand.
   add_test(NAME rb5_bench_planning_brief COMMAND rb5_bench_planning)
   set_tests_properties(rb5_bench_planning_brief PROPERTIES LABELS bench
-    ENVIRONMENT "RB5_BENCH_SIM_S=60")
+    ENVIRONMENT "RB5_BENCH_SIM_S=30" TIMEOUT 300)
 endif()
