@@ -2,7 +2,7 @@
 # the page in headless Chromium (also labelled 'browser').
 rb5_add_test(NAME rb5_station_tests LABEL station
   SOURCES station_unit_test.cpp station_server_test.cpp station_lora_test.cpp station_tls_test.cpp
-  station_map_test.cpp
+  station_map_test.cpp station_flood_test.cpp
   LIBS rb5::station_server)
 target_compile_definitions(rb5_station_tests PRIVATE
   RB5_STATION_VENDOR_DIR="${CMAKE_BINARY_DIR}/web/node_modules")
