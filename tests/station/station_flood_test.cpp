@@ -140,10 +140,11 @@ TEST(StationFlood, MemoryStaysFlatUnderALongFlood) {
   EXPECT_GT(ws_messages.load(), 1000);
   EXPECT_GT(http_requests.load(), 20);
 
-  long baseline_kb = -1, peak_kb = 0, last_kb = 0;
+  long baseline_kb = -1, peak_kb = 0, last_kb = 0, half_kb = -1;
   for (const auto& [t, kb] : samples) {
     if (t < warm_up_s) continue;
     if (baseline_kb < 0) baseline_kb = kb;
+    if (half_kb < 0 && t >= 0.5 * flood_s) half_kb = kb;
     peak_kb = std::max(peak_kb, kb);
     last_kb = kb;
   }
@@ -151,10 +152,10 @@ TEST(StationFlood, MemoryStaysFlatUnderALongFlood) {
   std::printf(
       "flood for %.1f s: %ld WebSocket messages (%.0f/s, %ld connections dropped and opened "
       "again), %ld bad HTTP requests, %ld wrong logins; RSS after %.1f s warm-up %ld kB, peak "
-      "%ld kB (+%ld kB), at the end %ld kB\n",
+      "%ld kB (+%ld kB), at half time %ld kB, at the end %ld kB (+%ld kB in the second half)\n",
       flood_s, ws_messages.load(), ws_messages.load() / flood_s, ws_reconnects.load(),
       http_requests.load(), logins.load(), warm_up_s, baseline_kb, peak_kb, peak_kb - baseline_kb,
-      last_kb);
+      half_kb, last_kb, last_kb - half_kb);
   if (kAddressSanitizer) GTEST_SKIP() << "RSS not judged under ASan (its quarantine grows)";
   // Flat: the bounded queues, the login table and the 20000-event log cost at most this.
   EXPECT_LT(peak_kb - baseline_kb, 16 * 1024) << "resident memory grew under the flood";
