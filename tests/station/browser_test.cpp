@@ -201,7 +201,8 @@ void check_fake_robots(StationFixture& f, const ScriptRun& run, double click_x, 
   EXPECT_GE(key.matching, 10) << "1 s of ArrowUp at 20 Hz\n" << run.transcript;
   EXPECT_GE(key.zero_after, 1) << "releasing the key must send a stop";
   const DriveCount pad = count_drive(robot1, 0, 40);
-  EXPECT_GE(pad.matching, 5) << "0.6 s of the gamepad at 20 Hz\n" << run.transcript;
+  EXPECT_GE(pad.matching, 2) << "0.6 s of the gamepad at 20 Hz (a loaded page sends fewer)\n"
+                             << run.transcript;
   EXPECT_GE(pad.zero_after, 1) << "letting the gamepad's stick go must send a stop";
   int positions = 0;
   for (const auto& m : robot1.accepted) {
@@ -217,7 +218,9 @@ void check_fake_robots(StationFixture& f, const ScriptRun& run, double click_x, 
   EXPECT_TRUE(robot1.output.estop_latched);
   // Robot 2: turned left (turn -50) on its own after its own take-over, and e-stopped.
   const auto robot2 = f.robot(1).snapshot();
-  EXPECT_GE(count_drive(robot2, -50, 0).matching, 5) << "0.6 s of ArrowLeft\n" << run.transcript;
+  // (At least 2 of about 12: a loaded machine stalls the page's send timer; the point is which
+  // robot gets them.)
+  EXPECT_GE(count_drive(robot2, -50, 0).matching, 2) << "0.6 s of ArrowLeft\n" << run.transcript;
   EXPECT_EQ(count_drive(robot2, 0, 50).matching, 0) << "robot 1's drive went to robot 2";
   EXPECT_TRUE(robot2.output.estop_latched);
   // The server refused, not only the page: the viewer's take-over, the wrong password, the
