@@ -177,6 +177,7 @@ std::vector<KeyEntry> key_table(Config& c) {
       {"explorer.safety_scan_memory_m", &e.safety_scan_memory_m, closed(0, 10)},
       {"explorer.safety_room_max_m", &e.safety_room_max_m, closed(0, 2)},
       {"explorer.safety_room_speed_mps", &e.safety_room_speed_mps, closed(0.02, 1)},
+      {"explorer.safety_arc_radius_m", &e.safety_arc_radius_m, closed(0, 2)},
       {"explorer.frontier_min_distance_m", &e.frontier_min_distance_m, closed(0, 20)},
       {"explorer.blacklist_radius_m", &e.blacklist_radius_m, closed(0, 20)},
       {"explorer.path_comfort_margin_m", &e.path_comfort_margin_m, closed(0, 5)},

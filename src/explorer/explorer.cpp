@@ -809,11 +809,13 @@ void Explorer::watch_progress(const WheelCommand& cmd, double time_s) {
       m.blocked_since_s = time_s;
     }
   }
-  // With room-making on, a trip counts the ticks it is held, not those merely changed (making
-  // room for its turn, it moves); off, every changed tick (as before the key).
+  // With moving substitutes for a refused turn (room-making, turning arcs), a trip counts the
+  // ticks it is held, not those merely changed (it moves, turning or making room); without them,
+  // every changed tick (as before the keys).
   if (output_.state == ExplorerState::kTravelling) {
-    const bool room_on = m.config.explorer.safety_room_max_m > 0.0;
-    m.travel.filtered(room_on ? out.safety_held : out.safety_stop, time_s);
+    const ExplorerConfig& e = m.config.explorer;
+    const bool moves_instead = e.safety_room_max_m > 0.0 || e.safety_arc_radius_m > 0.0;
+    m.travel.filtered(moves_instead ? out.safety_held : out.safety_stop, time_s);
   }
 }
 

@@ -112,6 +112,12 @@ struct ExplorerConfig {
   /// m/s].
   double safety_room_max_m = 0.0;
   double safety_room_speed_mps = 0.15;
+  /// A turn the safety filter refuses (in place, or no forward arc passes): rather than stand,
+  /// the robot drives an arc turning the wanted way about a point this far to its side (speed =
+  /// turn rate x radius; about the side's wheels at the robot's half width), forward first, then
+  /// backward (a multi-point turn), the full then half the turn rate; each arc keeps the
+  /// turn-in-place margin (0: stand, as before; see docs/core.md) [m].
+  double safety_arc_radius_m = 0.4;
   /// Frontier search (frontier_search.hpp): a target at least this far from the robot [m]; none
   /// within blacklist_radius_m of a given-up target [m]; a first pass keeps the planning
   /// clearance plus path_comfort_margin_m [m]; each step costs 1 + path_wall_penalty x (1 -

@@ -64,6 +64,7 @@ FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,
   p.scan_memory_m = explorer.safety_scan_memory_m;
   p.room_max_m = explorer.safety_room_max_m;
   p.room_speed_mps = explorer.safety_room_speed_mps;
+  p.arc_radius_m = explorer.safety_arc_radius_m;
   return p;
 }
 
@@ -306,12 +307,13 @@ bool FootprintSafety::passes(const Sweep& s, double margin_m) {
   return true;
 }
 
-bool FootprintSafety::safe(const WheelCommand& c, const Pose2& pose_map, double& d) const {
+bool FootprintSafety::safe(const WheelCommand& c, const Pose2& pose_map, double& d,
+                           bool as_turn) const {
   const Sweep obstacles = sweep(c, pose_map, nearby_map_, memory_from_, memory_inflation_m_);
   d = obstacles.min_m;
-  // Turning in place sweeps the corners beside the robot, mostly outside the camera's view:
-  // keep more room for it.
-  const bool turn_in_place = c.linear_mps == 0.0 && c.angular_radps != 0.0;
+  // Turning in place (or a turning arc standing in for it) sweeps the corners beside the robot,
+  // mostly outside the camera's view: keep more room for it.
+  const bool turn_in_place = as_turn || (c.linear_mps == 0.0 && c.angular_radps != 0.0);
   const double margin = turn_in_place ? params_.turn_margin_m : params_.margin_m;
   if (!passes(obstacles, margin)) return false;
   // Turning (the corner on the outside of the turn swings out) and backing up sweep ground
@@ -358,8 +360,37 @@ SafetyVerdict FootprintSafety::filter(const WheelCommand& wanted, const Pose2& p
     v.clearance_m = d;
     return v;
   }
-  if (wanted.angular_radps != 0.0) room_to_turn(wanted.angular_radps, pose_map, v);
+  if (wanted.angular_radps == 0.0) return v;
+  if (turning_arc(wanted.angular_radps, pose_map, v)) return v;
+  room_to_turn(wanted.angular_radps, pose_map, v);
   return v;
+}
+
+// A turn refused in place may pass as an arc about a point `arc_radius_m` to one side: moving
+// while turning, the front corner that swings towards a wall ahead (or the rear one towards a wall
+// behind) advances at (turn rate x half width) less (or more) the speed; about a point near the
+// side a corner's swing towards the wall cancels. Forward first (the camera sees ahead), then
+// backward: asked again every tick, the two alternate as each runs out of room, a multi-point turn
+// that keeps turning the wanted way. The full turn rate first, then half. Each keeps the
+// turn-in-place margin and the never-seen cells' rule: it sweeps the same unseen ground. A corner
+// beside a wall swings out at (turn rate x half length) whatever the speed: no arc helps there.
+bool FootprintSafety::turning_arc(double turn_radps, const Pose2& pose_map,
+                                  SafetyVerdict& v) const {
+  if (params_.arc_radius_m <= 0.0) return false;
+  constexpr double kArcTurnScale[] = {1.0, 0.5};
+  for (const double sw : kArcTurnScale) {
+    const double w = sw * turn_radps;
+    for (const double sign : {1.0, -1.0}) {
+      const WheelCommand c{sign * params_.arc_radius_m * std::abs(w), w};
+      double d = 0.0;
+      if (!safe(c, pose_map, d, true)) continue;
+      v.command = c;
+      v.clearance_m = d;
+      v.arc = true;
+      return true;
+    }
+  }
+  return false;
 }
 
 // A turn refused here (a corner would swing into a wall beside or behind the robot) may pass a

@@ -14,10 +14,11 @@
 // (`unknown_blocks_sweep`), except under the footprint itself; driving straight on is checked
 // against seen obstacles only. An unsafe command is replaced by the nearest safe one (half, a
 // quarter of the turn rate, none; then half the speed; then turning in place); a turn refused
-// where it stands is made room for: straight on or back, at `room_speed_mps`, towards the nearest
-// pose within `room_max_m` from which the turn passes (the robot never stands where it could
-// move to where the turn is allowed); else by standing still. Used by Explorer::control() and by
-// the baselines.
+// there is driven as an arc turning the wanted way about a point `arc_radius_m` to one side,
+// forward first, then backward (a multi-point turn; each arc keeps the turn margin, as turning in
+// place); else made room for: straight on or back, at `room_speed_mps`, towards the nearest pose
+// within `room_max_m` from which the turn passes; else by standing still. Used by
+// Explorer::control() and by the baselines.
 //
 // Units SI, poses are base_link in map. Buffers are reserved up front: no allocation per tick
 // for scans up to a few thousand points.
@@ -51,6 +52,7 @@ struct FootprintSafetyParams {
   double scan_memory_m = 2.0;           ///< explorer.safety_scan_memory_m
   double room_max_m = 0.0;              ///< explorer.safety_room_max_m (0: no room-making)
   double room_speed_mps = 0.15;         ///< explorer.safety_room_speed_mps
+  double arc_radius_m = 0.0;            ///< explorer.safety_arc_radius_m (0: no turning arcs)
 };
 FootprintSafetyParams footprint_safety_params(const RobotConfig& robot,
                                               const ControlConfig& control,
@@ -64,6 +66,8 @@ struct SafetyVerdict {
   double clearance_m = 0.0;
   /// The substitute drives straight on or back to where the wanted turn passes.
   bool making_room = false;
+  /// The substitute is an arc, forward or back, turning the wanted way (a refused turn).
+  bool arc = false;
 };
 
 class FootprintSafety {
@@ -116,7 +120,9 @@ class FootprintSafety {
                        const std::vector<Vec2>& points, std::size_t inflated_from = SIZE_MAX,
                        double inflation_m = 0.0) const;
   double obstacle_clearance(const WheelCommand& c, const Pose2& pose_map) const;
-  bool safe(const WheelCommand& c, const Pose2& pose_map, double& clearance_m) const;
+  bool safe(const WheelCommand& c, const Pose2& pose_map, double& clearance_m,
+            bool as_turn = false) const;
+  bool turning_arc(double turn_radps, const Pose2& pose_map, SafetyVerdict& v) const;
   bool room_to_turn(double turn_radps, const Pose2& pose_map, SafetyVerdict& v) const;
 
   /// One kept scan: where it was taken and its obstacle points (map frame).

@@ -42,9 +42,17 @@ void paint_free(ExploredGrid& grid, double x0, double y0, double x1, double y1) 
 
 const Pose2 kOrigin{0.0, 0.0, 0.0};
 
-// With room-making for refused turns (explorer.safety_room_max_m, off by default).
-FootprintSafetyParams room_params(bool unknown_blocks_sweep = true) {
+// Without the turning arcs (explorer.safety_arc_radius_m 0: the filter before them).
+FootprintSafetyParams no_arc_params(bool unknown_blocks_sweep = true) {
   FootprintSafetyParams p = params(unknown_blocks_sweep);
+  p.arc_radius_m = 0.0;
+  return p;
+}
+
+// With room-making for refused turns (explorer.safety_room_max_m, off by default), without the
+// turning arcs that come before it.
+FootprintSafetyParams room_params(bool unknown_blocks_sweep = true) {
+  FootprintSafetyParams p = no_arc_params(unknown_blocks_sweep);
   p.room_max_m = 0.5;
   return p;
 }
@@ -384,7 +392,7 @@ TEST(FootprintSafety, ARefusedTurnDrivesOnToWhereItPasses) {
   EXPECT_GT(driven, 0.0);
   EXPECT_LE(driven, check.params().room_max_m);
   // Without room-making (explorer.safety_room_max_m 0, the default) the robot stands.
-  FootprintSafety old(params(false));
+  FootprintSafety old(no_arc_params(false));
   old.set_scan(points_along({-0.55, -0.581}, {-0.45, -0.581}), kOrigin);
   old.gather(kOrigin, ExploredGrid{});
   EXPECT_EQ(old.filter(turn, kOrigin, true).command, WheelCommand{});
@@ -426,6 +434,139 @@ TEST(FootprintSafety, NoRoomToTurnInANarrowCorridorStandsStill) {
   EXPECT_FALSE(v.making_room);
   EXPECT_EQ(v.command, WheelCommand{});
   EXPECT_TRUE(check.is_safe({0.3, 0.0}, kOrigin));  // driving along it stays allowed
+}
+
+// Smallest footprint distance to `points` (map frame) at `pose`: the independent check that a
+// run of the filter's commands never brought the robot nearer a wall than `floor_m`.
+double nearest_m(const std::vector<Vec2>& points_map, const Pose2& pose) {
+  double d = std::numeric_limits<double>::infinity();
+  const FootprintSafetyParams p = params();
+  for (const Vec2& q : points_map) {
+    d = std::min(d, footprint_distance(pose.to_child(q), p.half_length_m, p.half_width_m));
+  }
+  return d;
+}
+
+// Filter ticks (20 Hz) on `wanted` from kOrigin, the points fixed in the map: the yaw turned
+// until `wanted` passes unchanged or `ticks` run out, every command an arc turning the wanted
+// way, and the nearest any point came.
+struct ArcRun {
+  double turned_rad = 0.0;
+  double nearest_m = std::numeric_limits<double>::infinity();
+  int forward_ticks = 0, backward_ticks = 0;
+  bool passed = false;
+};
+ArcRun turn_by_arcs(FootprintSafety& check, const std::vector<Vec2>& points_map,
+                    const WheelCommand& wanted, int ticks) {
+  ArcRun run;
+  Pose2 pose = kOrigin;
+  for (int k = 0; k < ticks; ++k) {
+    check.gather(pose, ExploredGrid{});
+    const SafetyVerdict v = check.filter(wanted, pose, true);
+    if (!v.stopped) {
+      run.passed = true;
+      break;
+    }
+    if (v.command == WheelCommand{}) break;
+    EXPECT_TRUE(v.arc) << "tick " << k;
+    EXPECT_GT(v.command.angular_radps * wanted.angular_radps, 0.0) << "tick " << k;
+    (v.command.linear_mps > 0.0 ? run.forward_ticks : run.backward_ticks) += 1;
+    pose = drive(pose, v.command, 0.05);
+    run.turned_rad += v.command.angular_radps * 0.05;
+    run.nearest_m = std::min(run.nearest_m, nearest_m(points_map, pose));
+  }
+  return run;
+}
+
+std::vector<Vec2> to_map(const Scan& scan) {
+  std::vector<Vec2> out;
+  for (const ScanPoint& p : scan.points) out.push_back(p.point_base);
+  return out;
+}
+
+TEST(FootprintSafety, ARefusedTurnInPlaceTurnsAsASlowArc) {
+  // A wall across the path 0.1 m ahead of the front, the ground behind known free (no grid, the
+  // sweep rule off): turning in place swings a front corner into the wall. A backward arc about
+  // a point beside the robot turning the same way holds that corner back as it swings: the robot
+  // turns on instead of standing (the old filter stood; on a trip that was 403 of intel_lab seed
+  // 1's 472 s standing at 2 Hz, 357 of kth_50052750 seed 1's 489 s).
+  const Scan wall = points_along({0.5955, -1.0}, {0.5955, 1.0});
+  const WheelCommand turn{0.0, 0.8};
+  FootprintSafety old(no_arc_params(false));
+  old.set_scan(wall, kOrigin);
+  old.gather(kOrigin, ExploredGrid{});
+  EXPECT_EQ(old.filter(turn, kOrigin, true).command, WheelCommand{});
+
+  FootprintSafety check(params(false));
+  ASSERT_GT(check.params().arc_radius_m, 0.0) << "arcs are on by default";
+  check.set_scan(wall, kOrigin);
+  check.gather(kOrigin, ExploredGrid{});
+  const SafetyVerdict v = check.filter(turn, kOrigin, true);
+  EXPECT_TRUE(v.stopped);
+  EXPECT_TRUE(v.arc);
+  // Backward (forward is refused), about a point beside the robot: speed = rate x radius.
+  EXPECT_NEAR(v.command.linear_mps, -check.params().arc_radius_m * v.command.angular_radps, 1e-12);
+  EXPECT_GT(v.command.angular_radps, 0.0);
+  EXPECT_GE(v.clearance_m, 0.0);
+  const ArcRun run = turn_by_arcs(check, to_map(wall), turn, 200);
+  EXPECT_TRUE(run.passed);  // turned until the turn in place itself passes
+  EXPECT_GT(run.turned_rad, 0.0);
+  EXPECT_GT(run.backward_ticks, 0);
+  EXPECT_GT(run.nearest_m, check.params().margin_m);
+}
+
+TEST(FootprintSafety, APostBesideARearCornerIsPassedByAForwardArc) {
+  // The wall post 0.2 m beside the right rear corner (intel_lab seed 1, 84 s: the trip's turn
+  // was refused 10 s, then given up, again and again). Turning left swings that corner into it;
+  // an arc about a point beside the robot carries the corner forward past the post as it swings.
+  const Scan post = points_along({-0.55, -0.581}, {-0.45, -0.581});
+  const WheelCommand turn{0.0, 0.8};
+  FootprintSafety old(no_arc_params(false));
+  old.set_scan(post, kOrigin);
+  old.gather(kOrigin, ExploredGrid{});
+  EXPECT_EQ(old.filter(turn, kOrigin, true).command, WheelCommand{});
+
+  FootprintSafety check(params(false));
+  check.set_scan(post, kOrigin);
+  check.gather(kOrigin, ExploredGrid{});
+  const SafetyVerdict v = check.filter(turn, kOrigin, true);
+  EXPECT_TRUE(v.arc);
+  EXPECT_GT(v.command.linear_mps, 0.0);  // forward first: the camera sees ahead
+  const ArcRun run = turn_by_arcs(check, to_map(post), turn, 200);
+  EXPECT_TRUE(run.passed);
+  EXPECT_GT(run.forward_ticks, 0);
+  EXPECT_GT(run.nearest_m, check.params().margin_m);
+}
+
+TEST(FootprintSafety, NoArcInANarrowCorridorStandsStill) {
+  // Walls 0.22 m beside each side along the whole corridor (1.2 m wide): a corner beside a wall
+  // swings out at the turn rate times the half length whatever the speed; nothing is offered.
+  Scan scan = points_along({-3.0, 0.6}, {3.0, 0.6});
+  const Scan right = points_along({-3.0, -0.6}, {3.0, -0.6});
+  scan.points.insert(scan.points.end(), right.points.begin(), right.points.end());
+  FootprintSafety check(params(false));
+  check.set_scan(scan, kOrigin);
+  check.gather(kOrigin, ExploredGrid{});
+  const SafetyVerdict v = check.filter({0.0, 0.8}, kOrigin, true);
+  EXPECT_TRUE(v.stopped);
+  EXPECT_FALSE(v.arc);
+  EXPECT_EQ(v.command, WheelCommand{});
+}
+
+TEST(FootprintSafety, ATurningArcKeepsTheTurnMarginAndTheUnseenCellsRule) {
+  // Never seen behind and beside the robot (only the ground ahead seen): a backward arc is as
+  // blind as turning in place; and a forward arc cannot turn the left rear corner into the
+  // unseen pocket beside it. With the wall ahead (the forward arc's front corner), nothing is
+  // offered and the robot stands.
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -0.5, -0.42, 3.0, 0.42);
+  FootprintSafety check(params());
+  check.set_scan(points_along({0.6, -1.0}, {0.6, 1.0}), kOrigin);
+  check.gather(kOrigin, grid);
+  const SafetyVerdict v = check.filter({0.0, 0.8}, kOrigin, true);
+  EXPECT_TRUE(v.stopped);
+  EXPECT_FALSE(v.arc);
+  EXPECT_EQ(v.command, WheelCommand{});
 }
 
 TEST(FootprintSafety, KeptPointsFollowASlamCorrection) {
