@@ -116,8 +116,9 @@ struct ExplorerConfig {
   /// the robot drives an arc turning the wanted way about a point this far to its side (speed =
   /// turn rate x radius; about the side's wheels at the robot's half width), forward first, then
   /// backward (a multi-point turn), the full then half the turn rate; each arc keeps the
-  /// turn-in-place margin (0: stand, as before; see docs/core.md) [m].
-  double safety_arc_radius_m = 0.4;
+  /// turn-in-place margin (0, the default: stand, as before; 0.4 measured, see docs/core.md for
+  /// why it is off) [m].
+  double safety_arc_radius_m = 0.0;
   /// Frontier search (frontier_search.hpp): a target at least this far from the robot [m]; none
   /// within blacklist_radius_m of a given-up target [m]; a first pass keeps the planning
   /// clearance plus path_comfort_margin_m [m]; each step costs 1 + path_wall_penalty x (1 -

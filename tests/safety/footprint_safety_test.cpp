@@ -42,10 +42,17 @@ void paint_free(ExploredGrid& grid, double x0, double y0, double x1, double y1) 
 
 const Pose2 kOrigin{0.0, 0.0, 0.0};
 
-// Without the turning arcs (explorer.safety_arc_radius_m 0: the filter before them).
+// Without the turning arcs (explorer.safety_arc_radius_m 0, the default: the filter before them).
 FootprintSafetyParams no_arc_params(bool unknown_blocks_sweep = true) {
   FootprintSafetyParams p = params(unknown_blocks_sweep);
   p.arc_radius_m = 0.0;
+  return p;
+}
+
+// With the turning arcs at the radius measured (explorer.safety_arc_radius_m 0.4 m).
+FootprintSafetyParams arc_params(bool unknown_blocks_sweep = true) {
+  FootprintSafetyParams p = params(unknown_blocks_sweep);
+  p.arc_radius_m = 0.4;
   return p;
 }
 
@@ -497,8 +504,7 @@ TEST(FootprintSafety, ARefusedTurnInPlaceTurnsAsASlowArc) {
   old.gather(kOrigin, ExploredGrid{});
   EXPECT_EQ(old.filter(turn, kOrigin, true).command, WheelCommand{});
 
-  FootprintSafety check(params(false));
-  ASSERT_GT(check.params().arc_radius_m, 0.0) << "arcs are on by default";
+  FootprintSafety check(arc_params(false));
   check.set_scan(wall, kOrigin);
   check.gather(kOrigin, ExploredGrid{});
   const SafetyVerdict v = check.filter(turn, kOrigin, true);
@@ -526,7 +532,7 @@ TEST(FootprintSafety, APostBesideARearCornerIsPassedByAForwardArc) {
   old.gather(kOrigin, ExploredGrid{});
   EXPECT_EQ(old.filter(turn, kOrigin, true).command, WheelCommand{});
 
-  FootprintSafety check(params(false));
+  FootprintSafety check(arc_params(false));
   check.set_scan(post, kOrigin);
   check.gather(kOrigin, ExploredGrid{});
   const SafetyVerdict v = check.filter(turn, kOrigin, true);
@@ -544,7 +550,7 @@ TEST(FootprintSafety, NoArcInANarrowCorridorStandsStill) {
   Scan scan = points_along({-3.0, 0.6}, {3.0, 0.6});
   const Scan right = points_along({-3.0, -0.6}, {3.0, -0.6});
   scan.points.insert(scan.points.end(), right.points.begin(), right.points.end());
-  FootprintSafety check(params(false));
+  FootprintSafety check(arc_params(false));
   check.set_scan(scan, kOrigin);
   check.gather(kOrigin, ExploredGrid{});
   const SafetyVerdict v = check.filter({0.0, 0.8}, kOrigin, true);
@@ -560,7 +566,7 @@ TEST(FootprintSafety, ATurningArcKeepsTheTurnMarginAndTheUnseenCellsRule) {
   // offered and the robot stands.
   ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
   paint_free(grid, -0.5, -0.42, 3.0, 0.42);
-  FootprintSafety check(params());
+  FootprintSafety check(arc_params());
   check.set_scan(points_along({0.6, -1.0}, {0.6, 1.0}), kOrigin);
   check.gather(kOrigin, grid);
   const SafetyVerdict v = check.filter({0.0, 0.8}, kOrigin, true);
