@@ -20,7 +20,9 @@ const [fakeUrl, simUrl, shots] = process.argv.slice(2);
 const t0 = Date.now();
 // One line per step, "name elapsed-ms": the C++ side acts on some of them.
 const step = (name) => console.log(name + ' ' + (Date.now() - t0));
-const timeout = 10000;
+// A guard against hangs only (every check judges simulated time or counts, not this): a loaded
+// machine was seen taking 50 s to launch Chromium and 10 s for one selector.
+const timeout = 30000;
 
 /// Polls fn (run in the page) until it returns true. Not page.waitForFunction: that evaluates a
 /// string in the page, which the page's CSP (no 'unsafe-eval') rightly refuses.
