@@ -112,7 +112,8 @@ std::string env_or(const char* name, const std::string& fallback) {
 const Recording& recording() {
   static const Recording rec = [] {
     Recording r;
-    r.map = env_or("RB5_BENCH_MAP", std::string(RB5_SHARED_DATA_DIR) + "/maps/mine_bruceton/map.yaml");
+    r.map =
+        env_or("RB5_BENCH_MAP", std::string(RB5_SHARED_DATA_DIR) + "/maps/mine_bruceton/map.yaml");
     r.sim_s = std::stod(env_or("RB5_BENCH_SIM_S", "600"));
     const sim::World world = sim::load_world(r.map);
     sim::SimulationConfig config;  // as `rb5 explore` runs by default
@@ -131,7 +132,8 @@ const Recording& recording() {
     };
     sim::Simulation simulation(world, config);
     simulation.run();
-    std::fprintf(stderr, "rb5_bench_planning: recorded %zu planning steps, %zu calls, %.0f s on %s\n",
+    std::fprintf(stderr,
+                 "rb5_bench_planning: recorded %zu planning steps, %zu calls, %.0f s on %s\n",
                  r.updates, r.calls.size(), simulation.time_s(), r.map.c_str());
     return r;
   }();
@@ -203,9 +205,9 @@ void PlanningStep(benchmark::State& state) {
     state.counters["max_time_s"] = max_time_s;
     state.counters["max_state"] = max_state;
     state.counters["allocs_per_step"] =
-        ms.size() > kWarmSteps ? static_cast<double>(steady_allocs) /
-                                     static_cast<double>(ms.size() - kWarmSteps)
-                               : 0.0;
+        ms.size() > kWarmSteps
+            ? static_cast<double>(steady_allocs) / static_cast<double>(ms.size() - kWarmSteps)
+            : 0.0;
   }
 }
 
