@@ -192,6 +192,17 @@ Pose2 true_pose_at(const robot::SimRobotRun& run, double t_s) {
 }
 
 /// The fake robots' side of the scenario: what each robot received, and what the server refused.
+/// The input-event -> drive-frame-on-air latencies [ms] the station logged over `link`: at least
+/// two (`why`), each positive and under a guard, each printed for the docs.
+void check_latencies(const std::vector<double>& latency_ms, const char* link, const char* why) {
+  ASSERT_GE(latency_ms.size(), 2u) << why;
+  for (double ms : latency_ms) {
+    EXPECT_GT(ms, 0.0);
+    EXPECT_LT(ms, 3000.0);  // a guard: a loaded machine stalls the page for up to a second
+    std::printf("input event -> drive frame on air (%s): %.1f ms\n", link, ms);
+  }
+}
+
 void check_fake_robots(StationFixture& f, const ScriptRun& run, double click_x, double click_y) {
   EXPECT_TRUE(f.joined());
   // Robot 1: ArrowUp at the slider's 50 %, then the release's zero; the gamepad's stick 80 %
@@ -231,13 +242,8 @@ void check_fake_robots(StationFixture& f, const ScriptRun& run, double click_x, 
   EXPECT_TRUE(station_logged(f, "ws_refused", {{"origin", "http://127.0.0.1:"}}));
   // The command latency over UDP: the key event (the page's clock) to the drive frame leaving
   // the station for the radio (the station's clock; the same machine).
-  const auto latency = f.logged("drive_on_air", "from_input_ms");
-  ASSERT_GE(latency.size(), 2u) << "the key press and the release each reach the air";
-  for (double ms : latency) {
-    EXPECT_GT(ms, 0.0);
-    EXPECT_LT(ms, 3000.0);  // a guard: a loaded machine stalls the page for up to a second
-    std::printf("input event -> drive frame on air (UDP): %.1f ms\n", ms);
-  }
+  check_latencies(f.logged("drive_on_air", "from_input_ms"), "UDP",
+                  "the key press and the release each reach the air");
 }
 
 /// The peak of the forward speed [m/s] or turn rate [rad/s] over the trajectory's 0.5 s windows
@@ -338,13 +344,8 @@ void check_simulated_robot(StationWithSimRobot& sim, const ScriptRun& run,
   // The command latency over the emulated LoRa at SF7/125: the joystick's or key's event (the
   // page's clock) to the drive frame leaving the station for the base module (the station's
   // clock; the same machine); then 41.2 ms on air.
-  const auto latency = sim.logged("drive_on_air", "from_input_ms");
-  ASSERT_GE(latency.size(), 2u) << "the stick and the key each reach the air";
-  for (double ms : latency) {
-    EXPECT_GT(ms, 0.0);
-    EXPECT_LT(ms, 3000.0);  // a guard: a loaded machine stalls the page for up to a second
-    std::printf("input event -> drive frame on air (emulated LoRa SF7/125): %.1f ms\n", ms);
-  }
+  check_latencies(sim.logged("drive_on_air", "from_input_ms"), "emulated LoRa SF7/125",
+                  "the stick and the key each reach the air");
 }
 
 // Everything in one node and one Chromium (their start is most of a browser test's time on a
