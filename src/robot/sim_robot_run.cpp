@@ -21,6 +21,9 @@ constexpr double kTickS = 0.01;  ///< the board's control tick and the body's st
 /// that a module that never answers still sees its reply timeout come (then 10 ms simulated per
 /// this much wall).
 constexpr std::chrono::milliseconds kRadioHoldLimit{1000};
+/// The longest wall time a step waits for frames to cross the motor pty (a guard: a frame lost
+/// with an unplugged pty never arrives).
+constexpr std::chrono::milliseconds kPtyWaitLimit{200};
 
 double wall_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -37,12 +40,17 @@ radio::Rn2903DriverConfig sim_driver_config() {
   return c;
 }
 
-radio::Key128 sim_key(std::uint64_t seed) {
-  radio::Key128 key{};
-  for (std::size_t i = 0; i < key.size(); ++i) {
-    key[i] = static_cast<std::uint8_t>((seed * 2654435761u + i * 40503u) >> (i % 8));
-  }
-  return key;
+// The links' nonces from the run's seed, not RAND_bytes: the join's retry spread comes from the
+// robot's nonce, so a random one made each run hand over at another time. A simulation only: the
+// nonces' secrecy protects nothing there.
+radio::NonceSource seeded_nonces(std::uint64_t seed, std::uint64_t stream) {
+  return [state = seed * 0x9E3779B97F4A7C15ull + stream]() mutable {
+    state += 0x9E3779B97F4A7C15ull;  // splitmix64
+    std::uint64_t z = state;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
 }
 
 sim::PoseMode checked(const SimRunOptions& o) {
@@ -51,6 +59,12 @@ sim::PoseMode checked(const SimRunOptions& o) {
   }
   if (!(o.max_speed >= 1.0 && o.max_speed <= 1000.0)) {
     throw std::invalid_argument("rb5 robot --sim: max_speed must be in [1, 1000]");
+  }
+  if (!(o.trajectory_period_s >= 0.01 && o.trajectory_period_s <= 60.0)) {
+    throw std::invalid_argument("rb5 robot --sim: trajectory_period_s must be in [0.01, 60] s");
+  }
+  if (o.max_trajectory_samples < 16) {
+    throw std::invalid_argument("rb5 robot --sim: max_trajectory_samples must be at least 16");
   }
   if (!std::filesystem::is_directory(o.work_dir)) {
     throw std::invalid_argument("rb5 robot --sim: work folder '" + o.work_dir +
@@ -84,6 +98,18 @@ MotorLinkOptions motor_options(const std::string& device) {
 
 }  // namespace
 
+radio::Key128 sim_radio_key(std::uint64_t seed) {
+  radio::Key128 key{};
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    key[i] = static_cast<std::uint8_t>((seed * 2654435761u + i * 40503u) >> (i % 8));
+  }
+  return key;
+}
+
+radio::LoraParams SimRobotRun::radio_lora() const {
+  return sim_driver_config().lora;
+}
+
 SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOptions options,
                          EventLog& log)
     : world_ref_(world),
@@ -110,13 +136,22 @@ SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOpti
     teleop.emplace(TeleopPorts{*robot_link_, *station_udp_});
     ro.map_report = options_.station->map;
   } else if (robot_link_) {
-    teleop.emplace(TeleopPorts{*robot_link_, radios_->robot()});
+    robot_tap_ = std::make_unique<FrameTap>(radios_->robot());
+    teleop.emplace(TeleopPorts{*robot_link_, *robot_tap_});
+    ro.map_report = options_.radio_map;
   }
   runtime_ = std::make_unique<RobotRuntime>(core_, world_.camera(), world_.pose(), motor_output_,
                                             log_, ro, teleop);
   runtime_->set_lockstep_planning(lockstep_planning_);
+  sample_period_s_ = options_.trajectory_period_s;
+  trajectory_.reserve(options_.max_trajectory_samples);
   wall_start_s_ = wall_now_s();
   record_sample();
+  next_sample_s_ = sample_period_s_;  // the sample at 0 is taken
+}
+
+void SimRobotRun::set_robot_frame_observer(FrameTap::Observer observer) {
+  if (robot_tap_) robot_tap_->set_observer(std::move(observer));
 }
 
 void SimRobotRun::set_lockstep_planning(bool on) {
@@ -137,17 +172,20 @@ void SimRobotRun::open_radio(const Config& core) {
   clock_start_ = clock_.now();
 
   const radio::LoraParams lora = pair.driver.lora;
-  const radio::Key128 key = sim_key(options_.seed);
+  const radio::Key128 key = sim_radio_key(options_.seed);
   radio::RobotLinkConfig rl;
   rl.robot_id = 1;
+  rl.telemetry_interval_s = options_.telemetry_interval_s;
   rl.teleop.robot = core.robot;
   rl.lora = radio::LoraAirtime{lora, radio::TxPolicy{}};
-  robot_link_ = std::make_unique<radio::RobotLink>(key, rl);
+  robot_link_ =
+      std::make_unique<radio::RobotLink>(key, rl, nullptr, seeded_nonces(options_.seed, 1));
+  if (!options_.scripted_person) return;  // the caller's station takes the base module
   radio::BaseLinkConfig bl;
   bl.robot_id = 1;
   bl.timing = radio::lora_link_timing(lora, radio::TxPolicy{});
   bl.lora = radio::LoraAirtime{lora, radio::TxPolicy{}};
-  base_link_ = std::make_unique<radio::BaseLink>(key, bl);
+  base_link_ = std::make_unique<radio::BaseLink>(key, bl, seeded_nonces(options_.seed, 2));
   base_ =
       std::make_unique<SimBaseStation>(*base_link_, radios_->base(), world_, sim::OperatorConfig{});
 }
@@ -156,7 +194,7 @@ void SimRobotRun::open_station_link(const Config& core) {
   station_udp_ = std::make_unique<radio::UdpTransport>(options_.station->udp);
   radio::RobotLinkConfig rl;  // no LoRa: the UDP link's 8-byte MIC, as the station expects
   rl.robot_id = options_.station->robot_id;
-  rl.telemetry_interval_s = options_.station->telemetry_interval_s;
+  rl.telemetry_interval_s = options_.telemetry_interval_s;
   rl.teleop.robot = core.robot;
   robot_link_ = std::make_unique<radio::RobotLink>(options_.station->key, rl);
   clock_start_ = clock_.now();
@@ -186,7 +224,7 @@ bool SimRobotRun::step() {
   if (finished() || shut_down_) return false;
   set_clock();
   runtime_->step(time_s_);
-  teensy_.step(static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0)));
+  step_board();
   world_.advance(teensy_.wheel_motion(), time_s_, kTickS);
   if (base_) base_->step(time_s_);
   ++tick_;
@@ -199,13 +237,13 @@ bool SimRobotRun::step() {
   if (!t99_s_ && c >= 0.99) t99_s_ = time_s_;
   if (time_s_ + 1e-9 >= next_sample_s_) {
     record_sample();
-    next_sample_s_ += options_.trajectory_period_s;
+    next_sample_s_ += sample_period_s_;
   }
   if (options_.end_when_explored && runtime_->explorer_status().state == ExplorerState::kDone) {
     end_reason_ = "done";
   } else if (options_.end_when_explored && base_ && base_->nothing_left()) {
     end_reason_ = "nothing_left";
-  } else if (!base_ && !station_udp_ && options_.end_when_stuck &&
+  } else if (!robot_link_ && options_.end_when_stuck &&
              runtime_->explorer_status().state == ExplorerState::kStuck) {
     end_reason_ = "stuck_without_radio";  // nobody to ask for help
   } else if (time_s_ >= options_.max_time_s) {
@@ -217,6 +255,38 @@ bool SimRobotRun::step() {
     record_sample();
   }
   return !finished();
+}
+
+std::uint64_t SimRobotRun::host_frames_heard() const {
+  const MotorLinkStats& st = motor_link_.stats();
+  return st.status_received + st.unexpected + st.rx.errors();
+}
+
+void SimRobotRun::step_board() {
+  const auto now_ms = static_cast<std::uint32_t>(std::lround(time_s_ * 1000.0));
+  const std::uint64_t sent = motor_link_.stats().frames_sent;
+  board_frames_due_ += sent - link_frames_sent_;
+  link_frames_sent_ = sent;
+  if (!teensy_.plugged()) board_frames_due_ = teensy_.frames_heard();  // written into nothing
+  const std::uint64_t written0 = teensy_.frames_written();
+  if (!teensy_.step(now_ms, board_frames_due_, kPtyWaitLimit)) ++pty_waits_timed_out_;
+  // A frame lost on the way (the pty closed under it) or the board counting a stray delimiter:
+  // from here on, what the board has.
+  board_frames_due_ = teensy_.frames_heard();
+  if (!motor_link_.connected() || !teensy_.plugged()) {
+    host_frames_due_ = host_frames_heard();
+    return;
+  }
+  host_frames_due_ += teensy_.frames_written() - written0;
+  const auto until = std::chrono::steady_clock::now() + kPtyWaitLimit;
+  while (host_frames_heard() < host_frames_due_ && motor_link_.connected()) {
+    if (std::chrono::steady_clock::now() >= until) {
+      ++pty_waits_timed_out_;
+      break;
+    }
+    motor_link_.update(1ms);  // reads STATUS at this step's time, as the next step would
+  }
+  host_frames_due_ = host_frames_heard();
 }
 
 void SimRobotRun::shutdown() {
@@ -244,6 +314,13 @@ void SimRobotRun::record_sample() {
   s.distance_m = world_.distance_m();
   s.state = runtime_ ? runtime_->explorer_status().state : ExplorerState::kExploring;
   s.manual = runtime_ && runtime_->driver() == Driver::kManual;
+  if (trajectory_.size() >= options_.max_trajectory_samples) {
+    // Bounded memory on a long run: every other sample goes, the period doubles.
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < trajectory_.size(); i += 2) trajectory_[kept++] = trajectory_[i];
+    trajectory_.resize(kept);
+    sample_period_s_ *= 2.0;
+  }
   trajectory_.push_back(s);
 }
 
@@ -311,28 +388,30 @@ nlohmann::json SimRobotRun::metrics() const {
         {"disconnects", ms.disconnects},
         {"commands_expired", ms.commands_expired},
         {"board_watchdog_trips", teensy_.watchdog_trips()},
+        {"pty_waits_timed_out", pty_waits_timed_out_},
         {"wheels_driven_now", teensy_.moving()}}},
   };
-  if (robot_link_ && station_udp_) {
+  if (robot_link_) {
     m["radio"] = {{"robot_sessions", robot_link_->stats().sessions},
                   {"robot_accepted", robot_link_->stats().accepted},
                   {"robot_rejected", robot_link_->stats().rejected}};
-  } else if (robot_link_) {
+  }
+  if (base_) {  // the scripted person's side of the emulated pair
+    m["radio"]["base_drive_frames"] = base_link_->drive_frames_sent();
+    m["radio"]["help_requests_heard"] = base_->help_requests();
+  }
+  if (radios_) {
     const radio::RadioWorker& robot_radio = radios_->robot();
     const radio::RadioWorker& base_radio = radios_->base();
-    m["radio"] = {{"robot_sessions", robot_link_->stats().sessions},
-                  {"robot_accepted", robot_link_->stats().accepted},
-                  {"robot_rejected", robot_link_->stats().rejected},
-                  {"base_drive_frames", base_link_->drive_frames_sent()},
-                  {"help_requests_heard", base_->help_requests()},
-                  {"hold_limits_hit", radio_hold_limits_},
-                  {"robot_radio_sent", robot_radio.stats().sent},
-                  {"robot_radio_send_failures", robot_radio.stats().send_failures},
-                  {"robot_radio_received", robot_radio.stats().received},
-                  {"base_radio_sent", base_radio.stats().sent},
-                  {"base_radio_send_failures", base_radio.stats().send_failures},
-                  {"base_radio_received", base_radio.stats().received},
-                  {"base_radio_dropped_outgoing", base_radio.stats().dropped_outgoing}};
+    m["radio"].update(
+        nlohmann::json{{"hold_limits_hit", radio_hold_limits_},
+                       {"robot_radio_sent", robot_radio.stats().sent},
+                       {"robot_radio_send_failures", robot_radio.stats().send_failures},
+                       {"robot_radio_received", robot_radio.stats().received},
+                       {"base_radio_sent", base_radio.stats().sent},
+                       {"base_radio_send_failures", base_radio.stats().send_failures},
+                       {"base_radio_received", base_radio.stats().received},
+                       {"base_radio_dropped_outgoing", base_radio.stats().dropped_outgoing}});
     for (const int node : {radio::EmulatedRadioPair::kRobot, radio::EmulatedRadioPair::kBase}) {
       const radio::Rn2903Stats& d = radios_->driver(node).stats();
       m["radio"][node == radio::EmulatedRadioPair::kRobot ? "robot_driver" : "base_driver"] = {

@@ -24,6 +24,7 @@
 #include "radio/udp_transport.hpp"
 #include "robot/emulated_teensy.hpp"
 #include "robot/event_log.hpp"
+#include "robot/frame_tap.hpp"
 #include "robot/map_report.hpp"
 #include "robot/motor_output.hpp"
 #include "robot/robot_runtime.hpp"
@@ -45,7 +46,6 @@ struct SimStationLink {
   /// The station reads this run's clock (in the same process, stepped with it): the run may go
   /// faster than real time. False: the station is on the wall clock, max_speed must be 1.
   bool station_on_sim_clock = false;
-  double telemetry_interval_s = 2.0;  ///< the robot's telemetry period [s] (RobotLinkConfig)
 };
 
 struct SimRunOptions {
@@ -59,7 +59,11 @@ struct SimRunOptions {
   std::string work_dir = ".";
   sim::PoseMode pose_mode = sim::PoseMode::kSlam;
   radio::ChannelConfig channel;
-  double trajectory_period_s = 0.25;
+  double trajectory_period_s = 0.25;  ///< trajectory.csv's period [s] (0.01 .. 60)
+  /// The trajectory kept in memory is at most this many samples [16 ..]: at the cap every other
+  /// sample is dropped and the period doubles, so a run of any length keeps a bounded
+  /// trajectory (16384 x 0.25 s = 68 min at full resolution; a 2-hour run ends at 0.5 s).
+  std::size_t max_trajectory_samples = 16384;
   /// Without a radio nobody can help a stuck robot: end the run then (false: keep standing).
   bool end_when_stuck = true;
   /// The explorer done, or the person finding nothing left to explore, ends the run (false: it
@@ -68,7 +72,19 @@ struct SimRunOptions {
   /// Set: the link goes to a real station over UDP (a person drives from the page); `radio` is
   /// ignored and max_speed must be 1 unless the station shares the simulated clock.
   std::optional<SimStationLink> station;
+  /// With `radio`: the scripted person drives the base module. False: nobody does; the caller
+  /// hands base_radio() to a real station (`rb5 explore --station`, station/sim_station_run.hpp).
+  bool scripted_person = true;
+  /// With `radio`: what the robot sends of its map over the emulated LoRa (none: nothing; a
+  /// real station listening: lora_map_report()).
+  std::optional<MapReportConfig> radio_map;
+  /// The robot's telemetry period over either link [s] (RobotLinkConfig; shorter in tests that
+  /// wait for what it reports).
+  double telemetry_interval_s = 2.0;
 };
+
+/// The root key of the emulated RN2903 pair's link for `seed` (the robot's and the base's).
+radio::Key128 sim_radio_key(std::uint64_t seed);
 
 class SimRobotRun {
  public:
@@ -95,6 +111,15 @@ class SimRobotRun {
   MotorLink& motor_link() { return motor_link_; }
   SimBaseStation* base_station() { return base_.get(); }
   radio::Rn2903EmulatorHost* radio_host() { return radios_ ? &radios_->host() : nullptr; }
+  /// The emulated RN2903 pair (null without it): a test injects raw frames from the base side.
+  radio::EmulatedRadioPair* radios() { return radios_.get(); }
+  /// Shows every frame the robot's radio delivered to the runtime (with the emulated pair; on
+  /// the simulation's thread, in the runtime's step). Empty: none.
+  void set_robot_frame_observer(FrameTap::Observer observer);
+  /// The base module's worker when no scripted person uses it (scripted_person false), else null.
+  radio::RadioWorker* base_radio() { return radios_ && !base_ ? &radios_->base() : nullptr; }
+  /// The emulated modules' LoRa settings (a station on base_radio() must use the same).
+  radio::LoraParams radio_lora() const;
   const radio::RobotLink* robot_link() const { return robot_link_.get(); }
   /// The command the board has in force now (for checks: never NaN, zero when it should be).
   WheelCommand wheel_motion() const { return teensy_.wheel_motion(); }
@@ -112,6 +137,11 @@ class SimRobotRun {
   void pace();
   /// Moves the clock to the run's time (the radios: once their threads are done at it).
   void set_clock();
+  /// The board's step once the host's frames crossed the pty, then the host reads what the board
+  /// wrote in it: the pty delivers asynchronously, and this makes a step see the same bytes on
+  /// any machine (bounded in wall time: a lost frame resynchronises, counted).
+  void step_board();
+  std::uint64_t host_frames_heard() const;
 
   const sim::World& world_ref_;
   Config core_;
@@ -125,6 +155,7 @@ class SimRobotRun {
   MotorLinkOutput motor_output_;
 
   std::unique_ptr<radio::EmulatedRadioPair> radios_;
+  std::unique_ptr<FrameTap> robot_tap_;  ///< between the robot's radio worker and the runtime
   std::unique_ptr<radio::RobotLink> robot_link_;
   std::unique_ptr<radio::UdpTransport> station_udp_;  ///< options_.station
   std::unique_ptr<radio::BaseLink> base_link_;
@@ -132,9 +163,14 @@ class SimRobotRun {
 
   std::unique_ptr<RobotRuntime> runtime_;
   long tick_ = 0;
-  long radio_hold_limits_ = 0;  ///< steps whose wait for the radio threads hit its guard
+  long radio_hold_limits_ = 0;          ///< steps whose wait for the radio threads hit its guard
+  std::uint64_t link_frames_sent_ = 0;  ///< MotorLink's frames_sent as last seen
+  std::uint64_t board_frames_due_ = 0;  ///< the board's frames_heard() once those have crossed
+  std::uint64_t host_frames_due_ = 0;   ///< host_frames_heard() once the board's have crossed
+  long pty_waits_timed_out_ = 0;        ///< waits for the motor pty that hit their guard
   double time_s_ = 0.0;
   double next_sample_s_ = 0.0;
+  double sample_period_s_ = 0.25;  ///< options_.trajectory_period_s, doubled at each thinning
   bool lockstep_planning_ = true;
   bool shut_down_ = false;
   std::string end_reason_;

@@ -42,9 +42,24 @@ void paint_free(ExploredGrid& grid, double x0, double y0, double x1, double y1) 
 
 const Pose2 kOrigin{0.0, 0.0, 0.0};
 
-// With room-making for refused turns (explorer.safety_room_max_m, off by default).
-FootprintSafetyParams room_params(bool unknown_blocks_sweep = true) {
+// Without the turning arcs (explorer.safety_arc_radius_m 0, the default: the filter before them).
+FootprintSafetyParams no_arc_params(bool unknown_blocks_sweep = true) {
   FootprintSafetyParams p = params(unknown_blocks_sweep);
+  p.arc_radius_m = 0.0;
+  return p;
+}
+
+// With the turning arcs at the radius measured (explorer.safety_arc_radius_m 0.4 m).
+FootprintSafetyParams arc_params(bool unknown_blocks_sweep = true) {
+  FootprintSafetyParams p = params(unknown_blocks_sweep);
+  p.arc_radius_m = 0.4;
+  return p;
+}
+
+// With room-making for refused turns (explorer.safety_room_max_m, off by default), without the
+// turning arcs that come before it.
+FootprintSafetyParams room_params(bool unknown_blocks_sweep = true) {
+  FootprintSafetyParams p = no_arc_params(unknown_blocks_sweep);
   p.room_max_m = 0.5;
   return p;
 }
@@ -384,7 +399,7 @@ TEST(FootprintSafety, ARefusedTurnDrivesOnToWhereItPasses) {
   EXPECT_GT(driven, 0.0);
   EXPECT_LE(driven, check.params().room_max_m);
   // Without room-making (explorer.safety_room_max_m 0, the default) the robot stands.
-  FootprintSafety old(params(false));
+  FootprintSafety old(no_arc_params(false));
   old.set_scan(points_along({-0.55, -0.581}, {-0.45, -0.581}), kOrigin);
   old.gather(kOrigin, ExploredGrid{});
   EXPECT_EQ(old.filter(turn, kOrigin, true).command, WheelCommand{});
@@ -426,6 +441,138 @@ TEST(FootprintSafety, NoRoomToTurnInANarrowCorridorStandsStill) {
   EXPECT_FALSE(v.making_room);
   EXPECT_EQ(v.command, WheelCommand{});
   EXPECT_TRUE(check.is_safe({0.3, 0.0}, kOrigin));  // driving along it stays allowed
+}
+
+// Smallest footprint distance to `points` (map frame) at `pose`: the independent check that a
+// run of the filter's commands never brought the robot nearer a wall than `floor_m`.
+double nearest_m(const std::vector<Vec2>& points_map, const Pose2& pose) {
+  double d = std::numeric_limits<double>::infinity();
+  const FootprintSafetyParams p = params();
+  for (const Vec2& q : points_map) {
+    d = std::min(d, footprint_distance(pose.to_child(q), p.half_length_m, p.half_width_m));
+  }
+  return d;
+}
+
+// Filter ticks (20 Hz) on `wanted` from kOrigin, the points fixed in the map: the yaw turned
+// until `wanted` passes unchanged or `ticks` run out, every command an arc turning the wanted
+// way, and the nearest any point came.
+struct ArcRun {
+  double turned_rad = 0.0;
+  double nearest_m = std::numeric_limits<double>::infinity();
+  int forward_ticks = 0, backward_ticks = 0;
+  bool passed = false;
+};
+ArcRun turn_by_arcs(FootprintSafety& check, const std::vector<Vec2>& points_map,
+                    const WheelCommand& wanted, int ticks) {
+  ArcRun run;
+  Pose2 pose = kOrigin;
+  for (int k = 0; k < ticks; ++k) {
+    check.gather(pose, ExploredGrid{});
+    const SafetyVerdict v = check.filter(wanted, pose, true);
+    if (!v.stopped) {
+      run.passed = true;
+      break;
+    }
+    if (v.command == WheelCommand{}) break;
+    EXPECT_TRUE(v.arc) << "tick " << k;
+    EXPECT_GT(v.command.angular_radps * wanted.angular_radps, 0.0) << "tick " << k;
+    (v.command.linear_mps > 0.0 ? run.forward_ticks : run.backward_ticks) += 1;
+    pose = drive(pose, v.command, 0.05);
+    run.turned_rad += v.command.angular_radps * 0.05;
+    run.nearest_m = std::min(run.nearest_m, nearest_m(points_map, pose));
+  }
+  return run;
+}
+
+std::vector<Vec2> to_map(const Scan& scan) {
+  std::vector<Vec2> out;
+  for (const ScanPoint& p : scan.points) out.push_back(p.point_base);
+  return out;
+}
+
+TEST(FootprintSafety, ARefusedTurnInPlaceTurnsAsASlowArc) {
+  // A wall across the path 0.1 m ahead of the front, the ground behind known free (no grid, the
+  // sweep rule off): turning in place swings a front corner into the wall. A backward arc about
+  // a point beside the robot turning the same way holds that corner back as it swings: the robot
+  // turns on instead of standing (the old filter stood; on a trip that was 403 of intel_lab seed
+  // 1's 472 s standing at 2 Hz, 357 of kth_50052750 seed 1's 489 s).
+  const Scan wall = points_along({0.5955, -1.0}, {0.5955, 1.0});
+  const WheelCommand turn{0.0, 0.8};
+  FootprintSafety old(no_arc_params(false));
+  old.set_scan(wall, kOrigin);
+  old.gather(kOrigin, ExploredGrid{});
+  EXPECT_EQ(old.filter(turn, kOrigin, true).command, WheelCommand{});
+
+  FootprintSafety check(arc_params(false));
+  check.set_scan(wall, kOrigin);
+  check.gather(kOrigin, ExploredGrid{});
+  const SafetyVerdict v = check.filter(turn, kOrigin, true);
+  EXPECT_TRUE(v.stopped);
+  EXPECT_TRUE(v.arc);
+  // Backward (forward is refused), about a point beside the robot: speed = rate x radius.
+  EXPECT_NEAR(v.command.linear_mps, -check.params().arc_radius_m * v.command.angular_radps, 1e-12);
+  EXPECT_GT(v.command.angular_radps, 0.0);
+  EXPECT_GE(v.clearance_m, 0.0);
+  const ArcRun run = turn_by_arcs(check, to_map(wall), turn, 200);
+  EXPECT_TRUE(run.passed);  // turned until the turn in place itself passes
+  EXPECT_GT(run.turned_rad, 0.0);
+  EXPECT_GT(run.backward_ticks, 0);
+  EXPECT_GT(run.nearest_m, check.params().margin_m);
+}
+
+TEST(FootprintSafety, APostBesideARearCornerIsPassedByAForwardArc) {
+  // The wall post 0.2 m beside the right rear corner (intel_lab seed 1, 84 s: the trip's turn
+  // was refused 10 s, then given up, again and again). Turning left swings that corner into it;
+  // an arc about a point beside the robot carries the corner forward past the post as it swings.
+  const Scan post = points_along({-0.55, -0.581}, {-0.45, -0.581});
+  const WheelCommand turn{0.0, 0.8};
+  FootprintSafety old(no_arc_params(false));
+  old.set_scan(post, kOrigin);
+  old.gather(kOrigin, ExploredGrid{});
+  EXPECT_EQ(old.filter(turn, kOrigin, true).command, WheelCommand{});
+
+  FootprintSafety check(arc_params(false));
+  check.set_scan(post, kOrigin);
+  check.gather(kOrigin, ExploredGrid{});
+  const SafetyVerdict v = check.filter(turn, kOrigin, true);
+  EXPECT_TRUE(v.arc);
+  EXPECT_GT(v.command.linear_mps, 0.0);  // forward first: the camera sees ahead
+  const ArcRun run = turn_by_arcs(check, to_map(post), turn, 200);
+  EXPECT_TRUE(run.passed);
+  EXPECT_GT(run.forward_ticks, 0);
+  EXPECT_GT(run.nearest_m, check.params().margin_m);
+}
+
+TEST(FootprintSafety, NoArcInANarrowCorridorStandsStill) {
+  // Walls 0.22 m beside each side along the whole corridor (1.2 m wide): a corner beside a wall
+  // swings out at the turn rate times the half length whatever the speed; nothing is offered.
+  Scan scan = points_along({-3.0, 0.6}, {3.0, 0.6});
+  const Scan right = points_along({-3.0, -0.6}, {3.0, -0.6});
+  scan.points.insert(scan.points.end(), right.points.begin(), right.points.end());
+  FootprintSafety check(arc_params(false));
+  check.set_scan(scan, kOrigin);
+  check.gather(kOrigin, ExploredGrid{});
+  const SafetyVerdict v = check.filter({0.0, 0.8}, kOrigin, true);
+  EXPECT_TRUE(v.stopped);
+  EXPECT_FALSE(v.arc);
+  EXPECT_EQ(v.command, WheelCommand{});
+}
+
+TEST(FootprintSafety, ATurningArcKeepsTheTurnMarginAndTheUnseenCellsRule) {
+  // Never seen behind and beside the robot (only the ground ahead seen): a backward arc is as
+  // blind as turning in place; and a forward arc cannot turn the left rear corner into the
+  // unseen pocket beside it. With the wall ahead (the forward arc's front corner), nothing is
+  // offered and the robot stands.
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -0.5, -0.42, 3.0, 0.42);
+  FootprintSafety check(arc_params());
+  check.set_scan(points_along({0.6, -1.0}, {0.6, 1.0}), kOrigin);
+  check.gather(kOrigin, grid);
+  const SafetyVerdict v = check.filter({0.0, 0.8}, kOrigin, true);
+  EXPECT_TRUE(v.stopped);
+  EXPECT_FALSE(v.arc);
+  EXPECT_EQ(v.command, WheelCommand{});
 }
 
 TEST(FootprintSafety, KeptPointsFollowASlamCorrection) {
@@ -511,6 +658,148 @@ TEST(FootprintSafety, DistanceAndClearanceAreBitForBitThePlainFormulas) {
           << "trial " << trial << " command " << c.linear_mps << ", " << c.angular_radps;
     }
   }
+}
+
+}  // namespace
+}  // namespace rb5
+
+namespace rb5 {
+namespace {
+
+// The obstacles and never-seen cells gather() collects, by the plain rule (scan_memory_m and
+// memory_radius_m hold every scan and point here; the trail holds every gather pose):
+// per occupied cell of the memory window the kept point nearest the footprint (the first of
+// equals), then the window's other occupied cells by centre; the unknown cells by
+// Pose2::to_child per cell and per trail pose.
+struct Gathered {
+  std::vector<Vec2> obstacles, unknown;
+};
+Gathered reference_gather(const std::vector<Scan>& scans, const std::vector<Pose2>& scan_poses,
+                          const Pose2& correction, const std::vector<Pose2>& trail,
+                          const Pose2& pose, const ExploredGrid& grid,
+                          const FootprintSafetyParams& p) {
+  Gathered g;
+  const auto dist = [&](const Vec2& q_base) {
+    return footprint_distance(q_base, p.half_length_m, p.half_width_m);
+  };
+  for (const ScanPoint& sp : scans.back().points) {
+    g.obstacles.push_back(correction.to_parent(scan_poses.back().to_parent(sp.point_base)));
+  }
+  const auto c = *grid.index_of(pose.position());
+  const int r = static_cast<int>(p.memory_radius_m / grid.cell_m());
+  std::vector<std::pair<GridIndex, std::size_t>> cell_point;
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    for (const ScanPoint& sp : scans[s].points) {
+      const Vec2 pt = correction.to_parent(scan_poses[s].to_parent(sp.point_base));
+      const auto i = grid.index_of(pt);
+      if (!i || std::abs(i->ix - c.ix) > r || std::abs(i->iy - c.iy) > r ||
+          grid.at(*i) != CellState::kOccupied) {
+        continue;
+      }
+      const auto it = std::find_if(cell_point.begin(), cell_point.end(),
+                                   [&](const auto& e) { return e.first == *i; });
+      if (it == cell_point.end()) {
+        g.obstacles.push_back(pt);
+        cell_point.emplace_back(*i, g.obstacles.size() - 1);
+      } else if (dist(pose.to_child(pt)) < dist(pose.to_child(g.obstacles[it->second]))) {
+        g.obstacles[it->second] = pt;
+      }
+    }
+  }
+  for (int iy = c.iy - r; iy <= c.iy + r; ++iy) {
+    for (int ix = c.ix - r; ix <= c.ix + r; ++ix) {
+      const GridIndex i{ix, iy};
+      const bool has_point = std::any_of(cell_point.begin(), cell_point.end(),
+                                         [&](const auto& e) { return e.first == i; });
+      if (!has_point && grid.inside_bounds(i) && grid.at(i) == CellState::kOccupied) {
+        g.obstacles.push_back(grid.centre_of(i));
+      }
+    }
+  }
+  constexpr double kUnknownReachExtraM = 0.1, kTrailShrinkM = 0.03;  // footprint_safety.cpp's
+  const double reach =
+      std::hypot(p.half_length_m, p.half_width_m) + p.turn_margin_m + kUnknownReachExtraM;
+  const int ru = static_cast<int>(std::ceil(reach / grid.cell_m()));
+  for (int iy = c.iy - ru; iy <= c.iy + ru; ++iy) {
+    for (int ix = c.ix - ru; ix <= c.ix + ru; ++ix) {
+      const GridIndex i{ix, iy};
+      if (!grid.inside_bounds(i) || grid.at(i) == CellState::kOccupied) continue;
+      if (grid.at(i) == CellState::kFree && grid.is_current(i)) continue;
+      const Vec2 pt = grid.centre_of(i);
+      const Vec2 q = pose.to_child(pt);
+      const bool on_trail = std::any_of(trail.begin(), trail.end(), [&](const Pose2& t) {
+        return footprint_distance(correction.compose(t).to_child(pt),
+                                  p.half_length_m - kTrailShrinkM,
+                                  p.half_width_m - kTrailShrinkM) < 0.0;
+      });
+      if ((pt - pose.position()).norm() <= reach && q.x() <= p.half_length_m && dist(q) >= 0.0 &&
+          !on_trail) {
+        g.unknown.push_back(pt);
+      }
+    }
+  }
+  return g;
+}
+
+// Random occupied, free and never-seen cells around the origin of a grid centred at `centre`.
+ExploredGrid random_grid(const Vec2& centre, std::mt19937_64& rng) {
+  ExploredGrid grid(centre, 12.0, 0.1);
+  std::uniform_int_distribution<int> state(0, 3);
+  const GridIndex c = *grid.index_of(Vec2::Zero());
+  for (int iy = c.iy - 30; iy <= c.iy + 30; ++iy) {
+    for (int ix = c.ix - 30; ix <= c.ix + 30; ++ix) {
+      const int s = state(rng);
+      if (s == 0) continue;  // never seen
+      grid.set_cell({ix, iy}, s == 1 ? CellState::kFree : CellState::kOccupied);
+    }
+  }
+  return grid;
+}
+
+// The cached cells of the kept points, the per-cell distances and the trail's frames give the
+// plain rule's obstacles and unknown cells exactly, also after a SLAM correction (the points
+// move: their cells are looked up again) and on a grid of another geometry.
+TEST(FootprintSafety, GatherIsTheSameAsThePlainRuleAcrossCorrectionsAndGrids) {
+  FootprintSafetyParams p = params(true);
+  p.scan_memory_m = 5.0;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> coord(-2.2, 2.2);
+  std::vector<Scan> scans;
+  std::vector<Pose2> poses;
+  FootprintSafety check(p);
+  for (int s = 0; s < 12; ++s) {
+    Scan scan;
+    // Points on a 0.04 m lattice: several in most cells, equal distances among them.
+    for (int k = 0; k < 300; ++k) {
+      ScanPoint sp{};
+      sp.point_base =
+          Vec2(std::round(coord(rng) / 0.04) * 0.04, std::round(coord(rng) / 0.04) * 0.04);
+      scan.points.push_back(sp);
+    }
+    const Pose2 pose{-0.9 + 0.15 * s, 0.02 * s, 0.05 * s};  // each kept beside the last
+    scans.push_back(scan);
+    poses.push_back(pose);
+    check.set_scan(scan, pose);
+  }
+  const Pose2 here{0.05, 0.1, 0.3};
+  const std::vector<Pose2> trail{poses[0], poses[5], poses[11], here};
+  const ExploredGrid grid_a = random_grid(Vec2::Zero(), rng);
+  const ExploredGrid grid_b = random_grid(Vec2(0.37, -0.21), rng);  // another cell raster
+  for (const Pose2& t : trail) check.gather(t, grid_a);
+  const auto expect_same = [&](const Pose2& correction, const ExploredGrid& grid, const Pose2& pose,
+                               const char* what) {
+    check.gather(pose, grid);
+    const Gathered want = reference_gather(scans, poses, correction, trail, pose, grid, p);
+    ASSERT_GT(want.obstacles.size(), scans.back().points.size() + 50) << what;
+    ASSERT_GT(want.unknown.size(), 20u) << what;
+    ASSERT_EQ(check.obstacles_map(), want.obstacles) << what;
+    ASSERT_EQ(check.unknown_map(), want.unknown) << what;
+  };
+  expect_same(Pose2{}, grid_a, here, "first");
+  expect_same(Pose2{}, grid_b, here, "another grid");
+  const Pose2 correction{0.03, -0.02, 0.01};
+  check.reanchor(correction);
+  expect_same(correction, grid_b, correction.compose(here), "after a correction");
 }
 
 }  // namespace

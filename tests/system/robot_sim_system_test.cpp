@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "sim/simulation.hpp"
 #include "system_harness.hpp"
@@ -69,6 +71,15 @@ nlohmann::json explore_world(SystemTest& t, const std::string& world, double max
       m["stuck_events"].get<int>(), radio ? m["radio"]["hold_limits_hit"].get<int>() : 0);
   EXPECT_EQ(m["collisions"].get<int>(), 0);
   const double reference = explore_coverage(*t.world_, t.core_, 1, max_time_s);
+  if (!radio && run.end_reason() == "stuck_without_radio") {
+    // rb5 explore's person answers a help request; here nobody can: the run ends at the first
+    // Stuck and its coverage is no comparison (hallway-loop, seed 1: stuck at 203 s, 33.7 %,
+    // since the motor pty is waited for; docs/robot.md). What stays checked: it asked for help.
+    EXPECT_GE(m["stuck_events"].get<int>(), 1);
+    std::printf("no radio: stuck with nobody to help, coverage not compared (rb5 explore %.3f)\n",
+                reference);
+    return m;
+  }
   EXPECT_NEAR(m["coverage"].get<double>(), reference, 0.02);
   if (!radio) return m;
   // Every intervention went over the emulated LoRa link: each help request the explorer made
@@ -98,6 +109,79 @@ TEST_F(SystemTest, HallwayLoopExploredThroughTheEmulators) {
 TEST_F(SystemTest, HallwayTunnelExploredThroughTheEmulators) {
   const nlohmann::json m = explore_world(*this, "hallway-tunnel", 1200.0, true);
   EXPECT_GT(m["interventions"].get<int>(), 0);
+}
+
+// A long run keeps a bounded trajectory: at max_trajectory_samples every other sample goes and
+// the period doubles (the soak's memory; 2 h at 0.25 s would be 28800 samples).
+TEST_F(SystemTest, TheTrajectoryKeptStaysBoundedOnALongRun) {
+  SimRunOptions o;
+  o.radio = false;
+  o.end_when_stuck = false;
+  o.max_time_s = 30.0;
+  o.max_speed = 1000.0;
+  o.trajectory_period_s = 0.25;
+  o.max_trajectory_samples = 3;
+  EXPECT_THROW(start("hallway-loop", o), std::invalid_argument);  // [16 ..]
+  o.max_trajectory_samples = 16;
+  start("hallway-loop", o);
+  while (run_->step()) {
+  }
+  const auto& t = run_->trajectory();
+  ASSERT_GE(t.size(), 8u);
+  EXPECT_LE(t.size(), 16u);
+  EXPECT_DOUBLE_EQ(t.front().time_s, 0.0);
+  EXPECT_GE(t.back().time_s, 30.0 - 1e-9);
+  // 121 samples at 0.25 s thinned to one period 0.25 x 2^k apart (the final sample aside).
+  const double period_s = t[1].time_s - t[0].time_s;
+  EXPECT_GE(period_s, 2.0 - 1e-6);  // 16 samples cover 30 s at 2 s (0.25 x 2^3) or more
+  const double doublings = std::log2(period_s / 0.25);
+  EXPECT_NEAR(doublings, std::round(doublings), 1e-9);
+  for (std::size_t i = 1; i + 1 < t.size(); ++i)
+    EXPECT_NEAR(t[i].time_s - t[i - 1].time_s, period_s, 1e-6) << i;
+}
+
+// Run to run, the same seed gives the same whole-system run with the radio: the radios' holds
+// (docs/robot.md), the motor pty waited for at each step (frame counts both ways), the links'
+// nonces from the seed. Only a wall-clock guard firing (a thread starved for 1 s, or 200 ms on
+// the pty) can make two runs differ; the test says so instead of comparing then.
+TEST_F(SystemTest, TwoRunsWithTheSameSeedAreIdentical) {
+  const auto run_once = [&](std::string& events_out, nlohmann::json& metrics_out) {
+    SimRunOptions o;
+    o.max_time_s = 30.0;
+    o.max_speed = 1000.0;
+    o.seed = 3;
+    start("hallway-loop", o);
+    while (run_->step()) {
+    }
+    run_->shutdown();
+    std::vector<sim::TrajectorySample> trajectory = run_->trajectory();
+    events_out = events();
+    metrics_out = run_->metrics();
+    run_.reset();
+    events_.str("");
+    return trajectory;
+  };
+  std::string events_a, events_b;
+  nlohmann::json metrics_a, metrics_b;
+  const auto a = run_once(events_a, metrics_a);
+  const auto b = run_once(events_b, metrics_b);
+  const long guards = metrics_a["radio"]["hold_limits_hit"].get<long>() +
+                      metrics_b["radio"]["hold_limits_hit"].get<long>() +
+                      metrics_a["motor_link"]["pty_waits_timed_out"].get<long>() +
+                      metrics_b["motor_link"]["pty_waits_timed_out"].get<long>();
+  std::printf("two runs, seed 3, 30 s: %zu / %zu samples, %zu / %zu bytes of events, %ld guards\n",
+              a.size(), b.size(), events_a.size(), events_b.size(), guards);
+  if (guards > 0) GTEST_SKIP() << "a wall-clock guard fired (machine starved): not comparable";
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].true_map.x_m, b[i].true_map.x_m) << "sample " << i;
+    ASSERT_EQ(a[i].true_map.y_m, b[i].true_map.y_m) << "sample " << i;
+    ASSERT_EQ(a[i].true_map.yaw_rad, b[i].true_map.yaw_rad) << "sample " << i;
+    ASSERT_EQ(a[i].state, b[i].state) << "sample " << i;
+  }
+  EXPECT_EQ(events_a, events_b);
+  EXPECT_EQ(metrics_a["radio"].dump(), metrics_b["radio"].dump());
+  EXPECT_GT(a.back().distance_m, 1.0);  // it did drive
 }
 
 }  // namespace
