@@ -161,6 +161,7 @@ std::vector<KeyEntry> key_table(Config& c) {
       {"explorer.body_clearance_margin_m", &e.body_clearance_margin_m, closed(-0.3, 1)},
       {"explorer.help_frontier_min_m", &e.help_frontier_min_m, closed(0, 100)},
       {"explorer.frontier_min_unknown_m2", &e.frontier_min_unknown_m2, closed(0, 100)},
+      {"explorer.help_memory", &e.help_memory, none()},
       {"explorer.travel_waypoint_tolerance_m", &e.travel_waypoint_tolerance_m, closed(0.01, 10)},
       {"explorer.travel_timeout_s", &e.travel_timeout_s, closed(1, 1e6)},
       {"explorer.travel_aim_distance_m", &e.travel_aim_distance_m, closed(0.1, 10)},

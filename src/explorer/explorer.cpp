@@ -149,6 +149,7 @@ RobotBody robot_body(const Config& c) {
   b.half_width_m = c.robot.half_width_m();
   b.stand_clearance_m = 0.5 * c.robot.length_m + c.control.stop_distance_m;
   b.body_clearance_m = c.robot.half_width_m() + c.explorer.body_clearance_margin_m;
+  b.view_min_m = frontier_view_min_m(c);
   return b;
 }
 
@@ -170,15 +171,13 @@ struct Explorer::Impl {
   PathController controller;
   FootprintSafety safety;  // the last scan's obstacles in the map frame, the tick's view
   GlobalLayer global;      // frontier map, target choice, global path, failure memory
-  // global.enabled off: the nearest reachable frontier and a permanent blacklist, as before.
+  // global.enabled off: the nearest reachable frontier and what was given up, looked at, retried
+  // and asked for (choose_frontier). Held targets (trips that never moved the robot) are
+  // forgotten once it moved from held_at_map.
   FrontierSearchBuffers frontier_buffers;
-  std::vector<Vec2> blacklist;  // tried: a trip there moved the robot and failed
-  std::vector<Vec2> asked;      // frontiers a person was asked for (not asked for again)
-  // Targets of trips that never moved the robot (held where it stands): skipped as targets
-  // while it stays there, not tried (still worth a person's help); forgotten once it moved.
-  std::vector<Vec2> held_targets;
+  FrontierMemory frontiers;
   Vec2 held_at_map = Vec2::Zero();
-  std::vector<Vec2> skip_targets, skip_help;  // the search's lists (reused)
+  double view_min_m = 0.0;  // frontier_view_min_m: a look from nearer says nothing
   RecoverBehaviour recover;
   TravelBehaviour travel;
 
@@ -220,8 +219,9 @@ struct Explorer::Impl {
         travel(travel_params(c)) {
     memory_base.reserve(8192);
     gains.reserve(1024);
-    skip_targets.reserve(256);
-    skip_help.reserve(256);
+    frontier_buffers.skip_targets.reserve(256);
+    frontier_buffers.skip_help.reserve(256);
+    view_min_m = frontier_view_min_m(c);
   }
 };
 
@@ -293,7 +293,7 @@ void Explorer::hand_back() {
   impl_->help_since_s = -1.0;
   impl_->stale_since_s = -1.0;
   impl_->travel.stop();
-  impl_->held_targets.clear();             // driven out: those may be reachable now
+  impl_->frontiers.held.clear();           // driven out: those may be reachable now
   impl_->global.chooser().clear_target();  // from the new pose, choose afresh
 }
 
@@ -306,7 +306,7 @@ void Explorer::notify_pose_jump() {
 // A target the robot set out for and did not reach or see: not chosen again at once.
 void Explorer::remember_failure(const Vec2& target_map, double time_s) {
   if (!impl_->config.global.enabled) {
-    impl_->blacklist.push_back(target_map);
+    impl_->frontiers.given_up.push_back(target_map);
     return;
   }
   impl_->global.memory().record(target_map, FailureKind::kApproachFailed, 0, time_s);
@@ -324,7 +324,7 @@ void Explorer::ask_for_help(StuckReason reason, HelpCause cause, const Vec2& pla
   m.hold = true;
   m.travel.stop();
   const StuckReason key = remembered_as == StuckReason::kNone ? reason : remembered_as;
-  if (key == StuckReason::kNoReachableFrontier) m.asked.push_back(place_map);
+  if (key == StuckReason::kNoReachableFrontier) m.frontiers.asked.push_back(place_map);
   m.global.memory().record(place_map, FailureKind::kHelpRequested, static_cast<int>(key), time_s);
   m.global.chooser().clear_target();
 }
@@ -468,7 +468,8 @@ bool Explorer::watchdog(const Pose2& pose_map, double time_s) {
                     pose_map.position(), static_cast<int>(StuckReason::kNoFeasiblePath), time_s);
   // Held in place the whole window (every command refused, e.g. by the safety filter): choosing
   // another target changes nothing, only a person can get the robot out.
-  const bool held = (pose_map.position() - m.help_from_map).norm() < e.travel_progress_m;
+  const bool held = (global || e.help_memory) &&
+                    (pose_map.position() - m.help_from_map).norm() < e.travel_progress_m;
   if (!held &&
       ((out.state == ExplorerState::kTravelling && !m.travel.approaching()) || asked_here)) {
     // A long trip to a remembered frontier that has not paid off (or a person already helped
@@ -525,14 +526,16 @@ const ExplorerOutput& Explorer::update(const Scan& scan, const Pose2& pose_map, 
   // frontier around a held robot, one every 10.5 s (kth_50052750 seed 2 in a doorway;
   // hallway-loop seed 1 held at (1.0, 3.6) gave up two frontiers 20 m away), and then, with
   // nothing left untried, sent it to ask for them or ended exploration.
+  // (Layer off without explorer.help_memory: every failed trip gives its target up, as main did.)
+  const bool memory = m.config.global.enabled || m.config.explorer.help_memory;
   const bool moved_on_trip =
       (pose_map.position() - m.trip_from_map).norm() >= m.config.explorer.travel_progress_m;
   if (output_.state == ExplorerState::kTravelling &&
-      m.travel.status() == BehaviourStatus::kFailed && moved_on_trip) {
+      m.travel.status() == BehaviourStatus::kFailed && (moved_on_trip || !memory)) {
     remember_failure(output_.target_map, time_s);
   } else if (output_.state == ExplorerState::kTravelling &&
              m.travel.status() == BehaviourStatus::kFailed && !m.config.global.enabled) {
-    m.held_targets.push_back(output_.target_map);
+    m.frontiers.held.push_back(output_.target_map);
     m.held_at_map = m.trip_from_map;
   }
   if (watchdog(pose_map, time_s)) return output_;
@@ -629,6 +632,13 @@ void Explorer::step_travelling(const PlanResult& plan, const Pose2& pose_map, do
   const auto target = grid_.index_of(out.target_map);
   const bool seen = !target || !grid_.is_frontier(*target);
   if (timed_out || (travel.facing() && !seen)) remember_failure(out.target_map, time_s);
+  if (travel.facing() && !seen && !m.config.global.enabled) {
+    // Faced from where the camera sees it and still unseen: really tried (done may count it).
+    const Vec2 frontier = travel.approaching() ? travel.frontier_map() : out.target_map;
+    if ((frontier - pose_map.position()).norm() >= m.view_min_m) {
+      m.frontiers.looked.push_back(frontier);
+    }
+  }
   const bool arrived = travel.status() != BehaviourStatus::kRunning;
   const bool at_approach_cell =
       travel.approaching() && !timed_out &&
@@ -693,21 +703,20 @@ void Explorer::start_travel(const Pose2& pose_map, double time_s, bool after_rec
                time_s, StuckReason::kNoReachableFrontier);
 }
 
-// global.enabled off: the nearest reachable frontier (find_frontier) with the blacklist, or help,
-// or done when no frontier is left at all.
+// global.enabled off: the nearest reachable frontier (choose_frontier: fresh, else help, else a
+// given-up one once more), or done when none is left that the robot could still see.
 void Explorer::start_travel_nearest(const Pose2& pose_map, double time_s, bool after_recovery) {
   Impl& m = *impl_;
   ExplorerOutput& out = output_;
   if ((pose_map.position() - m.held_at_map).norm() >= m.config.explorer.travel_progress_m) {
-    m.held_targets.clear();  // it moved: the targets it was held from count again
+    m.frontiers.held.clear();  // it moved: the targets it was held from count again
   }
-  // Targets: neither tried nor held from here; help: neither tried nor asked for already.
-  m.skip_targets.assign(m.blacklist.begin(), m.blacklist.end());
-  m.skip_targets.insert(m.skip_targets.end(), m.held_targets.begin(), m.held_targets.end());
-  m.skip_help.assign(m.blacklist.begin(), m.blacklist.end());
-  m.skip_help.insert(m.skip_help.end(), m.asked.begin(), m.asked.end());
+  bool retry = false;
   const FrontierTarget found =
-      find_frontier(grid_, pose_map, m.config, m.skip_targets, m.skip_help, m.frontier_buffers);
+      m.config.explorer.help_memory
+          ? choose_frontier(grid_, pose_map, m.config, m.frontiers, m.frontier_buffers, retry)
+          : find_frontier(grid_, pose_map, m.config, m.frontiers.given_up, m.frontier_buffers);
+  if (retry) m.frontiers.retried.push_back(found.target_map);
   out.frontier_cells = found.reachable_frontier_cells;
   const bool approaching = !found.found && found.approach_found;
   if (found.found || approaching) {

@@ -70,6 +70,15 @@ struct ExplorerConfig {
   /// only those left exploration is done. 0 = every frontier counts (the default: with 0.5 the
   /// closed-room test asked for the unseen patch behind its start instead of ending done) [m^2].
   double frontier_min_unknown_m2 = 0.0;
+  /// Help memory with the global layer off (issue 11; choose_frontier): a trip that never moved
+  /// the robot does not give its target up (held: skipped while it stays there), the watchdog
+  /// asks at once when the robot was held in place, a target given up or a frontier asked for is
+  /// not asked for again, and exploration is done only when every frontier in reach was looked
+  /// at, or given up, retried once and failed again. Off (the default): main's blacklist (every
+  /// failed trip gives its target up; any frontier left is asked for; the watchdog gives a trip
+  /// up and chooses again): on the 10 help-heaviest maps (seed 1, 1200 s) on was 51.8 -> 47.4 %
+  /// mean coverage with 2 new collisions (docs/core.md).
+  bool help_memory = false;
   /// Frontier clusters smaller than this are ignored (speckle at wall feet) [cells].
   int frontier_min_cells = 5;
   /// Travel to a remembered frontier: waypoint reached within this [m]; give up after [s].

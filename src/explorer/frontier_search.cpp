@@ -21,12 +21,14 @@ struct Params {
         half_width_m(c.robot.half_width_m()),
         half_length_m(0.5 * c.robot.length_m),
         planning_clearance_m(c.robot.half_width_m() + c.planning.safety_margin_m),
-        stop_distance_m(c.control.stop_distance_m) {}
+        stop_distance_m(c.control.stop_distance_m),
+        view_min_m(frontier_view_min_m(c)) {}
   const ExplorerConfig& e;
   double half_width_m;
   double half_length_m;
   double planning_clearance_m;
   double stop_distance_m;
+  double view_min_m;
 };
 
 // One search over the bounding box [lo, hi] of the touched cells (plus a cell), in local indices.
@@ -230,7 +232,9 @@ int Search::nearest_in_line(int help_cells) {
 }
 
 // Of the cells reached with the planning clearance, the one nearest to `frontier` where the
-// robot can stand with its front short of the stop distance from any obstacle (-1: none).
+// robot can stand with its front short of the stop distance from any obstacle and see the
+// frontier once it faces it (at least view_min_m away: from nearer, the frontier lies beside
+// or behind the camera and a look says nothing; -1: none).
 int Search::approach_cell(const Vec2& frontier) const {
   const double stand_m = p_.half_length_m + p_.stop_distance_m;
   int target = -1;
@@ -238,7 +242,7 @@ int Search::approach_cell(const Vec2& frontier) const {
   for (const int cell_local : b_.reached) {
     if (static_cast<double>(b_.clearance[static_cast<std::size_t>(cell_local)]) < stand_m) continue;
     const double d = (grid_.centre_of(global(cell_local)) - frontier).norm();
-    if (d < best) best = d, target = cell_local;
+    if (d >= p_.view_min_m && d < best) best = d, target = cell_local;
   }
   return target;
 }
@@ -305,6 +309,42 @@ FrontierTarget Search::run(const Pose2& pose_map) {
 }
 
 }  // namespace
+
+double frontier_view_min_m(const Config& config) {
+  // A frontier cell's 5 x 5 window (two cells each side) inside the camera's horizontal field of
+  // view, ahead of the camera.
+  constexpr double kWindowHalfCells = 2.0;
+  return config.camera.extrinsics.x_m +
+         kWindowHalfCells * config.explorer.grid_cell_m / std::tan(0.5 * config.camera.hfov_rad);
+}
+
+FrontierTarget choose_frontier(const ExploredGrid& grid, const Pose2& pose_map,
+                               const Config& config, const FrontierMemory& memory,
+                               FrontierSearchBuffers& buffers, bool& retry) {
+  retry = false;
+  std::vector<Vec2>& targets = buffers.skip_targets;
+  std::vector<Vec2>& help = buffers.skip_help;
+  // Targets: neither given up nor held from here; help: neither given up nor asked for already.
+  targets.assign(memory.given_up.begin(), memory.given_up.end());
+  targets.insert(targets.end(), memory.held.begin(), memory.held.end());
+  help.assign(memory.given_up.begin(), memory.given_up.end());
+  help.insert(help.end(), memory.asked.begin(), memory.asked.end());
+  FrontierTarget first = find_frontier(grid, pose_map, config, targets, help, buffers);
+  if (first.real_frontier) return first;
+  // Nothing fresh and nothing to ask for. A target given up because its trip failed on the way
+  // (held by the safety filter, no progress, timed out) may still be reachable and unseen: done
+  // only once each such target was set out for again and failed, or looked at from where the
+  // camera sees it. (willow_garage_2010 ended `done` at 2.2 % with most of the building unseen.)
+  targets.assign(memory.looked.begin(), memory.looked.end());
+  targets.insert(targets.end(), memory.retried.begin(), memory.retried.end());
+  targets.insert(targets.end(), memory.held.begin(), memory.held.end());
+  help.assign(targets.begin(), targets.end());
+  help.insert(help.end(), memory.asked.begin(), memory.asked.end());
+  FrontierTarget again = find_frontier(grid, pose_map, config, targets, help, buffers);
+  if (!again.found) return first;  // done (first.real_frontier is false)
+  retry = true;
+  return again;
+}
 
 FrontierTarget find_frontier(const ExploredGrid& grid, const Pose2& pose_map, const Config& config,
                              const std::vector<Vec2>& blacklist_map,

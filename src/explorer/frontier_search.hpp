@@ -13,7 +13,8 @@
 // least `help_frontier_min_m` long, not within `blacklist_radius_m` of one not to ask for (asked or
 // tried already), that the body reaches (else the nearest such in a straight line), and
 // the reachable cell nearest to it where the robot's front stands short of control.stop_distance_m
-// from obstacles (the approach cell). The explorer keys are documented in explorer_config.hpp.
+// from obstacles and the camera sees the frontier (frontier_view_min_m away: the approach cell).
+// The explorer keys are documented in explorer_config.hpp.
 #pragma once
 
 #include <cstddef>
@@ -54,6 +55,18 @@ struct FrontierSearchBuffers {
   std::vector<int> reached;
   std::vector<int> cluster;
   UnknownPocketBuffers pocket;
+  std::vector<Vec2> skip_targets, skip_help;  ///< choose_frontier's lists
+};
+
+/// What the Explorer remembers of its frontiers with the global layer off (map frame).
+struct FrontierMemory {
+  std::vector<Vec2> given_up;  ///< targets whose trip failed, or that stayed unseen when faced
+  /// Stayed unseen with the robot facing them from at least frontier_view_min_m: really tried.
+  std::vector<Vec2> looked;
+  std::vector<Vec2> retried;  ///< given up, then set out for once more (not again)
+  /// Targets of trips that never moved the robot: skipped as targets while it stays there.
+  std::vector<Vec2> held;
+  std::vector<Vec2> asked;  ///< frontiers a person was asked for (not asked for again)
 };
 
 /// The search with the robot, planning, control and explorer keys of `config` (the ones named
@@ -69,5 +82,18 @@ FrontierTarget find_frontier(const ExploredGrid& grid, const Pose2& pose_map, co
 FrontierTarget find_frontier(const ExploredGrid& grid, const Pose2& pose_map, const Config& config,
                              const std::vector<Vec2>& blacklist_map,
                              const std::vector<Vec2>& asked_map, FrontierSearchBuffers& buffers);
+
+/// The nearest distance from the robot's centre at which a frontier can be looked at: its window
+/// ahead of the camera and inside its horizontal field of view [m].
+double frontier_view_min_m(const Config& config);
+
+/// The Explorer's choice with the global layer off: the nearest reachable frontier neither given
+/// up nor held, else help for one neither given up nor asked for (find_frontier). With neither,
+/// a given-up target not yet looked at nor retried is set out for again (`retry` true; the
+/// caller adds it to `retried`). Done (`real_frontier` false) only when no such target is left:
+/// every frontier the robot reaches was looked at or failed twice, and none is left to ask for.
+FrontierTarget choose_frontier(const ExploredGrid& grid, const Pose2& pose_map,
+                               const Config& config, const FrontierMemory& memory,
+                               FrontierSearchBuffers& buffers, bool& retry);
 
 }  // namespace rb5

@@ -20,6 +20,10 @@ const RobotBody& checked(const RobotBody& body) {
   require(body.half_width_m, "half_width_m");
   require(body.stand_clearance_m, "stand_clearance_m");
   require(body.body_clearance_m, "body_clearance_m");
+  if (!std::isfinite(body.view_min_m) || body.view_min_m < 0.0) {
+    throw std::invalid_argument("GlobalLayer: view_min_m must be finite and >= 0, got " +
+                                std::to_string(body.view_min_m));
+  }
   return body;
 }
 
@@ -61,6 +65,7 @@ const TargetChoice& GlobalLayer::choose(const ExploredGrid& grid, const Vec2& ro
   request.time_s = time_s;
   request.stand_clearance_m = body_.stand_clearance_m;
   request.body_clearance_m = body_.body_clearance_m;
+  request.view_min_m = body_.view_min_m;
   request.help_reason = help_reason;
   memory_.stuck_places(time_s, config_.stuck_avoid_weight, params_.avoid_map);
   field_.begin(grid, clearance_, robot_map, params_);

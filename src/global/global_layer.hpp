@@ -25,6 +25,8 @@ struct RobotBody {
   /// The body's clearance for a frontier worth a person's help (half width + a margin, possibly
   /// negative: P shows gaps narrower than they are) [m].
   double body_clearance_m = 0.26;
+  /// A help approach cell's least distance from its frontier (ChoiceRequest::view_min_m) [m].
+  double view_min_m = 0.0;
 };
 
 class GlobalLayer {

@@ -178,6 +178,7 @@ void TargetChooser::choose_help(FrontierMap& frontier, TravelCostField& field,
     if (clearance.clearance_m(s) < request.stand_clearance_m) continue;
     const Vec2 s_map = grid.centre_of(s);
     const double d2 = (s_map - choice_.target_map).squaredNorm();
+    if (d2 < request.view_min_m * request.view_min_m) continue;
     if (d2 < best && !memory.stuck_near(s_map, request.time_s))
       best = d2, choice_.approach_cell = s;
   }

@@ -58,6 +58,9 @@ struct ChoiceRequest {
   /// A frontier cell counts for help only where the robot's body could be (this clearance,
   /// under the path's: P shows gaps narrower than they are) [m].
   double body_clearance_m = 0.26;
+  /// The approach cell is at least this far from the frontier (nearer, it lies beside or behind
+  /// the camera and a look says nothing) [m].
+  double view_min_m = 0.0;
   /// The reason code a help request for an unreachable frontier is remembered under.
   int help_reason = 0;
 };

@@ -1,5 +1,6 @@
 // The frontier search seam on hand-drawn grids: the nearest reachable frontier and its path, a
-// blacklisted target skipped, a frontier behind a gap narrower than the robot approached.
+// blacklisted target skipped, a frontier behind a gap narrower than the robot approached; the
+// Explorer's choice with the layer off (retry of given-up targets before done).
 #include "explorer/frontier_search.hpp"
 
 #include <gtest/gtest.h>
@@ -204,6 +205,80 @@ TEST(FrontierSearch, ClearanceIsThePlainInflationBitForBit) {
   ASSERT_GT(occupied, 200u);
   ASSERT_EQ(buffers.clearance.size(), n);
   for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(buffers.clearance[i], want[i]) << "cell " << i;
+}
+
+// willow_garage_2010 (s5-global, seeds 1 and 3) ended `done` at 2.2 %: every frontier in reach had
+// been given up after trips that failed on the way, and none was left to ask for. Here both ends of
+// the corridor were given up that way (not looked at): the old lists say done, choose_frontier
+// sets out for one once more; done once each was retried, or looked at from close by.
+TEST(FrontierChoice, GivenUpOnTheWayIsRetriedOnceBeforeDone) {
+  const ExploredGrid grid = corridor();
+  const Config c;
+  const Pose2 robot{5.0, 0.0, 0.0};
+  FrontierMemory memory;
+  for (double y = -1.5; y <= 1.5; y += 0.5)
+    memory.given_up.emplace_back(8.0, y), memory.given_up.emplace_back(-2.0, y);
+  FrontierSearchBuffers buffers;
+  // What the Explorer asked before: given up for targets and for help alike -> done.
+  const FrontierTarget old =
+      find_frontier(grid, robot, c, memory.given_up, memory.given_up, buffers);
+  ASSERT_FALSE(old.real_frontier);
+  bool retry = false;
+  const FrontierTarget again = choose_frontier(grid, robot, c, memory, buffers, retry);
+  ASSERT_TRUE(again.found);
+  EXPECT_TRUE(retry);
+  EXPECT_GT(again.target_map.x(), 7.5);  // the nearer (east) end
+  EXPECT_FALSE(again.path_map.empty());
+  // The east end retried (and failed again): the west end next, then done.
+  memory.retried.push_back(again.target_map);
+  for (double y = -1.5; y <= 1.5; y += 0.5) memory.retried.emplace_back(8.0, y);
+  const FrontierTarget west = choose_frontier(grid, robot, c, memory, buffers, retry);
+  ASSERT_TRUE(west.found);
+  EXPECT_TRUE(retry);
+  EXPECT_LT(west.target_map.x(), -1.5);
+  for (double y = -1.5; y <= 1.5; y += 0.5) memory.looked.emplace_back(-2.0, y);
+  const FrontierTarget done = choose_frontier(grid, robot, c, memory, buffers, retry);
+  EXPECT_FALSE(done.found);
+  EXPECT_FALSE(done.real_frontier);
+  EXPECT_FALSE(retry);
+  // A fresh frontier is chosen before any retry: nothing given up, the east end, no retry.
+  const FrontierTarget fresh = choose_frontier(grid, robot, c, FrontierMemory{}, buffers, retry);
+  ASSERT_TRUE(fresh.found);
+  EXPECT_FALSE(retry);
+  EXPECT_GT(fresh.target_map.x(), 7.5);
+}
+
+// A closed room seen all round: done at once, with or without anything remembered.
+TEST(FrontierChoice, AClosedRoomIsDone) {
+  const ExploredGrid grid = room_with_unseen_patch(0.0);
+  const Config c;
+  FrontierMemory memory;
+  memory.given_up.emplace_back(1.0, 1.0);
+  FrontierSearchBuffers buffers;
+  bool retry = true;
+  const FrontierTarget t = choose_frontier(grid, Pose2{-2.0, 0.0, 0.0}, c, memory, buffers, retry);
+  EXPECT_FALSE(t.found);
+  EXPECT_FALSE(t.real_frontier);
+  EXPECT_FALSE(retry);
+}
+
+// The only frontier an unseen patch right beside the robot (nearer than frontier_min_distance_m:
+// help, the straight-line fallback, as at willow's start). The approach cell is where the camera
+// sees it once the robot faces it, not the cell beside it (from there it is beside or behind the
+// camera, the look says nothing and the frontier was asked for and given up for good).
+TEST(FrontierSearch, TheApproachCellIsWhereTheCameraSeesTheFrontier) {
+  const ExploredGrid grid = room_with_unseen_patch(0.6);  // x 1.2..1.8, y -0.3..0.3
+  const Config c;
+  const double view_min_m = frontier_view_min_m(c);
+  EXPECT_GT(view_min_m, c.camera.extrinsics.x_m);
+  const Pose2 robot{1.05, 0.0, 0.0};
+  const FrontierTarget t = find_frontier(grid, robot, c);
+  ASSERT_FALSE(t.found);
+  ASSERT_TRUE(t.real_frontier);
+  ASSERT_TRUE(t.approach_found);
+  const double d = (t.approach_map - t.frontier_map).norm();
+  EXPECT_GE(d, view_min_m);
+  EXPECT_LT(d, view_min_m + 2.0 * c.explorer.grid_cell_m);  // still the nearest such cell
 }
 
 }  // namespace

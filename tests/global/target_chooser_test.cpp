@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "config/config.hpp"
 #include "global/global_layer.hpp"
 #include "grid_drawing.hpp"
@@ -185,6 +187,32 @@ TEST_F(TargetChoiceTest, UnreachableFrontierNeedsHelpOncePerPlaceAndReason) {
   // Long after, the same request may be made again.
   const TargetChoice much_later = layer.choose(grid, robot, 20.0 + config.help_repeat_after_s, 7);
   EXPECT_EQ(much_later.kind, ChoiceKind::kHelpNeeded);
+}
+
+// The approach cell is at least the body's view distance from the frontier (nearer, a look from
+// there says nothing: the frontier is beside or behind the camera).
+TEST_F(TargetChoiceTest, TheApproachCellIsAtLeastTheViewDistanceFromTheFrontier) {
+  ExploredGrid grid = open_room();
+  test::fill(grid, 40, 1, 40, 48, CellState::kOccupied);
+  test::fill(grid, 40, 22, 40, 26, CellState::kFree);  // 0.5 m gap
+  test::fill(grid, 41, 1, 78, 48, CellState::kUnknown);
+  test::fill(grid, 41, 20, 44, 28, CellState::kFree);  // seen through the gap
+  const Vec2 robot = cell_centre(20, 24);
+  const TargetChoice near = choose(grid, robot);
+  ASSERT_TRUE(near.has_approach);
+  const double nearest_m = (near.approach_map - near.target_map).norm();
+  RobotBody far_view = body;
+  far_view.view_min_m = nearest_m + 0.5;
+  GlobalLayer far_layer{config, far_view};
+  far_layer.update(grid);
+  const TargetChoice& far = far_layer.choose(grid, robot, 0.0, 1);
+  ASSERT_EQ(far.kind, ChoiceKind::kHelpNeeded) << to_string(far.kind);
+  ASSERT_TRUE(far.has_approach);
+  EXPECT_GE((far.approach_map - far.target_map).norm(), far_view.view_min_m);
+  EXPECT_LT((far.approach_map - far.target_map).norm(), far_view.view_min_m + 0.3);
+  RobotBody bad = body;
+  bad.view_min_m = -0.1;
+  EXPECT_THROW((GlobalLayer{config, bad}), std::invalid_argument);
 }
 
 TEST_F(TargetChoiceTest, HelpIsNotAskedFromASpotAPersonJustDroveTheRobotOutOf) {

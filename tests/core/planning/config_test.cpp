@@ -34,6 +34,9 @@ TEST(Config, DefaultsAreTheSpecs) {
   EXPECT_DOUBLE_EQ(c.control.k_e_sharp, 0.4);
   EXPECT_DOUBLE_EQ(c.control.stop_distance_m, 0.4);
   EXPECT_NEAR(c.camera.extrinsics.pitch_down_rad, deg_to_rad(13.0), 1e-12);
+  // Issue 11's help memory and the global layer stay off until a bench says better (core.md).
+  EXPECT_FALSE(c.explorer.help_memory);
+  EXPECT_FALSE(c.global.enabled);
   EXPECT_NO_THROW(validate(c));
 }
 
@@ -50,7 +53,9 @@ camera:
     z_m: 0.5
 explorer:
   boundary_map: [[0, 0], [10, 0], [10, 5]]
+  help_memory: true
 )");
+  EXPECT_TRUE(c.explorer.help_memory);
   EXPECT_DOUBLE_EQ(c.planning.safety_margin_m, 0.2);
   EXPECT_EQ(c.planning.candidate_count, 21u);
   EXPECT_FALSE(c.planning.gap_candidates);

@@ -174,17 +174,23 @@ TEST(Explorer, DoesNotTurnInPlaceOverGroundItHasNotSeen) {
   EXPECT_GT(in_place_turns(false), 20);
 }
 
+// A closed room ends done by itself, with main's blacklist (the default) and with the help
+// memory (explorer.help_memory: done only once nothing in reach is left to look at).
 TEST(Explorer, ClosedRoomEndsDone) {
-  Config config;
-  Explorer explorer(config);
-  World world;
-  world.walls = test::box(-2.0, -2.0, 4.0, 2.0);
-  world.run(explorer, config, 300.0, 0.5,
-            [](const Explorer& e) { return e.state() == ExplorerState::kDone; });
-  EXPECT_EQ(explorer.state(), ExplorerState::kDone)
-      << "stuck: " << to_string(explorer.output().help_cause) << " at t " << world.time_s;
-  EXPECT_EQ(world.collisions, 0);
-  EXPECT_GT(explorer.explored().explored_area_m2(), 0.6 * 6.0 * 4.0);
+  for (const bool help_memory : {false, true}) {
+    Config config;
+    config.explorer.help_memory = help_memory;
+    Explorer explorer(config);
+    World world;
+    world.walls = test::box(-2.0, -2.0, 4.0, 2.0);
+    world.run(explorer, config, 300.0, 0.5,
+              [](const Explorer& e) { return e.state() == ExplorerState::kDone; });
+    EXPECT_EQ(explorer.state(), ExplorerState::kDone)
+        << "help_memory " << help_memory << ", stuck: " << to_string(explorer.output().help_cause)
+        << " at t " << world.time_s;
+    EXPECT_EQ(world.collisions, 0);
+    EXPECT_GT(explorer.explored().explored_area_m2(), 0.6 * 6.0 * 4.0);
+  }
 }
 
 TEST(Explorer, BoundaryCoverageEndsDone) {
