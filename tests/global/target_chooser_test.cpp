@@ -26,6 +26,17 @@ void pocket(ExploredGrid& grid, int x0, int y0, int x1, int y1) {
   test::fill(grid, x0, y0, x1, y1, CellState::kUnknown);
 }
 
+// The room's right part is behind a wall with a 0.5 m gap (narrower than the robot); beyond it,
+// unseen space but for a strip seen through the gap.
+ExploredGrid room_behind_a_narrow_gap() {
+  ExploredGrid grid = open_room();
+  test::fill(grid, 40, 1, 40, 48, CellState::kOccupied);
+  test::fill(grid, 40, 22, 40, 26, CellState::kFree);  // 0.5 m gap
+  test::fill(grid, 41, 1, 78, 48, CellState::kUnknown);
+  test::fill(grid, 41, 20, 44, 28, CellState::kFree);  // seen through the gap
+  return grid;
+}
+
 Vec2 cell_centre(int ix, int iy) {
   return Vec2(0.1 * ix + 0.05, 0.1 * iy + 0.05);
 }
@@ -162,12 +173,7 @@ TEST_F(TargetChoiceTest, RepeatedFailuresGiveATargetUpForAWhile) {
 }
 
 TEST_F(TargetChoiceTest, UnreachableFrontierNeedsHelpOncePerPlaceAndReason) {
-  // The room's right part is behind a wall with a 0.5 m gap; beyond it, unseen space.
-  ExploredGrid grid = open_room();
-  test::fill(grid, 40, 1, 40, 48, CellState::kOccupied);
-  test::fill(grid, 40, 22, 40, 26, CellState::kFree);  // 0.5 m gap
-  test::fill(grid, 41, 1, 78, 48, CellState::kUnknown);
-  test::fill(grid, 41, 20, 44, 28, CellState::kFree);  // seen through the gap
+  ExploredGrid grid = room_behind_a_narrow_gap();
   const Vec2 robot = cell_centre(20, 24);
   const TargetChoice& c = choose(grid, robot, 0.0, 7);
   ASSERT_EQ(c.kind, ChoiceKind::kHelpNeeded) << to_string(c.kind);
@@ -192,11 +198,7 @@ TEST_F(TargetChoiceTest, UnreachableFrontierNeedsHelpOncePerPlaceAndReason) {
 // The approach cell is at least the body's view distance from the frontier (nearer, a look from
 // there says nothing: the frontier is beside or behind the camera).
 TEST_F(TargetChoiceTest, TheApproachCellIsAtLeastTheViewDistanceFromTheFrontier) {
-  ExploredGrid grid = open_room();
-  test::fill(grid, 40, 1, 40, 48, CellState::kOccupied);
-  test::fill(grid, 40, 22, 40, 26, CellState::kFree);  // 0.5 m gap
-  test::fill(grid, 41, 1, 78, 48, CellState::kUnknown);
-  test::fill(grid, 41, 20, 44, 28, CellState::kFree);  // seen through the gap
+  ExploredGrid grid = room_behind_a_narrow_gap();
   const Vec2 robot = cell_centre(20, 24);
   const TargetChoice near = choose(grid, robot);
   ASSERT_TRUE(near.has_approach);
@@ -219,11 +221,7 @@ TEST_F(TargetChoiceTest, HelpIsNotAskedFromASpotAPersonJustDroveTheRobotOutOf) {
   // As above: the frontier beyond a 0.5 m gap needs help; the robot was stuck at the approach
   // cell and a person drove it out. Asked again for that frontier, it asks from elsewhere, not
   // from the spot it was stuck in (on the old code: the same cell).
-  ExploredGrid grid = open_room();
-  test::fill(grid, 40, 1, 40, 48, CellState::kOccupied);
-  test::fill(grid, 40, 22, 40, 26, CellState::kFree);
-  test::fill(grid, 41, 1, 78, 48, CellState::kUnknown);
-  test::fill(grid, 41, 20, 44, 28, CellState::kFree);
+  ExploredGrid grid = room_behind_a_narrow_gap();
   const Vec2 robot = cell_centre(20, 24);
   const TargetChoice first = choose(grid, robot, 0.0, 7);
   ASSERT_EQ(first.kind, ChoiceKind::kHelpNeeded) << to_string(first.kind);
