@@ -50,6 +50,22 @@ inline float fast_atan2_pos_x(float y, float x) {
   return std::copysign(offset + sign * a, y);
 }
 
+// Depth units [lo, hi] whose height cam_z + d * scale * ray_z lies in [lo_m, hi_m] on a row
+// (empty: lo > hi): the band and drop tests of the depth path become integer ranges of d.
+std::pair<std::uint16_t, std::uint16_t> units_with_height(float scale, float ray_z,
+                                                          float camera_z_m, double lo_m,
+                                                          double hi_m) {
+  const double k = double{scale} * double{ray_z}, c = double{camera_z_m};
+  const std::pair<std::uint16_t, std::uint16_t> empty{65535, 0};
+  if (k == 0.0)
+    return (lo_m <= c && c <= hi_m) ? std::pair<std::uint16_t, std::uint16_t>{1, 65535} : empty;
+  double a = (lo_m - c) / k, b = (hi_m - c) / k;
+  if (k < 0.0) std::swap(a, b);
+  const double lo = std::max(1.0, std::ceil(a)), hi = std::min(65535.0, std::floor(b));
+  if (!(lo <= hi)) return empty;
+  return {static_cast<std::uint16_t>(lo), static_cast<std::uint16_t>(hi)};
+}
+
 // De-interleaves packed xyz points four at a time with vector shuffles (GCC vector extensions,
 // any target; other compilers take the plain loop): for stride 3 the compiler's own version moves
 // one float at a time and took about a seventh of the cloud path. Returns how many points it did.
@@ -406,13 +422,8 @@ struct Perception::FrameKernel {
   }
 };
 
-const Scan& Perception::update(const DepthImageView& depth) {
+void Perception::check_depth_image(const DepthImageView& depth) const {
   const CameraIntrinsics& in = camera_.intrinsics;
-  if (depth.width_px == 0 && depth.height_px == 0) {  // no pixels at all: blind, not an error
-    begin_frame(0);
-    finish_frame();
-    return scan_;
-  }
   if (depth.width_px != depth.intrinsics.width_px ||
       depth.height_px != depth.intrinsics.height_px) {
     fail("depth image is " + std::to_string(depth.width_px) + " x " +
@@ -448,6 +459,17 @@ const Scan& Perception::update(const DepthImageView& depth) {
     fail("depth image depth_scale_m " + std::to_string(depth.depth_scale_m) +
          " must be in (0, 1] m per unit");
   }
+}
+
+const Scan& Perception::update(const DepthImageView& depth) {
+  if (depth.width_px == 0 && depth.height_px == 0) {  // no pixels at all: blind, not an error
+    begin_frame(0);
+    finish_frame();
+    return scan_;
+  }
+  check_depth_image(depth);
+  const std::size_t w = static_cast<std::size_t>(depth.width_px);
+  const std::size_t stride = depth.row_stride_px == 0 ? w : depth.row_stride_px;
 
   const std::size_t h = static_cast<std::size_t>(depth.height_px);
   begin_frame(w * h);
@@ -487,19 +509,6 @@ const Scan& Perception::update(const DepthImageView& depth) {
   for (std::size_t u = 0; u < w; ++u) {
     range2_per_unit2_col[u] = scale * scale * ray_y[u] * ray_y[u];
   }
-  // Depth units [lo, hi] whose height lies in [lo_m, hi_m] on row v (empty: lo > hi).
-  const auto units_with_height = [&](float ray_z, double lo_m, double hi_m) {
-    const double k = double{scale} * double{ray_z}, c = double{kernel.camera_z_m};
-    std::pair<std::uint16_t, std::uint16_t> empty{65535, 0};
-    if (k == 0.0)
-      return (lo_m <= c && c <= hi_m) ? std::pair<std::uint16_t, std::uint16_t>{1, 65535} : empty;
-    double a = (lo_m - c) / k, b = (hi_m - c) / k;
-    if (k < 0.0) std::swap(a, b);
-    const double lo = std::max(1.0, std::ceil(a)), hi = std::min(65535.0, std::floor(b));
-    if (!(lo <= hi)) return empty;
-    return std::pair<std::uint16_t, std::uint16_t>{static_cast<std::uint16_t>(lo),
-                                                   static_cast<std::uint16_t>(hi)};
-  };
   const float range_limit2 = kernel.range_limit2_m2;
   for (std::size_t v = first_row_; v < h; ++v) {
     const float ray_x = ray_x_row_[v], ray_z = ray_z_row_[v];
@@ -510,9 +519,11 @@ const Scan& Perception::update(const DepthImageView& depth) {
     }
     const std::uint16_t* row = depth.data + v * stride;
     const auto row_index = static_cast<std::uint32_t>(v);
-    const auto [band_lo, band_hi] = units_with_height(ray_z, band_min_m_, band_max_m_);
+    const auto [band_lo, band_hi] =
+        units_with_height(scale, ray_z, kernel.camera_z_m, band_min_m_, band_max_m_);
     // Step 4's cue: more than negative_obstacle_depth_m below the ground.
-    const auto [drop_lo, drop_hi] = units_with_height(ray_z, -1e30, double{kernel.drop_z_m} - 1e-9);
+    const auto [drop_lo, drop_hi] =
+        units_with_height(scale, ray_z, kernel.camera_z_m, -1e30, double{kernel.drop_z_m} - 1e-9);
     const float row_part = scale * scale * ray_x * ray_x;
     std::uint32_t in_range = 0, below_ground = 0;
     for (std::size_t u = 0; u < w; ++u) {  // vectorized

@@ -80,6 +80,8 @@ class Perception {
   void finish_frame();
   std::size_t bin_of_relative_bearing(double bearing_rel_rad) const;
   void check_intrinsics(const CameraIntrinsics& intrinsics, const char* what) const;
+  /// Throws naming what is wrong when a depth image cannot be this camera's.
+  void check_depth_image(const DepthImageView& depth) const;
 
   PerceptionConfig config_;
   CameraConfig camera_;
