@@ -118,17 +118,11 @@ std::vector<std::string> explore_arguments(const BenchRun& run, const std::strin
   return args;
 }
 
-RunnerSummary run_plan(const std::vector<BenchRun>& runs, const RunnerOptions& options) {
-  if (options.jobs == 0) throw std::invalid_argument("bench: --jobs must be at least 1");
-  if (!(options.run_timeout_s >= 0.0) || !std::isfinite(options.run_timeout_s)) {
-    throw std::invalid_argument("bench: the run timeout must be a number of seconds >= 0");
-  }
-  std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (ec) {
-    throw std::runtime_error(options.out_dir + ": cannot create the bench folder: " + ec.message());
-  }
-  RunnerSummary summary;
+namespace {
+
+// The runs still to do: not finished in out_dir (or timed out under a shorter limit than now).
+std::vector<const BenchRun*> runs_to_do(const std::vector<BenchRun>& runs,
+                                        const RunnerOptions& options, RunnerSummary& summary) {
   std::vector<const BenchRun*> todo;
   for (const BenchRun& r : runs) {
     const double timed_out_at = recorded_timeout_s(options.out_dir, r);
@@ -144,31 +138,93 @@ RunnerSummary run_plan(const std::vector<BenchRun>& runs, const RunnerOptions& o
       todo.push_back(&r);
     }
   }
-  auto say = [&](const std::string& s) {
-    if (options.log) options.log(s);
-  };
+  return todo;
+}
+
+// Starts one run in a fresh <name>.partial folder; returns its pid, or -1 with the failure noted.
+pid_t start_run(const BenchRun& r, const RunnerOptions& options, RunnerSummary& summary) {
+  std::error_code ec;
+  const fs::path partial = fs::path(options.out_dir) / (run_folder_name(r) + ".partial");
+  fs::remove_all(partial, ec);
+  fs::remove_all(fs::path(options.out_dir) / run_folder_name(r), ec);
+  fs::create_directories(partial, ec);
+  std::string error;
+  const pid_t pid = ec ? -1
+                       : spawn(options.program,
+                               explore_arguments(r, partial.string(), options.explore_has_planner),
+                               (partial / "log.txt").string(), error);
+  if (pid < 0) {
+    summary.failures.push_back(run_folder_name(r) + ": " +
+                               (ec ? partial.string() + ": " + ec.message() : error));
+  }
+  return pid;
+}
+
+// Records one ended run: run.json (and a timed-out metrics.json), the folder renamed from
+// .partial, the summary counts. Returns the outcome text for the progress line.
+std::string record_run(const BenchRun& r, int status, bool killed, double wall_s, double cpu_s,
+                       const RunnerOptions& options, RunnerSummary& summary) {
+  const std::string name = run_folder_name(r);
+  const fs::path partial = fs::path(options.out_dir) / (name + ".partial");
+  const std::string log_path = (partial / "log.txt").string();
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  const bool timed_out = !ok && killed;
+  std::error_code ec;
+  if (ok || timed_out) {
+    nlohmann::json j = run_json(r);
+    j["cpu_time_s"] = cpu_s;
+    if (timed_out) {
+      j["timeout_s"] = options.run_timeout_s;
+      std::ofstream(partial / "metrics.json")
+          << timed_out_metrics(r, wall_s, options.run_timeout_s).dump(2) << "\n";
+    }
+    std::ofstream(partial / "run.json") << j.dump(2) << "\n";
+    fs::rename(partial, fs::path(options.out_dir) / name, ec);
+  }
+  char text[96];
+  if ((ok || timed_out) && !ec) {
+    ++summary.ran;
+    if (timed_out) {
+      summary.timed_out.push_back(name);
+      std::snprintf(text, sizeof text, "TIMED OUT after %.0f s wall (limit %.0f s), recorded",
+                    wall_s, options.run_timeout_s);
+    } else {
+      std::snprintf(text, sizeof text, "done (%.1f s CPU, %.1f s wall)", cpu_s, wall_s);
+    }
+    return text;
+  }
+  const std::string why =
+      ok || timed_out
+          ? "cannot rename the run folder: " + ec.message()
+          : (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                               : "killed by signal " + std::to_string(WTERMSIG(status))) +
+                " (" + last_line(log_path) + "; log " + log_path + ")";
+  summary.failures.push_back(name + ": " + why);
+  return "FAILED: " + why;
+}
+
+}  // namespace
+
+RunnerSummary run_plan(const std::vector<BenchRun>& runs, const RunnerOptions& options) {
+  if (options.jobs == 0) throw std::invalid_argument("bench: --jobs must be at least 1");
+  if (!(options.run_timeout_s >= 0.0) || !std::isfinite(options.run_timeout_s)) {
+    throw std::invalid_argument("bench: the run timeout must be a number of seconds >= 0");
+  }
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec) {
+    throw std::runtime_error(options.out_dir + ": cannot create the bench folder: " + ec.message());
+  }
+  RunnerSummary summary;
+  const std::vector<const BenchRun*> todo = runs_to_do(runs, options, summary);
   const double t0 = now_s();
   std::map<pid_t, Running> running;
   std::size_t next = 0, finished = 0;
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && running.size() < options.jobs) {
       const BenchRun& r = *todo[next++];
-      const fs::path partial = fs::path(options.out_dir) / (run_folder_name(r) + ".partial");
-      fs::remove_all(partial, ec);
-      fs::remove_all(fs::path(options.out_dir) / run_folder_name(r), ec);
-      fs::create_directories(partial, ec);
-      std::string error;
-      const pid_t pid =
-          ec ? -1
-             : spawn(options.program,
-                     explore_arguments(r, partial.string(), options.explore_has_planner),
-                     (partial / "log.txt").string(), error);
-      if (pid < 0) {
-        summary.failures.push_back(run_folder_name(r) + ": " +
-                                   (ec ? partial.string() + ": " + ec.message() : error));
-        continue;
-      }
-      running[pid] = {&r, now_s(), false};
+      const pid_t pid = start_run(r, options, summary);
+      if (pid >= 0) running[pid] = {&r, now_s(), false};
     }
     if (running.empty()) continue;
     int status = 0;
@@ -192,53 +248,19 @@ RunnerSummary run_plan(const std::vector<BenchRun>& runs, const RunnerOptions& o
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;  // not one of ours
-    const BenchRun& r = *it->second.run;
-    const bool killed = it->second.killed;
-    const double wall_s = now_s() - it->second.started_s;
+    const Running ended = it->second;
     running.erase(it);
     ++finished;
-    const std::string name = run_folder_name(r);
-    const fs::path partial = fs::path(options.out_dir) / (name + ".partial");
-    const std::string log_path = (partial / "log.txt").string();
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    const bool timed_out = !ok && killed;
-    std::ostringstream line;
-    line << "[" << finished << "/" << todo.size() << ", "
-         << progress_text(now_s() - t0, finished, todo.size()) << "] " << name << ": ";
-    const double cpu_s = seconds(usage.ru_utime) + seconds(usage.ru_stime);
-    if (ok || timed_out) {
-      nlohmann::json j = run_json(r);
-      j["cpu_time_s"] = cpu_s;
-      if (timed_out) {
-        j["timeout_s"] = options.run_timeout_s;
-        std::ofstream(partial / "metrics.json")
-            << timed_out_metrics(r, wall_s, options.run_timeout_s).dump(2) << "\n";
-      }
-      std::ofstream(partial / "run.json") << j.dump(2) << "\n";
-      fs::rename(partial, fs::path(options.out_dir) / name, ec);
+    const std::string outcome =
+        record_run(*ended.run, status, ended.killed, now_s() - ended.started_s,
+                   seconds(usage.ru_utime) + seconds(usage.ru_stime), options, summary);
+    if (options.log) {
+      std::ostringstream line;  // (a string sum here trips GCC 12's -Wrestrict false positive)
+      line << "[" << finished << "/" << todo.size() << ", "
+           << progress_text(now_s() - t0, finished, todo.size()) << "] "
+           << run_folder_name(*ended.run) << ": " << outcome;
+      options.log(line.str());
     }
-    char cpu[96];
-    if ((ok || timed_out) && !ec) {
-      ++summary.ran;
-      if (timed_out) {
-        summary.timed_out.push_back(name);
-        std::snprintf(cpu, sizeof cpu, "TIMED OUT after %.0f s wall (limit %.0f s), recorded",
-                      wall_s, options.run_timeout_s);
-      } else {
-        std::snprintf(cpu, sizeof cpu, "done (%.1f s CPU, %.1f s wall)", cpu_s, wall_s);
-      }
-      line << cpu;
-    } else {
-      const std::string why =
-          ok || timed_out
-              ? "cannot rename the run folder: " + ec.message()
-              : (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
-                                   : "killed by signal " + std::to_string(WTERMSIG(status))) +
-                    " (" + last_line(log_path) + "; log " + log_path + ")";
-      summary.failures.push_back(name + ": " + why);
-      line << "FAILED: " << why;
-    }
-    say(line.str());
   }
   return summary;
 }
