@@ -129,17 +129,11 @@ void add_frame_options(CLI::App& cmd, FrameOptions& f) {
       ->check(CLI::Range(4, 16));
 }
 
-}  // namespace
-
-void add_radio_command(CLI::App& app) {
-  auto* radio =
-      app.add_subcommand("radio", "LoRa link tools: airtime, frames, keygen, encode, decode");
-  radio->require_subcommand(1);
-
-  // airtime
+// `rb5 radio airtime`: time on air of one LoRa frame.
+void add_airtime(CLI::App& radio) {
   auto lora_airtime = std::make_shared<LoraOptions>();
   auto payload = std::make_shared<int>(10);
-  auto* airtime = radio->add_subcommand("airtime", "time on air of one LoRa frame [ms]");
+  auto* airtime = radio.add_subcommand("airtime", "time on air of one LoRa frame [ms]");
   lora_airtime->add_to(*airtime);
   airtime->add_option("--payload", *payload, "payload bytes 0..255")
       ->check(CLI::Range(0, 255))
@@ -148,12 +142,14 @@ void add_radio_command(CLI::App& app) {
     std::printf("%.3f ms\n",
                 airtime_ms(lora_airtime->params(), static_cast<std::size_t>(*payload)));
   });
+}
 
-  // frames
+// `rb5 radio frames`: size and time on air of every rb5 frame.
+void add_frames(CLI::App& radio) {
   auto lora_frames = std::make_shared<LoraOptions>();
   auto duty = std::make_shared<double>(1.0);
   auto frames_mic = std::make_shared<std::size_t>(kLoraMicBytes);
-  auto* frames = radio->add_subcommand("frames", "size and time on air of every rb5 frame");
+  auto* frames = radio.add_subcommand("frames", "size and time on air of every rb5 frame");
   lora_frames->add_to(*frames);
   frames->add_option("--mic-bytes", *frames_mic, "MIC length: 4 (LoRa), 8 (UDP), up to 16")
       ->check(CLI::Range(4, 16));
@@ -181,22 +177,26 @@ void add_radio_command(CLI::App& app) {
                 timing.drive_interval_s * 1000.0, 1.0 / timing.drive_interval_s,
                 timing.ack_timeout_s * 1000.0);
   });
+}
 
-  // keygen
+// `rb5 radio keygen`: a new random link key file.
+void add_keygen(CLI::App& radio) {
   auto keygen_path = std::make_shared<std::string>();
-  auto* keygen = radio->add_subcommand("keygen", "write a new random link key file (mode 0600)");
+  auto* keygen = radio.add_subcommand("keygen", "write a new random link key file (mode 0600)");
   keygen->add_option("--key", *keygen_path, "file to create (never overwritten)")->required();
   keygen->callback([keygen_path] {
     generate_key_file(*keygen_path);
     std::printf("wrote %s (mode 0600); copy it to the robot and the base station\n",
                 keygen_path->c_str());
   });
+}
 
-  // encode
+// `rb5 radio encode`: an authenticated frame built and printed as hex.
+void add_encode(CLI::App& radio) {
   auto enc_frame = std::make_shared<FrameOptions>();
   auto enc = std::make_shared<EncodeOptions>();
   auto enc_lora = std::make_shared<LoraOptions>();
-  auto* encode = radio->add_subcommand("encode", "build an authenticated frame, print it as hex");
+  auto* encode = radio.add_subcommand("encode", "build an authenticated frame, print it as hex");
   add_frame_options(*encode, *enc_frame);
   enc_lora->add_to(*encode);
   encode
@@ -234,12 +234,14 @@ void add_radio_command(CLI::App& app) {
                  airtime_ms(enc_lora->params(), frame.size()), enc_lora->sf, enc_lora->bw_khz,
                  describe(message).c_str());
   });
+}
 
-  // decode
+// `rb5 radio decode`: a frame given as hex verified and printed.
+void add_decode(CLI::App& radio) {
   auto dec_frame = std::make_shared<FrameOptions>();
   auto dec_hex = std::make_shared<std::string>();
   auto last_counter = std::make_shared<std::int64_t>(-1);
-  auto* decode = radio->add_subcommand("decode", "verify and print a frame given as hex");
+  auto* decode = radio.add_subcommand("decode", "verify and print a frame given as hex");
   add_frame_options(*decode, *dec_frame);
   decode->add_option("--direction", dec_frame->direction,
                      "uplink or downlink (default: as the header says)");
@@ -277,6 +279,19 @@ void add_radio_command(CLI::App& app) {
                 f.header.direction == Direction::uplink ? "uplink" : "downlink", f.counter,
                 bytes->size(), describe(f.message).c_str());
   });
+}
+
+}  // namespace
+
+void add_radio_command(CLI::App& app) {
+  auto* radio =
+      app.add_subcommand("radio", "LoRa link tools: airtime, frames, keygen, encode, decode");
+  radio->require_subcommand(1);
+  add_airtime(*radio);
+  add_frames(*radio);
+  add_keygen(*radio);
+  add_encode(*radio);
+  add_decode(*radio);
 }
 
 }  // namespace rb5::cli
