@@ -164,24 +164,13 @@ std::string coverage_distance_figure(const std::string& label, double rate_hz) {
   return t.substr(0, t.size() - std::string("time.png").size()) + "distance.png";
 }
 
-std::string report_md(const std::vector<RunResult>& results, const ReportOptions& options) {
-  std::map<GroupKey, std::map<std::size_t, std::vector<const RunResult*>>> groups;
-  std::set<std::uint64_t> seeds;
-  std::set<double> max_times;
-  for (const RunResult& r : results) {
-    groups[{r.run.world.label, r.run.rate_hz}][planner_rank(r.run.planner)].push_back(&r);
-    seeds.insert(r.run.seed);
-    max_times.insert(r.run.max_time_s);
-  }
-  std::ostringstream out;
-  out << "# rb5 bench report\n\n";
-  if (!options.command.empty()) out << "Made by `" << options.command << "`.\n\n";
-  out << results.size() << " runs, " << groups.size() << " map x rate groups, seeds";
-  for (std::uint64_t s : seeds) out << ' ' << s;
-  out << ", max time";
-  for (double t : max_times) out << ' ' << fmt(t, 0) << " s";
-  out << ". Medians over seeds; \"not reached\" when half the seeds or more did not reach the "
-         "level.\n\n";
+namespace {
+
+using Groups = std::map<GroupKey, std::map<std::size_t, std::vector<const RunResult*>>>;
+using Summaries = std::map<GroupKey, std::map<std::size_t, PlannerSummary>>;
+
+// The simulator's speed over the finished runs, and how many runs timed out.
+void write_speed(std::ostringstream& out, const std::vector<RunResult>& results) {
   double sim_s = 0.0, cpu_s = 0.0;
   std::size_t timed = 0;
   std::size_t killed = 0;
@@ -205,13 +194,16 @@ std::string report_md(const std::vector<RunResult>& results, const ReportOptions
         << " timed out** (killed at the bench's wall-clock limit per run; listed under Runs, "
            "left out of the medians: the seeds column counts the finished runs).\n\n";
   }
+}
 
+// One row per map x rate x planner; returns the summaries the ratios are made of.
+Summaries write_planner_table(std::ostringstream& out, const Groups& groups) {
   out << "## Per map and planner\n\n"
          "| map | rate Hz | planner | seeds (reached 90 %) | coverage % | T90 s | T99 s | "
          "distance to 90 % m | collisions | interventions / h | planning ms mean | planning ms "
          "max |\n"
          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  std::map<GroupKey, std::map<std::size_t, PlannerSummary>> summaries;
+  Summaries summaries;
   for (const auto& [key, by_planner] : groups) {
     for (const auto& [rank, runs] : by_planner) {
       const PlannerSummary s = summarise(runs);
@@ -225,6 +217,10 @@ std::string report_md(const std::vector<RunResult>& results, const ReportOptions
     }
   }
 
+  return summaries;
+}
+
+void write_ratios(std::ostringstream& out, const Summaries& summaries) {
   const std::size_t rb5 = planner_rank("rb5"), frontier = planner_rank("frontier"),
                     gap = planner_rank("gap");
   out << "\n## Ratios of the medians (below 1: rb5 needs less)\n\n"
@@ -242,17 +238,19 @@ std::string report_md(const std::vector<RunResult>& results, const ReportOptions
         << ratio(get(rb5, &PlannerSummary::d90), get(gap, &PlannerSummary::d90)) << " | "
         << ratio(get(rb5, &PlannerSummary::t90), get(gap, &PlannerSummary::t90)) << " |\n";
   }
+}
 
-  if (options.with_figures) {
-    out << "\n## Coverage over time and over distance (one line per planner and seed)\n\n";
-    for (const auto& [key, by_planner] : groups) {
-      out << "### " << key.first << ", " << rate_text(key.second) << " Hz\n\n"
-          << "![coverage over time](" << coverage_time_figure(key.first, key.second) << ") "
-          << "![coverage over distance](" << coverage_distance_figure(key.first, key.second)
-          << ")\n\n";
-    }
+void write_figure_links(std::ostringstream& out, const Groups& groups) {
+  out << "\n## Coverage over time and over distance (one line per planner and seed)\n\n";
+  for (const auto& [key, by_planner] : groups) {
+    out << "### " << key.first << ", " << rate_text(key.second) << " Hz\n\n"
+        << "![coverage over time](" << coverage_time_figure(key.first, key.second) << ") "
+        << "![coverage over distance](" << coverage_distance_figure(key.first, key.second)
+        << ")\n\n";
   }
+}
 
+void write_runs(std::ostringstream& out, const std::vector<RunResult>& results) {
   out << "\n## Runs\n\n| run | end | coverage % | collisions | interventions | picture |\n"
          "| --- | --- | --- | --- | --- | --- |\n";
   for (const RunResult& r : results) {
@@ -269,6 +267,32 @@ std::string report_md(const std::vector<RunResult>& results, const ReportOptions
         << m.value("interventions", 0) << " | [exploration.png](" << name
         << "/exploration.png) |\n";
   }
+}
+
+}  // namespace
+
+std::string report_md(const std::vector<RunResult>& results, const ReportOptions& options) {
+  Groups groups;
+  std::set<std::uint64_t> seeds;
+  std::set<double> max_times;
+  for (const RunResult& r : results) {
+    groups[{r.run.world.label, r.run.rate_hz}][planner_rank(r.run.planner)].push_back(&r);
+    seeds.insert(r.run.seed);
+    max_times.insert(r.run.max_time_s);
+  }
+  std::ostringstream out;
+  out << "# rb5 bench report\n\n";
+  if (!options.command.empty()) out << "Made by `" << options.command << "`.\n\n";
+  out << results.size() << " runs, " << groups.size() << " map x rate groups, seeds";
+  for (std::uint64_t s : seeds) out << ' ' << s;
+  out << ", max time";
+  for (double t : max_times) out << ' ' << fmt(t, 0) << " s";
+  out << ". Medians over seeds; \"not reached\" when half the seeds or more did not reach the "
+         "level.\n\n";
+  write_speed(out, results);
+  write_ratios(out, write_planner_table(out, groups));
+  if (options.with_figures) write_figure_links(out, groups);
+  write_runs(out, results);
   return out.str();
 }
 
