@@ -1,7 +1,7 @@
 # The robot-side runtime (issue 12): sensor/pose source seams, recorded-files sources, the event
 # log and the one-loop RobotRuntime joining explorer, motor link and teleop link (docs/robot.md).
-add_library(rb5_robot STATIC event_log.cpp map_report.cpp recorded_source.cpp
-  robot_runtime.cpp)
+add_library(rb5_robot STATIC allocator_settings.cpp event_log.cpp map_report.cpp
+  recorded_source.cpp robot_runtime.cpp)
 add_library(rb5::robot ALIAS rb5_robot)
 target_link_libraries(rb5_robot PUBLIC rb5::common rb5::explorer rb5::drive rb5::radio rb5::io
   nlohmann_json::nlohmann_json PRIVATE rb5::options rb5::file_bytes)

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "path/path_sampling.hpp"
+#include "robot/allocator_settings.hpp"
 
 namespace rb5::robot {
 namespace {
@@ -80,6 +81,7 @@ void validate(const RuntimeOptions& options) {
   check_range(options.planning_period_s, 0.01, 60.0, "planning_period_s");
   check_range(options.max_radio_frames_per_step, 1, 1000, "max_radio_frames_per_step");
   check_range(options.planning_hold_s, 0.0, 1.0, "planning_hold_s");
+  check_mmap_threshold(options.mmap_threshold_bytes, "mmap_threshold_bytes");
 }
 
 RobotRuntime::RobotRuntime(const Config& config, SensorSource& sensor, PoseSource& pose,
@@ -95,6 +97,7 @@ RobotRuntime::RobotRuntime(const Config& config, SensorSource& sensor, PoseSourc
       planning_period_s_(config.explorer.planning_period_s),
       frame_age_margin_s_(config.explorer.frame_age_margin_s) {
   validate(options_);
+  set_mmap_threshold(options_.mmap_threshold_bytes);
   if (options_.map_report && teleop_) map_reporter_.emplace(*options_.map_report);
   driver_ = decide_driver();
   if (options_.planning_thread) planner_ = std::thread([this] { planning_loop(); });

@@ -51,6 +51,11 @@ struct RuntimeOptions {
   /// Set (and a radio link given): the explored grid and the current path go to the base
   /// station's map when the link has nothing else to send (map_report.hpp).
   std::optional<MapReportConfig> map_report;
+  /// The process's allocator: blocks of at least this many bytes are mapped on their own and
+  /// given back when freed, so the resident set follows what is in use, not the highest peak
+  /// (allocator_settings.hpp; set once, when the runtime starts). 0: the allocator's default.
+  /// [0 or 4096 .. 32 MiB]
+  std::size_t mmap_threshold_bytes = 256 * 1024;
 };
 
 /// Throws std::invalid_argument naming the option out of range.

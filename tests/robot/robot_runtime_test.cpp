@@ -3,13 +3,16 @@
 #include "robot/robot_runtime.hpp"
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <sstream>
 #include <thread>
 #include <vector>
 
 #include "radio/base_link.hpp"
+#include "robot/allocator_settings.hpp"
 #include "runtime_harness.hpp"
 
 namespace rb5::robot {
@@ -150,6 +153,47 @@ TEST(RobotRuntime, BadOptionsAreRejectedByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("control_period_s"), std::string::npos) << e.what();
   }
+}
+
+TEST(RobotRuntime, AnMmapThresholdOutsideItsRangeIsRejectedByName) {
+  Loop loop;
+  for (const std::size_t bad : {std::size_t{100}, kMaxMmapThresholdBytes + 1}) {
+    RuntimeOptions options;
+    options.mmap_threshold_bytes = bad;
+    try {
+      RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log,
+                           options);
+      FAIL() << "accepted mmap_threshold_bytes = " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("mmap_threshold_bytes"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(set_mmap_threshold(100), std::invalid_argument);
+  EXPECT_TRUE(set_mmap_threshold(0));  // the allocator as it is
+}
+
+// With the runtime's threshold, a large temporary freed goes back to the system, also after a
+// first one (glibc's own threshold rises to the size of the first block freed, and every later
+// block of that size stays in the heap, resident once freed: the soak's growth).
+TEST(RobotRuntime, ItsMmapThresholdGivesLargeTemporariesBackToTheSystem) {
+#if defined(__SANITIZE_ADDRESS__) || !defined(__GLIBC__)
+  GTEST_SKIP() << "glibc's allocator only (a sanitizer has its own)";
+#else
+  Loop loop;
+  RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log,
+                       RuntimeOptions{});
+  constexpr std::size_t kBlock = std::size_t{4} << 20;  // a 4 MB grid
+  const auto mapped = [] { return ::mallinfo2().hblkhd; };
+  for (int round = 0; round < 2; ++round) {
+    const std::size_t before = mapped();
+    auto* block = static_cast<volatile char*>(std::malloc(kBlock));
+    ASSERT_NE(block, nullptr);
+    block[0] = 1;
+    EXPECT_GE(mapped(), before + kBlock) << "round " << round << ": the block is not mapped";
+    std::free(const_cast<char*>(block));
+    EXPECT_LT(mapped(), before + kBlock) << "round " << round << ": not given back";
+  }
+#endif
 }
 
 // The radio decides who drives: boot in hold, autonomy when the base says so, manual joystick,

@@ -34,26 +34,68 @@ std::string env_or(const char* name, const std::string& fallback) {
   return v != nullptr && *v != '\0' ? std::string(v) : fallback;
 }
 
-/// Resident set size [kB] (Linux).
-long rss_kb() {
+/// A field of /proc/self/status [kB, or a count] (Linux); 0 when absent.
+long proc_status(const std::string& field) {
   std::ifstream status("/proc/self/status");
   std::string key;
   while (status >> key) {
-    if (key == "VmRSS:") {
-      long kb = 0;
-      status >> kb;
-      return kb;
+    if (key == field) {
+      long v = 0;
+      status >> v;
+      return v;
     }
     status.ignore(1 << 12, '\n');
   }
   return 0;
 }
 
-/// Heap bytes in use [kB] (glibc's own count, so growth that is only fragmentation or freed
-/// memory not given back shows as RSS without it; 0 where the allocator does not say, ASan).
+/// Resident set size [kB].
+long rss_kb() {
+  return proc_status("VmRSS:");
+}
+
+/// Heap bytes in use [kB] in the main arena (glibc's mallinfo2; 0 where the allocator does not
+/// say, ASan).
 long heap_in_use_kb() {
   const struct mallinfo2 mi = ::mallinfo2();
   return static_cast<long>((mi.uordblks + mi.hblkhd) / 1024);
+}
+
+/// The allocator over all its arenas [kB] (mallinfo2 counts the main arena only, and the
+/// planning, radio and pty threads allocate in their own): what it holds from the system, what
+/// of that is free (held but unused: fragmentation, or the high-water mark of a peak not given
+/// back), and the arenas' count. Zeros where the allocator does not say (ASan).
+struct AllocatorSample {
+  long system_kb = 0;  ///< arenas' current size + mmapped chunks
+  long free_kb = 0;    ///< free chunks inside the arenas (fast + rest)
+  int arenas = 0;
+};
+
+AllocatorSample allocator_kb() {
+  AllocatorSample a;
+  char* buf = nullptr;
+  std::size_t len = 0;
+  FILE* f = ::open_memstream(&buf, &len);
+  if (f == nullptr) return a;
+  const bool ok = ::malloc_info(0, f) == 0;
+  std::fclose(f);
+  const std::string xml = ok && buf != nullptr ? std::string(buf, len) : std::string();
+  std::free(buf);
+  const std::size_t last_heap = xml.rfind("</heap>");
+  if (last_heap == std::string::npos) return a;
+  for (std::size_t p = xml.find("<heap nr="); p != std::string::npos;
+       p = xml.find("<heap nr=", p + 1))
+    ++a.arenas;
+  // The totals over all arenas follow the last arena.
+  const auto size_of = [&](const std::string& tag) -> long {
+    const std::size_t at = xml.find(tag, last_heap);
+    if (at == std::string::npos) return 0;
+    const std::size_t q = xml.find("size=\"", at);
+    return q == std::string::npos ? 0 : std::strtol(xml.c_str() + q + 6, nullptr, 10) / 1024;
+  };
+  a.free_kb = size_of("<total type=\"fast\"") + size_of("<total type=\"rest\"");
+  a.system_kb = size_of("<system type=\"current\"") + size_of("<total type=\"mmap\"");
+  return a;
 }
 
 /// One memory sample of the soak, with the sizes of what a run keeps as it goes.
@@ -66,6 +108,8 @@ struct MemorySample {
   std::size_t log_kb = 0;          ///< the test's in-memory event log
   double explored_m2 = 0.0;        ///< the explorer's explored area (its grids' work grows with it)
   const char* next_fault = "";     ///< injected right after the sample
+  AllocatorSample allocator;       ///< all arenas
+  long threads = 0;
 };
 
 enum class Fault {
@@ -129,13 +173,15 @@ TEST_F(SystemTest, SoakWithSeededRandomFaults) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<MemorySample> memory;
   const auto sample_memory = [&] {
-    MemorySample s{run_->time_s(),
-                   rss_kb(),
-                   heap_in_use_kb(),
-                   run_->trajectory().size(),
-                   0,
-                   events_.tellp() > 0 ? static_cast<std::size_t>(events_.tellp()) / 1024 : 0};
+    MemorySample s;
+    s.t_s = run_->time_s();
+    s.rss_kb = rss_kb();
+    s.heap_kb = heap_in_use_kb();
+    s.trajectory = run_->trajectory().size();
+    s.log_kb = events_.tellp() > 0 ? static_cast<std::size_t>(events_.tellp()) / 1024 : 0;
     run_->runtime().wait_planning_idle();
+    s.allocator = allocator_kb();
+    s.threads = proc_status("Threads:");
     s.coverage_stack = run_->runtime().explorer().coverage_stack().size();
     s.explored_m2 = run_->runtime().explorer_status().explored_area_m2;
     memory.push_back(s);
@@ -258,6 +304,11 @@ TEST_F(SystemTest, SoakWithSeededRandomFaults) {
   }
   if (radio) {
     std::printf("soak radio: %s\n", m["radio"].dump().c_str());
+    // The person's interventions (their planner's peak allocations are the simulator's).
+    std::printf("soak interventions (start-end s):");
+    for (const SimIntervention& iv : run_->base_station()->interventions())
+      std::printf(" %.0f-%.0f", iv.start_s, iv.end_s);
+    std::printf("\n");
     EXPECT_EQ(m["radio"]["robot_driver"]["resets"].get<int>(), 0);
     EXPECT_EQ(m["radio"]["base_driver"]["resets"].get<int>(), 0);
   }
@@ -271,10 +322,10 @@ TEST_F(SystemTest, SoakWithSeededRandomFaults) {
     if (s.t_s <= window_s) rss_first = std::max(rss_first, s.rss_kb);
     if (s.t_s >= end_s - window_s) rss_last = std::max(rss_last, s.rss_kb);
     std::printf(
-        "soak memory t %.0f s: rss %ld kB, heap %ld kB, trajectory %zu, stack %zu, log %zu kB, "
-        "explored %.0f m^2, then %s\n",
-        s.t_s, s.rss_kb, s.heap_kb, s.trajectory, s.coverage_stack, s.log_kb, s.explored_m2,
-        s.next_fault);
+        "soak memory t %.0f s: rss %ld kB, heap %ld kB, arenas %d: %ld kB held, %ld kB free; "
+        "threads %ld, trajectory %zu, stack %zu, log %zu kB, explored %.0f m^2, then %s\n",
+        s.t_s, s.rss_kb, s.heap_kb, s.allocator.arenas, s.allocator.system_kb, s.allocator.free_kb,
+        s.threads, s.trajectory, s.coverage_stack, s.log_kb, s.explored_m2, s.next_fault);
   }
   std::printf("soak rss: first %.0f s max %ld kB, last %.0f s max %ld kB (%+.1f %%)\n", window_s,
               rss_first, window_s, rss_last,
