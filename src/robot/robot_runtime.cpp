@@ -82,6 +82,8 @@ void validate(const RuntimeOptions& options) {
   check_range(options.max_radio_frames_per_step, 1, 1000, "max_radio_frames_per_step");
   check_range(options.planning_hold_s, 0.0, 1.0, "planning_hold_s");
   check_mmap_threshold(options.mmap_threshold_bytes, "mmap_threshold_bytes");
+  if (options.standing_help_after_s != 0.0)
+    check_range(options.standing_help_after_s, 1.0, 600.0, "standing_help_after_s");
 }
 
 RobotRuntime::RobotRuntime(const Config& config, SensorSource& sensor, PoseSource& pose,
@@ -496,6 +498,38 @@ void RobotRuntime::control_tick(double now_s) {
     motors_.command(command);
   }
   if (command.linear_mps != 0.0 || command.angular_radps != 0.0) ++counters_.nonzero_commands;
+  watch_standing(now_s);
+}
+
+void RobotRuntime::watch_standing(double now_s) {
+  const ExplorerState state = status_.state;
+  const bool exploring = state == ExplorerState::kExploring ||
+                         state == ExplorerState::kTravelling || state == ExplorerState::kRecovering;
+  const bool standing =
+      driver_ == Driver::kAutonomy && exploring && last_command_ == WheelCommand{};
+  if (!standing) {
+    standing_since_s_ = -1.0;
+    standing_help_sent_ = false;
+    return;
+  }
+  if (standing_since_s_ < 0.0) standing_since_s_ = now_s;
+  if (standing_help_sent_ || options_.standing_help_after_s <= 0.0 ||
+      now_s - standing_since_s_ < options_.standing_help_after_s)
+    return;
+  standing_help_sent_ = true;
+  ++counters_.standing_help_requests;
+  if (teleop_ && pose_) {
+    radio::HelpRequest request;
+    request.reason = radio::HelpReason::stuck;
+    request.x_m = pose_->pose_map.is_finite() ? pose_->pose_map.x_m : 0.0;
+    request.y_m = pose_->pose_map.is_finite() ? pose_->pose_map.y_m : 0.0;
+    teleop_->link.request_help(request);
+  }
+  log_.write(now_s, "help_request",
+             {{"reason", "standing"},
+              {"explorer_state", to_string(state)},
+              {"standing_s", now_s - standing_since_s_},
+              {"sent", teleop_.has_value() && pose_.has_value()}});
 }
 
 void RobotRuntime::shutdown(double now_s) {
@@ -518,6 +552,7 @@ void RobotRuntime::shutdown(double now_s) {
               {"frames_received", counters_.frames_received},
               {"explorer_errors", counters_.explorer_errors},
               {"help_requests", counters_.help_requests},
+              {"standing_help_requests", counters_.standing_help_requests},
               {"loop_closures", counters_.loop_closures},
               {"ticks_while_planning", counters_.ticks_while_planning},
               {"ticks_stopped_for_planning", counters_.ticks_stopped_for_planning},

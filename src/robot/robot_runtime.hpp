@@ -56,6 +56,13 @@ struct RuntimeOptions {
   /// (allocator_settings.hpp; set once, when the runtime starts). 0: the allocator's default.
   /// [0 or 4096 .. 32 MiB]
   std::size_t mmap_threshold_bytes = 256 * 1024;
+  /// Standing this long in autonomy while the explorer says it explores (Exploring, Travelling
+  /// or Recovering, every command zero) sends a help request (reason stuck; logged as
+  /// "help_request" with reason "standing"), once per stand: the explorer asks by itself only
+  /// when no new area was seen for explorer.help_after_s (90 s), and not again where it was
+  /// helped before, and a robot the safety filter holds in place meanwhile reports "exploring"
+  /// to the station (docs/robot.md, "Standing after a hand-back"). 0: never. [0, or 1 .. 600 s]
+  double standing_help_after_s = 20.0;
 };
 
 /// Throws std::invalid_argument naming the option out of range.
@@ -79,6 +86,7 @@ struct RuntimeCounters {
   std::size_t explorer_errors = 0;  ///< update() threw (bad input): logged, motors stopped
   std::size_t loop_closures = 0;
   std::size_t help_requests = 0;
+  std::size_t standing_help_requests = 0;  ///< sent by the runtime (standing_help_after_s)
   std::size_t radio_frames_in = 0;
   std::size_t radio_frames_rejected = 0;
   std::size_t radio_frames_out = 0;
@@ -154,6 +162,7 @@ class RobotRuntime {
   WheelCommand explorer_command(double now_s);
   void control_tick(double now_s);
   void note_faults(double now_s);
+  void watch_standing(double now_s);
   Driver decide_driver();
   WheelCommand manual_command() const;
   void note_explorer_state(double now_s);
@@ -211,6 +220,8 @@ class RobotRuntime {
   bool radio_quiet_ = false;  ///< RobotLink::quiet() as last logged
   WheelCommand last_explorer_command_;
   double last_explorer_command_s_ = -1e300;
+  double standing_since_s_ = -1.0;  ///< autonomy, exploring, every command zero since; -1: not
+  bool standing_help_sent_ = false;
 };
 
 }  // namespace rb5::robot

@@ -131,6 +131,7 @@ SimRobotRun::SimRobotRun(const sim::World& world, const Config& core, SimRunOpti
   RuntimeOptions ro;
   ro.planning_period_s = core_.explorer.planning_period_s;
   ro.planning_thread = true;
+  ro.standing_help_after_s = options_.standing_help_after_s;
   std::optional<TeleopPorts> teleop;
   if (robot_link_ && station_udp_) {
     teleop.emplace(TeleopPorts{*robot_link_, *station_udp_});
@@ -360,6 +361,7 @@ nlohmann::json SimRobotRun::metrics() const {
       {"interventions", count},
       {"intervention_log", interventions},
       {"stuck_events", rc.help_requests},
+      {"standing_help_requests", rc.standing_help_requests},
       {"loop_closures", world_.loop_closures()},
       {"distance_m", world_.distance_m()},
       {"sim_time_s", time_s_},

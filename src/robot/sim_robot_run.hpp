@@ -81,6 +81,8 @@ struct SimRunOptions {
   /// The robot's telemetry period over either link [s] (RobotLinkConfig; shorter in tests that
   /// wait for what it reports).
   double telemetry_interval_s = 2.0;
+  /// RuntimeOptions::standing_help_after_s of the robot [s] (0: never).
+  double standing_help_after_s = RuntimeOptions{}.standing_help_after_s;
 };
 
 /// The root key of the emulated RN2903 pair's link for `seed` (the robot's and the base's).

@@ -85,6 +85,47 @@ TEST(RobotRuntime, CameraStopsThenTheRobotStopsWithinOneTickOfTheFrameAgeLimitAn
   EXPECT_GT(loop.world.pose.x_m, x_stopped + 1.0) << "resumes when frames return";
 }
 
+// Standing while the explorer says it explores (here: the camera stopped, every command zero)
+// for standing_help_after_s makes one help request, logged with its reason; moving again
+// re-arms it. Without the option (0) nothing is asked.
+TEST(RobotRuntime, StandingWhileExploringAsksForHelpOnceAfterTheLimit) {
+  for (const double after_s : {5.0, 0.0}) {
+    Loop loop;
+    RuntimeOptions options;
+    options.standing_help_after_s = after_s;
+    RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log, options);
+    loop.run(runtime, 8.0);
+    ASSERT_GT(loop.motors.current.linear_mps, 0.1) << "driving when the camera stops";
+    loop.world.camera_on = false;
+    const double stop_s = loop.world.time_s;
+    double asked_s = -1.0;
+    loop.run(runtime, stop_s + 12.0, [&] {
+      if (asked_s < 0.0 && runtime.counters().standing_help_requests > 0)
+        asked_s = loop.world.time_s;
+    });
+    const auto& state = runtime.explorer_status().state;
+    ASSERT_TRUE(state == ExplorerState::kExploring || state == ExplorerState::kTravelling ||
+                state == ExplorerState::kRecovering)
+        << to_string(state);
+    if (after_s == 0.0) {
+      EXPECT_EQ(runtime.counters().standing_help_requests, 0u);
+      continue;
+    }
+    // Standing from about 1 s after the last frame (the frame age limit), asked 5 s later.
+    ASSERT_GT(asked_s, 0.0) << "no help request after standing 11 s";
+    std::printf("standing help: asked %.2f s after the camera stopped (limit %.1f s)\n",
+                asked_s - stop_s, after_s);
+    EXPECT_GT(asked_s - stop_s, after_s);
+    EXPECT_LT(asked_s - stop_s, after_s + 1.5);
+    EXPECT_EQ(runtime.counters().standing_help_requests, 1u) << "asked once per stand";
+    EXPECT_NE(loop.log_text.str().find("\"reason\":\"standing\""), std::string::npos);
+    loop.world.camera_on = true;
+    loop.camera.next_s = 0.0;
+    loop.run(runtime, loop.world.time_s + 10.0);
+    EXPECT_EQ(runtime.counters().standing_help_requests, 1u);
+  }
+}
+
 TEST(RobotRuntime, NonFinitePoseNeverReachesTheMotorsAndLoopClosureIsPassedOn) {
   Loop loop;
   RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log);
@@ -152,6 +193,14 @@ TEST(RobotRuntime, BadOptionsAreRejectedByName) {
     FAIL() << "accepted control_period_s = 0";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("control_period_s"), std::string::npos) << e.what();
+  }
+  options = RuntimeOptions{};
+  options.standing_help_after_s = 0.5;  // [0, or 1 .. 600]
+  try {
+    RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log, options);
+    FAIL() << "accepted standing_help_after_s = 0.5";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("standing_help_after_s"), std::string::npos) << e.what();
   }
 }
 

@@ -3,6 +3,9 @@
 # clock. The fault tests also carry 'safety'.
 rb5_add_test(NAME rb5_system_tests LABEL system
   SOURCES robot_sim_system_test.cpp LIBS rb5::robot_sim rb5::sim)
+# The station's dead-end world (the browser scenario's take-over and hand-back).
+target_compile_definitions(rb5_system_tests PRIVATE
+  RB5_STATION_WORLDS="${PROJECT_SOURCE_DIR}/tests/station/worlds")
 rb5_add_test(NAME rb5_system_fault_tests LABEL system safety
   SOURCES robot_sim_fault_test.cpp LIBS rb5::robot_sim)
 # The short soak (10 simulated minutes, seeded random faults); scripts/soak.sh runs the 2-hour one.

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <tuple>
@@ -86,7 +87,8 @@ nlohmann::json explore_world(SystemTest& t, const std::string& world, double max
   // reached the base station over the radio, and the person drove only through it.
   EXPECT_NE(run.base_station(), nullptr);
   if (run.base_station() == nullptr) return m;
-  EXPECT_EQ(run.base_station()->help_requests() > 0, m["stuck_events"].get<int>() > 0);
+  EXPECT_EQ(run.base_station()->help_requests() > 0,
+            m["stuck_events"].get<int>() + m["standing_help_requests"].get<int>() > 0);
   EXPECT_EQ(static_cast<int>(run.base_station()->interventions().size()),
             m["interventions"].get<int>());
   if (m["interventions"].get<int>() > 0) {
@@ -182,6 +184,76 @@ TEST_F(SystemTest, TwoRunsWithTheSameSeedAreIdentical) {
   EXPECT_EQ(events_a, events_b);
   EXPECT_EQ(metrics_a["radio"].dump(), metrics_b["radio"].dump());
   EXPECT_GT(a.back().distance_m, 1.0);  // it did drive
+}
+
+// The station engineer's take-over (`rb5 explore --station`, the browser scenario, on the
+// station's slot-dead-end world): the robot explores to the slot and asks for help; the person
+// takes over with the arrow keys over LoRa, drives ahead a little, presses the e-stop, releases
+// it and hands back. There the robot's rear half stands on ground its camera never saw (beside
+// its start), every turn sweeps it and the safety filter refuses it; the explorer does not ask
+// again where it was helped (its help memory) and asked only after explorer.help_after_s, 90 s,
+// telling the station "exploring" meanwhile. Now the runtime asks after
+// RuntimeOptions::standing_help_after_s of standing and the person drives it on: it leaves the
+// hand-back place within kProgressS of simulated time (standing_help_after_s 0: it stands 60 s).
+TEST_F(SystemTest, AfterATakeOverWithTheKeysAndAHandBackTheRobotMovesOnOrAsksForHelp) {
+  SimRunOptions o;
+  o.max_time_s = 600.0;
+  o.max_speed = 1000.0;
+  if (const char* v = std::getenv("RB5_STANDING_HELP_AFTER_S"))
+    o.standing_help_after_s = std::atof(v);
+  start(RB5_STATION_WORLDS "/slot-dead-end.yaml", o);
+  const auto moved_from = [&](const Pose2& from) {
+    const Pose2 p = run_->world().true_pose();
+    return std::hypot(p.x_m - from.x_m, p.y_m - from.y_m);
+  };
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() == Driver::kAutonomy; }, 60.0))
+      << "never explored over LoRa: " << run_->metrics()["radio"].dump();
+  ASSERT_TRUE(run_until(
+      [&] { return run_->runtime().explorer_status().state == ExplorerState::kStuck; }, 120.0))
+      << "the robot never asked for help at the slot";
+  // The person takes over (before the scripted person would), holds ArrowUp at the slider's
+  // 50 % (forward 50) until the robot has moved 0.1 m, then presses the e-stop with the key held.
+  SimBaseStation& base = *run_->base_station();
+  base.drive_manually(radio::DriveCommand{0, 0});
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() == Driver::kManual; }, 10.0))
+      << "the take-over never arrived over LoRa";
+  base.drive_manually(radio::DriveCommand{0, 50});
+  const Pose2 taken_over = run_->world().true_pose();
+  ASSERT_TRUE(run_until([&] { return moved_from(taken_over) > 0.1; }, 10.0))
+      << "the key's drive never moved the robot";
+  base.press_estop(run_->time_s());
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() == Driver::kEstop; }, 10.0));
+  run_for(1.0);
+  // Released, the robot holds; the base station hands it back to autonomy.
+  base.release_estop();
+  ASSERT_TRUE(run_until([&] { return run_->runtime().driver() == Driver::kAutonomy; }, 20.0))
+      << "the hand-back never arrived over LoRa";
+  const double handed_back_s = run_->time_s();
+  const Pose2 from = run_->world().true_pose();
+  const int help_heard0 = base.help_requests();
+  constexpr double kProgressS = 40.0;
+  constexpr double kProgressM = 0.3;
+  std::string states;
+  double help_heard_s = -1.0;
+  const bool moved = run_until(
+      [&] {
+        const std::string st = to_string(run_->runtime().explorer_status().state);
+        if (states.size() < 300 && (states.size() < st.size() ||
+                                    states.compare(states.size() - st.size(), st.size(), st) != 0))
+          states += (states.empty() ? "" : " -> ") + st;
+        if (help_heard_s < 0.0 && base.help_requests() > help_heard0) help_heard_s = run_->time_s();
+        return moved_from(from) > kProgressM;
+      },
+      kProgressS);
+  std::printf(
+      "handed back at %.1f s at (%.2f, %.2f): %s %.1f m %.2f s later (help heard at the base "
+      "%.2f s after the hand-back); explorer %s; %d standing help requests\n",
+      handed_back_s, from.x_m, from.y_m, moved ? "moved" : "not moved", kProgressM,
+      run_->time_s() - handed_back_s, help_heard_s < 0.0 ? -1.0 : help_heard_s - handed_back_s,
+      states.c_str(), static_cast<int>(run_->runtime().counters().standing_help_requests));
+  EXPECT_TRUE(moved) << "the robot stood " << kProgressS << " s after the hand-back (" << states
+                     << ")";
+  EXPECT_EQ(run_->world().collisions(), 0);
 }
 
 }  // namespace
