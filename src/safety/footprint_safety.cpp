@@ -102,11 +102,16 @@ void FootprintSafety::gather(const Pose2& pose_map, const ExploredGrid& grid) {
     trail_next_ = (trail_next_ + 1) % kTrailPoses;
     trail_size_ = std::min(trail_size_ + 1, kTrailPoses);
   }
+  // The trail's cos and sin once here, not once per cell and trail pose (on_trail, trail_m).
+  for (std::size_t i = 0; i < trail_size_; ++i) trail_frames_[i] = ChildFrame(trail_[i]);
   nearby_map_.assign(scan_map_.begin(), scan_map_.end());
   memory_from_ = nearby_map_.size();
   unknown_map_.clear();
   if (grid.empty()) return;
   memory_inflation_m_ = params_.memory_inflation_cells * grid.cell_m();
+  // A cell's own square reaches its centre's half diagonal from it (whatever the heading), or
+  // the inflation when that is smaller (a cell counted nearer its centre).
+  memory_square_m_ = std::min(memory_inflation_m_, std::sqrt(0.5) * grid.cell_m());
   const auto c = grid.index_of(pose_map.position());
   if (!c) return;
   gather_memory(pose_map, grid, *c, static_cast<int>(params_.memory_radius_m / grid.cell_m()));
@@ -181,6 +186,15 @@ void FootprintSafety::gather_memory(const Pose2& pose_map, const ExploredGrid& g
   }
 }
 
+double FootprintSafety::trail_m(const Vec2& p_map) const {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < trail_size_; ++i) {
+    nearest = std::min(nearest, footprint_distance(trail_frames_[i](p_map), params_.half_length_m,
+                                                   params_.half_width_m));
+  }
+  return nearest;
+}
+
 bool FootprintSafety::on_trail(const Vec2& p_map) const {
   for (std::size_t i = 0; i < trail_size_; ++i) {
     if (footprint_distance(trail_frames_[i](p_map), params_.half_length_m - kTrailShrinkM,
@@ -201,8 +215,6 @@ void FootprintSafety::gather_unknown(const Pose2& pose_map, const ExploredGrid& 
   const double reach = std::hypot(half_length, half_width) + params_.turn_margin_m +
                        kUnknownReachExtraM + params_.room_max_m;
   const int ru = static_cast<int>(std::ceil(reach / grid.cell_m()));
-  // The trail's cos and sin once here, not once per cell and trail pose (on_trail).
-  for (std::size_t i = 0; i < trail_size_; ++i) trail_frames_[i] = ChildFrame(trail_[i]);
   const ChildFrame to_robot(pose_map);
   for (int iy = c.iy - ru; iy <= c.iy + ru; ++iy) {
     for (int ix = c.ix - ru; ix <= c.ix + ru; ++ix) {
@@ -257,14 +269,19 @@ void FootprintSafety::predict(const WheelCommand& c, const Pose2& pose_map,
 
 FootprintSafety::Sweep FootprintSafety::sweep(const WheelCommand& c, const Pose2& pose_map,
                                               const std::vector<Vec2>& points,
-                                              std::size_t inflated_from, double inflation_m) const {
+                                              std::size_t inflated_from, double inflation_m,
+                                              double square_m) const {
   std::array<Pose2, kHorizonPoses> poses;
   predict(c, pose_map, poses);
   std::array<ChildFrame, kHorizonPoses> frames;
   for (std::size_t k = 0; k < poses.size(); ++k) frames[k] = ChildFrame(poses[k]);
   Sweep s;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const double shift = i >= inflated_from ? inflation_m : 0.0;
+    const bool cell = i >= inflated_from;
+    const double shift = cell ? inflation_m : 0.0;
+    // Nearer than this (by its centre) the obstacle itself reaches the footprint: a point at
+    // once, a remembered cell when its square does.
+    const double solid = cell ? square_m : 0.0;
     double now = 0.0;
     Vec2 q_now = Vec2::Zero();
     double nearest = std::numeric_limits<double>::infinity();  // min over the poses so far
@@ -287,12 +304,16 @@ FootprintSafety::Sweep FootprintSafety::sweep(const WheelCommand& c, const Pose2
     // Rounding is monotonic: min over k of (d_k - shift) is (min over k of d_k) - shift.
     const double worst = nearest - shift;
     s.min_m = std::min(s.min_m, worst);
-    if (now < 0.0) {
-      // Under the footprint now by its own position (drift): it may get shallower, never deeper,
-      // and it sets no floor for the other points.
-      if (worst < now - shift - kNotCloserTolM) s.deeper = true;
-      continue;
+    // No command brings an obstacle (a cell: its square) under the footprint, or one under it
+    // now (pose drift) deeper: whatever the floor below, that is a contact the filter plans. A
+    // remembered cell may reach as deep as it did under a footprint the robot stood on lately
+    // (the trail: its square is not all wall; backing out of a drifted corridor).
+    if (nearest < solid - kNotCloserTolM && nearest < now - kNotCloserTolM &&
+        (!cell || nearest < trail_m(points[i]) - kNotCloserTolM)) {
+      s.deeper = true;
     }
+    // Under the footprint now by its own position (drift): it sets no floor for the others.
+    if (now < 0.0) continue;
     // The floor ("no closer than now") is kept per side of the robot: a wall on one side sets
     // none for the other; along one side, the points ahead may come as near as the nearest of
     // them is now (driving parallel) and a turn away may swing the rear corner as near.
@@ -303,14 +324,8 @@ FootprintSafety::Sweep FootprintSafety::sweep(const WheelCommand& c, const Pose2
   return s;
 }
 
-double FootprintSafety::min_clearance(const WheelCommand& c, const Pose2& pose_map,
-                                      const std::vector<Vec2>& points, std::size_t inflated_from,
-                                      double inflation_m) const {
-  return sweep(c, pose_map, points, inflated_from, inflation_m).min_m;
-}
-
 double FootprintSafety::obstacle_clearance(const WheelCommand& c, const Pose2& pose_map) const {
-  return min_clearance(c, pose_map, nearby_map_, memory_from_, memory_inflation_m_);
+  return sweep(c, pose_map, nearby_map_, memory_from_, memory_inflation_m_, memory_square_m_).min_m;
 }
 
 double FootprintSafety::clearance_m(const WheelCommand& command, const Pose2& pose_map) const {
@@ -329,7 +344,8 @@ bool FootprintSafety::passes(const Sweep& s, double margin_m) {
 
 bool FootprintSafety::safe(const WheelCommand& c, const Pose2& pose_map, double& d,
                            bool as_turn) const {
-  const Sweep obstacles = sweep(c, pose_map, nearby_map_, memory_from_, memory_inflation_m_);
+  const Sweep obstacles =
+      sweep(c, pose_map, nearby_map_, memory_from_, memory_inflation_m_, memory_square_m_);
   d = obstacles.min_m;
   // Turning in place (or a turning arc standing in for it) sweeps the corners beside the robot,
   // mostly outside the camera's view: keep more room for it.

@@ -7,7 +7,9 @@
 // now. A grid cell is a square, not its centre, and the wall it stands for may reach into the
 // free cell next to it (a free cell is free by its centre): a cell counts
 // `memory_inflation_cells` cells nearer than its centre; a point under the footprint now (pose
-// drift) counts by its depth, so a command may make it shallower, never deeper. Turning in place
+// drift) counts by its depth, so a command may make it shallower, never deeper; whatever "not
+// closer than now" allows, no command brings a point, or a cell's square (unless a trail footprint
+// held it as deep), under the footprint. Turning in place
 // keeps `turn_margin_m`. Turning and backing up sweep ground beside and behind the robot the camera
 // does not see now: there, cells never seen and free cells from before the last SLAM correction
 // count as obstacles too
@@ -127,11 +129,9 @@ class FootprintSafety {
   void predict(const WheelCommand& c, const Pose2& pose_map,
                std::array<Pose2, kHorizonPoses>& poses) const;
   Sweep sweep(const WheelCommand& c, const Pose2& pose_map, const std::vector<Vec2>& points,
-              std::size_t inflated_from = SIZE_MAX, double inflation_m = 0.0) const;
+              std::size_t inflated_from = SIZE_MAX, double inflation_m = 0.0,
+              double square_m = 0.0) const;
   static bool passes(const Sweep& s, double margin_m);
-  double min_clearance(const WheelCommand& c, const Pose2& pose_map,
-                       const std::vector<Vec2>& points, std::size_t inflated_from = SIZE_MAX,
-                       double inflation_m = 0.0) const;
   double obstacle_clearance(const WheelCommand& c, const Pose2& pose_map) const;
   bool safe(const WheelCommand& c, const Pose2& pose_map, double& clearance_m,
             bool as_turn = false) const;
@@ -162,6 +162,8 @@ class FootprintSafety {
                      int radius_cells);
   void gather_unknown(const Pose2& pose_map, const ExploredGrid& grid, const GridIndex& centre);
   bool on_trail(const Vec2& p_map) const;
+  /// The nearest a trail footprint came to `p_map` (signed, as footprint_distance) [m].
+  double trail_m(const Vec2& p_map) const;
 
   FootprintSafetyParams params_;
   std::vector<Vec2> scan_map_;
@@ -180,6 +182,7 @@ class FootprintSafety {
   std::vector<Vec2> nearby_map_;  // the scan points, then (from memory_from_) grid cells
   std::size_t memory_from_ = 0;
   double memory_inflation_m_ = 0.0;
+  double memory_square_m_ = 0.0;  // a cell's square reaches this far from its centre
   std::vector<Vec2> unknown_map_;
 };
 

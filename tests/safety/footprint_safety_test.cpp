@@ -264,6 +264,61 @@ TEST(FootprintSafety, ARobotTooCloseToAWallAfterASlamCorrectionMayStillBackOut) 
   EXPECT_FALSE(fresh.is_safe(back, pose));
 }
 
+// willow_garage_2010 seed 2, 1098.6 s (Recovering): pose drift left a remembered cell 1.2 cm
+// from the left side beside the front (its square a few centimetres under the footprint), and
+// "no closer than the nearest of that side now" let the recovery's back-off bring a second
+// cell, behind the left rear corner, as near: its square (a real wall) under the rear corner. A
+// command may not bring a cell's square (half a diagonal from its centre) or a point under the
+// footprint, whatever the floor; the same back-off without the cell behind still passes.
+TEST(FootprintSafety, ADriftedCellBesideTheFrontLetsNoWallBehindUnderTheFootprint) {
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -3.0, -3.0, 3.0, 3.0);
+  const Pose2 pose{0.0, 0.45 - 0.381 - 0.012, 0.0};  // 1.2 cm from the cells' centres at y 0.45
+  const Vec2 beside_front(0.25, 0.45), behind_rear(-0.55, 0.45);
+  const WheelCommand back{-0.15, 0.0};  // 9 cm over the horizon: the rear cell comes beside
+  for (const bool wall_behind : {true, false}) {
+    ExploredGrid g = grid;
+    paint_occupied(g, wall_behind ? std::vector<Vec2>{beside_front, behind_rear}
+                                  : std::vector<Vec2>{beside_front});
+    FootprintSafety check(params());
+    check.gather(pose, g);
+    ASSERT_NEAR(check.clearance_m(WheelCommand{}, pose), 0.012 - 0.1, 1e-9);  // counted
+    EXPECT_EQ(check.is_safe(back, pose), !wall_behind) << wall_behind;
+    EXPECT_EQ(check.filter(back, pose, false).stopped, wall_behind) << wall_behind;
+    // Driving on along the cells (the front one stays as near, the rear one falls behind).
+    EXPECT_TRUE(check.is_safe({0.15, 0.0}, pose)) << wall_behind;
+  }
+}
+
+// Freiburg79_scan_furnitures seed 1, 356 s (Travelling, 1.6 s after a hand-back): a remembered
+// cell just behind the right rear corner (its centre 4 mm from the footprint, a drifted cell)
+// set the right side's floor 9.6 cm under the footprint, and a left arc then swung the right
+// rear corner over a scan point of the door jamb 2.5 cm away (to 9 mm under the footprint). No
+// command brings a point under the footprint, whatever the floor.
+TEST(FootprintSafety, ATurnBringsNoPointUnderTheFootprintWhateverTheFloor) {
+  ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
+  paint_free(grid, -3.0, -3.0, 3.0, 3.0);
+  const Pose2 pose{0.55, 0.05 + 0.292, 0.0};  // the cell at (0.05, 0.05): 4 mm behind the corner
+  const Vec2 drifted_cell(0.05, 0.05);
+  Scan jamb;
+  jamb.points.push_back(ScanPoint{Vec2(-0.355, -0.406), 0, 0});  // 2.5 cm right of the side
+  const WheelCommand arc{0.164, 0.8};
+  for (const bool cell : {true, false}) {
+    ExploredGrid g = grid;
+    if (cell) paint_occupied(g, {drifted_cell});
+    FootprintSafety check(params());
+    check.set_scan(jamb, pose);
+    check.gather(pose, g);
+    ASSERT_LT(check.clearance_m(arc, pose), 0.0);  // the arc sweeps the jamb's point
+    EXPECT_FALSE(check.is_safe(arc, pose)) << cell;
+    const SafetyVerdict v = check.filter(arc, pose, true);
+    EXPECT_TRUE(v.stopped) << cell;
+    EXPECT_GE(check.clearance_m(v.command, pose),
+              std::min(0.0, check.clearance_m(WheelCommand{}, pose)) - 1e-9)
+        << cell;
+  }
+}
+
 // hallway-tunnel's 0.9 m entrance (6.9 cm beside each side of the robot) with the grid's cells
 // counted a cell nearer (explorer.safety_memory_inflation_cells = 1): the posts' cells would
 // leave -3 cm, so the robot could not enter. The posts were seen by a scan 0.35 m back (now out
