@@ -129,13 +129,14 @@ bool ScriptedOperator::begin(const Pose2& true_map, const std::vector<std::uint8
   next_command_s_ = time_s;
   current_ = {};
   backing_until_s_ = -1.0;
+  escapes_.clear();
   done_ = !plan(true_map, seen);
   return !done_;
 }
 
 bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& from,
                             const JoystickCommand& command, const CollisionMap& map,
-                            double horizon_s) const {
+                            double horizon_s, Pose2* end_map) const {
   // A careful person looks ahead: the poses over the horizon of this command as the body
   // follows it from the last command, under its acceleration limits (it coasts after a change),
   // every kCheckStepS (at most 2.5 cm of travel and 0.04 rad of turn apart, so that the samples
@@ -156,6 +157,51 @@ bool ScriptedOperator::safe(const Pose2& true_map, const JoystickCommand& from,
     p.yaw_rad = wrap_angle(p.yaw_rad + kCheckStepS * w);
     if (map.collides(p)) return false;
   }
+  if (end_map != nullptr) *end_map = p;
+  return true;
+}
+
+bool ScriptedOperator::escape(const Pose2& true_map, const JoystickCommand& sent, int toward,
+                              const CollisionMap& map, bool straight_only, double time_s) {
+  // A person who cannot make the wanted move backs off (or pulls forward), turning towards the
+  // wanted heading or not, as far as it takes to get room: the move that leaves the footprint's
+  // centre farthest from what blocks it (towards the middle of the passage, where the body can
+  // turn). A move made from here before brought the robot back here (it failed), so it is not
+  // made again; the others are, longer ones too. Without this the first safe move (1 s straight
+  // back) and the next (1 s straight on) alternated for the whole take-over.
+  const JoystickCommand moves[] = {{toward, -20}, {0, -20},     {-toward, -20},
+                                   {0, 20},       {toward, 20}, {-toward, 20}};
+  const auto tried_here = [&](const JoystickCommand& move, int length) {
+    return std::any_of(escapes_.begin(), escapes_.end(), [&](const Escape& e) {
+      return e.move == move && e.length == length &&
+             (e.from_map.position() - true_map.position()).norm() <= config_.escape_memory_m &&
+             std::abs(wrap_angle(e.from_map.yaw_rad - true_map.yaw_rad)) <=
+                 config_.escape_memory_rad;
+    });
+  };
+  double best_room_m = -1.0;
+  Escape best;
+  for (int length = 1; length <= std::max(1, config_.escape_lengths); ++length) {
+    const double hold_s = length * config_.back_off_s;
+    for (const JoystickCommand& move : moves) {
+      if ((straight_only && move.turn != 0) || tried_here(move, length)) continue;
+      Pose2 end;
+      if (!safe(true_map, sent, move, map,
+                std::max(config_.lookahead_s, hold_s + config_.command_period_s), &end)) {
+        continue;
+      }
+      const double room_m = map.clearance_m(end.position());
+      if (room_m > best_room_m + 1e-6) {
+        best_room_m = room_m;
+        best = {true_map, move, length};
+      }
+    }
+  }
+  if (best_room_m < 0.0) return false;
+  escapes_.push_back(best);
+  current_ = best.move;
+  backing_until_s_ = time_s + best.length * config_.back_off_s;
+  backing_map_ = &map;
   return true;
 }
 
@@ -232,21 +278,11 @@ JoystickCommand ScriptedOperator::step(const Pose2& true_map, double time_s) {
         return current_;
       }
     }
-    // Blocked: back off (or, wedged from behind, pull forward) for a second and approach again
-    // (the steering then has room). Backing up while turning towards the wanted heading first:
-    // the three-point turn a person makes where there is no room to turn in place.
-    const int toward = error > 0.0 ? 20 : -20;
-    for (const JoystickCommand back :
-         {JoystickCommand{toward, -20}, JoystickCommand{0, -20}, JoystickCommand{-toward, -20},
-          JoystickCommand{0, 20}, JoystickCommand{toward, 20}, JoystickCommand{-toward, 20}}) {
-      if (!(straight_only && back.turn != 0) &&
-          safe(true_map, sent, back, *map,
-               std::max(config_.lookahead_s, config_.back_off_s + config_.command_period_s))) {
-        current_ = back;
-        backing_until_s_ = time_s + config_.back_off_s;
-        backing_map_ = map;
-        return current_;
-      }
+    // Blocked: back off (or, wedged from behind, pull forward) and approach again (the steering
+    // then has room). Backing up while turning towards the wanted heading is the three-point
+    // turn a person makes where there is no room to turn in place.
+    if (escape(true_map, sent, error > 0.0 ? 20 : -20, *map, straight_only, time_s)) {
+      return current_;
     }
   }
   return current_;

@@ -43,8 +43,15 @@ struct OperatorConfig {
   double command_period_s = 0.2;  ///< joystick updates over LoRa (5 Hz)
   double lookahead_s = 0.8;       ///< each command is checked this far ahead [s], > 0
   double back_off_s = 1.0;        ///< a back-off lasts this long, re-checked every command [s]
-  double max_drive_m = 8.0;       ///< drive at most this far along the path, then hand back [m]
-  double max_time_s = 180.0;      ///< give up after this long
+  /// Blocked, the person escapes with the back-off (or pull-forward, each straight or turning
+  /// either way) lasting back_off_s times 1..this that leaves the most room, >= 1.
+  int escape_lengths = 3;
+  /// An escape begun within this of where an earlier one began (and failed: the robot is back)
+  /// is not made again [m], [rad].
+  double escape_memory_m = 0.05;
+  double escape_memory_rad = 0.1;
+  double max_drive_m = 8.0;   ///< drive at most this far along the path, then hand back [m]
+  double max_time_s = 180.0;  ///< give up after this long
   double ahead_half_angle_rad = 1.05;  ///< prefer targets within this of the heading (60 deg)
   double min_target_m =
       3.0;  ///< targets at least this far away (straight line) get past the hard spot
@@ -73,7 +80,18 @@ class ScriptedOperator {
   /// True when `command`, sent after `from` (the body is still moving as that one asked), keeps
   /// the footprint of `map` clear for horizon_s.
   bool safe(const Pose2& true_map, const JoystickCommand& from, const JoystickCommand& command,
-            const CollisionMap& map, double horizon_s) const;
+            const CollisionMap& map, double horizon_s, Pose2* end_map = nullptr) const;
+  /// Blocked: the escape move (and its length) to make from here on `map`, recorded as tried;
+  /// false when none is safe. `toward` is the turn towards the wanted heading.
+  bool escape(const Pose2& true_map, const JoystickCommand& sent, int toward,
+              const CollisionMap& map, bool straight_only, double time_s);
+
+  /// An escape made: where it began and what it was.
+  struct Escape {
+    Pose2 from_map;
+    JoystickCommand move;
+    int length = 1;
+  };
 
   const CollisionMap& collision_;
   CollisionMap careful_;  ///< the footprint grown by safety_margin_m, for checking commands
@@ -85,6 +103,7 @@ class ScriptedOperator {
   double next_command_s_ = 0.0;
   double backing_until_s_ = -1.0;
   const CollisionMap* backing_map_ = nullptr;  ///< the map the back-off was checked on
+  std::vector<Escape> escapes_;                ///< this take-over's, to not repeat a failed one
   double started_s_ = 0.0;
   bool done_ = true;
   bool gave_up_ = false;

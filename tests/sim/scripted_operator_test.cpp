@@ -197,5 +197,58 @@ TEST(ScriptedOperator, WillowGarageTakeOversFromAWallContactAreCollisionFree) {
   EXPECT_EQ(contacts, 0);
 }
 
+// Where the person gave up after 180 s of rocking the robot +-6 cm (main cfb4492, rb5, 2 Hz,
+// seeds 1-3: 19 of 60 runs lost 180-720 s each to such take-overs): the robot wedged with no
+// room to turn in place (intel_lab: a wall stub 3 cm off its flank; hallway-tunnel: the 0.9 m
+// entrance, 0.5 m off its centre line), the wanted turn refused, and the escape alternating 1 s
+// straight back and 1 s straight on. From each spot the person must get the robot out and on its
+// way (not give up), without a contact.
+struct StuckSpot {
+  const char* map;
+  Pose2 pose;
+};
+
+TEST(ScriptedOperator, WedgedSpotsFromRealRunsAreLeftWithoutGivingUp) {
+  const StuckSpot spots[] = {
+      {"intel_lab", {19.5046, 31.6325, 0.801022}},      // s3, 4 give-ups
+      {"hallway-tunnel", {25.5956, 24.4271, -1.5716}},  // s3, 3 give-ups
+  };
+  for (const StuckSpot& spot : spots) {
+    const std::string name = spot.map;
+    const std::string map = name == "hallway-tunnel"
+                                ? std::string(RB5_SOURCE_DIR) + "/worlds/hallway-tunnel.yaml"
+                                : std::string(RB5_SHARED_DATA_DIR) + "/maps/" + name + "/map.yaml";
+    if (!std::filesystem::exists(map)) continue;  // the shared maps are absent: the tunnel runs
+    const World world = load_world(map);
+    const RobotConfig robot;
+    const CollisionMap collision(world.grid, robot);
+    const ReachableSpace reachable = compute_reachable_space(collision, world.start_map.position());
+    ASSERT_FALSE(collision.collides(spot.pose)) << spot.map;
+    std::vector<std::uint8_t> seen(world.grid.size(), 0);
+    for (int iy = 0; iy < world.grid.height; ++iy) {
+      for (int ix = 0; ix < world.grid.width; ++ix) {
+        if ((world.grid.centre_of(ix, iy) - spot.pose.position()).norm() < 3.0) {
+          seen[world.grid.index(ix, iy)] = 1;
+        }
+      }
+    }
+    ScriptedOperator human(collision, reachable, OperatorConfig{});
+    ASSERT_TRUE(human.begin(spot.pose, seen, 0.0)) << spot.map;
+    SkidSteerRobot body(collision, robot, SlipConfig{}, spot.pose, 3);
+    double t = 0.0;
+    for (; !human.done() && t < 200.0; t += 0.05) {
+      const WheelCommand w = to_wheel_command(human.step(body.pose_map(), t), robot);
+      for (int k = 0; k < 5; ++k) body.step(w, 0.01);
+    }
+    const Pose2 end = body.pose_map();
+    EXPECT_FALSE(human.gave_up()) << spot.map << ": ended at (" << end.x_m << ", " << end.y_m
+                                  << ", " << end.yaw_rad << ") after " << t << " s, driven "
+                                  << human.driven_m() << " m, target ("
+                                  << human.path_map().back().x() << ", "
+                                  << human.path_map().back().y() << ")";
+    EXPECT_EQ(body.collisions(), 0) << spot.map;
+  }
+}
+
 }  // namespace
 }  // namespace rb5::sim
