@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <queue>
 #include <stdexcept>
@@ -48,11 +49,11 @@ CostGrid inflate(const CostGrid& grid, const GridPathParams& params) {
   const int r = static_cast<int>(std::ceil(params.inflation_radius_m / grid.resolution_m));
   const int r2_max = r * r;
   std::vector<std::uint8_t> cost_at(static_cast<std::size_t>(r2_max) + 1, 0);
-  std::vector<bool> within(cost_at.size(), false);
+  std::vector<std::uint8_t> within(cost_at.size(), 0);
   for (int d2 = 0; d2 <= r2_max; ++d2) {
     const double d = grid.resolution_m * std::sqrt(static_cast<double>(d2));
     if (d > params.inflation_radius_m) continue;
-    within[static_cast<std::size_t>(d2)] = true;
+    within[static_cast<std::size_t>(d2)] = 1;
     cost_at[static_cast<std::size_t>(d2)] =
         d <= params.inscribed_radius_m
             ? kInscribed
@@ -62,23 +63,34 @@ CostGrid inflate(const CostGrid& grid, const GridPathParams& params) {
   struct Item {
     int ix, iy, sx, sy;  // the cell and the lethal cell it was reached from
   };
+  // Speed (the same cells in the same order, so the same costs): bytes instead of bit vectors for
+  // the flags, and the lethal cells found a row at a time with memchr (one inflation per plan, on
+  // a grid of millions of cells).
   std::vector<std::vector<Item>> buckets(cost_at.size());
-  std::vector<bool> done(grid.cost.size(), false);
+  std::vector<std::uint8_t> done(grid.cost.size(), 0);
+  const auto w = static_cast<std::size_t>(grid.width);
   for (int iy = 0; iy < grid.height; ++iy) {
-    for (int ix = 0; ix < grid.width; ++ix) {
-      if (grid.cost[grid.index(ix, iy)] == kLethal) buckets[0].push_back({ix, iy, ix, iy});
+    const std::uint8_t* row = &grid.cost[grid.index(0, iy)];
+    const std::uint8_t* end = row + w;
+    for (const std::uint8_t* p = row;
+         (p = static_cast<const std::uint8_t*>(
+              std::memchr(p, kLethal, static_cast<std::size_t>(end - p)))) != nullptr;
+         ++p) {
+      const int ix = static_cast<int>(p - row);
+      buckets[0].push_back({ix, iy, ix, iy});
     }
   }
-  for (std::size_t b = 0; b < buckets.size(); ++b) {
+  for (std::size_t b = 0; b < cost_at.size(); ++b) {
     // Pushes go to buckets >= b (a neighbour is never nearer the source), so index, not
     // iterators: the vector may grow while it is read.
-    for (std::size_t k = 0; k < buckets[b].size(); ++k) {
-      const Item it = buckets[b][k];
+    std::vector<Item>& bucket = buckets[b];
+    const std::uint8_t c = cost_at[b];
+    for (std::size_t k = 0; k < bucket.size(); ++k) {
+      const Item it = bucket[k];
       const std::size_t i = grid.index(it.ix, it.iy);
       if (done[i]) continue;
-      done[i] = true;
+      done[i] = 1;
       std::uint8_t& m = out.cost[i];
-      const std::uint8_t c = cost_at[b];
       if (m != kLethal) {
         // costmap_2d: an unknown cell takes the inflated cost only at inscribed level.
         if (m == kNoInformation) {
@@ -88,16 +100,20 @@ CostGrid inflate(const CostGrid& grid, const GridPathParams& params) {
         }
       }
       for (int dy = -1; dy <= 1; ++dy) {
+        const int ny = it.iy + dy;
+        if (ny < 0 || ny >= grid.height) continue;
         for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = it.ix + dx, ny = it.iy + dy;
-          if ((dx == 0 && dy == 0) || !grid.contains(nx, ny) || done[grid.index(nx, ny)]) continue;
+          const int nx = it.ix + dx;
+          if ((dx == 0 && dy == 0) || nx < 0 || nx >= grid.width || done[grid.index(nx, ny)]) {
+            continue;
+          }
           const int d2 = (nx - it.sx) * (nx - it.sx) + (ny - it.sy) * (ny - it.sy);
           if (d2 > r2_max || !within[static_cast<std::size_t>(d2)]) continue;
           buckets[static_cast<std::size_t>(d2)].push_back({nx, ny, it.sx, it.sy});
         }
       }
     }
-    buckets[b] = {};
+    bucket = {};
   }
   return out;
 }

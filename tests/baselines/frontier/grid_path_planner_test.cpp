@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <random>
+#include <vector>
 
 namespace rb5::baselines {
 namespace {
@@ -93,6 +96,96 @@ TEST(GridPathPlanner, InflationDecaysFromInscribedToInflationRadius) {
   GridPathParams bad;
   bad.inflation_radius_m = 0.1;
   EXPECT_THROW(validate(bad), std::invalid_argument);
+}
+
+// costmap_2d's InflationLayer order as inflate() implemented it before its speed-up (bit vectors,
+// a cell-by-cell scan for the lethal cells): the oracle the faster code must equal.
+CostGrid plain_inflate(const CostGrid& grid, const GridPathParams& params) {
+  CostGrid out = grid;
+  if (grid.cost.empty()) return out;
+  const int r = static_cast<int>(std::ceil(params.inflation_radius_m / grid.resolution_m));
+  const int r2_max = r * r;
+  std::vector<std::uint8_t> cost_at(static_cast<std::size_t>(r2_max) + 1, 0);
+  std::vector<bool> within(cost_at.size(), false);
+  for (int d2 = 0; d2 <= r2_max; ++d2) {
+    const double d = grid.resolution_m * std::sqrt(static_cast<double>(d2));
+    if (d > params.inflation_radius_m) continue;
+    within[static_cast<std::size_t>(d2)] = true;
+    cost_at[static_cast<std::size_t>(d2)] =
+        d <= params.inscribed_radius_m
+            ? 253
+            : static_cast<std::uint8_t>(
+                  252.0 * std::exp(-params.cost_scaling_factor * (d - params.inscribed_radius_m)));
+  }
+  struct Item {
+    int ix, iy, sx, sy;
+  };
+  std::vector<std::vector<Item>> buckets(cost_at.size());
+  std::vector<bool> done(grid.cost.size(), false);
+  for (int iy = 0; iy < grid.height; ++iy) {
+    for (int ix = 0; ix < grid.width; ++ix) {
+      if (grid.cost[grid.index(ix, iy)] == kLethal) buckets[0].push_back({ix, iy, ix, iy});
+    }
+  }
+  for (std::size_t b = 0; b < buckets.size(); ++b) {
+    for (std::size_t k = 0; k < buckets[b].size(); ++k) {
+      const Item it = buckets[b][k];
+      const std::size_t i = grid.index(it.ix, it.iy);
+      if (done[i]) continue;
+      done[i] = true;
+      std::uint8_t& m = out.cost[i];
+      const std::uint8_t c = cost_at[b];
+      if (m != kLethal) {
+        if (m == kNoInformation) {
+          if (c >= 253) m = c;
+        } else {
+          m = std::max(m, c);
+        }
+      }
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = it.ix + dx, ny = it.iy + dy;
+          if ((dx == 0 && dy == 0) || !grid.contains(nx, ny) || done[grid.index(nx, ny)]) continue;
+          const int d2 = (nx - it.sx) * (nx - it.sx) + (ny - it.sy) * (ny - it.sy);
+          if (d2 > r2_max || !within[static_cast<std::size_t>(d2)]) continue;
+          buckets[static_cast<std::size_t>(d2)].push_back({nx, ny, it.sx, it.sy});
+        }
+      }
+    }
+    buckets[b] = {};
+  }
+  return out;
+}
+
+TEST(GridPathPlanner, InflationIsThePlainBucketOrderCellForCell) {
+  std::mt19937 rng(11);
+  // Sizes with lethal cells on every edge and in the last column (where the row scan ends).
+  for (const auto& [w, h] :
+       {std::pair{1, 1}, std::pair{7, 3}, std::pair{64, 37}, std::pair{120, 80}}) {
+    for (const double lethal : {0.0, 0.01, 0.1, 0.5}) {
+      CostGrid g;
+      g.width = w;
+      g.height = h;
+      g.resolution_m = 0.05;
+      g.cost.resize(static_cast<std::size_t>(w * h));
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      for (std::uint8_t& c : g.cost) {
+        const double x = u(rng);
+        c = x < lethal         ? kLethal
+            : x < lethal + 0.2 ? kNoInformation
+            : x < lethal + 0.3 ? 40
+                               : kFreeSpace;
+      }
+      g.cost[g.index(w - 1, h - 1)] = kLethal;
+      GridPathParams params;
+      for (const double radius : {params.inflation_radius_m, 1.2}) {
+        params.inflation_radius_m = radius;
+        const CostGrid fast = inflate(g, params);
+        const CostGrid plain = plain_inflate(g, params);
+        ASSERT_EQ(fast.cost, plain.cost) << w << " x " << h << ", lethal " << lethal;
+      }
+    }
+  }
 }
 
 }  // namespace
