@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace rb5::sim {
 
@@ -28,12 +29,43 @@ std::vector<float> clearance_field_m(const HeightGrid& grid,
 }  // namespace
 
 CollisionMap::CollisionMap(const HeightGrid& grid, const RobotConfig& robot)
+    : CollisionMap(grid, robot, shared_fields(grid, robot.clearance_m)) {}
+
+CollisionMap::CollisionMap(const HeightGrid& grid, const RobotConfig& robot, Fields fields)
     : grid_(grid),
       robot_(robot),
-      blocking_(std::make_shared<const std::vector<std::uint8_t>>(
-          blocking_mask(grid, robot.clearance_m))),
-      clearance_m_(std::make_shared<const std::vector<float>>(clearance_field_m(grid, *blocking_))),
+      blocking_(std::move(fields.blocking)),
+      clearance_m_(std::move(fields.clearance_m)),
       circumradius_m_(0.5 * std::hypot(robot.length_m, robot.width_m)) {}
+
+CollisionMap::Fields CollisionMap::shared_fields(const HeightGrid& grid, double clearance_m) {
+  // The last grid's fields, kept for the next map built from the same cells: a run builds them
+  // for the same map two or three times (load_world's start checks, then the Simulation), and the
+  // distance transform is the set-up's largest cost on a big map. Reused only for a byte-equal
+  // blocking mask of the same size and cell size, which gives the same field, so the result is
+  // exactly what a fresh computation gives.
+  static std::mutex mutex;
+  static Fields last;
+  static int last_width = 0, last_height = 0;
+  static double last_resolution_m = 0.0;
+  auto blocking =
+      std::make_shared<const std::vector<std::uint8_t>>(blocking_mask(grid, clearance_m));
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (last.blocking && last_width == grid.width && last_height == grid.height &&
+        last_resolution_m == grid.resolution_m && *last.blocking == *blocking) {
+      return last;
+    }
+  }
+  Fields fields{blocking,
+                std::make_shared<const std::vector<float>>(clearance_field_m(grid, *blocking))};
+  const std::lock_guard<std::mutex> lock(mutex);
+  last = fields;
+  last_width = grid.width;
+  last_height = grid.height;
+  last_resolution_m = grid.resolution_m;
+  return fields;
+}
 
 CollisionMap::CollisionMap(const CollisionMap& same_grid, const RobotConfig& robot)
     : grid_(same_grid.grid_),

@@ -1,7 +1,8 @@
 // Collision checks of the robot's rectangular footprint against the cells that block it
 // (height >= clearance), in the `map` frame. Precomputes the clearance of every cell (distance to
 // the nearest blocking cell, the cells beyond the grid's edge included: the world ends in a wall
-// there) so that most checks are one lookup.
+// there) so that most checks are one lookup. The field of the last grid built is kept and reused
+// for a grid with the same blocking cells (a run builds it for the same map more than once).
 #pragma once
 
 #include <cstdint>
@@ -43,6 +44,15 @@ class CollisionMap {
   const std::vector<float>& clearance_grid_m() const { return *clearance_m_; }
 
  private:
+  /// The blocking cells and their clearance field, shared by maps of the same cells.
+  struct Fields {
+    std::shared_ptr<const std::vector<std::uint8_t>> blocking;
+    std::shared_ptr<const std::vector<float>> clearance_m;
+  };
+  CollisionMap(const HeightGrid& grid, const RobotConfig& robot, Fields fields);
+  /// The fields of `grid` for this clearance height: the last ones computed when their blocking
+  /// mask is the same, else computed (and kept for the next call).
+  static Fields shared_fields(const HeightGrid& grid, double clearance_m);
   bool inside_margin(const Vec2& p_map, double margin_m) const;
 
   const HeightGrid& grid_;

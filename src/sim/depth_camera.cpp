@@ -80,7 +80,7 @@ DepthCamera::DepthCamera(const CameraConfig& camera, const DepthNoiseConfig& noi
         bin_count_ - 1, static_cast<std::size_t>((bearing[i] - bin_min_rad_) / bin_step_rad_)));
   }
   runs_.resize(bin_count_ * kMaxRunsPerBin);
-  bin_cast_.assign(bin_count_, BinCast{0, 0, 0.0f});
+  bin_cast_.assign(bin_count_, DepthBinCast{0, 0, 0.0f});
   block_range_m_.assign(bin_count_, 0.0);
   depth_.assign(n, 0);
   row_z_m_.assign(static_cast<std::size_t>(in.width_px), 0.0f);
@@ -98,7 +98,7 @@ void DepthCamera::cast_bins(const HeightGrid& grid) {
   const double blocking = static_cast<double>(blocking_height_m_);
   std::size_t next = 0;  // the first free slot of runs_
   for (std::size_t b = 0; b < bin_count_; ++b) {
-    Run* runs = &runs_[next];
+    DepthRun* runs = &runs_[next];
     std::size_t count = 0;
     block_range_m_[b] = limit;
     const double a =
@@ -176,41 +176,22 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
   const auto width = static_cast<std::size_t>(camera_.intrinsics.width_px);
   const std::size_t n = depth_.size();
   float* row_z = row_z_m_.data();
-  // Row by row: first the true depth of each pixel (0: no return), then noise, dropouts and
-  // quantisation in a second loop without the first one's data-dependent branches (vectorised,
-  // see depth_noise.hpp).
+  // Row by row: first the true depth of each pixel (0: no return, sim/depth_geometry.hpp), then
+  // noise, dropouts and quantisation in a second loop without the first one's data-dependent
+  // branches (vectorised, see depth_noise.hpp).
+  GeometryRow geometry;
+  geometry.bins = bin_cast_.data();
+  geometry.runs = runs_.data();
+  geometry.camera_z_m = zc;
+  geometry.max_range_m = max_range;
   for (std::size_t row = 0; row < n; row += width) {
-    for (std::size_t u = 0; u < width; ++u) {
-      const std::size_t i = row + u;
-      const BinCast& bin = bin_cast_[pixel_bin_[i]];
-      const float s = pixel_slope_[i];
-      // Computed, not tabled: two more 4-byte tables would add 40 % to the 10 bytes per pixel
-      // that stream from memory every frame.
-      const float r_floor = s < 0.0f ? zc / -s : std::numeric_limits<float>::max();
-      const Run* runs = &runs_[bin.first];
-      float hit = std::numeric_limits<float>::max();
-      for (std::size_t k = 0; k < bin.count; ++k) {
-        const Run& run = runs[k];
-        if (r_floor <= run.r_in_m) break;
-        if (zc + s * run.r_in_m <= run.height_m) {
-          hit = run.r_in_m;
-          break;
-        }
-        if (s < 0.0f) {
-          const float r_top = (run.height_m - zc) / s;
-          if (r_top < run.r_out_m) {
-            hit = r_top;
-            break;
-          }
-        }
-      }
-      if (hit == std::numeric_limits<float>::max() && r_floor <= bin.cast_range_m) hit = r_floor;
-      // Beyond the sensor's reach there is no stereo match: invalid, whatever the noise would
-      // say (a 24 m wall with sigma = 0.0075 z^2 = 4.3 m would otherwise, now and then, come back
-      // as a phantom return a few decimetres in front of the camera).
-      const bool ok =
-          hit < std::numeric_limits<float>::max() && hit * pixel_depth_per_m_[i] <= max_range;
-      row_z[u] = ok ? hit * pixel_depth_per_m_[i] : 0.0f;
+    geometry.pixel_bin = &pixel_bin_[row];
+    geometry.pixel_slope = &pixel_slope_[row];
+    geometry.pixel_depth_per_m = &pixel_depth_per_m_[row];
+    if (portable_geometry_) {
+      true_depth_row_portable(geometry, row_z, width);
+    } else {
+      true_depth_row(geometry, row_z, width);
     }
     std::uint16_t* out = &depth_[row];
     if (noisy) {

@@ -12,8 +12,8 @@
 //
 // Speed (bench/sim, BM_DepthCameraFrame): the runs of all bins sit back to back in one small
 // array (a few kB, in L1) instead of a fixed slot of kMaxRunsPerBin per bin (250 kB); the noise
-// pass is vectorised (sim/depth_noise.hpp). The image is bit for bit what the per-pixel formulas
-// give.
+// pass is vectorised (sim/depth_noise.hpp), and so is the geometry pass on CPUs with AVX-512
+// (sim/depth_geometry.hpp). The image is bit for bit what the per-pixel formulas give.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +22,7 @@
 #include "common/geometry.hpp"
 #include "common/robot_config.hpp"
 #include "perception/sensor_frame.hpp"
+#include "sim/depth_geometry.hpp"
 #include "sim/height_grid.hpp"
 
 namespace rb5::sim {
@@ -45,6 +46,9 @@ class DepthCamera {
 
   /// Without noise or dropouts (for tests and the coverage truth).
   void set_noise_enabled(bool enabled) { noise_enabled_ = enabled; }
+  /// The portable build of the geometry pass even on a CPU with AVX-512 (for the tests and the
+  /// benchmark that compare the two; the image is the same).
+  void set_portable_geometry(bool portable) { portable_geometry_ = portable; }
 
   /// The ground-truth horizontal range [m] at which each bearing bin's 2D ray met a cell at least
   /// `blocking_height_m` tall in the last render (or the cast limit), and the bins' bearings.
@@ -59,17 +63,6 @@ class DepthCamera {
   const std::vector<std::uint16_t>& buffer() const { return depth_; }
 
  private:
-  struct Run {
-    float r_in_m;
-    float r_out_m;
-    float height_m;
-  };
-  /// One bearing bin's cast: its runs are runs_[first, first + count).
-  struct BinCast {
-    std::uint32_t first;
-    std::uint32_t count;
-    float cast_range_m;  ///< how far the bin was cast
-  };
   static constexpr std::size_t kMaxRunsPerBin = 24;
 
   void cast_bins(const HeightGrid& grid);
@@ -77,6 +70,7 @@ class DepthCamera {
   CameraConfig camera_;
   DepthNoiseConfig noise_;
   bool noise_enabled_ = true;
+  bool portable_geometry_ = false;
   std::uint64_t noise_key_;            ///< from the seed: the noise's counter-based key
   std::uint64_t frame_count_ = 0;      ///< frames rendered (the noise counter's frame part)
   std::vector<float> gaussian_table_;  ///< normal quantiles, each of variance 1/2 (two per draw)
@@ -89,8 +83,8 @@ class DepthCamera {
   double bin_min_rad_ = 0.0;  ///< bearing of bin 0's left edge, camera frame (x forward, y left)
   double bin_step_rad_ = 0.0;
   double max_slope_ = 0.0;
-  std::vector<Run> runs_;  ///< all bins' runs back to back (capacity bin_count_ * kMaxRunsPerBin)
-  std::vector<BinCast> bin_cast_;
+  std::vector<DepthRun> runs_;  ///< all bins' runs back to back (room for kMaxRunsPerBin each)
+  std::vector<DepthBinCast> bin_cast_;  ///< one bin's runs are runs_[first, first + count)
   std::vector<double> block_range_m_;
   std::vector<std::uint16_t> depth_;
   std::vector<float> row_z_m_;  ///< one row's true depths before noise (0: no return)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace rb5::sim {
 
@@ -16,65 +17,68 @@ std::vector<std::uint8_t> blocking_mask(const HeightGrid& grid, double clearance
 
 namespace {
 
-// 1D squared distance transform of a sampled function f (lower envelope of parabolas).
-void edt_1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
-            std::vector<double>& z, int n) {
-  const auto at = [](auto& a, int i) -> auto& {
-    return a[static_cast<std::size_t>(i)];
-  };
+// 1D squared distance transform of a sampled function f (lower envelope of parabolas) into d.
+void edt_1d(const double* f, double* d, int* v, double* z, int n) {
   int k = 0;
-  at(v, 0) = 0;
-  at(z, 0) = -std::numeric_limits<double>::infinity();
-  at(z, 1) = std::numeric_limits<double>::infinity();
+  v[0] = 0;
+  z[0] = -std::numeric_limits<double>::infinity();
+  z[1] = std::numeric_limits<double>::infinity();
   for (int q = 1; q < n; ++q) {
     double s = 0.0;
     while (true) {
-      const int p = at(v, k);
-      s = ((at(f, q) + q * q) - (at(f, p) + p * p)) / (2.0 * (q - p));
-      if (s > at(z, k)) break;
+      const int p = v[k];
+      s = ((f[q] + q * q) - (f[p] + p * p)) / (2.0 * (q - p));
+      if (s > z[k]) break;
       --k;  // z[0] = -inf stops this at k = 0
     }
     ++k;
-    at(v, k) = q;
-    at(z, k) = s;
-    at(z, k + 1) = std::numeric_limits<double>::infinity();
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = std::numeric_limits<double>::infinity();
   }
   k = 0;
   for (int q = 0; q < n; ++q) {
-    while (z[static_cast<std::size_t>(k) + 1] < q) ++k;
-    const int p = v[static_cast<std::size_t>(k)];
-    d[static_cast<std::size_t>(q)] = (q - p) * (q - p) + f[static_cast<std::size_t>(p)];
+    while (z[k + 1] < q) ++k;
+    const int p = v[k];
+    d[q] = (q - p) * (q - p) + f[p];
   }
 }
+
+// Columns transformed together: their cells are read and written a row at a time (a column on
+// its own is one cell per row, a cache line fetched for every 8 bytes used).
+constexpr int kColumnBlock = 16;
 
 }  // namespace
 
 std::vector<float> distance_to_mask_m(const std::vector<std::uint8_t>& mask, int width, int height,
                                       double resolution_m) {
   const double inf = 1e20;
-  const int n_max = std::max(width, height);
-  std::vector<double> f(static_cast<std::size_t>(n_max)), d(static_cast<std::size_t>(n_max)),
-      z(static_cast<std::size_t>(n_max) + 1);
-  std::vector<int> v(static_cast<std::size_t>(n_max));
-  std::vector<double> grid(mask.size());
-  for (std::size_t i = 0; i < mask.size(); ++i) grid[i] = mask[i] ? 0.0 : inf;
-  const auto at = [width](int x, int y) {
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-           static_cast<std::size_t>(x);
-  };
-  for (int x = 0; x < width; ++x) {  // columns
-    for (int y = 0; y < height; ++y) f[static_cast<std::size_t>(y)] = grid[at(x, y)];
-    edt_1d(f, d, v, z, height);
-    for (int y = 0; y < height; ++y) grid[at(x, y)] = d[static_cast<std::size_t>(y)];
-  }
-  for (int y = 0; y < height; ++y) {  // rows
-    for (int x = 0; x < width; ++x) f[static_cast<std::size_t>(x)] = grid[at(x, y)];
-    edt_1d(f, d, v, z, width);
-    for (int x = 0; x < width; ++x) grid[at(x, y)] = d[static_cast<std::size_t>(x)];
+  const auto w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+  const std::size_t n_max = std::max(w, h);
+  std::vector<double> f(n_max * kColumnBlock), d(n_max * kColumnBlock), z(n_max + 1);
+  std::vector<int> v(n_max);
+  // Every cell is written by the column pass before it is read: no initial fill.
+  const auto grid = std::make_unique_for_overwrite<double[]>(mask.size());
+  for (std::size_t x0 = 0; x0 < w; x0 += kColumnBlock) {  // columns, a block at a time
+    const std::size_t cols = std::min<std::size_t>(kColumnBlock, w - x0);
+    for (std::size_t y = 0; y < h; ++y) {
+      for (std::size_t j = 0; j < cols; ++j) f[j * h + y] = mask[y * w + x0 + j] ? 0.0 : inf;
+    }
+    for (std::size_t j = 0; j < cols; ++j) {
+      edt_1d(&f[j * h], &d[j * h], v.data(), z.data(), height);
+    }
+    for (std::size_t y = 0; y < h; ++y) {
+      for (std::size_t j = 0; j < cols; ++j) grid[y * w + x0 + j] = d[j * h + y];
+    }
   }
   std::vector<float> out(mask.size());
-  for (std::size_t i = 0; i < mask.size(); ++i) {
-    out[i] = grid[i] >= inf * 0.5 ? 1e9f : static_cast<float>(std::sqrt(grid[i]) * resolution_m);
+  for (std::size_t y = 0; y < h; ++y) {  // rows, each straight into the result
+    const double* row = &grid[y * w];
+    edt_1d(row, d.data(), v.data(), z.data(), width);
+    for (std::size_t x = 0; x < w; ++x) {
+      out[y * w + x] =
+          d[x] >= inf * 0.5 ? 1e9f : static_cast<float>(std::sqrt(d[x]) * resolution_m);
+    }
   }
   return out;
 }

@@ -10,7 +10,9 @@ rb5_add_test(NAME rb5_sim_tests LABEL sim
     world_loader_test.cpp
     depth_camera_test.cpp
     depth_noise_test.cpp
+    depth_geometry_test.cpp
     ray_samples_test.cpp
+    collision_map_test.cpp
     skid_steer_robot_test.cpp
     pose_source_test.cpp
     compute_model_test.cpp
