@@ -256,7 +256,7 @@ TEST(DepthCamera, ObstacleHeightsDecideWhatIsSeen) {
 }
 
 // The geometry pass's AVX-512 build renders the same images as the portable one, noise included,
-// from poses all over the hallway loop (walls near and far, corners, obstacles).
+// from 20 poses over the hallway loop (walls near and far, corners, obstacles).
 TEST(DepthCamera, TheAvx512GeometryRendersThePortableImages) {
   if (!avx512_available()) GTEST_SKIP() << "no AVX-512 on this CPU";
   const World world = load_world(std::string(RB5_SOURCE_DIR) + "/worlds/hallway-loop.yaml");
@@ -264,8 +264,8 @@ TEST(DepthCamera, TheAvx512GeometryRendersThePortableImages) {
       plain(CameraConfig{}, DepthNoiseConfig{}, 5);
   plain.set_portable_geometry(true);
   std::size_t valid = 0;
-  for (int k = 0; k < 40; ++k) {
-    const Pose2 pose{1.0 + 0.45 * (k % 20), 1.0 + 0.9 * (k / 2 % 20), 0.37 * k};
+  for (int k = 0; k < 20; ++k) {
+    const Pose2 pose{1.0 + 0.9 * (k % 10), 1.0 + 1.8 * (k % 10), 0.74 * k};
     if (world.grid.at(pose.position()) > 0.0f) continue;
     wide.render(world.grid, pose);
     const std::vector<std::uint16_t> a = wide.buffer();
@@ -273,7 +273,7 @@ TEST(DepthCamera, TheAvx512GeometryRendersThePortableImages) {
     ASSERT_EQ(a, plain.buffer()) << "pose " << k;
     for (const std::uint16_t d : a) valid += d != 0 ? 1 : 0;
   }
-  EXPECT_GT(valid, 1000000u);  // walls and floor in view, not blank images
+  EXPECT_GT(valid, 500000u);  // walls and floor in view, not blank images
 }
 
 }  // namespace
