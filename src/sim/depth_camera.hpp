@@ -12,8 +12,8 @@
 //
 // Speed (bench/sim, BM_DepthCameraFrame): the runs of all bins sit back to back in one small
 // array (a few kB, in L1) instead of a fixed slot of kMaxRunsPerBin per bin (250 kB); the noise
-// pass is vectorised (sim/depth_noise.hpp), and so is the geometry pass on CPUs with AVX-512
-// (sim/depth_geometry.hpp). The image is bit for bit what the per-pixel formulas give.
+// pass is vectorised (sim/depth_noise.hpp); the geometry pass has an AVX-512 build, not used
+// (slower here, sim/depth_geometry.hpp). The image is bit for bit what the per-pixel formulas give.
 #pragma once
 
 #include <cstdint>

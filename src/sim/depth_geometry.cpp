@@ -2,8 +2,6 @@
 
 #include <limits>
 
-#include "sim/cpu_features.hpp"
-
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #endif
@@ -52,8 +50,8 @@ void true_depth_row_portable(const GeometryRow& row, float* z_m, std::size_t wid
 
 #if defined(__x86_64__) && defined(__GNUC__)
 // Sixteen pixels at a time; a lane leaves the walk over its runs where the portable loop breaks
-// (its mask bit clears), and the walk ends when no lane is left. Separate multiply and add (no
-// FMA: GCC's avx512f target does not enable its contraction), the same divisions.
+// (its mask bit clears), and the walk ends when no lane is left. Separate multiply and add (this
+// file is built with -ffp-contract=off: no FMA), the same divisions.
 __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw"))) void true_depth_row_avx512(
     const GeometryRow& row, float* z_m, std::size_t width) {
   const __m512 zc = _mm512_set1_ps(row.camera_z_m);
@@ -118,11 +116,10 @@ void true_depth_row_avx512(const GeometryRow& row, float* z_m, std::size_t width
 #endif
 
 void true_depth_row(const GeometryRow& row, float* z_m, std::size_t width) {
-  if (avx512_available()) {
-    true_depth_row_avx512(row, z_m, width);
-  } else {
-    true_depth_row_portable(row, z_m, width);
-  }
+  // The portable build everywhere for now: on this project's AMD EPYC (Zen 4) the AVX-512 build's
+  // gathers make a frame about 20 % slower (rb5_bench_sim BM_DepthCameraFrame, 1.32 vs 1.08 ms
+  // CPU with noise), so it is kept only for the tests that hold it to the same depths.
+  true_depth_row_portable(row, z_m, width);
 }
 
 }  // namespace rb5::sim

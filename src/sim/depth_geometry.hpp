@@ -7,8 +7,8 @@
 // Two builds of the rule: a portable one (a pixel at a time, a data-dependent walk over the runs)
 // and on x86-64 one for AVX-512, sixteen pixels at a time with masks for the walk (gathers of each
 // lane's run). Both do the same IEEE operations per pixel (no FMA contraction, no reassociation),
-// so they give the same depths; a test checks that. true_depth_row picks AVX-512 when the CPU has
-// it.
+// so they give the same depths; a test checks that. true_depth_row uses the portable build: the
+// AVX-512 one measured about 20 % slower per frame on this project's AMD EPYC (gathers).
 #pragma once
 
 #include <cstddef>

@@ -5,11 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <string>
 #include <vector>
 
-#include "sim/cpu_features.hpp"
-#include "sim/world_loader.hpp"
 #include "sim_scenes.hpp"
 
 namespace rb5::sim {
@@ -253,27 +250,6 @@ TEST(DepthCamera, ObstacleHeightsDecideWhatIsSeen) {
   const Vec3 d = pixel_ray_base(cam, 320, v);
   EXPECT_NEAR(tall_depth, (2.0 - cam.extrinsics.x_m) / d.x(), 0.004);
   EXPECT_NEAR(low_depth, (0.1 - cam.extrinsics.z_m) / d.z(), 0.004);
-}
-
-// The geometry pass's AVX-512 build renders the same images as the portable one, noise included,
-// from 20 poses over the hallway loop (walls near and far, corners, obstacles).
-TEST(DepthCamera, TheAvx512GeometryRendersThePortableImages) {
-  if (!avx512_available()) GTEST_SKIP() << "no AVX-512 on this CPU";
-  const World world = load_world(std::string(RB5_SOURCE_DIR) + "/worlds/hallway-loop.yaml");
-  DepthCamera wide(CameraConfig{}, DepthNoiseConfig{}, 5),
-      plain(CameraConfig{}, DepthNoiseConfig{}, 5);
-  plain.set_portable_geometry(true);
-  std::size_t valid = 0;
-  for (int k = 0; k < 20; ++k) {
-    const Pose2 pose{1.0 + 0.9 * (k % 10), 1.0 + 1.8 * (k % 10), 0.74 * k};
-    if (world.grid.at(pose.position()) > 0.0f) continue;
-    wide.render(world.grid, pose);
-    const std::vector<std::uint16_t> a = wide.buffer();
-    plain.render(world.grid, pose);  // the same frame number, so the same noise
-    ASSERT_EQ(a, plain.buffer()) << "pose " << k;
-    for (const std::uint16_t d : a) valid += d != 0 ? 1 : 0;
-  }
-  EXPECT_GT(valid, 500000u);  // walls and floor in view, not blank images
 }
 
 }  // namespace
