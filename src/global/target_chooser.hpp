@@ -11,6 +11,7 @@
 
 #include "common/geometry.hpp"
 #include "explorer/explored_grid.hpp"
+#include "explorer/unknown_pocket.hpp"
 #include "global/failure_memory.hpp"
 #include "global/frontier_map.hpp"
 #include "global/global_config.hpp"
@@ -57,6 +58,9 @@ struct ChoiceRequest {
   /// A frontier cell counts for help only where the robot's body could be (this clearance,
   /// under the path's: P shows gaps narrower than they are) [m].
   double body_clearance_m = 0.26;
+  /// The approach cell is at least this far from the frontier (nearer, it lies beside or behind
+  /// the camera and a look says nothing) [m].
+  double view_min_m = 0.0;
   /// The reason code a help request for an unreachable frontier is remembered under.
   int help_reason = 0;
 };
@@ -100,6 +104,7 @@ class TargetChooser {
   bool has_target_ = false;
   Vec2 target_map_ = Vec2::Zero();
   std::vector<double> gain_;  ///< per cluster
+  UnknownPocketBuffers pocket_;
 };
 
 }  // namespace rb5

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "config/config.hpp"
 #include "global/global_layer.hpp"
 #include "grid_drawing.hpp"
@@ -24,6 +26,17 @@ void pocket(ExploredGrid& grid, int x0, int y0, int x1, int y1) {
   test::fill(grid, x0, y0, x1, y1, CellState::kUnknown);
 }
 
+// The room's right part is behind a wall with a 0.5 m gap (narrower than the robot); beyond it,
+// unseen space but for a strip seen through the gap.
+ExploredGrid room_behind_a_narrow_gap() {
+  ExploredGrid grid = open_room();
+  test::fill(grid, 40, 1, 40, 48, CellState::kOccupied);
+  test::fill(grid, 40, 22, 40, 26, CellState::kFree);  // 0.5 m gap
+  test::fill(grid, 41, 1, 78, 48, CellState::kUnknown);
+  test::fill(grid, 41, 20, 44, 28, CellState::kFree);  // seen through the gap
+  return grid;
+}
+
 Vec2 cell_centre(int ix, int iy) {
   return Vec2(0.1 * ix + 0.05, 0.1 * iy + 0.05);
 }
@@ -36,7 +49,14 @@ class TargetChoiceTest : public ::testing::Test {
     grid.clear_changed();
     return layer.choose(grid, robot, t, reason);
   }
-  GlobalConfig config;
+  // The hand-drawn pockets here are the frontiers under test, most smaller than the default
+  // min_unknown_m2: that rule is tested on its own (EnclosedPocket* below).
+  static GlobalConfig every_pocket_counts() {
+    GlobalConfig c;
+    c.min_unknown_m2 = 0.0;
+    return c;
+  }
+  GlobalConfig config = every_pocket_counts();
   RobotBody body;
   GlobalLayer layer{config, body};
 };
@@ -153,12 +173,7 @@ TEST_F(TargetChoiceTest, RepeatedFailuresGiveATargetUpForAWhile) {
 }
 
 TEST_F(TargetChoiceTest, UnreachableFrontierNeedsHelpOncePerPlaceAndReason) {
-  // The room's right part is behind a wall with a 0.5 m gap; beyond it, unseen space.
-  ExploredGrid grid = open_room();
-  test::fill(grid, 40, 1, 40, 48, CellState::kOccupied);
-  test::fill(grid, 40, 22, 40, 26, CellState::kFree);  // 0.5 m gap
-  test::fill(grid, 41, 1, 78, 48, CellState::kUnknown);
-  test::fill(grid, 41, 20, 44, 28, CellState::kFree);  // seen through the gap
+  ExploredGrid grid = room_behind_a_narrow_gap();
   const Vec2 robot = cell_centre(20, 24);
   const TargetChoice& c = choose(grid, robot, 0.0, 7);
   ASSERT_EQ(c.kind, ChoiceKind::kHelpNeeded) << to_string(c.kind);
@@ -180,15 +195,33 @@ TEST_F(TargetChoiceTest, UnreachableFrontierNeedsHelpOncePerPlaceAndReason) {
   EXPECT_EQ(much_later.kind, ChoiceKind::kHelpNeeded);
 }
 
+// The approach cell is at least the body's view distance from the frontier (nearer, a look from
+// there says nothing: the frontier is beside or behind the camera).
+TEST_F(TargetChoiceTest, TheApproachCellIsAtLeastTheViewDistanceFromTheFrontier) {
+  ExploredGrid grid = room_behind_a_narrow_gap();
+  const Vec2 robot = cell_centre(20, 24);
+  const TargetChoice near = choose(grid, robot);
+  ASSERT_TRUE(near.has_approach);
+  const double nearest_m = (near.approach_map - near.target_map).norm();
+  RobotBody far_view = body;
+  far_view.view_min_m = nearest_m + 0.5;
+  GlobalLayer far_layer{config, far_view};
+  far_layer.update(grid);
+  const TargetChoice& far = far_layer.choose(grid, robot, 0.0, 1);
+  ASSERT_EQ(far.kind, ChoiceKind::kHelpNeeded) << to_string(far.kind);
+  ASSERT_TRUE(far.has_approach);
+  EXPECT_GE((far.approach_map - far.target_map).norm(), far_view.view_min_m);
+  EXPECT_LT((far.approach_map - far.target_map).norm(), far_view.view_min_m + 0.3);
+  RobotBody bad = body;
+  bad.view_min_m = -0.1;
+  EXPECT_THROW((GlobalLayer{config, bad}), std::invalid_argument);
+}
+
 TEST_F(TargetChoiceTest, HelpIsNotAskedFromASpotAPersonJustDroveTheRobotOutOf) {
   // As above: the frontier beyond a 0.5 m gap needs help; the robot was stuck at the approach
   // cell and a person drove it out. Asked again for that frontier, it asks from elsewhere, not
   // from the spot it was stuck in (on the old code: the same cell).
-  ExploredGrid grid = open_room();
-  test::fill(grid, 40, 1, 40, 48, CellState::kOccupied);
-  test::fill(grid, 40, 22, 40, 26, CellState::kFree);
-  test::fill(grid, 41, 1, 78, 48, CellState::kUnknown);
-  test::fill(grid, 41, 20, 44, 28, CellState::kFree);
+  ExploredGrid grid = room_behind_a_narrow_gap();
   const Vec2 robot = cell_centre(20, 24);
   const TargetChoice first = choose(grid, robot, 0.0, 7);
   ASSERT_EQ(first.kind, ChoiceKind::kHelpNeeded) << to_string(first.kind);
@@ -233,6 +266,36 @@ TEST_F(TargetChoiceTest, SmallLeftoversAreNotWorthHelp) {
   pocket(grid, 60, 25, 60, 25);  // one cell: 4 frontier cells around it, too small a cluster
   const TargetChoice& c = choose(grid, cell_centre(20, 24));
   EXPECT_EQ(c.kind, ChoiceKind::kNothingLeft) << to_string(c.kind);
+}
+
+// Only an enclosed unseen patch under the robot's footprint is left (a cell the camera never hit
+// under a table, a wedge at an inner corner): nothing left, not a target nor a request for help.
+// A patch as large as a small room is still a target.
+TEST_F(TargetChoiceTest, EnclosedPocketSmallerThanMinUnknownIsNothingLeft) {
+  GlobalConfig defaults;
+  defaults.min_unknown_m2 = 0.5;  // the rule on (off by default)
+  GlobalLayer with_rule{defaults, body};
+  const auto choose_with_rule = [&](ExploredGrid& grid) -> const TargetChoice& {
+    with_rule.update(grid);
+    grid.clear_changed();
+    return with_rule.choose(grid, cell_centre(20, 24), 0.0, 1);
+  };
+  ExploredGrid small = open_room();
+  pocket(small, 50, 20, 53, 23);  // 0.16 m^2, under the default 0.5
+  EXPECT_EQ(choose_with_rule(small).kind, ChoiceKind::kNothingLeft);
+  // Without the rule the same patch is a target (the old answer).
+  ExploredGrid same = open_room();
+  pocket(same, 50, 20, 53, 23);
+  EXPECT_EQ(choose(same, cell_centre(20, 24)).kind, ChoiceKind::kTarget);
+
+  GlobalLayer fresh{defaults, body};
+  ExploredGrid large = open_room();
+  pocket(large, 50, 15, 59, 34);  // 2 m^2
+  fresh.update(large);
+  large.clear_changed();
+  const TargetChoice& c = fresh.choose(large, cell_centre(20, 24), 0.0, 1);
+  EXPECT_EQ(c.kind, ChoiceKind::kTarget);
+  EXPECT_NEAR(c.target_map.x(), 5.0, 0.2);  // the pocket's west side
 }
 
 TEST_F(TargetChoiceTest, SearchStopsOnceNoFartherFrontierCanWin) {

@@ -3,13 +3,16 @@
 #include "robot/robot_runtime.hpp"
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <sstream>
 #include <thread>
 #include <vector>
 
 #include "radio/base_link.hpp"
+#include "robot/allocator_settings.hpp"
 #include "runtime_harness.hpp"
 
 namespace rb5::robot {
@@ -82,6 +85,47 @@ TEST(RobotRuntime, CameraStopsThenTheRobotStopsWithinOneTickOfTheFrameAgeLimitAn
   EXPECT_GT(loop.world.pose.x_m, x_stopped + 1.0) << "resumes when frames return";
 }
 
+// Standing while the explorer says it explores (here: the camera stopped, every command zero)
+// for standing_help_after_s makes one help request, logged with its reason; moving again
+// re-arms it. Without the option (0) nothing is asked.
+TEST(RobotRuntime, StandingWhileExploringAsksForHelpOnceAfterTheLimit) {
+  for (const double after_s : {5.0, 0.0}) {
+    Loop loop;
+    RuntimeOptions options;
+    options.standing_help_after_s = after_s;
+    RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log, options);
+    loop.run(runtime, 8.0);
+    ASSERT_GT(loop.motors.current.linear_mps, 0.1) << "driving when the camera stops";
+    loop.world.camera_on = false;
+    const double stop_s = loop.world.time_s;
+    double asked_s = -1.0;
+    loop.run(runtime, stop_s + 12.0, [&] {
+      if (asked_s < 0.0 && runtime.counters().standing_help_requests > 0)
+        asked_s = loop.world.time_s;
+    });
+    const auto& state = runtime.explorer_status().state;
+    ASSERT_TRUE(state == ExplorerState::kExploring || state == ExplorerState::kTravelling ||
+                state == ExplorerState::kRecovering)
+        << to_string(state);
+    if (after_s == 0.0) {
+      EXPECT_EQ(runtime.counters().standing_help_requests, 0u);
+      continue;
+    }
+    // Standing from about 1 s after the last frame (the frame age limit), asked 5 s later.
+    ASSERT_GT(asked_s, 0.0) << "no help request after standing 11 s";
+    std::printf("standing help: asked %.2f s after the camera stopped (limit %.1f s)\n",
+                asked_s - stop_s, after_s);
+    EXPECT_GT(asked_s - stop_s, after_s);
+    EXPECT_LT(asked_s - stop_s, after_s + 1.5);
+    EXPECT_EQ(runtime.counters().standing_help_requests, 1u) << "asked once per stand";
+    EXPECT_NE(loop.log_text.str().find("\"reason\":\"standing\""), std::string::npos);
+    loop.world.camera_on = true;
+    loop.camera.next_s = 0.0;
+    loop.run(runtime, loop.world.time_s + 10.0);
+    EXPECT_EQ(runtime.counters().standing_help_requests, 1u);
+  }
+}
+
 TEST(RobotRuntime, NonFinitePoseNeverReachesTheMotorsAndLoopClosureIsPassedOn) {
   Loop loop;
   RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log);
@@ -150,6 +194,55 @@ TEST(RobotRuntime, BadOptionsAreRejectedByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("control_period_s"), std::string::npos) << e.what();
   }
+  options = RuntimeOptions{};
+  options.standing_help_after_s = 0.5;  // [0, or 1 .. 600]
+  try {
+    RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log, options);
+    FAIL() << "accepted standing_help_after_s = 0.5";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("standing_help_after_s"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobotRuntime, AnMmapThresholdOutsideItsRangeIsRejectedByName) {
+  Loop loop;
+  for (const std::size_t bad : {std::size_t{100}, kMaxMmapThresholdBytes + 1}) {
+    RuntimeOptions options;
+    options.mmap_threshold_bytes = bad;
+    try {
+      RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log,
+                           options);
+      FAIL() << "accepted mmap_threshold_bytes = " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("mmap_threshold_bytes"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(set_mmap_threshold(100), std::invalid_argument);
+  EXPECT_TRUE(set_mmap_threshold(0));  // the allocator as it is
+}
+
+// With the runtime's threshold, a large temporary freed goes back to the system, also after a
+// first one (glibc's own threshold rises to the size of the first block freed, and every later
+// block of that size stays in the heap, resident once freed: the soak's growth).
+TEST(RobotRuntime, ItsMmapThresholdGivesLargeTemporariesBackToTheSystem) {
+#if defined(__SANITIZE_ADDRESS__) || !defined(__GLIBC__)
+  GTEST_SKIP() << "glibc's allocator only (a sanitizer has its own)";
+#else
+  Loop loop;
+  RobotRuntime runtime(loop.world.config, loop.camera, loop.pose, loop.motors, loop.log,
+                       RuntimeOptions{});
+  constexpr std::size_t kBlock = std::size_t{4} << 20;  // a 4 MB grid
+  const auto mapped = [] { return ::mallinfo2().hblkhd; };
+  for (int round = 0; round < 2; ++round) {
+    const std::size_t before = mapped();
+    auto* block = static_cast<volatile char*>(std::malloc(kBlock));
+    ASSERT_NE(block, nullptr);
+    block[0] = 1;
+    EXPECT_GE(mapped(), before + kBlock) << "round " << round << ": the block is not mapped";
+    std::free(const_cast<char*>(block));
+    EXPECT_LT(mapped(), before + kBlock) << "round " << round << ": not given back";
+  }
+#endif
 }
 
 // The radio decides who drives: boot in hold, autonomy when the base says so, manual joystick,
