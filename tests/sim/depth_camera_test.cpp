@@ -174,7 +174,8 @@ TEST(DepthCamera, NoiseIsTheSameForTheSameSeedFreshEachFrameAndUncorrelated) {
     for (int u = 200; u < 440; ++u) {
       const std::size_t i = static_cast<std::size_t>(v * 640 + u);
       if (truth[i] < 1900 || truth[i] > 2200 || a1[i] == 0 || a2[i] == 0) continue;
-      const double e1 = a1[i] - static_cast<double>(truth[i]), e2 = a2[i] - static_cast<double>(truth[i]);
+      const double e1 = a1[i] - static_cast<double>(truth[i]),
+                   e2 = a2[i] - static_cast<double>(truth[i]);
       s11 += e1 * e1;
       s22 += e2 * e2;
       s12 += e1 * e2;
