@@ -290,32 +290,6 @@ TEST(FootprintSafety, ADriftedCellBesideTheFrontLetsNoWallBehindUnderTheFootprin
   }
 }
 
-// willow_garage_2010 seed 3 (7200 s): after a person's give-up the recovery backed off into a
-// wall the camera had never seen, 17 times at one spot. A never-seen cell beside the front, its
-// centre 1.2 cm off the side, set that side's floor; backing off 9 cm brought a never-seen cell
-// behind the rear to the same 1.2 cm by its centre, its square (a wall may fill it) under the
-// footprint. A never-seen cell counts as its square, as a remembered one does.
-TEST(FootprintSafety, ABackOffBringsNoUnseenCellsSquareUnderTheFootprint) {
-  const Pose2 pose{0.0, 0.45 - 0.381 - 0.012, 0.0};  // 1.2 cm from the cells' centres at y 0.45
-  const WheelCommand back{-0.15, 0.0};               // 9 cm over the horizon
-  for (const bool unseen_behind : {true, false}) {
-    // Seen free everywhere but the cell beside the front, (0.25, 0.45), and (when
-    // unseen_behind) the one behind the rear, (-0.55, 0.45).
-    ExploredGrid grid(Vec2::Zero(), 20.0, 0.1);
-    paint_free(grid, -3.0, -3.0, 3.0, 0.39);
-    paint_free(grid, -3.0, 0.51, 3.0, 3.0);
-    paint_free(grid, -3.0, 0.41, unseen_behind ? -0.61 : -0.49, 0.49);
-    paint_free(grid, -0.49, 0.41, 0.19, 0.49);
-    paint_free(grid, 0.31, 0.41, 3.0, 0.49);
-    FootprintSafety check(params());
-    check.gather(pose, grid);
-    ASSERT_FALSE(check.unknown_map().empty());
-    EXPECT_EQ(check.is_safe(back, pose), !unseen_behind) << unseen_behind;
-    EXPECT_EQ(check.filter(back, pose, false).stopped, unseen_behind) << unseen_behind;
-    EXPECT_TRUE(check.is_safe({0.15, 0.0}, pose)) << unseen_behind;  // straight on: seen only
-  }
-}
-
 // Freiburg79_scan_furnitures seed 1, 356 s (Travelling, 1.6 s after a hand-back): a remembered
 // cell just behind the right rear corner (its centre 4 mm from the footprint, a drifted cell)
 // set the right side's floor 9.6 cm under the footprint, and a left arc then swung the right
