@@ -112,7 +112,6 @@ void FootprintSafety::gather(const Pose2& pose_map, const ExploredGrid& grid) {
   // A cell's own square reaches its centre's half diagonal from it (whatever the heading), or
   // the inflation when that is smaller (a cell counted nearer its centre).
   memory_square_m_ = std::min(memory_inflation_m_, std::sqrt(0.5) * grid.cell_m());
-  unknown_square_m_ = std::sqrt(0.5) * grid.cell_m();
   const auto c = grid.index_of(pose_map.position());
   if (!c) return;
   gather_memory(pose_map, grid, *c, static_cast<int>(params_.memory_radius_m / grid.cell_m()));
@@ -356,10 +355,8 @@ bool FootprintSafety::safe(const WheelCommand& c, const Pose2& pose_map, double&
   // Turning (the corner on the outside of the turn swings out) and backing up sweep ground
   // beside and behind the robot that the camera does not see now: a never-seen cell there may
   // be a wall (an inner corner passed beside the robot). Driving straight on does not.
-  // A never-seen cell is a square too (a wall may fill it): its square may not come under the
-  // footprint, as a remembered cell's may not.
   if (unknown_map_.empty() || (c.linear_mps > 0.0 && c.angular_radps == 0.0)) return true;
-  return passes(sweep(c, pose_map, unknown_map_, 0, 0.0, unknown_square_m_), margin);
+  return passes(sweep(c, pose_map, unknown_map_), margin);
 }
 
 bool FootprintSafety::is_safe(const WheelCommand& command, const Pose2& pose_map) const {

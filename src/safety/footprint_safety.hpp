@@ -184,7 +184,6 @@ class FootprintSafety {
   double memory_inflation_m_ = 0.0;
   double memory_square_m_ = 0.0;  // a cell's square reaches this far from its centre
   std::vector<Vec2> unknown_map_;
-  double unknown_square_m_ = 0.0;  // half a cell's diagonal: a never-seen cell's square
 };
 
 /// Signed distance from a point (base_link) to the footprint rectangle: negative inside, by how
