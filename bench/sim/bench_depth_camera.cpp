@@ -38,7 +38,6 @@ void BM_DepthCameraFrame(benchmark::State& state) {
   const rb5::sim::World& world = hallway();
   rb5::sim::DepthCamera camera(rb5::CameraConfig{}, rb5::sim::DepthNoiseConfig{}, 1);
   camera.set_noise_enabled(state.range(0) != 0);
-  camera.set_portable_geometry(state.range(1) != 0);
   camera.render(world.grid, pose_at(0));  // warm up
   long k = 0;
   const long before = rb5::allocation_count();
@@ -53,14 +52,8 @@ void BM_DepthCameraFrame(benchmark::State& state) {
       static_cast<double>(allocations) / static_cast<double>(state.iterations());
 }
 // First arg 1: with depth noise and dropouts (as the simulator runs); 0: without (what the noise
-// costs). Second arg 1: the portable geometry pass instead of the AVX-512 one (where the CPU has
-// it; the same image).
-BENCHMARK(BM_DepthCameraFrame)
-    ->Args({1, 0})
-    ->Args({0, 0})
-    ->Args({1, 1})
-    ->Args({0, 1})
-    ->Unit(benchmark::kMillisecond);
+// costs).
+BENCHMARK(BM_DepthCameraFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // The coverage truth's update for one frame (CoverageTracker::observe, once per planning step),
 // from 20 cameras rendered along the same route (the tracker reads the last render's pose and

@@ -36,9 +36,3 @@ target_compile_definitions(rb5_sim PRIVATE RB5_WORLDS_SOURCE_DIR="${CMAKE_SOURCE
 # The coverage truth's per-sample loop computes both roundings and selects one; without trapping
 # math GCC may do so branch-free (vectorised). The values are the same IEEE results.
 set_source_files_properties(ray_samples.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
-# The geometry pass's AVX-512 build must do the portable build's IEEE operations: GCC contracts a
-# multiply and an add into one FMA (one rounding fewer) in C++ by default wherever the target has
-# FMA, and its avx512f target does (a ray exactly at a wall's top edge then came out behind it).
-# depth_noise.cpp's AVX-512 build is contracted so (10 FMAs); left as it is here, since turning it
-# off may change the noise on AVX-512 machines (see docs/bench.md, sixth pass).
-set_source_files_properties(depth_geometry.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -188,11 +188,7 @@ DepthImageView DepthCamera::render(const HeightGrid& grid, const Pose2& pose_map
     geometry.pixel_bin = &pixel_bin_[row];
     geometry.pixel_slope = &pixel_slope_[row];
     geometry.pixel_depth_per_m = &pixel_depth_per_m_[row];
-    if (portable_geometry_) {
-      true_depth_row_portable(geometry, row_z, width);
-    } else {
-      true_depth_row(geometry, row_z, width);
-    }
+    true_depth_row(geometry, row_z, width);
     std::uint16_t* out = &depth_[row];
     if (noisy) {
       noise.first_key = frame_key + row * kNoiseGolden;

@@ -12,8 +12,8 @@
 //
 // Speed (bench/sim, BM_DepthCameraFrame): the runs of all bins sit back to back in one small
 // array (a few kB, in L1) instead of a fixed slot of kMaxRunsPerBin per bin (250 kB); the noise
-// pass is vectorised (sim/depth_noise.hpp); the geometry pass has an AVX-512 build, not used
-// (slower here, sim/depth_geometry.hpp). The image is bit for bit what the per-pixel formulas give.
+// pass is vectorised (sim/depth_noise.hpp); the geometry pass is a row kernel
+// (sim/depth_geometry.hpp). The image is bit for bit what the per-pixel formulas give.
 #pragma once
 
 #include <cstdint>
@@ -46,9 +46,6 @@ class DepthCamera {
 
   /// Without noise or dropouts (for tests and the coverage truth).
   void set_noise_enabled(bool enabled) { noise_enabled_ = enabled; }
-  /// The portable build of the geometry pass even on a CPU with AVX-512 (for the tests and the
-  /// benchmark that compare the two; the image is the same).
-  void set_portable_geometry(bool portable) { portable_geometry_ = portable; }
 
   /// The ground-truth horizontal range [m] at which each bearing bin's 2D ray met a cell at least
   /// `blocking_height_m` tall in the last render (or the cast limit), and the bins' bearings.
@@ -70,7 +67,6 @@ class DepthCamera {
   CameraConfig camera_;
   DepthNoiseConfig noise_;
   bool noise_enabled_ = true;
-  bool portable_geometry_ = false;
   std::uint64_t noise_key_;            ///< from the seed: the noise's counter-based key
   std::uint64_t frame_count_ = 0;      ///< frames rendered (the noise counter's frame part)
   std::vector<float> gaussian_table_;  ///< normal quantiles, each of variance 1/2 (two per draw)

@@ -4,11 +4,9 @@
 // whose face (zc + s * r_in <= height) or top ((height - zc) / s < r_out, looking down) it meets,
 // unless the floor (zc / -s) comes first; else the floor within the bin's cast range.
 //
-// Two builds of the rule: a portable one (a pixel at a time, a data-dependent walk over the runs)
-// and on x86-64 one for AVX-512, sixteen pixels at a time with masks for the walk (gathers of each
-// lane's run). Both do the same IEEE operations per pixel (no FMA contraction, no reassociation),
-// so they give the same depths; a test checks that. true_depth_row uses the portable build: the
-// AVX-512 one measured about 20 % slower per frame on this project's AMD EPYC (gathers).
+// A pixel at a time, a data-dependent walk over the runs. (An AVX-512 build, sixteen pixels at a
+// time with gathers, measured about 20 % slower per frame on this project's AMD EPYC and was
+// dropped: rb5_bench_sim BM_DepthCameraFrame, 1.32 vs 1.08 ms CPU with noise.)
 #pragma once
 
 #include <cstddef>
@@ -43,8 +41,5 @@ struct GeometryRow {
 
 /// z_m[u] = the pixel's true optical depth [m], or 0 for no return, for u < width.
 void true_depth_row(const GeometryRow& row, float* z_m, std::size_t width);
-/// The two builds (true_depth_row_avx512 only where avx512_available(), sim/cpu_features.hpp).
-void true_depth_row_portable(const GeometryRow& row, float* z_m, std::size_t width);
-void true_depth_row_avx512(const GeometryRow& row, float* z_m, std::size_t width);
 
 }  // namespace rb5::sim
